@@ -1,0 +1,126 @@
+#pragma once
+// A batched, differentiable SMPL-X-format body model on ATen, reading the official
+// SMPLX_{MALE,FEMALE,NEUTRAL}.npz files (or our synthetic body in the same schema).
+// The math is the reference smplx LBS: shape blend, joint regression, pose blend,
+// rigid transform chain, linear blend skinning.
+//
+// Two paths:
+//  * forward(): the full mesh (export, visualisation).
+//  * prepare() + forwardSelected(): the marker-only path used in training and rollout.
+//    Everything that depends only on betas (rest joints, shaped rest positions of the
+//    selected vertices) is computed once per body; per frame only the joint chain and
+//    the selected vertices are evaluated.
+#include <ATen/core/Tensor.h>
+
+#include <string>
+#include <vector>
+
+namespace gm {
+
+enum class Gender { Neutral, Male, Female };
+Gender parseGender(const std::string& s);  // "male", "female", "neutral" (case-insensitive)
+const char* genderName(Gender g);
+// SMPLX_MALE.npz etc.
+std::string bodyModelFileName(Gender g);
+
+struct BodyModelOptions {
+  int num_betas = 10;          // shape components used (GAMMA: 10)
+  int num_pca_comps = 12;      // hand PCA coefficients per hand (GAMMA: 12)
+  bool flat_hand_mean = false; // false: add the file's mean hand pose (smplx default)
+  at::ScalarType dtype = at::kFloat;
+};
+
+// A body configuration for a batch of B. Undefined tensors mean zeros.
+struct BodyPose {
+  at::Tensor transl;         // [B,3] metres
+  at::Tensor global_orient;  // [B,3] axis-angle
+  at::Tensor body_pose;      // [B,63] 21 joints, axis-angle
+  at::Tensor left_hand;      // [B,P] PCA coefficients
+  at::Tensor right_hand;     // [B,P]
+  at::Tensor jaw;            // [B,3]
+  at::Tensor left_eye;       // [B,3]
+  at::Tensor right_eye;      // [B,3]
+
+  // GAMMA's 93 layout: transl 3 | global orient 3 | body pose 63 | lhand 12 | rhand 12.
+  static BodyPose fromParams93(const at::Tensor& params);  // [B,93]
+};
+
+struct BodyShape {
+  at::Tensor betas;       // [B,num_betas]
+  at::Tensor expression;  // [B,E] or undefined
+};
+
+struct BodyOutput {
+  at::Tensor vertices;  // [B,V,3] (full) or [B,K,3] (selected vertices)
+  at::Tensor joints;    // [B,55,3] posed joints
+};
+
+// Shape-only quantities for a set of selected vertices, reused across frames.
+struct ShapeCache {
+  at::Tensor joints_rest;  // [S,55,3] shaped rest joints
+  at::Tensor verts_rest;   // [S,K,3] shaped rest vertices at the selection
+  at::Tensor posedirs;     // [486,K*3] pose correctives of the selection
+  at::Tensor weights;      // [K,55] skinning weights of the selection
+  int64_t numBodies() const { return joints_rest.size(0); }
+};
+
+class BodyModel {
+ public:
+  // Loads an SMPL-X npz; missing keys or wrong shapes are IoError naming file and key.
+  static BodyModel load(const std::string& npz_path, const BodyModelOptions& opts = {});
+
+  int64_t numVertices() const { return v_template_.size(0); }
+  int64_t numJoints() const { return static_cast<int64_t>(parents_.size()); }
+  const std::vector<int64_t>& parents() const { return parents_; }
+  const at::Tensor& faces() const { return faces_; }           // [F,3] int64
+  const at::Tensor& vTemplate() const { return v_template_; }  // [V,3]
+  const BodyModelOptions& options() const { return opts_; }
+  const std::string& source() const { return source_; }
+  int numExpression() const { return num_expr_; }
+
+  // Full mesh. shape batch must be 1 or B (broadcast).
+  BodyOutput forward(const BodyShape& shape, const BodyPose& pose) const;
+
+  // Rest joints of the shaped body, [S,55,3] (no pose, no translation).
+  at::Tensor restJoints(const BodyShape& shape) const;
+  // Pelvis of the body at zero translation and orientation, [S,3]: the offset that
+  // re-expressing parameters in a new frame needs.
+  at::Tensor pelvisOffset(const BodyShape& shape) const;
+
+  // Marker-only path. vertex_ids: the selected vertices (e.g. the 67 markers).
+  ShapeCache prepare(const BodyShape& shape, const std::vector<int64_t>& vertex_ids) const;
+  // Pose batch N must be a multiple of cache.numBodies(); poses are body-major
+  // (pose i belongs to body i / (N / S)). Equals forward() at the selection.
+  BodyOutput forwardSelected(const ShapeCache& cache, const BodyPose& pose) const;
+
+  // The 55 per-joint rotations as axis-angle [B,55,3] (hand PCA expanded, mean added).
+  at::Tensor fullPose(const BodyPose& pose, int64_t batch) const;
+
+ private:
+  struct Chain {
+    at::Tensor joints;  // [N,55,3] posed joints (without translation)
+    at::Tensor A;       // [N,55,12] rest-relative transforms, rows of [R | t]
+  };
+  at::Tensor shapedVertices(const BodyShape& shape, const at::Tensor* ids) const;
+  Chain rigidChain(const at::Tensor& rotmats, const at::Tensor& joints_rest) const;
+  at::Tensor skin(const at::Tensor& A, const at::Tensor& weights,
+                  const at::Tensor& v_posed) const;
+  int64_t inferBatch(const BodyPose& pose) const;
+
+  BodyModelOptions opts_;
+  std::string source_;
+  at::Tensor v_template_;   // [V,3]
+  at::Tensor shapedirs_;    // [V,3,num_betas]
+  at::Tensor exprdirs_;     // [V,3,E] or undefined
+  at::Tensor posedirs_;     // [486,V*3]
+  at::Tensor j_regressor_;  // [55,V]
+  at::Tensor weights_;      // [V,55]
+  at::Tensor faces_;        // [F,3]
+  at::Tensor hand_comp_l_, hand_comp_r_;  // [P,45]
+  at::Tensor hand_mean_l_, hand_mean_r_;  // [45]
+  std::vector<int64_t> parents_;
+  std::vector<at::Tensor> level_joints_, level_parents_;  // chain by tree depth
+  int num_expr_ = 0;
+};
+
+}  // namespace gm

@@ -1,0 +1,11 @@
+#pragma once
+// One function per CLI command; each parses its own options with cxxopts.
+namespace gm::cli {
+
+int bodySynth(int argc, char** argv);
+int bodyDemo(int argc, char** argv);
+
+// Applies the common --threads option (call after parsing).
+void applyThreads(int threads);
+
+}  // namespace gm::cli

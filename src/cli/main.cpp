@@ -1,0 +1,74 @@
+// The `gamma` command line: a thin front end that parses options, builds library
+// objects and reports. User errors print one line on stderr and exit non-zero.
+#include <ATen/Parallel.h>
+
+#include <cxxopts.hpp>
+#include <iostream>
+#include <map>
+#include <string>
+#include <vector>
+
+#include "cli/commands.h"
+#include "core/error.h"
+
+namespace {
+
+struct Command {
+  const char* help;
+  int (*run)(int argc, char** argv);
+};
+
+const std::map<std::string, Command>& commands() {
+  static const std::map<std::string, Command> c = {
+      {"body synth", {"write the synthetic SMPL-X-format body model and its 67 markers",
+                      gm::cli::bodySynth}},
+      {"body demo", {"write an OBJ of a few random bodies from a model folder",
+                     gm::cli::bodyDemo}},
+  };
+  return c;
+}
+
+void usage(std::ostream& os) {
+  os << "gamma: generative motion primitives of 3D human bodies (GAMMA, CVPR 2022)\n\n"
+        "usage: gamma <command> [options]    (gamma <command> --help for its options)\n\n"
+        "commands:\n";
+  for (const auto& [name, cmd] : commands()) os << "  " << name << std::string(14 - name.size(), ' ')
+                                                << cmd.help << "\n";
+  os << "\nglobal option: --threads N (intra-op threads, default 1; see README)\n";
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  std::vector<char*> args(argv, argv + argc);
+  if (args.size() < 2 || std::string(args[1]) == "--help" || std::string(args[1]) == "-h") {
+    usage(std::cout);
+    return args.size() < 2 ? 2 : 0;
+  }
+  // Two-word commands ("body synth") or one-word ones.
+  std::string name = args[1];
+  size_t consumed = 2;
+  if (!commands().count(name) && args.size() >= 3) {
+    std::string two = name + " " + args[2];
+    if (commands().count(two)) {
+      name = two;
+      consumed = 3;
+    }
+  }
+  auto it = commands().find(name);
+  if (it == commands().end()) {
+    std::cerr << "gamma: unknown command '" << name << "' (see gamma --help)\n";
+    return 2;
+  }
+  std::vector<char*> sub = {args[0]};
+  sub.insert(sub.end(), args.begin() + consumed, args.end());
+  try {
+    at::set_num_threads(1);  // fastest with OpenBLAS pthreads on 2 cores (README)
+    return it->second.run(static_cast<int>(sub.size()), sub.data());
+  } catch (const cxxopts::exceptions::exception& e) {
+    std::cerr << "gamma " << name << ": " << e.what() << " (see gamma " << name << " --help)\n";
+  } catch (const std::exception& e) {
+    std::cerr << "gamma " << name << ": " << e.what() << "\n";
+  }
+  return 1;
+}

@@ -1,0 +1,92 @@
+#include <gtest/gtest.h>
+
+#include <cstdlib>
+#include <fstream>
+
+#include "core/config.h"
+#include "core/error.h"
+#include "test_util.h"
+
+namespace gm {
+namespace {
+
+std::string writeConfig(const std::string& name, const std::string& text) {
+  const std::string path = test::scratchDir("config_" + name) + "/demo.yaml";
+  std::ofstream(path) << text;
+  return path;
+}
+
+const char* kValid =
+    "body:\n  model_dir: models/x\n  num_betas: 10\nnum_bodies: 3\nseed: 7\n"
+    "gender: female\nspacing: 2.5\noutput: out/b.obj\n";
+
+void expectError(const std::string& text, const std::vector<std::string>& needles) {
+  const std::string path = writeConfig("bad", text);
+  try {
+    loadBodyDemoConfig(path);
+    FAIL() << "expected a ConfigError for:\n" << text;
+  } catch (const ConfigError& e) {
+    const std::string msg = e.what();
+    EXPECT_NE(msg.find(path), std::string::npos) << msg;
+    for (const auto& n : needles) EXPECT_NE(msg.find(n), std::string::npos) << msg;
+  }
+}
+
+TEST(Config, ParsesValuesAndResolvesPathsRelativeToTheFile) {
+  const std::string path = writeConfig("ok", kValid);
+  auto c = loadBodyDemoConfig(path);
+  const std::string base = path.substr(0, path.rfind('/'));
+  EXPECT_EQ(c.body.model_dir, base + "/models/x");
+  EXPECT_EQ(c.output, base + "/out/b.obj");
+  EXPECT_EQ(c.markers, base + "/models/x/markers_ssm2_67.json");
+  EXPECT_EQ(c.num_bodies, 3);
+  EXPECT_EQ(c.seed, 7u);
+  EXPECT_EQ(c.gender, "female");
+  EXPECT_DOUBLE_EQ(c.spacing, 2.5);
+  EXPECT_DOUBLE_EQ(c.betas_std, 1.0);  // default kept
+  // The resolved config round-trips through YAML.
+  const std::string again = writeConfig("again", toYaml(c));
+  auto d = loadBodyDemoConfig(again);
+  EXPECT_EQ(d.body.model_dir, c.body.model_dir);
+  EXPECT_EQ(d.num_bodies, c.num_bodies);
+}
+
+TEST(Config, GammaDataEnvironmentVariable) {
+  setenv("GAMMA_DATA", "/data/root", 1);
+  EXPECT_EQ(resolveConfigPath("${GAMMA_DATA}/smplx", "/x/c.yaml", "k"), "/data/root/smplx");
+  EXPECT_EQ(resolveConfigPath("$GAMMA_DATA/a/b", "/x/c.yaml", "k"), "/data/root/a/b");
+  unsetenv("GAMMA_DATA");
+  try {
+    resolveConfigPath("${GAMMA_DATA}/smplx", "/x/c.yaml", "body.model_dir");
+    FAIL();
+  } catch (const ConfigError& e) {
+    EXPECT_NE(std::string(e.what()).find("body.model_dir"), std::string::npos);
+    EXPECT_NE(std::string(e.what()).find("GAMMA_DATA"), std::string::npos);
+  }
+}
+
+TEST(Config, UnknownKeysWrongTypesAndRangesAreErrors) {
+  expectError(std::string(kValid) + "num_bodys: 3\n", {"unknown key 'num_bodys'"});
+  expectError("body:\n  model_dir: m\n  colour: red\noutput: o.obj\n",
+              {"unknown key 'body.colour'"});
+  expectError("body:\n  model_dir: m\nnum_bodies: many\noutput: o.obj\n",
+              {"'num_bodies'", "an integer in [1, 100]", "many"});
+  expectError("body:\n  model_dir: m\nnum_bodies: 1000\noutput: o.obj\n",
+              {"'num_bodies'", "[1, 100]", "1000"});
+  expectError("body:\n  model_dir: m\nspacing: -1\noutput: o.obj\n", {"'spacing'", "metres"});
+  expectError("body:\n  model_dir: m\ngender: robot\noutput: o.obj\n",
+              {"'gender'", "one of random, male, female, neutral"});
+  expectError("body:\n  model_dir: m\n  flat_hand_mean: maybe\noutput: o.obj\n",
+              {"'body.flat_hand_mean'", "true or false"});
+  expectError("body: [1, 2]\noutput: o.obj\n", {"'body'", "mapping"});
+  expectError("output: o.obj\n", {"'body.model_dir'"});
+  expectError("body:\n  model_dir: m\nbetas_std: {a: 1}\noutput: o.obj\n", {"'betas_std'"});
+  expectError("body: {model_dir: m\n", {"invalid YAML"});
+}
+
+TEST(Config, MissingFileIsAnError) {
+  EXPECT_THROW(loadBodyDemoConfig("/nonexistent/demo.yaml"), ConfigError);
+}
+
+}  // namespace
+}  // namespace gm
