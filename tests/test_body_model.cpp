@@ -73,8 +73,8 @@ TEST(BodyModel, RotatingAJointMovesOnlyItsSubtree) {
   BodyPose rest, bent;
   rest.body_pose = at::zeros({1, 63}, at::kDouble);
   bent.body_pose = at::zeros({1, 63}, at::kDouble);
-  const int elbow = 18;                                  // left elbow
-  bent.body_pose[0][3 * (elbow - 1) + 2] = 1.2;          // bend about z
+  const int elbow = 18;                          // left elbow
+  bent.body_pose[0][3 * (elbow - 1) + 2] = 1.2;  // bend about z
   auto a = m.forward(s, rest), b = m.forward(s, bent);
   std::vector<bool> sub(55, false);
   sub[elbow] = true;
@@ -82,8 +82,10 @@ TEST(BodyModel, RotatingAJointMovesOnlyItsSubtree) {
     if (sub[m.parents()[j]]) sub[j] = true;
   auto moved = (b.joints - a.joints).norm(2, -1)[0];
   for (int j = 0; j < 55; ++j) {
-    if (sub[j] && j != elbow) EXPECT_GT(moved[j].item<double>(), 1e-3) << j;
-    else EXPECT_LT(moved[j].item<double>(), 1e-12) << j;
+    if (sub[j] && j != elbow)
+      EXPECT_GT(moved[j].item<double>(), 1e-3) << j;
+    else
+      EXPECT_LT(moved[j].item<double>(), 1e-12) << j;
   }
   // Subtree moves rigidly about the elbow: distances to it are preserved.
   auto da = (a.joints[0] - a.joints[0][elbow]).norm(2, -1);
@@ -141,8 +143,8 @@ TEST(BodyModel, MarkerOnlyPathEqualsFullMesh) {
     at::manual_seed(5);
     BodyShape s{at::randn({2, 10}).to(dtype), {}};
     auto p = randomPose(10, 6);  // 2 bodies x 5 frames, body-major
-    for (at::Tensor* t : {&p.transl, &p.global_orient, &p.body_pose, &p.left_hand,
-                          &p.right_hand, &p.jaw})
+    for (at::Tensor* t :
+         {&p.transl, &p.global_orient, &p.body_pose, &p.left_hand, &p.right_hand, &p.jaw})
       *t = t->to(dtype);
     BodyShape s_full{s.betas.repeat_interleave(5, 0), {}};
     auto full = m.forward(s_full, p);

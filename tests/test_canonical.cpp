@@ -40,8 +40,8 @@ TEST(Canonical, HandComputedFrame) {
   j[0][1] = at::tensor({1.0, 2.1, 0.8}, at::kDouble);
   j[0][2] = at::tensor({1.0, 1.9, 0.85}, at::kDouble);
   auto f = canonicalFrame(j);
-  auto expect = at::tensor({0.0, 1.0, 0.0, -1.0, 0.0, 0.0, 0.0, 0.0, 1.0}, at::kDouble)
-                    .reshape({1, 3, 3});
+  auto expect =
+      at::tensor({0.0, 1.0, 0.0, -1.0, 0.0, 0.0, 0.0, 0.0, 1.0}, at::kDouble).reshape({1, 3, 3});
   EXPECT_TRUE(at::allclose(f.R, expect, 1e-12, 1e-12)) << f.R;
 }
 

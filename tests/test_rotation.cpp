@@ -19,8 +19,8 @@ at::Tensor randomAa(int64_t n, double max_angle, int seed) {
 
 TEST(Rotation, RodriguesMatchesHandComputedQuarterTurn) {
   auto R = rot::aaToMatrix(at::tensor({0.0, 0.0, M_PI / 2}, at::kDouble));
-  auto expect = at::tensor({0.0, -1.0, 0.0, 1.0, 0.0, 0.0, 0.0, 0.0, 1.0}, at::kDouble)
-                    .reshape({3, 3});
+  auto expect =
+      at::tensor({0.0, -1.0, 0.0, 1.0, 0.0, 0.0, 0.0, 0.0, 1.0}, at::kDouble).reshape({3, 3});
   EXPECT_TRUE(at::allclose(R, expect, 1e-12, 1e-12));
   // x axis maps to y.
   auto y = at::matmul(R, at::tensor({1.0, 0.0, 0.0}, at::kDouble));
@@ -37,8 +37,7 @@ TEST(Rotation, MatricesAreOrthonormal) {
 TEST(Rotation, AxisAngleRoundTrips) {
   for (double max_angle : {1e-9, 1e-4, 1.0, 3.1}) {
     auto aa = randomAa(300, max_angle, 2);
-    EXPECT_TRUE(at::allclose(rot::matrixToAa(rot::aaToMatrix(aa)), aa, 1e-7, 1e-9))
-        << max_angle;
+    EXPECT_TRUE(at::allclose(rot::matrixToAa(rot::aaToMatrix(aa)), aa, 1e-7, 1e-9)) << max_angle;
     EXPECT_TRUE(at::allclose(rot::quatToAa(rot::aaToQuat(aa)), aa, 1e-7, 1e-9)) << max_angle;
   }
   // Near pi (where Shepperd's method switches pivots) the rotation must survive.

@@ -13,14 +13,16 @@
 namespace gm {
 namespace {
 
-const std::string& dir() { return test::smallBodyDir(); }
+const std::string& dir() {
+  return test::smallBodyDir();
+}
 
 TEST(SynthBody, WritesTheOfficialSchema) {
   for (Gender g : {Gender::Male, Gender::Female, Gender::Neutral}) {
     NpzReader r(dir() + "/" + bodyModelFileName(g));
-    for (const char* k : {"v_template", "f", "shapedirs", "posedirs", "J_regressor", "weights",
-                          "kintree_table", "hands_componentsl", "hands_componentsr",
-                          "hands_meanl", "hands_meanr"})
+    for (const char* k :
+         {"v_template", "f", "shapedirs", "posedirs", "J_regressor", "weights", "kintree_table",
+          "hands_componentsl", "hands_componentsr", "hands_meanl", "hands_meanr"})
       EXPECT_TRUE(r.has(k)) << k;
     const int64_t V = r.get("v_template").shape[0];
     EXPECT_EQ(r.get("shapedirs").shape, (std::vector<int64_t>{V, 3, 20}));  // v1.0 layout
@@ -46,8 +48,7 @@ TEST(SynthBody, MeshIsClosedAndOutwardOriented) {
   double volume = 0;
   for (int64_t i = 0; i < f.size(0); ++i) {
     int64_t a = f[i][0].item<int64_t>(), b = f[i][1].item<int64_t>(), c = f[i][2].item<int64_t>();
-    for (auto e : {std::make_pair(a, b), std::make_pair(b, c), std::make_pair(c, a)})
-      directed[e]++;
+    for (auto e : {std::make_pair(a, b), std::make_pair(b, c), std::make_pair(c, a)}) directed[e]++;
     auto pa = v[a], pb = v[b], pc = v[c];
     volume += at::dot(pa, at::cross(pb, pc, 0)).item<double>() / 6.0;
   }
@@ -91,11 +92,11 @@ TEST(SynthBody, HumanProportionsInSmplxModelSpace) {
   EXPECT_GT(height, 1.65);
   EXPECT_LT(height, 1.90);
   // Left is +x, the head is up (+y), the toes point forward (+z).
-  EXPECT_GT(jm[1][0].item<double>(), 0.03);   // left hip
-  EXPECT_LT(jm[2][0].item<double>(), -0.03);  // right hip
+  EXPECT_GT(jm[1][0].item<double>(), 0.03);                       // left hip
+  EXPECT_LT(jm[2][0].item<double>(), -0.03);                      // right hip
   EXPECT_GT(jm[15][1].item<double>(), jm[12][1].item<double>());  // head above neck
   EXPECT_GT(jm[10][2].item<double>(), jm[7][2].item<double>());   // toes ahead of ankle
-  EXPECT_GT(jm[20][0].item<double>(), 0.5);                        // left wrist out at +x (T-pose)
+  EXPECT_GT(jm[20][0].item<double>(), 0.5);                       // left wrist out at +x (T-pose)
   // Mirror symmetry of joints.
   EXPECT_NEAR(jm[16][0].item<double>(), -jm[17][0].item<double>(), 1e-5);
   // Female: shorter, hips wider relative to shoulders.
@@ -149,8 +150,8 @@ TEST(SynthBody, ShapeComponentsChangeHeightAndWidthMonotonically) {
 TEST(SynthBody, MarkersSitAtTheirAnatomicalPlaces) {
   auto ms = loadMarkerSet(dir() + "/markers_ssm2_67.json");
   ASSERT_EQ(ms.size(), 67);
-  auto official = loadMarkerSet(std::string(GAMMA_SOURCE_DIR) +
-                                "/configs/markers/ssm2_67_smplx.json", 10475);
+  auto official =
+      loadMarkerSet(std::string(GAMMA_SOURCE_DIR) + "/configs/markers/ssm2_67_smplx.json", 10475);
   EXPECT_EQ(ms.names, official.names);  // same names, same order
   EXPECT_EQ(std::set<int64_t>(ms.vertex_ids.begin(), ms.vertex_ids.end()).size(), 67u);
   auto m = BodyModel::load(dir() + "/SMPLX_MALE.npz");

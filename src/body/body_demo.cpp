@@ -41,8 +41,8 @@ BodyDemoResult runBodyDemo(const BodyDemoConfig& c) {
   std::vector<ObjObject> meshes, markers;
   std::unique_ptr<MarkerSet> ms;
   for (int i = 0; i < c.num_bodies; ++i) {
-    Gender g = c.gender == "random" ? (rng() % 2 ? Gender::Female : Gender::Male)
-                                    : parseGender(c.gender);
+    Gender g =
+        c.gender == "random" ? (rng() % 2 ? Gender::Female : Gender::Male) : parseGender(c.gender);
     const BodyModel& m = model(g);
     if (!ms) ms = std::make_unique<MarkerSet>(loadMarkerSet(c.markers, m.numVertices()));
     std::vector<float> betas(c.body.num_betas), pose(63);
@@ -65,8 +65,9 @@ BodyDemoResult runBodyDemo(const BodyDemoConfig& c) {
     o.name = "body" + std::to_string(i) + "_" + genderName(g);
     o.vertices.assign(vc.data_ptr<float>(), vc.data_ptr<float>() + vc.numel());
     auto f = m.faces().contiguous();
+    const int64_t* fp = f.data_ptr<int64_t>();
     for (int64_t k = 0; k < f.size(0); ++k)
-      o.faces.push_back({f[k][0].item<int64_t>(), f[k][1].item<int64_t>(), f[k][2].item<int64_t>()});
+      o.faces.push_back({fp[3 * k], fp[3 * k + 1], fp[3 * k + 2]});
     meshes.push_back(std::move(o));
     auto mk = vc.index_select(0, at::tensor(ms->vertex_ids, at::kLong)).contiguous();
     ObjObject mo_obj;

@@ -72,17 +72,23 @@ Gender parseGender(const std::string& s) {
 
 const char* genderName(Gender g) {
   switch (g) {
-    case Gender::Male: return "male";
-    case Gender::Female: return "female";
-    default: return "neutral";
+    case Gender::Male:
+      return "male";
+    case Gender::Female:
+      return "female";
+    default:
+      return "neutral";
   }
 }
 
 std::string bodyModelFileName(Gender g) {
   switch (g) {
-    case Gender::Male: return "SMPLX_MALE.npz";
-    case Gender::Female: return "SMPLX_FEMALE.npz";
-    default: return "SMPLX_NEUTRAL.npz";
+    case Gender::Male:
+      return "SMPLX_MALE.npz";
+    case Gender::Female:
+      return "SMPLX_FEMALE.npz";
+    default:
+      return "SMPLX_NEUTRAL.npz";
   }
 }
 
@@ -107,8 +113,8 @@ BodyModel BodyModel::load(const std::string& path, const BodyModelOptions& opts)
   const int64_t V = vt.shape[0];
   m.v_template_ = npyToTensor(vt, dt);
   m.faces_ = npyToTensor(need(r, "f", {-1, 3}, "triangle faces"), at::kLong);
-  if (m.faces_.numel() && (m.faces_.min().item<int64_t>() < 0 ||
-                           m.faces_.max().item<int64_t>() >= V))
+  if (m.faces_.numel() &&
+      (m.faces_.min().item<int64_t>() < 0 || m.faces_.max().item<int64_t>() >= V))
     throw IoError(path + ": key 'f': face indices outside [0, " + std::to_string(V) + ")");
 
   // Shape space: v1.1 files hold 300 shape + 100 expression components, v1.0 files
@@ -154,12 +160,16 @@ BodyModel BodyModel::load(const std::string& path, const BodyModelOptions& opts)
 
   if (opts.num_pca_comps < 1 || opts.num_pca_comps > kHandDofs)
     throw CheckError("body model: num_pca_comps must be in [1, 45]");
-  m.hand_comp_l_ = npyToTensor(need(r, "hands_componentsl", {kHandDofs, kHandDofs},
-                                    "left-hand PCA components"), dt)
-                       .narrow(0, 0, opts.num_pca_comps).contiguous();
-  m.hand_comp_r_ = npyToTensor(need(r, "hands_componentsr", {kHandDofs, kHandDofs},
-                                    "right-hand PCA components"), dt)
-                       .narrow(0, 0, opts.num_pca_comps).contiguous();
+  m.hand_comp_l_ =
+      npyToTensor(need(r, "hands_componentsl", {kHandDofs, kHandDofs}, "left-hand PCA components"),
+                  dt)
+          .narrow(0, 0, opts.num_pca_comps)
+          .contiguous();
+  m.hand_comp_r_ =
+      npyToTensor(need(r, "hands_componentsr", {kHandDofs, kHandDofs}, "right-hand PCA components"),
+                  dt)
+          .narrow(0, 0, opts.num_pca_comps)
+          .contiguous();
   m.hand_mean_l_ = npyToTensor(need(r, "hands_meanl", {kHandDofs}, "left-hand mean pose"), dt);
   m.hand_mean_r_ = npyToTensor(need(r, "hands_meanr", {kHandDofs}, "right-hand mean pose"), dt);
   if (opts.flat_hand_mean) {
@@ -207,10 +217,10 @@ at::Tensor BodyModel::fullPose(const BodyPose& p, int64_t B) const {
 }
 
 at::Tensor BodyModel::shapedVertices(const BodyShape& shape, const at::Tensor* ids) const {
-  GAMMA_CHECK(shape.betas.defined() && shape.betas.dim() == 2 &&
-                  shape.betas.size(1) == opts_.num_betas,
-              "body model: betas must be [B,", opts_.num_betas, "], got ",
-              shape.betas.defined() ? shape.betas.sizes() : at::IntArrayRef{});
+  GAMMA_CHECK(
+      shape.betas.defined() && shape.betas.dim() == 2 && shape.betas.size(1) == opts_.num_betas,
+      "body model: betas must be [B,", opts_.num_betas, "], got ",
+      shape.betas.defined() ? shape.betas.sizes() : at::IntArrayRef{});
   auto vt = ids ? v_template_.index_select(0, *ids) : v_template_;
   auto sd = ids ? shapedirs_.index_select(0, *ids) : shapedirs_;
   auto betas = shape.betas.to(vt.scalar_type());
@@ -249,8 +259,8 @@ BodyModel::Chain BodyModel::rigidChain(const at::Tensor& R, const at::Tensor& J)
     const auto& ps = level_parents_[l];
     auto Rp = Rw.index_select(1, ps);
     Rw.index_copy_(1, js, at::matmul(Rp, R.index_select(1, js)));
-    auto t = at::matmul(Rp, rel.index_select(1, js).unsqueeze(-1)).squeeze(-1) +
-             tw.index_select(1, ps);
+    auto t =
+        at::matmul(Rp, rel.index_select(1, js).unsqueeze(-1)).squeeze(-1) + tw.index_select(1, ps);
     tw.index_copy_(1, js, t);
   }
   // Rest-relative transform: x -> Rw (x - J_rest) + tw.
@@ -268,19 +278,47 @@ at::Tensor BodyModel::skin(const at::Tensor& A, const at::Tensor& W,
   return at::matmul(Rb, v_posed.unsqueeze(-1)).squeeze(-1) + tb;
 }
 
+namespace {
+BodyPose slicePose(const BodyPose& p, int64_t start, int64_t len) {
+  BodyPose o;
+  auto cut = [&](const at::Tensor& t) { return t.defined() ? t.narrow(0, start, len) : t; };
+  o.transl = cut(p.transl);
+  o.global_orient = cut(p.global_orient);
+  o.body_pose = cut(p.body_pose);
+  o.left_hand = cut(p.left_hand);
+  o.right_hand = cut(p.right_hand);
+  o.jaw = cut(p.jaw);
+  o.left_eye = cut(p.left_eye);
+  o.right_eye = cut(p.right_eye);
+  return o;
+}
+}  // namespace
+
 BodyOutput BodyModel::forward(const BodyShape& shape, const BodyPose& pose) const {
   const int64_t N = inferBatch(pose);
-  auto v_rest = shapedVertices(shape, nullptr);
-  auto J = expandToPoses(at::einsum("jv,bvc->bjc", {j_regressor_, v_rest}), N);
-  auto v_shaped = expandToPoses(v_rest, N);
-  auto R = rot::aaToMatrix(fullPose(pose, N));
-  auto eye = at::eye(3, R.options());
-  auto feat = (R.narrow(1, 1, kJoints - 1) - eye).reshape({N, -1});
-  auto v_posed = v_shaped + at::matmul(feat, posedirs_).reshape({N, -1, 3});
-  auto chain = rigidChain(R, J);
-  auto verts = skin(chain.A, weights_, v_posed);
-  auto tr = orZeros(pose.transl, N, 3, v_template_.options()).unsqueeze(1);
-  return {verts + tr, chain.joints + tr};
+  auto v_rest = shapedVertices(shape, nullptr);  // [S,V,3]
+  auto J_rest = at::einsum("jv,bvc->bjc", {j_regressor_, v_rest});
+  auto v_all = expandToPoses(v_rest, N);
+  auto J_all = expandToPoses(J_rest, N);
+  // Frames are processed in chunks whose intermediates ([n,V,12]) stay around 16 MB:
+  // large fresh buffers are mmapped and page-faulted on every call, which made one
+  // batch-320 call several times slower than the same work in chunks.
+  const int64_t chunk = std::max<int64_t>(1, 350000 / std::max<int64_t>(1, numVertices()));
+  std::vector<at::Tensor> verts, joints;
+  for (int64_t s0 = 0; s0 < N; s0 += chunk) {
+    const int64_t n = std::min(chunk, N - s0);
+    BodyPose p = slicePose(pose, s0, n);
+    auto R = rot::aaToMatrix(fullPose(p, n));
+    auto eye = at::eye(3, R.options());
+    auto feat = (R.narrow(1, 1, kJoints - 1) - eye).reshape({n, -1});
+    auto v_posed = v_all.narrow(0, s0, n) + at::matmul(feat, posedirs_).reshape({n, -1, 3});
+    auto chain = rigidChain(R, J_all.narrow(0, s0, n));
+    auto tr = orZeros(p.transl, n, 3, v_template_.options()).unsqueeze(1);
+    verts.push_back(skin(chain.A, weights_, v_posed) + tr);
+    joints.push_back(chain.joints + tr);
+  }
+  if (verts.size() == 1) return {verts[0], joints[0]};
+  return {at::cat(verts, 0), at::cat(joints, 0)};
 }
 
 ShapeCache BodyModel::prepare(const BodyShape& shape, const std::vector<int64_t>& ids) const {

@@ -24,9 +24,9 @@ const char* genderName(Gender g);
 std::string bodyModelFileName(Gender g);
 
 struct BodyModelOptions {
-  int num_betas = 10;          // shape components used (GAMMA: 10)
-  int num_pca_comps = 12;      // hand PCA coefficients per hand (GAMMA: 12)
-  bool flat_hand_mean = false; // false: add the file's mean hand pose (smplx default)
+  int num_betas = 10;           // shape components used (GAMMA: 10)
+  int num_pca_comps = 12;       // hand PCA coefficients per hand (GAMMA: 12)
+  bool flat_hand_mean = false;  // false: add the file's mean hand pose (smplx default)
   at::ScalarType dtype = at::kFloat;
 };
 
@@ -103,19 +103,18 @@ class BodyModel {
   };
   at::Tensor shapedVertices(const BodyShape& shape, const at::Tensor* ids) const;
   Chain rigidChain(const at::Tensor& rotmats, const at::Tensor& joints_rest) const;
-  at::Tensor skin(const at::Tensor& A, const at::Tensor& weights,
-                  const at::Tensor& v_posed) const;
+  at::Tensor skin(const at::Tensor& A, const at::Tensor& weights, const at::Tensor& v_posed) const;
   int64_t inferBatch(const BodyPose& pose) const;
 
   BodyModelOptions opts_;
   std::string source_;
-  at::Tensor v_template_;   // [V,3]
-  at::Tensor shapedirs_;    // [V,3,num_betas]
-  at::Tensor exprdirs_;     // [V,3,E] or undefined
-  at::Tensor posedirs_;     // [486,V*3]
-  at::Tensor j_regressor_;  // [55,V]
-  at::Tensor weights_;      // [V,55]
-  at::Tensor faces_;        // [F,3]
+  at::Tensor v_template_;                 // [V,3]
+  at::Tensor shapedirs_;                  // [V,3,num_betas]
+  at::Tensor exprdirs_;                   // [V,3,E] or undefined
+  at::Tensor posedirs_;                   // [486,V*3]
+  at::Tensor j_regressor_;                // [55,V]
+  at::Tensor weights_;                    // [V,55]
+  at::Tensor faces_;                      // [F,3]
   at::Tensor hand_comp_l_, hand_comp_r_;  // [P,45]
   at::Tensor hand_mean_l_, hand_mean_r_;  // [45]
   std::vector<int64_t> parents_;

@@ -1,7 +1,6 @@
 #include "body/marker_set.h"
 
 #include <nlohmann/json.hpp>
-
 #include <set>
 
 #include "core/error.h"

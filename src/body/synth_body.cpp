@@ -29,20 +29,27 @@ struct Topology {
 // Nominal ring size at resolution r; the mesh uses it clamped to a minimum.
 double nominalRing(Part p, double r) {
   switch (p) {
-    case Part::Torso: return 56 * r;
+    case Part::Torso:
+      return 56 * r;
     case Part::Leg:
-    case Part::Arm: return 32 * r;
-    case Part::Foot: return 24 * r;
-    case Part::Palm: return 20 * r;
-    case Part::Jaw: return 14 * r;
-    default: return 9 * r;  // fingers, eyes
+    case Part::Arm:
+      return 32 * r;
+    case Part::Foot:
+      return 24 * r;
+    case Part::Palm:
+      return 20 * r;
+    case Part::Jaw:
+      return 14 * r;
+    default:
+      return 9 * r;  // fingers, eyes
   }
 }
 
 int ringSize(Part p, double r) {
-  const int lo = p == Part::Torso ? 6 : (p == Part::Leg || p == Part::Arm || p == Part::Foot)
-                                            ? 5
-                                            : (p == Part::Palm || p == Part::Jaw ? 4 : 3);
+  const int lo = p == Part::Torso ? 6
+                 : (p == Part::Leg || p == Part::Arm || p == Part::Foot)
+                     ? 5
+                     : (p == Part::Palm || p == Part::Jaw ? 4 : 3);
   return std::max(lo, static_cast<int>(std::lround(nominalRing(p, r))));
 }
 
@@ -67,8 +74,8 @@ Topology makeTopology(const Design& d, double r) {
 struct Mesh {
   std::vector<Vec3> v;
   std::vector<std::array<int32_t, 3>> f;
-  std::vector<std::array<double, kJ>> w;  // dense per-vertex weights
-  std::vector<std::vector<int>> joint_ring;  // per joint: vertices of its ring
+  std::vector<std::array<double, kJ>> w;        // dense per-vertex weights
+  std::vector<std::vector<int>> joint_ring;     // per joint: vertices of its ring
   std::vector<std::pair<int, int>> tube_range;  // [first, last) vertex per tube
 };
 
@@ -217,8 +224,10 @@ void handPca(int side, std::vector<float>& comps, std::vector<float>& mean) {
   };
   std::vector<double> curl(45, 0), spread(45, 0), thumb(45, 0), index(45, 0), pinky(45, 0);
   for (int j = 0; j < 15; ++j) {
-    if (j < 12) curl[3 * j + 2] = flex;
-    else thumb[3 * j + 2] = flex;
+    if (j < 12)
+      curl[3 * j + 2] = flex;
+    else
+      thumb[3 * j + 2] = flex;
     if (j < 3) index[3 * j + 2] = flex;
     if (j >= 6 && j < 9) pinky[3 * j + 2] = flex;
   }
@@ -257,8 +266,8 @@ std::vector<float> flatten(const std::vector<Vec3>& v) {
 
 const std::vector<std::string>& synthShapeComponentNames() {
   static const std::vector<std::string> names = {
-      "stature", "girth", "leg length", "shoulder width", "hip width",
-      "arm length", "torso length", "chest depth", "head size", "limb muscularity"};
+      "stature",    "girth",        "leg length",  "shoulder width", "hip width",
+      "arm length", "torso length", "chest depth", "head size",      "limb muscularity"};
   return names;
 }
 
@@ -339,22 +348,22 @@ MarkerSet synthMarkerSet(const SynthBodyOptions& opts) {
   };
   // SSM2 names at the same anatomical places (left side given; R* mirrored).
   static const std::vector<Place> left = {
-      {"ANK", kLeg, {0.14, -1.22, -0.03}},    {"FWT", kTorso, {0.11, -0.30, 0.10}},
-      {"BAK", kTorso, {0.09, 0.05, -0.12}},   {"BCEP", kArm, {0.30, 0.12, 0.05}},
-      {"BSH", kArm, {0.13, 0.12, -0.07}},     {"BUM", kTorso, {0.08, -0.42, -0.12}},
-      {"BUST", kTorso, {0.09, 0.05, 0.12}},   {"CHEECK", kTorso, {0.05, 0.29, 0.10}},
-      {"ELB", kArm, {0.43, 0.12, -0.07}},     {"ELBIN", kArm, {0.43, 0.12, 0.04}},
-      {"FIN", kPalm, {0.77, 0.14, 0.01}},     {"FRM2", kArm, {0.56, 0.16, -0.02}},
-      {"FRM2IN", kArm, {0.56, 0.08, -0.02}},  {"FTHI", kLeg, {0.09, -0.55, 0.09}},
-      {"FTHIIN", kLeg, {0.04, -0.62, 0.06}},  {"HEE", kFoot, {0.10, -1.29, -0.11}},
-      {"IWR", kArm, {0.68, 0.12, 0.03}},      {"KNE", kLeg, {0.15, -0.83, 0.01}},
-      {"KNI", kLeg, {0.045, -0.83, 0.0}},     {"MT1", kFoot, {0.07, -1.29, 0.10}},
-      {"MT5", kFoot, {0.155, -1.29, 0.08}},   {"NWST", kTorso, {0.14, -0.18, 0.04}},
-      {"OWR", kArm, {0.68, 0.12, -0.05}},     {"BWT", kTorso, {0.09, -0.30, -0.11}},
+      {"ANK", kLeg, {0.14, -1.22, -0.03}},     {"FWT", kTorso, {0.11, -0.30, 0.10}},
+      {"BAK", kTorso, {0.09, 0.05, -0.12}},    {"BCEP", kArm, {0.30, 0.12, 0.05}},
+      {"BSH", kArm, {0.13, 0.12, -0.07}},      {"BUM", kTorso, {0.08, -0.42, -0.12}},
+      {"BUST", kTorso, {0.09, 0.05, 0.12}},    {"CHEECK", kTorso, {0.05, 0.29, 0.10}},
+      {"ELB", kArm, {0.43, 0.12, -0.07}},      {"ELBIN", kArm, {0.43, 0.12, 0.04}},
+      {"FIN", kPalm, {0.77, 0.14, 0.01}},      {"FRM2", kArm, {0.56, 0.16, -0.02}},
+      {"FRM2IN", kArm, {0.56, 0.08, -0.02}},   {"FTHI", kLeg, {0.09, -0.55, 0.09}},
+      {"FTHIIN", kLeg, {0.04, -0.62, 0.06}},   {"HEE", kFoot, {0.10, -1.29, -0.11}},
+      {"IWR", kArm, {0.68, 0.12, 0.03}},       {"KNE", kLeg, {0.15, -0.83, 0.01}},
+      {"KNI", kLeg, {0.045, -0.83, 0.0}},      {"MT1", kFoot, {0.07, -1.29, 0.10}},
+      {"MT5", kFoot, {0.155, -1.29, 0.08}},    {"NWST", kTorso, {0.14, -0.18, 0.04}},
+      {"OWR", kArm, {0.68, 0.12, -0.05}},      {"BWT", kTorso, {0.09, -0.30, -0.11}},
       {"RSTBEEF", kFoot, {0.14, -1.30, 0.02}}, {"SHO", kArm, {0.18, 0.17, -0.02}},
-      {"THI", kLeg, {0.18, -0.62, 0.0}},      {"THMB", kThumb, {0.72, 0.11, 0.05}},
-      {"TIB", kLeg, {0.10, -1.0, 0.05}},      {"TOE", kFoot, {0.11, -1.29, 0.19}},
-      {"FHD", kTorso, {0.04, 0.38, 0.10}},    {"BHD", kTorso, {0.04, 0.37, -0.08}},
+      {"THI", kLeg, {0.18, -0.62, 0.0}},       {"THMB", kThumb, {0.72, 0.11, 0.05}},
+      {"TIB", kLeg, {0.10, -1.0, 0.05}},       {"TOE", kFoot, {0.11, -1.29, 0.19}},
+      {"FHD", kTorso, {0.04, 0.38, 0.10}},     {"BHD", kTorso, {0.04, 0.37, -0.08}},
       {"BUSTLO", kTorso, {0.09, 0.0, 0.12}}};
   static const std::vector<Place> centre = {{"C7", kTorso, {0, 0.14, -0.10}},
                                             {"CLAV", kTorso, {0, 0.12, 0.10}},
@@ -392,15 +401,15 @@ MarkerSet synthMarkerSet(const SynthBodyOptions& opts) {
     throw CheckError("synthetic markers: no placement for '" + name + "'");
   };
   static const char* ssm2[] = {
-      "C7",     "CLAV",    "LANK",   "LFWT",    "LBAK",   "LBCEP",   "LBSH",  "LBUM",
-      "LBUST",  "LCHEECK", "LELB",   "LELBIN",  "LFIN",   "LFRM2",   "LFTHI", "LFTHIIN",
-      "LHEE",   "LIWR",    "LKNE",   "LKNI",    "LMT1",   "LMT5",    "LNWST", "LOWR",
-      "LBWT",   "LRSTBEEF", "LSHO",  "LTHI",    "LTHMB",  "LTIB",    "LTOE",  "MBLLY",
-      "RANK",   "RFWT",    "RBAK",   "RBCEP",   "RBSH",   "RBUM",    "RBUSTLO", "RCHEECK",
-      "RELB",   "RELBIN",  "RFIN",   "RFRM2",   "RFRM2IN", "RFTHI",  "RFTHIIN", "RHEE",
-      "RKNE",   "RKNI",    "RMT1",   "RMT5",    "RNWST",  "ROWR",    "RBWT",  "RRSTBEEF",
-      "RSHO",   "RTHI",    "RTHMB",  "RTIB",    "RTOE",   "STRN",    "T8",    "LFHD",
-      "LBHD",   "RFHD",    "RBHD"};
+      "C7",    "CLAV",     "LANK",  "LFWT",   "LBAK",    "LBCEP", "LBSH",    "LBUM",
+      "LBUST", "LCHEECK",  "LELB",  "LELBIN", "LFIN",    "LFRM2", "LFTHI",   "LFTHIIN",
+      "LHEE",  "LIWR",     "LKNE",  "LKNI",   "LMT1",    "LMT5",  "LNWST",   "LOWR",
+      "LBWT",  "LRSTBEEF", "LSHO",  "LTHI",   "LTHMB",   "LTIB",  "LTOE",    "MBLLY",
+      "RANK",  "RFWT",     "RBAK",  "RBCEP",  "RBSH",    "RBUM",  "RBUSTLO", "RCHEECK",
+      "RELB",  "RELBIN",   "RFIN",  "RFRM2",  "RFRM2IN", "RFTHI", "RFTHIIN", "RHEE",
+      "RKNE",  "RKNI",     "RMT1",  "RMT5",   "RNWST",   "ROWR",  "RBWT",    "RRSTBEEF",
+      "RSHO",  "RTHI",     "RTHMB", "RTIB",   "RTOE",    "STRN",  "T8",      "LFHD",
+      "LBHD",  "RFHD",     "RBHD"};
   MarkerSet ms;
   for (const char* n : ssm2) {
     ms.names.push_back(n);

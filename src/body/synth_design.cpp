@@ -8,13 +8,27 @@ namespace {
 
 // SMPL-X joint indices used below.
 enum J {
-  kPelvis = 0, kLHip = 1, kSpine1 = 3, kLKnee = 4, kSpine2 = 6, kLAnkle = 7, kSpine3 = 9,
-  kLFoot = 10, kNeck = 12, kLCollar = 13, kHead = 15, kLShoulder = 16, kLElbow = 18,
-  kLWrist = 20, kJaw = 22, kLEye = 23, kLIndex1 = 25
+  kPelvis = 0,
+  kLHip = 1,
+  kSpine1 = 3,
+  kLKnee = 4,
+  kSpine2 = 6,
+  kLAnkle = 7,
+  kSpine3 = 9,
+  kLFoot = 10,
+  kNeck = 12,
+  kLCollar = 13,
+  kHead = 15,
+  kLShoulder = 16,
+  kLElbow = 18,
+  kLWrist = 20,
+  kJaw = 22,
+  kLEye = 23,
+  kLIndex1 = 25
 };
 
 int mirrorJoint(int j) {
-  static const int pairs[][2] = {{1, 2}, {4, 5}, {7, 8}, {10, 11}, {13, 14},
+  static const int pairs[][2] = {{1, 2},   {4, 5},   {7, 8},   {10, 11}, {13, 14},
                                  {16, 17}, {18, 19}, {20, 21}, {23, 24}};
   for (auto& p : pairs) {
     if (j == p[0]) return p[1];
@@ -25,7 +39,9 @@ int mirrorJoint(int j) {
   return j;
 }
 
-Vec3 mirror(const Vec3& v) { return Vec3(-v.x(), v.y(), v.z()); }
+Vec3 mirror(const Vec3& v) {
+  return Vec3(-v.x(), v.y(), v.z());
+}
 
 Tube mirrorTube(const Tube& t) {
   Tube m = t;
@@ -50,8 +66,8 @@ void fingerTube(Design& d, int first_joint, const Vec3& tip, const Vec3& axis, d
                 double r1) {
   Tube t{Part::Finger, 1, axis.normalized(), Vec3::UnitY(), 0.6, 0.7, {}};
   t.u = (Vec3::UnitY() - Vec3::UnitY().dot(t.axis) * t.axis).normalized();
-  const Vec3 pts[4] = {d.joints[first_joint], d.joints[first_joint + 1],
-                       d.joints[first_joint + 2], tip};
+  const Vec3 pts[4] = {d.joints[first_joint], d.joints[first_joint + 1], d.joints[first_joint + 2],
+                       tip};
   for (int i = 0; i < 3; ++i) {
     double r = r0 + (r1 - r0) * i / 3.0, rn = r0 + (r1 - r0) * (i + 1) / 3.0;
     int j = first_joint + i;
@@ -211,10 +227,14 @@ Vec3 editPos(int k, const Vec3& p, Part part, int side, const Design& r) {
   const bool arm = part == Part::Arm || part == Part::Palm || part == Part::Finger;
   const bool head = part == Part::Jaw || part == Part::Eye;
   switch (k) {
-    case 0: return 0.06 * p;  // stature
-    case 2: return leg ? Vec3(0, 0.05 * (p.y() - J[kLHip].y()), 0) : Vec3::Zero();
-    case 3: return arm ? Vec3(0.022 * side, 0, 0) : Vec3::Zero();
-    case 4: return leg ? Vec3(0.015 * side, 0, 0) : Vec3::Zero();
+    case 0:
+      return 0.06 * p;  // stature
+    case 2:
+      return leg ? Vec3(0, 0.05 * (p.y() - J[kLHip].y()), 0) : Vec3::Zero();
+    case 3:
+      return arm ? Vec3(0.022 * side, 0, 0) : Vec3::Zero();
+    case 4:
+      return leg ? Vec3(0.015 * side, 0, 0) : Vec3::Zero();
     case 5: {
       double beyond = std::max(0.0, side * p.x() - J[kLShoulder].x());
       return arm ? Vec3(0.05 * side * beyond, 0, 0) : Vec3::Zero();
@@ -226,12 +246,12 @@ Vec3 editPos(int k, const Vec3& p, Part part, int side, const Design& r) {
     }
     case 8: {
       double y0 = J[kNeck].y(), y1 = J[kHead].y();
-      double s = head ? 1.0
-                      : (part == Part::Torso ? std::clamp((p.y() - y0) / (y1 - y0), 0.0, 1.0)
-                                             : 0.0);
+      double s =
+          head ? 1.0 : (part == Part::Torso ? std::clamp((p.y() - y0) / (y1 - y0), 0.0, 1.0) : 0.0);
       return 0.07 * s * (p - J[kHead]);
     }
-    default: return Vec3::Zero();
+    default:
+      return Vec3::Zero();
   }
 }
 
@@ -242,13 +262,16 @@ double editRadius(int k, const ControlPoint& c, double r, bool depth, Part part,
   const bool body = part == Part::Torso || part == Part::Leg || part == Part::Arm;
   const double y = c.pos.y();
   switch (k) {
-    case 0: return 0.03 * r;
+    case 0:
+      return 0.03 * r;
     case 1:  // girth: trunk and limbs, not the head
       return (body && !(part == Part::Torso && y > J[kNeck].y()) ? 0.12 : 0.04) * r;
-    case 3: return part == Part::Torso && !depth ? 0.022 * bump(y, J[kLShoulder].y(), 0.1) : 0.0;
-    case 4: return part == Part::Torso && !depth ? 0.015 * bump(y, J[kLHip].y(), 0.16) : 0.0;
-    case 7: return part == Part::Torso && depth ? 0.015 * bump(y, J[kSpine3].y() + 0.05, 0.12)
-                                                : 0.0;
+    case 3:
+      return part == Part::Torso && !depth ? 0.022 * bump(y, J[kLShoulder].y(), 0.1) : 0.0;
+    case 4:
+      return part == Part::Torso && !depth ? 0.015 * bump(y, J[kLHip].y(), 0.16) : 0.0;
+    case 7:
+      return part == Part::Torso && depth ? 0.015 * bump(y, J[kSpine3].y() + 0.05, 0.12) : 0.0;
     case 8: {
       double y0 = J[kNeck].y(), y1 = J[kHead].y();
       double s = part == Part::Jaw || part == Part::Eye
@@ -258,7 +281,8 @@ double editRadius(int k, const ControlPoint& c, double r, bool depth, Part part,
     }
     case 9:
       return (part == Part::Leg || part == Part::Arm) && c.joint < 0 ? 0.10 * r : 0.0;
-    default: return 0.0;
+    default:
+      return 0.0;
   }
 }
 

@@ -3,7 +3,6 @@
 // and the linear shape edits applied to it. Not part of the public API.
 #include <Eigen/Core>
 #include <Eigen/Geometry>  // cross()
-
 #include <array>
 #include <utility>
 #include <vector>
@@ -27,9 +26,9 @@ struct ControlPoint {
 
 struct Tube {
   Part part;
-  int side;     // +1 body-left, -1 body-right, 0 centre
-  Vec3 axis;    // unit direction from the first to the last control point
-  Vec3 u;       // unit, perpendicular to axis
+  int side;                       // +1 body-left, -1 body-right, 0 centre
+  Vec3 axis;                      // unit direction from the first to the last control point
+  Vec3 u;                         // unit, perpendicular to axis
   double cap0 = 0.9, cap1 = 0.9;  // cap lengths, in units of the mean end radius
   std::vector<ControlPoint> cps;
 };

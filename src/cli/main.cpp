@@ -20,10 +20,9 @@ struct Command {
 
 const std::map<std::string, Command>& commands() {
   static const std::map<std::string, Command> c = {
-      {"body synth", {"write the synthetic SMPL-X-format body model and its 67 markers",
-                      gm::cli::bodySynth}},
-      {"body demo", {"write an OBJ of a few random bodies from a model folder",
-                     gm::cli::bodyDemo}},
+      {"body synth",
+       {"write the synthetic SMPL-X-format body model and its 67 markers", gm::cli::bodySynth}},
+      {"body demo", {"write an OBJ of a few random bodies from a model folder", gm::cli::bodyDemo}},
   };
   return c;
 }
@@ -32,8 +31,8 @@ void usage(std::ostream& os) {
   os << "gamma: generative motion primitives of 3D human bodies (GAMMA, CVPR 2022)\n\n"
         "usage: gamma <command> [options]    (gamma <command> --help for its options)\n\n"
         "commands:\n";
-  for (const auto& [name, cmd] : commands()) os << "  " << name << std::string(14 - name.size(), ' ')
-                                                << cmd.help << "\n";
+  for (const auto& [name, cmd] : commands())
+    os << "  " << name << std::string(14 - name.size(), ' ') << cmd.help << "\n";
   os << "\nglobal option: --threads N (intra-op threads, default 1; see README)\n";
 }
 

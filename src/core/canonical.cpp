@@ -43,8 +43,7 @@ RigidTransform canonicalFrame(const at::Tensor& joints) {
 
 at::Tensor reexpressParams(const at::Tensor& p, const RigidTransform& f,
                            const at::Tensor& pelvis_offset) {
-  GAMMA_CHECK(p.size(-1) == 93, "reexpressParams: expected 93 numbers per frame, got ",
-              p.size(-1));
+  GAMMA_CHECK(p.size(-1) == 93, "reexpressParams: expected 93 numbers per frame, got ", p.size(-1));
   const int64_t B = p.size(0);
   auto flat = p.reshape({B, -1, 93});
   auto transl = flat.narrow(-1, 0, 3);
@@ -53,7 +52,7 @@ at::Tensor reexpressParams(const at::Tensor& p, const RigidTransform& f,
   auto d = pelvis_offset.reshape({B, 1, 3});
   auto Rt = f.R.transpose(1, 2);  // [B,3,3]
   auto new_transl = at::matmul(transl + d - f.t, f.R) - d;
-  auto Rg = rot::aaToMatrix(orient);                        // [B,F,3,3]
+  auto Rg = rot::aaToMatrix(orient);  // [B,F,3,3]
   auto new_R = at::matmul(Rt.unsqueeze(1), Rg);
   auto new_orient = rot::matrixToAa(new_R);
   return at::cat({new_transl, new_orient, rest}, -1).reshape(p.sizes());

@@ -38,7 +38,7 @@ std::string concat(const Args&... args) {
 }  // namespace gm
 
 // GAMMA_CHECK(cond, "message parts", value, ...) throws gm::CheckError.
-#define GAMMA_CHECK(cond, ...)                                                      \
-  do {                                                                              \
+#define GAMMA_CHECK(cond, ...)                                              \
+  do {                                                                      \
     if (!(cond)) throw ::gm::CheckError(::gm::detail::concat(__VA_ARGS__)); \
   } while (0)

@@ -56,6 +56,8 @@ void ensureDirectory(const std::string& dir) {
   if (ec) throw IoError(dir + ": cannot create directory: " + ec.message());
 }
 
-bool fileExists(const std::string& path) { return fs::exists(path); }
+bool fileExists(const std::string& path) {
+  return fs::exists(path);
+}
 
 }  // namespace gm

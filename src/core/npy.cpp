@@ -17,13 +17,20 @@ namespace {
 
 size_t baseItemsize(DType t) {
   switch (t) {
-    case DType::Float32: return 4;
-    case DType::Float64: return 8;
-    case DType::Int32: return 4;
-    case DType::Int64: return 8;
-    case DType::UInt8: return 1;
-    case DType::Bool: return 1;
-    default: return 0;  // strings: variable
+    case DType::Float32:
+      return 4;
+    case DType::Float64:
+      return 8;
+    case DType::Int32:
+      return 4;
+    case DType::Int64:
+      return 8;
+    case DType::UInt8:
+      return 1;
+    case DType::Bool:
+      return 1;
+    default:
+      return 0;  // strings: variable
   }
 }
 
@@ -56,10 +63,19 @@ std::vector<uint32_t> utf8ToUtf32(const std::string& s) {
     unsigned char c = static_cast<unsigned char>(s[i]);
     uint32_t cp;
     int n;
-    if (c < 0x80) { cp = c; n = 1; }
-    else if ((c >> 5) == 6) { cp = c & 0x1F; n = 2; }
-    else if ((c >> 4) == 14) { cp = c & 0x0F; n = 3; }
-    else { cp = c & 0x07; n = 4; }
+    if (c < 0x80) {
+      cp = c;
+      n = 1;
+    } else if ((c >> 5) == 6) {
+      cp = c & 0x1F;
+      n = 2;
+    } else if ((c >> 4) == 14) {
+      cp = c & 0x0F;
+      n = 3;
+    } else {
+      cp = c & 0x07;
+      n = 4;
+    }
     for (int k = 1; k < n && i + k < s.size(); ++k)
       cp = (cp << 6) | (static_cast<unsigned char>(s[i + k]) & 0x3F);
     out.push_back(cp);
@@ -83,8 +99,7 @@ std::string quotedValue(const std::string& h, const std::string& key, const std:
   auto colon = h.find(':', k);
   auto q1 = h.find_first_of("'\"[", colon + 1);
   if (q1 == std::string::npos) throw IoError(what + ": malformed '" + key + "' in npy header");
-  if (h[q1] == '[')
-    throw IoError(what + ": structured (record) dtypes are not supported");
+  if (h[q1] == '[') throw IoError(what + ": structured (record) dtypes are not supported");
   auto q2 = h.find(h[q1], q1 + 1);
   return h.substr(q1 + 1, q2 - q1 - 1);
 }
@@ -104,14 +119,22 @@ Header parseHeader(const std::string& h, const std::string& what) {
   size_t size = descr.size() > 2 ? std::stoul(descr.substr(2)) : 0;
   if (kind == 'O')
     throw IoError(what + ": object (pickled) array; not readable without pickle support");
-  if (kind == 'f' && size == 4) out.dtype = DType::Float32;
-  else if (kind == 'f' && size == 8) out.dtype = DType::Float64;
-  else if (kind == 'i' && size == 4) out.dtype = DType::Int32;
-  else if (kind == 'i' && size == 8) out.dtype = DType::Int64;
-  else if (kind == 'u' && size == 1) out.dtype = DType::UInt8;
-  else if (kind == 'b' && size == 1) out.dtype = DType::Bool;
-  else if (kind == 'U') out.dtype = DType::Unicode;
-  else if (kind == 'S') out.dtype = DType::Bytes;
+  if (kind == 'f' && size == 4)
+    out.dtype = DType::Float32;
+  else if (kind == 'f' && size == 8)
+    out.dtype = DType::Float64;
+  else if (kind == 'i' && size == 4)
+    out.dtype = DType::Int32;
+  else if (kind == 'i' && size == 8)
+    out.dtype = DType::Int64;
+  else if (kind == 'u' && size == 1)
+    out.dtype = DType::UInt8;
+  else if (kind == 'b' && size == 1)
+    out.dtype = DType::Bool;
+  else if (kind == 'U')
+    out.dtype = DType::Unicode;
+  else if (kind == 'S')
+    out.dtype = DType::Bytes;
   else
     throw IoError(what + ": unsupported dtype '" + descr +
                   "' (expected f4, f8, i4, i8, u1, b1, U or S)");
@@ -119,8 +142,8 @@ Header parseHeader(const std::string& h, const std::string& what) {
 
   auto fk = h.find("'fortran_order'");
   if (fk == std::string::npos) throw IoError(what + ": npy header has no 'fortran_order'");
-  out.fortran = h.find("True", fk) != std::string::npos &&
-                h.find("True", fk) < h.find_first_of(",}", fk);
+  out.fortran =
+      h.find("True", fk) != std::string::npos && h.find("True", fk) < h.find_first_of(",}", fk);
   auto sk = h.find("'shape'");
   if (sk == std::string::npos) throw IoError(what + ": npy header has no 'shape'");
   auto p1 = h.find('(', sk), p2 = h.find(')', sk);
@@ -167,14 +190,22 @@ std::vector<uint8_t> fortranToC(const std::vector<uint8_t>& in, const std::vecto
 
 std::string descrOf(const NpyArray& a) {
   switch (a.dtype) {
-    case DType::Float32: return "<f4";
-    case DType::Float64: return "<f8";
-    case DType::Int32: return "<i4";
-    case DType::Int64: return "<i8";
-    case DType::UInt8: return "|u1";
-    case DType::Bool: return "|b1";
-    case DType::Unicode: return "<U" + std::to_string(a.itemsize / 4);
-    case DType::Bytes: return "|S" + std::to_string(a.itemsize);
+    case DType::Float32:
+      return "<f4";
+    case DType::Float64:
+      return "<f8";
+    case DType::Int32:
+      return "<i4";
+    case DType::Int64:
+      return "<i8";
+    case DType::UInt8:
+      return "|u1";
+    case DType::Bool:
+      return "|b1";
+    case DType::Unicode:
+      return "<U" + std::to_string(a.itemsize / 4);
+    case DType::Bytes:
+      return "|S" + std::to_string(a.itemsize);
   }
   return "";
 }
@@ -193,12 +224,22 @@ std::vector<Out> convertNumeric(const NpyArray& a) {
   const uint8_t* p = a.data.data();
   for (int64_t i = 0; i < n; ++i) {
     switch (a.dtype) {
-      case DType::Float32: out[i] = static_cast<Out>(readAs<float>(p + 4 * i)); break;
-      case DType::Float64: out[i] = static_cast<Out>(readAs<double>(p + 8 * i)); break;
-      case DType::Int32: out[i] = static_cast<Out>(readAs<int32_t>(p + 4 * i)); break;
-      case DType::Int64: out[i] = static_cast<Out>(readAs<int64_t>(p + 8 * i)); break;
+      case DType::Float32:
+        out[i] = static_cast<Out>(readAs<float>(p + 4 * i));
+        break;
+      case DType::Float64:
+        out[i] = static_cast<Out>(readAs<double>(p + 8 * i));
+        break;
+      case DType::Int32:
+        out[i] = static_cast<Out>(readAs<int32_t>(p + 4 * i));
+        break;
+      case DType::Int64:
+        out[i] = static_cast<Out>(readAs<int64_t>(p + 8 * i));
+        break;
       case DType::UInt8:
-      case DType::Bool: out[i] = static_cast<Out>(p[i]); break;
+      case DType::Bool:
+        out[i] = static_cast<Out>(p[i]);
+        break;
       default:
         throw CheckError(std::string("npy: cannot convert a ") + dtypeName(a.dtype) +
                          " array to numbers");
@@ -223,29 +264,46 @@ NpyArray fromVector(const std::vector<T>& v, std::vector<int64_t> shape, DType t
 std::vector<uint8_t> readFileBytes(const std::string& path) {
   std::ifstream f(path, std::ios::binary);
   if (!f) throw IoError(path + ": cannot open for reading");
-  return std::vector<uint8_t>((std::istreambuf_iterator<char>(f)), std::istreambuf_iterator<char>());
+  return std::vector<uint8_t>((std::istreambuf_iterator<char>(f)),
+                              std::istreambuf_iterator<char>());
 }
 
 }  // namespace
 
 const char* dtypeName(DType t) {
   switch (t) {
-    case DType::Float32: return "float32";
-    case DType::Float64: return "float64";
-    case DType::Int32: return "int32";
-    case DType::Int64: return "int64";
-    case DType::UInt8: return "uint8";
-    case DType::Bool: return "bool";
-    case DType::Unicode: return "unicode";
-    case DType::Bytes: return "bytes";
+    case DType::Float32:
+      return "float32";
+    case DType::Float64:
+      return "float64";
+    case DType::Int32:
+      return "int32";
+    case DType::Int64:
+      return "int64";
+    case DType::UInt8:
+      return "uint8";
+    case DType::Bool:
+      return "bool";
+    case DType::Unicode:
+      return "unicode";
+    case DType::Bytes:
+      return "bytes";
   }
   return "?";
 }
 
-int64_t NpyArray::numel() const { return product(shape); }
-std::vector<double> NpyArray::toDoubles() const { return convertNumeric<double>(*this); }
-std::vector<float> NpyArray::toFloats() const { return convertNumeric<float>(*this); }
-std::vector<int64_t> NpyArray::toInt64s() const { return convertNumeric<int64_t>(*this); }
+int64_t NpyArray::numel() const {
+  return product(shape);
+}
+std::vector<double> NpyArray::toDoubles() const {
+  return convertNumeric<double>(*this);
+}
+std::vector<float> NpyArray::toFloats() const {
+  return convertNumeric<float>(*this);
+}
+std::vector<int64_t> NpyArray::toInt64s() const {
+  return convertNumeric<int64_t>(*this);
+}
 
 std::string NpyArray::stringAt(int64_t i) const {
   GAMMA_CHECK(dtype == DType::Unicode || dtype == DType::Bytes, "npy: a ", dtypeName(dtype),
@@ -287,8 +345,7 @@ NpyArray NpyArray::fromInt32s(const std::vector<int32_t>& v, std::vector<int64_t
 NpyArray NpyArray::fromInt64s(const std::vector<int64_t>& v, std::vector<int64_t> s) {
   return fromVector(v, std::move(s), DType::Int64);
 }
-NpyArray NpyArray::fromUInt8s(const std::vector<uint8_t>& v, std::vector<int64_t> s,
-                              bool as_bool) {
+NpyArray NpyArray::fromUInt8s(const std::vector<uint8_t>& v, std::vector<int64_t> s, bool as_bool) {
   return fromVector(v, std::move(s), as_bool ? DType::Bool : DType::UInt8);
 }
 NpyArray NpyArray::unicodeScalar(const std::string& s) {
@@ -308,7 +365,9 @@ NpyArray NpyArray::bytesScalar(const std::string& s) {
   std::memcpy(a.data.data(), s.data(), s.size());
   return a;
 }
-NpyArray NpyArray::scalarDouble(double v) { return fromDoubles({v}, {}); }
+NpyArray NpyArray::scalarDouble(double v) {
+  return fromDoubles({v}, {});
+}
 
 NpyArray parseNpy(const std::vector<uint8_t>& b, const std::string& what) {
   static const uint8_t magic[6] = {0x93, 'N', 'U', 'M', 'P', 'Y'};
@@ -367,7 +426,9 @@ std::vector<uint8_t> serializeNpy(const NpyArray& a) {
   return out;
 }
 
-NpyArray readNpy(const std::string& path) { return parseNpy(readFileBytes(path), path); }
+NpyArray readNpy(const std::string& path) {
+  return parseNpy(readFileBytes(path), path);
+}
 
 void writeNpy(const std::string& path, const NpyArray& a) {
   auto bytes = serializeNpy(a);
@@ -411,9 +472,9 @@ NpyArray NpzReader::get(const std::string& key) const {
       bytes.resize(info.uncompressed_size);
       int64_t got = 0;
       while (got < static_cast<int64_t>(bytes.size())) {
-        int r = unzReadCurrentFile(uf, bytes.data() + got,
-                                   static_cast<unsigned>(std::min<int64_t>(
-                                       bytes.size() - got, 1 << 30)));
+        int r = unzReadCurrentFile(
+            uf, bytes.data() + got,
+            static_cast<unsigned>(std::min<int64_t>(bytes.size() - got, 1 << 30)));
         if (r <= 0) break;
         got += r;
       }

@@ -9,9 +9,9 @@ namespace gm {
 
 struct ObjObject {
   std::string name;
-  std::vector<float> vertices;              // x y z, x y z, ...
+  std::vector<float> vertices;                // x y z, x y z, ...
   std::vector<std::array<int64_t, 3>> faces;  // 0-based, into this object's vertices
-  bool points = false;                      // write the vertices as point elements
+  bool points = false;                        // write the vertices as point elements
 };
 
 // Writes all objects into one OBJ file, atomically.

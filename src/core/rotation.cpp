@@ -5,37 +5,32 @@
 namespace gm::rot {
 namespace {
 
-at::Tensor skew(const at::Tensor& v) {
-  auto x = v.select(-1, 0), y = v.select(-1, 1), z = v.select(-1, 2);
-  auto o = at::zeros_like(x);
-  auto r0 = at::stack({o, -z, y}, -1);
-  auto r1 = at::stack({z, o, -x}, -1);
-  auto r2 = at::stack({-y, x, o}, -1);
-  return at::stack({r0, r1, r2}, -2);
-}
-
-at::Tensor eyeLike(const at::Tensor& like, at::IntArrayRef batch) {
-  std::vector<int64_t> shape(batch.begin(), batch.end());
-  shape.push_back(3);
-  shape.push_back(3);
-  return at::eye(3, like.options()).expand(shape);
-}
-
 // Threshold below which Taylor series replace sin(t)/t style ratios.
 constexpr double kSmall = 1e-6;
 
 }  // namespace
 
 at::Tensor aaToMatrix(const at::Tensor& aa) {
-  auto th2 = (aa * aa).sum(-1, /*keepdim=*/true).unsqueeze(-1);  // [...,1,1]
+  // R = I + a K + b K^2 with K = [v]x, a = sin(t)/t, b = (1 - cos t)/t^2, written out per
+  // element (K^2 = v v^T - t^2 I): no tiny batched matmuls, which dominated the body model.
+  auto x = aa.select(-1, 0), y = aa.select(-1, 1), z = aa.select(-1, 2);
+  auto xx = x * x, yy = y * y, zz = z * z;
+  auto th2 = xx + yy + zz;
   auto small = th2 < kSmall;
   auto th2s = at::where(small, at::ones_like(th2), th2);
   auto th = th2s.sqrt();
   auto a = at::where(small, 1.0 - th2 / 6.0, th.sin() / th);
   auto b = at::where(small, 0.5 - th2 / 24.0, (1.0 - th.cos()) / th2s);
-  auto K = skew(aa);
-  auto batch = aa.sizes().slice(0, aa.dim() - 1);
-  return eyeLike(aa, batch) + a * K + b * at::matmul(K, K);
+  auto bxy = b * x * y, bxz = b * x * z, byz = b * y * z;
+  auto ax = a * x, ay = a * y, az = a * z;
+  auto R = at::stack({1 - b * (yy + zz), bxy - az, bxz + ay,  //
+                      bxy + az, 1 - b * (xx + zz), byz - ax,  //
+                      bxz - ay, byz + ax, 1 - b * (xx + yy)},
+                     -1);
+  auto sizes = aa.sizes().vec();
+  sizes.back() = 3;
+  sizes.push_back(3);
+  return R.reshape(sizes);
 }
 
 at::Tensor quatToMatrix(const at::Tensor& qin) {
@@ -59,11 +54,11 @@ at::Tensor matrixToQuat(const at::Tensor& R) {
   auto c1 = at::stack({r(2, 1) - r(1, 2), t1, r(0, 1) + r(1, 0), r(0, 2) + r(2, 0)}, -1);
   auto c2 = at::stack({r(0, 2) - r(2, 0), r(0, 1) + r(1, 0), t2, r(1, 2) + r(2, 1)}, -1);
   auto c3 = at::stack({r(1, 0) - r(0, 1), r(0, 2) + r(2, 0), r(1, 2) + r(2, 1), t3}, -1);
-  auto ts = at::stack({t0, t1, t2, t3}, -1);                     // [...,4]
-  auto cands = at::stack({c0, c1, c2, c3}, -2);                  // [...,4(cand),4]
-  auto scale = 0.5 / ts.clamp_min(1e-12).sqrt();                 // [...,4]
+  auto ts = at::stack({t0, t1, t2, t3}, -1);      // [...,4]
+  auto cands = at::stack({c0, c1, c2, c3}, -2);   // [...,4(cand),4]
+  auto scale = 0.5 / ts.clamp_min(1e-12).sqrt();  // [...,4]
   cands = cands * scale.unsqueeze(-1);
-  auto best = ts.argmax(-1, true);                               // [...,1]
+  auto best = ts.argmax(-1, true);  // [...,1]
   auto idx = best.unsqueeze(-1).expand_as(cands.narrow(-2, 0, 1));
   auto q = cands.gather(-2, idx).squeeze(-2);
   q = q / q.norm(2, -1, true);
@@ -84,7 +79,9 @@ at::Tensor quatToAa(const at::Tensor& qin) {
   return v * ratio;
 }
 
-at::Tensor matrixToAa(const at::Tensor& R) { return quatToAa(matrixToQuat(R)); }
+at::Tensor matrixToAa(const at::Tensor& R) {
+  return quatToAa(matrixToQuat(R));
+}
 
 at::Tensor aaToQuat(const at::Tensor& aa) {
   auto th2 = (aa * aa).sum(-1, true);
