@@ -4,6 +4,9 @@ namespace gm::cli {
 
 int bodySynth(int argc, char** argv);
 int bodyDemo(int argc, char** argv);
+int dataSynth(int argc, char** argv);
+int dataPrepare(int argc, char** argv);
+int dataInspect(int argc, char** argv);
 
 // Applies the common --threads option (call after parsing).
 void applyThreads(int threads);

@@ -23,6 +23,12 @@ const std::map<std::string, Command>& commands() {
       {"body synth",
        {"write the synthetic SMPL-X-format body model and its 67 markers", gm::cli::bodySynth}},
       {"body demo", {"write an OBJ of a few random bodies from a model folder", gm::cli::bodyDemo}},
+      {"data synth",
+       {"write procedural locomotion as AMASS-format SMPL-X npz", gm::cli::dataSynth}},
+      {"data prepare",
+       {"resample to 40 fps and cut canonical primitives into HDF5", gm::cli::dataPrepare}},
+      {"data inspect",
+       {"print counts, shapes and statistics of a prepared file", gm::cli::dataInspect}},
   };
   return c;
 }

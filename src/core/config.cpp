@@ -2,6 +2,7 @@
 
 #include <yaml-cpp/yaml.h>
 
+#include <algorithm>
 #include <cstdlib>
 #include <filesystem>
 #include <set>
@@ -94,6 +95,46 @@ class Section {
 
   Section sub(const std::string& key) { return Section(take(key), file_, full(key)); }
 
+  // A mapping NAME -> integer count.
+  void counts(const std::string& key, std::vector<std::pair<std::string, int>>& out, int lo,
+              int hi) {
+    YAML::Node v = take(key);
+    if (!v) return;
+    const std::string expect =
+        "a mapping of names to integers in [" + fmt(lo) + ", " + fmt(hi) + "]";
+    if (!v.IsMap()) fail(full(key), expect);
+    out.clear();
+    for (const auto& kv : v) {
+      int n = 0;
+      try {
+        n = kv.second.as<int>();
+      } catch (const YAML::Exception&) {
+        fail(full(key) + "." + kv.first.as<std::string>(), expect);
+      }
+      if (n < lo || n > hi) fail(full(key) + "." + kv.first.as<std::string>(), expect);
+      out.emplace_back(kv.first.as<std::string>(), n);
+    }
+  }
+
+  // A mapping NAME -> list of strings.
+  void lists(const std::string& key,
+             std::vector<std::pair<std::string, std::vector<std::string>>>& out) {
+    YAML::Node v = take(key);
+    if (!v) return;
+    const std::string expect = "a mapping of split names to lists of subset folder names";
+    if (!v.IsMap()) fail(full(key), expect);
+    out.clear();
+    for (const auto& kv : v) {
+      if (!kv.second.IsSequence()) fail(full(key) + "." + kv.first.as<std::string>(), expect);
+      std::vector<std::string> items;
+      for (const auto& it : kv.second) {
+        if (!it.IsScalar()) fail(full(key) + "." + kv.first.as<std::string>(), expect);
+        items.push_back(it.Scalar());
+      }
+      out.emplace_back(kv.first.as<std::string>(), items);
+    }
+  }
+
   // Call after reading every known key.
   void finish() const {
     if (!node_ || node_.IsNull()) return;
@@ -171,6 +212,112 @@ BodyDemoConfig loadBodyDemoConfig(const std::string& path) {
   if (c.output.empty()) s.fail("output", "a path for the OBJ file to write");
   if (c.markers.empty()) c.markers = (fs::path(c.body.model_dir) / "markers_ssm2_67.json").string();
   return c;
+}
+
+DataSynthConfig loadDataSynthConfig(const std::string& path) {
+  DataSynthConfig c;
+  Section s(loadYamlFile(path), path, "");
+  readBodyModel(s.sub("body"), c.body);
+  s.path("markers", c.markers);
+  s.path("output_dir", c.output_dir);
+  s.counts("subsets", c.subsets, 1, 100000);
+  s.number("duration", c.duration, 2, 600, "seconds");
+  s.number("fps", c.fps, 10, 500, "Hz");
+  s.number("seed", c.seed, 0, 1.8e19, "");
+  s.choice("gender", c.gender, {"random", "male", "female", "neutral"});
+  s.number("betas_std", c.betas_std, 0, 3, "standard deviations");
+  s.number("speed_min", c.speed_min, 0.1, 3, "m/s");
+  s.number("speed_max", c.speed_max, 0.1, 3, "m/s");
+  s.number("workers", c.workers, 1, 64, "threads");
+  s.finish();
+  if (c.output_dir.empty()) s.fail("output_dir", "a folder to write the sequences to");
+  if (c.subsets.empty()) s.fail("subsets", "at least one subset, e.g. {SynthTrain: 100}");
+  if (c.speed_max < c.speed_min) s.fail("speed_max", "a value >= speed_min");
+  if (c.markers.empty()) c.markers = (fs::path(c.body.model_dir) / "markers_ssm2_67.json").string();
+  return c;
+}
+
+DataPrepareConfig loadDataPrepareConfig(const std::string& path) {
+  DataPrepareConfig c;
+  Section s(loadYamlFile(path), path, "");
+  readBodyModel(s.sub("body"), c.body);
+  s.path("markers", c.markers);
+  s.path("input_dir", c.input_dir);
+  s.path("output_dir", c.output_dir);
+  s.lists("splits", c.splits);
+  s.number("fps", c.fps, 1, 500, "Hz");
+  s.number("primitive_frames", c.primitive_frames, 2, 100, "frames");
+  s.number("clip_primitives", c.clip_primitives, 1, 100, "count");
+  s.number("max_sequences", c.max_sequences, 0, 1e9, "count per split");
+  s.number("workers", c.workers, 1, 64, "threads");
+  s.finish();
+  if (c.input_dir.empty()) s.fail("input_dir", "a folder whose sub-folders are subsets");
+  if (c.output_dir.empty()) s.fail("output_dir", "a folder for the <split>.h5 files");
+  if (c.splits.empty()) s.fail("splits", "at least one split, e.g. {train: [CMU]}");
+  // Test subsets must never appear in training.
+  for (const auto& [name, subsets] : c.splits)
+    for (const auto& sub : subsets)
+      for (const auto& [other, osubs] : c.splits)
+        if (other != name && std::find(osubs.begin(), osubs.end(), sub) != osubs.end())
+          s.fail("splits." + name,
+                 "disjoint splits, but subset '" + sub + "' is also in '" + other + "'");
+  if (c.markers.empty()) c.markers = (fs::path(c.body.model_dir) / "markers_ssm2_67.json").string();
+  return c;
+}
+
+namespace {
+void emitBody(YAML::Emitter& e, const BodyModelConfig& b) {
+  e << YAML::Key << "body" << YAML::Value << YAML::BeginMap;
+  e << YAML::Key << "model_dir" << YAML::Value << b.model_dir;
+  e << YAML::Key << "num_betas" << YAML::Value << b.num_betas;
+  e << YAML::Key << "num_pca_comps" << YAML::Value << b.num_pca_comps;
+  e << YAML::Key << "flat_hand_mean" << YAML::Value << b.flat_hand_mean;
+  e << YAML::EndMap;
+}
+}  // namespace
+
+std::string toYaml(const DataSynthConfig& c) {
+  YAML::Emitter e;
+  e << YAML::BeginMap;
+  emitBody(e, c.body);
+  e << YAML::Key << "markers" << YAML::Value << c.markers;
+  e << YAML::Key << "output_dir" << YAML::Value << c.output_dir;
+  e << YAML::Key << "subsets" << YAML::Value << YAML::BeginMap;
+  for (const auto& [k, v] : c.subsets) e << YAML::Key << k << YAML::Value << v;
+  e << YAML::EndMap;
+  e << YAML::Key << "duration" << YAML::Value << c.duration;
+  e << YAML::Key << "fps" << YAML::Value << c.fps;
+  e << YAML::Key << "seed" << YAML::Value << c.seed;
+  e << YAML::Key << "gender" << YAML::Value << c.gender;
+  e << YAML::Key << "betas_std" << YAML::Value << c.betas_std;
+  e << YAML::Key << "speed_min" << YAML::Value << c.speed_min;
+  e << YAML::Key << "speed_max" << YAML::Value << c.speed_max;
+  e << YAML::Key << "workers" << YAML::Value << c.workers;
+  e << YAML::EndMap;
+  return std::string(e.c_str()) + "\n";
+}
+
+std::string toYaml(const DataPrepareConfig& c) {
+  YAML::Emitter e;
+  e << YAML::BeginMap;
+  emitBody(e, c.body);
+  e << YAML::Key << "markers" << YAML::Value << c.markers;
+  e << YAML::Key << "input_dir" << YAML::Value << c.input_dir;
+  e << YAML::Key << "output_dir" << YAML::Value << c.output_dir;
+  e << YAML::Key << "splits" << YAML::Value << YAML::BeginMap;
+  for (const auto& [k, v] : c.splits) {
+    e << YAML::Key << k << YAML::Value << YAML::Flow << YAML::BeginSeq;
+    for (const auto& x : v) e << x;
+    e << YAML::EndSeq;
+  }
+  e << YAML::EndMap;
+  e << YAML::Key << "fps" << YAML::Value << c.fps;
+  e << YAML::Key << "primitive_frames" << YAML::Value << c.primitive_frames;
+  e << YAML::Key << "clip_primitives" << YAML::Value << c.clip_primitives;
+  e << YAML::Key << "max_sequences" << YAML::Value << c.max_sequences;
+  e << YAML::Key << "workers" << YAML::Value << c.workers;
+  e << YAML::EndMap;
+  return std::string(e.c_str()) + "\n";
 }
 
 std::string toYaml(const BodyDemoConfig& c) {

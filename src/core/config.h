@@ -7,7 +7,9 @@
 // starting with "${GAMMA_DATA}" or "$GAMMA_DATA" resolves against that environment
 // variable. Absolute paths are accepted but never used in shipped configs.
 #include <cstdint>
+#include <map>
 #include <string>
+#include <vector>
 
 namespace gm {
 
@@ -31,6 +33,41 @@ struct BodyDemoConfig {
   double spacing = 1.6;           // [m] 0.1..10, distance between bodies along x
   std::string output;             // path: OBJ file to write (markers go to <stem>_markers.obj)
 };
+
+// `gamma data synth --config`: procedural locomotion as AMASS-format SMPL-X npz files.
+struct DataSynthConfig {
+  BodyModelConfig body;
+  std::string markers;  // path: marker JSON (statistics); empty = <model_dir>/markers_ssm2_67.json
+  std::string output_dir;  // path: sequences go to <output_dir>/<subset>/seq_NNNN.npz
+  std::vector<std::pair<std::string, int>> subsets;  // subset name -> sequences, 1..100000 each
+  double duration = 20;                              // [s] 2..600, length of each sequence
+  double fps = 120;               // [Hz] 10..500, rate the sequences are written at
+  uint64_t seed = 0;              // [-] >= 0
+  std::string gender = "random";  // random | male | female | neutral
+  double betas_std = 1.0;         // [std-devs] 0..3
+  double speed_min = 0.5;         // [m/s] 0.1..3, slowest walking speed
+  double speed_max = 1.8;         // [m/s] 0.1..3, fastest walking speed (>= speed_min)
+  int workers = 2;                // [threads] 1..64
+};
+
+// `gamma data prepare --config`: AMASS-format sequences -> canonical 40 fps HDF5 datasets.
+struct DataPrepareConfig {
+  BodyModelConfig body;
+  std::string markers;     // path: marker JSON; empty = <model_dir>/markers_ssm2_67.json
+  std::string input_dir;   // path: folder whose sub-folders are subsets (CMU/, KIT/, ...)
+  std::string output_dir;  // path: <split>.h5 files are written here
+  std::vector<std::pair<std::string, std::vector<std::string>>> splits;  // split -> subsets
+  double fps = 40;            // [Hz] 1..500, target rate (GAMMA: 40)
+  int primitive_frames = 10;  // [frames] 2..100, frames per motion primitive (GAMMA: 10)
+  int clip_primitives = 10;   // [count] 1..100, primitives per rollout clip (GAMMA: 10)
+  int max_sequences = 0;      // [count] 0..1e9 per split, 0 = all
+  int workers = 2;            // [threads] 1..64
+};
+
+DataSynthConfig loadDataSynthConfig(const std::string& path);
+DataPrepareConfig loadDataPrepareConfig(const std::string& path);
+std::string toYaml(const DataSynthConfig& c);
+std::string toYaml(const DataPrepareConfig& c);
 
 BodyDemoConfig loadBodyDemoConfig(const std::string& path);
 

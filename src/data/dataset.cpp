@@ -1,0 +1,109 @@
+#include "data/dataset.h"
+
+#include <ATen/ATen.h>
+
+#include <algorithm>
+#include <numeric>
+
+#include "core/error.h"
+#include "data/h5.h"
+
+namespace gm {
+
+at::Tensor PrimitiveBatch::seed(int t_his) const {
+  const int64_t B = markers.size(0), K = markers.size(2);
+  return markers.narrow(1, 0, t_his).reshape({B, t_his, K * 3});
+}
+
+at::Tensor PrimitiveBatch::future(int t_his) const {
+  const int64_t B = markers.size(0), F = markers.size(1), K = markers.size(2);
+  return markers.narrow(1, t_his, F - t_his).reshape({B, F - t_his, K * 3});
+}
+
+PrimitiveDataset::PrimitiveDataset(const std::string& path, const PrimitiveDatasetOptions& o)
+    : reader_(std::make_unique<H5Reader>(path)), group_("/" + o.group) {
+  if (!reader_->has(group_ + "/markers"))
+    throw IoError(path + ": group '" + group_ + "' with 'markers' is missing (a prepared file?)");
+  auto shp = reader_->shape(group_ + "/markers");
+  if (shp.size() != 4 || shp[3] != 3)
+    throw IoError(path + ": dataset '" + group_ + "/markers': expected (N, F, K, 3)");
+  frames_ = shp[1];
+  markers_ = shp[2];
+  betas_ = reader_->shape(group_ + "/betas")[1];
+  const int64_t N = shp[0];
+  g_ = reader_->readInt(group_ + "/gender");
+  for (int64_t i = 0; i < N; ++i)
+    if (o.gender < 0 || g_[i] == o.gender) rows_.push_back(i);
+  const double bytes = 4.0 * N * frames_ * (markers_ * 3 + 22 * 3 + 93);
+  in_memory_ = bytes <= o.memory_limit_mb * 1048576.0;
+  if (in_memory_) {
+    m_ = reader_->readFloat(group_ + "/markers");
+    j_ = reader_->readFloat(group_ + "/joints");
+    p_ = reader_->readFloat(group_ + "/params");
+    b_ = reader_->readFloat(group_ + "/betas");
+    r_ = reader_->readFloat(group_ + "/transf_rotmat");
+    t_ = reader_->readFloat(group_ + "/transf_transl");
+  }
+}
+
+PrimitiveDataset::~PrimitiveDataset() = default;
+
+PrimitiveBatch PrimitiveDataset::get(const std::vector<int64_t>& idx) const {
+  const int64_t B = static_cast<int64_t>(idx.size());
+  const int64_t F = frames_, K = markers_;
+  PrimitiveBatch b;
+  b.markers = at::empty({B, F, K, 3});
+  b.joints = at::empty({B, F, 22, 3});
+  b.params = at::empty({B, F, 93});
+  b.betas = at::empty({B, betas_});
+  b.gender = at::empty({B}, at::kLong);
+  b.transf_rotmat = at::empty({B, 3, 3});
+  b.transf_transl = at::empty({B, 3});
+  struct Field {
+    const std::vector<float>* mem;
+    const char* name;
+    at::Tensor* dst;
+    int64_t width;
+  };
+  const Field fields[] = {
+      {&m_, "markers", &b.markers, F * K * 3},     {&j_, "joints", &b.joints, F * 66},
+      {&p_, "params", &b.params, F * 93},          {&b_, "betas", &b.betas, betas_},
+      {&r_, "transf_rotmat", &b.transf_rotmat, 9}, {&t_, "transf_transl", &b.transf_transl, 3}};
+  for (int64_t i = 0; i < B; ++i) {
+    GAMMA_CHECK(idx[i] >= 0 && idx[i] < size(), "dataset: index ", idx[i], " outside [0, ", size(),
+                ")");
+    const int64_t row = rows_[idx[i]];
+    b.gender[i] = g_[row];
+    for (const Field& f : fields) {
+      float* dst = f.dst->data_ptr<float>() + i * f.width;
+      if (in_memory_) {
+        std::copy_n(f.mem->data() + row * f.width, f.width, dst);
+      } else {
+        auto v = reader_->readFloat(group_ + "/" + f.name, row, 1);
+        std::copy(v.begin(), v.end(), dst);
+      }
+    }
+  }
+  return b;
+}
+
+BatchSampler::BatchSampler(int64_t n, int64_t batch, uint64_t seed, bool drop_last)
+    : n_(n), batch_(batch), drop_last_(drop_last), rng_(seed) {
+  GAMMA_CHECK(batch > 0, "BatchSampler: batch size must be positive");
+}
+
+std::vector<std::vector<int64_t>> BatchSampler::epoch() {
+  std::vector<int64_t> order(n_);
+  std::iota(order.begin(), order.end(), 0);
+  // Fisher-Yates with our own draws: std::shuffle's use of the engine is unspecified,
+  // so this keeps orders identical across standard libraries.
+  for (int64_t i = n_ - 1; i > 0; --i) std::swap(order[i], order[rng_() % (i + 1)]);
+  std::vector<std::vector<int64_t>> out;
+  for (int64_t s = 0; s < n_; s += batch_) {
+    if (drop_last_ && s + batch_ > n_) break;
+    out.emplace_back(order.begin() + s, order.begin() + std::min(n_, s + batch_));
+  }
+  return out;
+}
+
+}  // namespace gm
