@@ -62,3 +62,33 @@ TEST(Cli, SynthThenDemoWritesBodies) {
 
 }  // namespace
 }  // namespace gm
+
+namespace gm {
+namespace {
+
+TEST(Cli, DataSynthPrepareInspect) {
+  const std::string dir = test::scratchDir("cli_data");
+  std::string out;
+  std::ofstream(dir + "/synth.yaml") << "body:\n  model_dir: " << test::smallBodyDir()
+                                     << "\noutput_dir: amass\nsubsets:\n  S1: 2\n  S2: 1\n"
+                                        "duration: 4\nfps: 60\nseed: 9\n";
+  ASSERT_EQ(test::runCommand(kCli + " data synth --config " + dir + "/synth.yaml", &out), 0) << out;
+  EXPECT_NE(out.find("stance-foot marker speed"), std::string::npos) << out;
+  EXPECT_TRUE(std::filesystem::exists(dir + "/amass/S1/seq_00001.npz"));
+  EXPECT_TRUE(std::filesystem::exists(dir + "/amass/synth_report.json"));
+  std::ofstream(dir + "/prep.yaml") << "body:\n  model_dir: " << test::smallBodyDir()
+                                    << "\ninput_dir: amass\noutput_dir: prepared\n"
+                                       "splits:\n  train: [S1]\n  test: [S2]\n";
+  ASSERT_EQ(test::runCommand(kCli + " data prepare --config " + dir + "/prep.yaml", &out), 0)
+      << out;
+  // 4 s at 60 fps -> 161 frames at 40 fps -> 16 primitives per sequence.
+  EXPECT_NE(out.find("train: 2 sequences, 322 frames, 32 primitives, 2 clips"), std::string::npos)
+      << out;
+  ASSERT_EQ(test::runCommand(kCli + " data inspect " + dir + "/prepared/test.h5", &out), 0) << out;
+  EXPECT_NE(out.find("primitives: 16 windows"), std::string::npos) << out;
+  EXPECT_NE(test::runCommand(kCli + " data inspect " + dir + "/synth.yaml", &out), 0);
+  EXPECT_NE(out.find("synth.yaml"), std::string::npos) << out;
+}
+
+}  // namespace
+}  // namespace gm

@@ -77,7 +77,8 @@ static void createExtendible(H5::H5File& f, const std::string& name,
   for (size_t i = 1; i < chunk.size(); ++i) per_row *= chunk[i];
   chunk[0] = std::max<hsize_t>(1, (1 << 18) / std::max<hsize_t>(1, per_row));  // ~1 MB chunks
   p.setChunk(static_cast<int>(chunk.size()), chunk.data());
-  p.setDeflate(4);
+  p.setShuffle();  // byte shuffle: floats compress better and faster
+  p.setDeflate(1);
   f.createDataSet(name, type, space, p);
 }
 

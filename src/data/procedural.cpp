@@ -119,7 +119,9 @@ Locomotion synthesizeLocomotion(const BodyModel& model, Gender gender,
       name = "stand";
       len = uni(1.0, 2.5);
     } else if (r < 0.6) {
-      f = uni(o.speed_min, o.speed_max);
+      // Shorter legs walk slower at the same effort (dynamic similarity): scale by leg length.
+      const double leg_scale = std::clamp(0.5 * (leg[0] + leg[1]) / 0.8, 0.75, 1.1);
+      f = std::clamp(uni(o.speed_min, o.speed_max) * leg_scale, o.speed_min, o.speed_max);
       om = U(rng) < 0.4 ? 0.0 : uni(-0.6, 0.6);
       name = "walk";
       len = uni(2.0, 4.5);
@@ -177,10 +179,10 @@ Locomotion synthesizeLocomotion(const BodyModel& model, Gender gender,
   for (double ts = 0.3; ts < o.duration;) {
     const int64_t i = at_time(ts);
     const double speed = std::hypot(vf[i], vl[i]);
-    // Cadence rises with speed; steps stay under ~0.85 leg lengths, since flat feet (no
+    // Cadence rises with speed; steps stay under ~0.75 leg lengths, since flat feet (no
     // heel strike or toe-off) make longer steps drop the pelvis too far.
     const double leg_len = 0.5 * (leg[0] + leg[1]);
-    const double Ts = 1.0 / std::max((1.5 + 0.4 * speed) * cadence_scale, speed / (0.85 * leg_len));
+    const double Ts = 1.0 / std::max((1.5 + 0.4 * speed) * cadence_scale, speed / (0.75 * leg_len));
     const double Tsw = 0.8 * Ts, t_ref = ts + Tsw + 0.4 * Ts;
     auto need = [&](int s) {
       Foot tg = target(s, t_ref);
@@ -202,7 +204,7 @@ Locomotion synthesizeLocomotion(const BodyModel& model, Gender gender,
     Foot to = target(s, t_ref);
     // Keep the step within reach of the stance foot (no splits at high curvature).
     Vector2d d = to.pos - feet[1 - s].pos;
-    const double max_span = 0.85 * leg[s];
+    const double max_span = 1.0 * leg[s];
     if (d.norm() > max_span) to.pos = feet[1 - s].pos + d * (max_span / d.norm());
     swings.push_back({s, ts, ts + Tsw, feet[s], to, lift_scale * (0.05 + 0.025 * speed)});
     feet[s] = to;
@@ -299,6 +301,12 @@ Locomotion synthesizeLocomotion(const BodyModel& model, Gender gender,
   };
   const Vector3d model_fwd = Vector3d::UnitZ();
   for (int64_t i = 0; i < T; ++i) {
+    if (hs[i] / stand_h < out.min_pelvis_ratio) {
+      out.min_pelvis_ratio = hs[i] / stand_h;
+      out.min_pelvis_time = i * dt;
+    }
+  }
+  for (int64_t i = 0; i < T; ++i) {
     P[i].z() = hs[i];
     const Matrix3d& R0 = Rp[i];
     Vector3d transl = P[i] - J(kPelvis);
@@ -366,6 +374,7 @@ GaitStats measureGait(const BodyModel& model, const Locomotion& loco, const Mark
   GaitStats g;
   g.frames = T;
   g.max_leg_extension = loco.max_leg_extension;
+  g.min_pelvis_ratio = loco.min_pelvis_ratio;
   for (int64_t t = 0; t < T; ++t) {
     double lo = 1e9;
     for (int k = 0; k < 6; ++k) lo = std::min(lo, mp[(t * 6 + k) * 3 + 2]);
@@ -398,6 +407,7 @@ GaitStats mergeGait(const std::vector<GaitStats>& parts) {
     g.pelvis_min = std::min(g.pelvis_min, p.pelvis_min);
     g.pelvis_max = std::max(g.pelvis_max, p.pelvis_max);
     g.max_leg_extension = std::max(g.max_leg_extension, p.max_leg_extension);
+    g.min_pelvis_ratio = std::min(g.min_pelvis_ratio, p.min_pelvis_ratio);
   }
   g.stance_samples = static_cast<int64_t>(g.stance_speeds.size());
   if (!g.stance_speeds.empty()) {

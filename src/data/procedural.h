@@ -27,6 +27,8 @@ struct Locomotion {
   MotionSequence seq;
   std::vector<uint8_t> stance_left, stance_right;  // per frame: foot planted
   double max_leg_extension = 0;       // max over frames of hip-ankle distance / leg length
+  double min_pelvis_ratio = 1;        // min over frames of pelvis height / straight-leg height
+  double min_pelvis_time = 0;         // [s] when that happens
   std::vector<std::string> segments;  // the plan, e.g. "walk 1.32 m/s, 0.20 rad/s, 2.5 s"
 };
 
@@ -42,6 +44,7 @@ struct GaitStats {
   double lowest_mean = 0, lowest_min = 0, lowest_max = 0;  // [m] lowest foot marker height
   double pelvis_min = 0, pelvis_max = 0;                   // [m] pelvis height
   double max_leg_extension = 0;
+  double min_pelvis_ratio = 1;                // pelvis height / straight-leg standing height
   std::vector<double> stance_speeds, lowest;  // raw samples (for aggregation)
 };
 GaitStats measureGait(const BodyModel& model, const Locomotion& loco, const MarkerSet& markers);

@@ -116,6 +116,7 @@ SynthReport runDataSynth(const DataSynthConfig& c) {
                        {{"mean", g.lowest_mean}, {"min", g.lowest_min}, {"max", g.lowest_max}}},
                       {"pelvis_height_m", {{"min", g.pelvis_min}, {"max", g.pelvis_max}}},
                       {"max_leg_extension", g.max_leg_extension},
+                      {"min_pelvis_height_ratio", g.min_pelvis_ratio},
                       {"seconds", rep.seconds}};
   writeFileAtomic(rep.report_json, j.dump(2) + "\n");
   writeFileAtomic(rep.config_yaml, toYaml(c));
@@ -129,13 +130,14 @@ std::string formatSynthReport(const SynthReport& r) {
                 "wrote %lld sequences (%lld frames) to %s in %.1f s\n"
                 "  stance-foot marker speed [m/s]: mean %.4f, p95 %.4f, max %.4f (%lld samples)\n"
                 "  lowest foot marker height [m]:  mean %.4f, min %.4f, max %.4f\n"
-                "  pelvis height [m]: %.3f..%.3f; max leg extension %.3f of leg length\n"
+                "  pelvis height [m]: %.3f..%.3f (lowest %.2f of straight-leg height); max leg "
+                "extension %.3f of leg length\n"
                 "report %s, resolved config %s\n",
                 static_cast<long long>(r.sequences), static_cast<long long>(r.frames),
                 r.output_dir.c_str(), r.seconds, g.stance_speed_mean, g.stance_speed_p95,
                 g.stance_speed_max, static_cast<long long>(g.stance_samples), g.lowest_mean,
-                g.lowest_min, g.lowest_max, g.pelvis_min, g.pelvis_max, g.max_leg_extension,
-                r.report_json.c_str(), r.config_yaml.c_str());
+                g.lowest_min, g.lowest_max, g.pelvis_min, g.pelvis_max, g.min_pelvis_ratio,
+                g.max_leg_extension, r.report_json.c_str(), r.config_yaml.c_str());
   return buf;
 }
 
