@@ -7,6 +7,9 @@ int bodyDemo(int argc, char** argv);
 int dataSynth(int argc, char** argv);
 int dataPrepare(int argc, char** argv);
 int dataInspect(int argc, char** argv);
+int trainPredictorCmd(int argc, char** argv);
+int trainRegressorCmd(int argc, char** argv);
+int trainPosePriorCmd(int argc, char** argv);
 
 // Applies the common --threads option (call after parsing).
 void applyThreads(int threads);

@@ -29,6 +29,12 @@ const std::map<std::string, Command>& commands() {
        {"resample to 40 fps and cut canonical primitives into HDF5", gm::cli::dataPrepare}},
       {"data inspect",
        {"print counts, shapes and statistics of a prepared file", gm::cli::dataInspect}},
+      {"train predictor",
+       {"train the marker-predictor CVAE from a YAML config", gm::cli::trainPredictorCmd}},
+      {"train regressor",
+       {"train the body regressor (one gender) from a YAML config", gm::cli::trainRegressorCmd}},
+      {"train poseprior",
+       {"train the pose prior VAE from a YAML config", gm::cli::trainPosePriorCmd}},
   };
   return c;
 }
@@ -38,7 +44,7 @@ void usage(std::ostream& os) {
         "usage: gamma <command> [options]    (gamma <command> --help for its options)\n\n"
         "commands:\n";
   for (const auto& [name, cmd] : commands())
-    os << "  " << name << std::string(14 - name.size(), ' ') << cmd.help << "\n";
+    os << "  " << name << std::string(17 - name.size(), ' ') << cmd.help << "\n";
   os << "\nglobal option: --threads N (intra-op threads, default 1; see README)\n";
 }
 

@@ -93,7 +93,11 @@ class Section {
     if (!v.empty()) out = resolveConfigPath(v, file_, full(key));
   }
 
-  Section sub(const std::string& key) { return Section(take(key), file_, full(key)); }
+  // A missing section reads as an empty one, so its keys keep their defaults.
+  Section sub(const std::string& key) {
+    YAML::Node v = take(key);
+    return Section(v ? v : YAML::Node(YAML::NodeType::Map), file_, full(key));
+  }
 
   // A mapping NAME -> integer count.
   void counts(const std::string& key, std::vector<std::pair<std::string, int>>& out, int lo,
@@ -266,6 +270,101 @@ DataPrepareConfig loadDataPrepareConfig(const std::string& path) {
 }
 
 namespace {
+
+void readOptim(Section s, OptimConfig& o) {
+  s.number("learning_rate", o.learning_rate, 1e-7, 1, "Adam step size");
+  s.number("batch_size", o.batch_size, 1, 65536, "windows");
+  s.number("num_epochs", o.num_epochs, 1, 100000, "epochs");
+  s.number("num_epochs_fix", o.num_epochs_fix, 0, 100000, "epochs");
+  s.number("grad_clip", o.grad_clip, 0, 1e6, "L2 norm, 0 = off");
+  s.number("save_every", o.save_every, 1, 100000, "epochs");
+  s.number("seed", o.seed, 0, 1.8e19, "");
+  s.finish();
+  if (o.num_epochs_fix > o.num_epochs) s.fail(s.full("num_epochs_fix"), "a value <= num_epochs");
+}
+
+void readTrainData(Section s, TrainDataConfig& d) {
+  s.path("train", d.train);
+  s.path("val", d.val);
+  s.finish();
+  if (d.train.empty()) s.fail(s.full("train"), "a path to a prepared .h5 file");
+  if (d.val.empty()) s.fail(s.full("val"), "a path to a prepared .h5 file");
+}
+
+void requireOutput(Section& s, const std::string& out) {
+  if (out.empty()) s.fail("output_dir", "a folder for checkpoints and logs");
+}
+
+}  // namespace
+
+TrainPredictorConfig loadTrainPredictorConfig(const std::string& path) {
+  TrainPredictorConfig c;
+  Section s(loadYamlFile(path), path, "");
+  readTrainData(s.sub("data"), c.data);
+  s.path("output_dir", c.output_dir);
+  Section m = s.sub("model");
+  m.number("t_his", c.t_his, 1, 2, "seed frames");
+  m.number("h_dim", c.h_dim, 8, 4096, "");
+  m.number("z_dim", c.z_dim, 1, 1024, "");
+  m.boolean("residual", c.residual);
+  m.finish();
+  Section l = s.sub("loss");
+  l.number("weight_rec", c.weight_rec, 0, 1e3, "");
+  l.number("weight_td", c.weight_td, 0, 1e3, "");
+  l.number("weight_kld", c.weight_kld, 0, 1e3, "");
+  l.boolean("robust_kld", c.robust_kld);
+  l.finish();
+  Section r = s.sub("rollout");
+  r.boolean("enabled", c.rollout);
+  r.number("max_rollout", c.max_rollout, 1, 100, "primitives");
+  r.finish();
+  readOptim(s.sub("optim"), c.optim);
+  s.finish();
+  requireOutput(s, c.output_dir);
+  return c;
+}
+
+TrainRegressorConfig loadTrainRegressorConfig(const std::string& path) {
+  TrainRegressorConfig c;
+  Section s(loadYamlFile(path), path, "");
+  readTrainData(s.sub("data"), c.data);
+  readBodyModel(s.sub("body"), c.body);
+  s.choice("gender", c.gender, {"male", "female", "neutral"});
+  s.path("output_dir", c.output_dir);
+  Section m = s.sub("model");
+  m.number("h_dim", c.h_dim, 8, 4096, "");
+  m.number("n_blocks", c.n_blocks, 1, 100, "count");
+  m.number("n_recur", c.n_recur, 1, 20, "count");
+  m.finish();
+  Section l = s.sub("loss");
+  l.number("weight_rec", c.weight_rec, 0, 1e3, "");
+  l.number("weight_hand", c.weight_hand, 0, 1e3, "");
+  l.finish();
+  readOptim(s.sub("optim"), c.optim);
+  s.finish();
+  requireOutput(s, c.output_dir);
+  return c;
+}
+
+TrainPosePriorConfig loadTrainPosePriorConfig(const std::string& path) {
+  TrainPosePriorConfig c;
+  Section s(loadYamlFile(path), path, "");
+  readTrainData(s.sub("data"), c.data);
+  s.path("output_dir", c.output_dir);
+  Section m = s.sub("model");
+  m.number("h_dim", c.h_dim, 8, 4096, "");
+  m.number("z_dim", c.z_dim, 1, 512, "");
+  m.finish();
+  Section l = s.sub("loss");
+  l.number("weight_kld", c.weight_kld, 0, 1e3, "");
+  l.finish();
+  readOptim(s.sub("optim"), c.optim);
+  s.finish();
+  requireOutput(s, c.output_dir);
+  return c;
+}
+
+namespace {
 void emitBody(YAML::Emitter& e, const BodyModelConfig& b) {
   e << YAML::Key << "body" << YAML::Value << YAML::BeginMap;
   e << YAML::Key << "model_dir" << YAML::Value << b.model_dir;
@@ -337,6 +436,90 @@ std::string toYaml(const BodyDemoConfig& c) {
   e << YAML::Key << "pose_std" << YAML::Value << c.pose_std;
   e << YAML::Key << "spacing" << YAML::Value << c.spacing;
   e << YAML::Key << "output" << YAML::Value << c.output;
+  e << YAML::EndMap;
+  return std::string(e.c_str()) + "\n";
+}
+
+namespace {
+void emitOptim(YAML::Emitter& e, const OptimConfig& o) {
+  e << YAML::Key << "optim" << YAML::Value << YAML::BeginMap;
+  e << YAML::Key << "learning_rate" << YAML::Value << o.learning_rate;
+  e << YAML::Key << "batch_size" << YAML::Value << o.batch_size;
+  e << YAML::Key << "num_epochs" << YAML::Value << o.num_epochs;
+  e << YAML::Key << "num_epochs_fix" << YAML::Value << o.num_epochs_fix;
+  e << YAML::Key << "grad_clip" << YAML::Value << o.grad_clip;
+  e << YAML::Key << "save_every" << YAML::Value << o.save_every;
+  e << YAML::Key << "seed" << YAML::Value << o.seed;
+  e << YAML::EndMap;
+}
+void emitData(YAML::Emitter& e, const TrainDataConfig& d) {
+  e << YAML::Key << "data" << YAML::Value << YAML::BeginMap;
+  e << YAML::Key << "train" << YAML::Value << d.train;
+  e << YAML::Key << "val" << YAML::Value << d.val;
+  e << YAML::EndMap;
+}
+template <typename T>
+void kv(YAML::Emitter& e, const char* k, const T& v) {
+  e << YAML::Key << k << YAML::Value << v;
+}
+}  // namespace
+
+std::string toYaml(const TrainPredictorConfig& c) {
+  YAML::Emitter e;
+  e << YAML::BeginMap;
+  emitData(e, c.data);
+  kv(e, "output_dir", c.output_dir);
+  e << YAML::Key << "model" << YAML::Value << YAML::BeginMap;
+  kv(e, "t_his", c.t_his);
+  kv(e, "h_dim", c.h_dim);
+  kv(e, "z_dim", c.z_dim);
+  kv(e, "residual", c.residual);
+  e << YAML::EndMap << YAML::Key << "loss" << YAML::Value << YAML::BeginMap;
+  kv(e, "weight_rec", c.weight_rec);
+  kv(e, "weight_td", c.weight_td);
+  kv(e, "weight_kld", c.weight_kld);
+  kv(e, "robust_kld", c.robust_kld);
+  e << YAML::EndMap << YAML::Key << "rollout" << YAML::Value << YAML::BeginMap;
+  kv(e, "enabled", c.rollout);
+  kv(e, "max_rollout", c.max_rollout);
+  e << YAML::EndMap;
+  emitOptim(e, c.optim);
+  e << YAML::EndMap;
+  return std::string(e.c_str()) + "\n";
+}
+
+std::string toYaml(const TrainRegressorConfig& c) {
+  YAML::Emitter e;
+  e << YAML::BeginMap;
+  emitData(e, c.data);
+  emitBody(e, c.body);
+  kv(e, "gender", c.gender);
+  kv(e, "output_dir", c.output_dir);
+  e << YAML::Key << "model" << YAML::Value << YAML::BeginMap;
+  kv(e, "h_dim", c.h_dim);
+  kv(e, "n_blocks", c.n_blocks);
+  kv(e, "n_recur", c.n_recur);
+  e << YAML::EndMap << YAML::Key << "loss" << YAML::Value << YAML::BeginMap;
+  kv(e, "weight_rec", c.weight_rec);
+  kv(e, "weight_hand", c.weight_hand);
+  e << YAML::EndMap;
+  emitOptim(e, c.optim);
+  e << YAML::EndMap;
+  return std::string(e.c_str()) + "\n";
+}
+
+std::string toYaml(const TrainPosePriorConfig& c) {
+  YAML::Emitter e;
+  e << YAML::BeginMap;
+  emitData(e, c.data);
+  kv(e, "output_dir", c.output_dir);
+  e << YAML::Key << "model" << YAML::Value << YAML::BeginMap;
+  kv(e, "h_dim", c.h_dim);
+  kv(e, "z_dim", c.z_dim);
+  e << YAML::EndMap << YAML::Key << "loss" << YAML::Value << YAML::BeginMap;
+  kv(e, "weight_kld", c.weight_kld);
+  e << YAML::EndMap;
+  emitOptim(e, c.optim);
   e << YAML::EndMap;
   return std::string(e.c_str()) + "\n";
 }

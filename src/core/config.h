@@ -64,6 +64,71 @@ struct DataPrepareConfig {
   int workers = 2;            // [threads] 1..64
 };
 
+// Optimisation settings shared by the trainers (section `optim:`).
+struct OptimConfig {
+  double learning_rate = 5e-4;  // [-] 1e-7..1, Adam step size
+  int batch_size = 64;          // [windows] 1..65536
+  int num_epochs = 300;         // [epochs] 1..100000
+  int num_epochs_fix = 60;      // [epochs] 0..num_epochs: constant rate, then linear decay
+  double grad_clip = 0;         // [L2 norm] 0..1e6, 0 = off
+  int save_every = 30;          // [epochs] 1..100000, checkpoint period (and the last epoch)
+  uint64_t seed = 0;            // [-] >= 0; batches and noise are derived from (seed, epoch)
+};
+
+// Prepared datasets a trainer reads (section `data:`).
+struct TrainDataConfig {
+  std::string train;  // path: <split>.h5 from `gamma data prepare`
+  std::string val;    // path: validation split
+};
+
+// `gamma train predictor`: the marker-predictor CVAE (paper Eq. 1).
+struct TrainPredictorConfig {
+  TrainDataConfig data;
+  std::string output_dir;  // path: checkpoints, log.csv, losses.png, config.yaml
+  int t_his = 1;           // [frames] 1 or 2 (the 1-frame and 2-frame models)
+  int h_dim = 256;         // [-] 8..4096
+  int z_dim = 128;         // [-] 1..1024
+  bool residual = true;
+  double weight_rec = 1.0;  // [-] 0..1e3, L1 reconstruction
+  double weight_td = 3.0;   // [-] 0..1e3, L1 of temporal differences (lambda in Eq. 1)
+  double weight_kld = 1.0;  // [-] 0..1e3
+  bool robust_kld = true;   // Psi(s) = sqrt(1 + s^2) - 1
+  bool rollout = false;     // fine-tune over chained primitives of the 100-frame clips
+  int max_rollout = 8;      // [primitives] 1..100
+  OptimConfig optim;
+};
+
+// `gamma train regressor`: markers -> body parameters with the FK loss (paper Eq. 2).
+struct TrainRegressorConfig {
+  TrainDataConfig data;
+  BodyModelConfig body;
+  std::string gender = "male";  // male | female | neutral
+  std::string output_dir;
+  int h_dim = 128;            // [-] 8..4096
+  int n_blocks = 10;          // [count] 1..100
+  int n_recur = 3;            // [count] 1..20
+  double weight_rec = 1.0;    // [-] 0..1e3, L1 marker term
+  double weight_hand = 0.01;  // [-] 0..1e3, hand-PCA L2 (alpha in Eq. 2)
+  OptimConfig optim{3e-4, 16, 100, 20, 0, 10, 0};
+};
+
+// `gamma train poseprior`: the VAE over body poses (VPoser's role).
+struct TrainPosePriorConfig {
+  TrainDataConfig data;
+  std::string output_dir;
+  int h_dim = 512;            // [-] 8..4096
+  int z_dim = 32;             // [-] 1..512
+  double weight_kld = 0.005;  // [-] 0..1e3
+  OptimConfig optim{1e-3, 64, 100, 20, 0, 10, 0};
+};
+
+TrainPredictorConfig loadTrainPredictorConfig(const std::string& path);
+TrainRegressorConfig loadTrainRegressorConfig(const std::string& path);
+TrainPosePriorConfig loadTrainPosePriorConfig(const std::string& path);
+std::string toYaml(const TrainPredictorConfig& c);
+std::string toYaml(const TrainRegressorConfig& c);
+std::string toYaml(const TrainPosePriorConfig& c);
+
 DataSynthConfig loadDataSynthConfig(const std::string& path);
 DataPrepareConfig loadDataPrepareConfig(const std::string& path);
 std::string toYaml(const DataSynthConfig& c);

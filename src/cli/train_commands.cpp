@@ -1,0 +1,82 @@
+#include <cstdio>
+#include <cxxopts.hpp>
+#include <iostream>
+
+#include "cli/commands.h"
+#include "core/config.h"
+#include "core/error.h"
+#include "train/trainers.h"
+
+namespace gm::cli {
+namespace {
+
+struct Parsed {
+  std::string config;
+  TrainFlags flags;
+  bool help = false;
+};
+
+Parsed parseTrain(int argc, char** argv, const char* name, const char* help) {
+  cxxopts::Options o(name, help);
+  o.add_options()("config", "YAML config", cxxopts::value<std::string>())(
+      "resume", "continue from <output_dir>/checkpoints/last.pt")(
+      "init-from", "start from the weights of this checkpoint (fine-tuning)",
+      cxxopts::value<std::string>())(
+      "stop-after", "run at most N epochs now (checkpointed; continue later with --resume)",
+      cxxopts::value<int>())("threads", "intra-op threads",
+                             cxxopts::value<int>()->default_value("1"))("h,help", "show help");
+  auto r = o.parse(argc, argv);
+  Parsed p;
+  if (r.count("help")) {
+    std::cout << o.help() << "\n";
+    p.help = true;
+    return p;
+  }
+  if (!r.count("config")) throw CheckError("--config FILE is required");
+  applyThreads(r["threads"].as<int>());
+  p.config = r["config"].as<std::string>();
+  p.flags.resume = r.count("resume") > 0;
+  if (r.count("init-from")) p.flags.init_from = r["init-from"].as<std::string>();
+  if (r.count("stop-after")) {
+    p.flags.stop_after = r["stop-after"].as<int>();
+    if (p.flags.stop_after < 1) throw CheckError("--stop-after must be at least 1");
+  }
+  if (p.flags.resume && !p.flags.init_from.empty())
+    throw CheckError("--resume and --init-from exclude each other");
+  return p;
+}
+
+void report(const TrainResult& r) {
+  std::printf("done: %d epochs, %.0f samples/s; final val", r.epochs_run, r.samples_per_s);
+  for (const auto& [k, v] : r.last_val) std::printf(" %s %.5f", k.c_str(), v);
+  std::printf("\ncheckpoint %s, log %s, plot %s\n", r.checkpoint.c_str(), r.log_csv.c_str(),
+              r.plot_png.c_str());
+}
+
+}  // namespace
+
+int trainPredictorCmd(int argc, char** argv) {
+  Parsed p = parseTrain(argc, argv, "gamma train predictor",
+                        "Train the marker-predictor CVAE (1- or 2-frame; optional rollout).");
+  if (p.help) return 0;
+  report(trainPredictor(loadTrainPredictorConfig(p.config), p.flags));
+  return 0;
+}
+
+int trainRegressorCmd(int argc, char** argv) {
+  Parsed p = parseTrain(argc, argv, "gamma train regressor",
+                        "Train the body regressor of one gender with the FK marker loss.");
+  if (p.help) return 0;
+  report(trainRegressor(loadTrainRegressorConfig(p.config), p.flags));
+  return 0;
+}
+
+int trainPosePriorCmd(int argc, char** argv) {
+  Parsed p = parseTrain(argc, argv, "gamma train poseprior",
+                        "Train the pose prior (a VAE over body poses).");
+  if (p.help) return 0;
+  report(trainPosePrior(loadTrainPosePriorConfig(p.config), p.flags));
+  return 0;
+}
+
+}  // namespace gm::cli

@@ -1,0 +1,39 @@
+#include "models/body_regressor.h"
+
+#include <torch/nn/functional/activation.h>
+
+#include "core/rotation.h"
+
+namespace gm {
+
+BodyRegressorImpl::BodyRegressorImpl(const BodyRegressorOptions& o) : options(o) {
+  const int64_t H = o.h_dim();
+  in_ = register_module("fc_in", torch::nn::Linear(o.in_dim() + kEstimate + o.num_betas(), H));
+  blocks_ = register_module("blocks", torch::nn::ModuleList());
+  for (int64_t b = 0; b < o.n_blocks(); ++b) {
+    blocks_->push_back(torch::nn::Linear(H, H));
+    blocks_->push_back(torch::nn::Linear(H, H));
+  }
+  out_ = register_module("fc_out", torch::nn::Linear(H, kEstimate));
+}
+
+torch::Tensor BodyRegressorImpl::forward(const torch::Tensor& markers, const torch::Tensor& betas) {
+  const int64_t N = markers.size(0);
+  auto est = torch::zeros({N, kEstimate}, markers.options());
+  for (int64_t r = 0; r < options.n_recur(); ++r) {
+    auto h = in_->forward(torch::cat({markers, est, betas}, -1));
+    for (size_t b = 0; b < blocks_->size(); b += 2) {
+      auto y = torch::relu(blocks_[b]->as<torch::nn::Linear>()->forward(h));
+      y = torch::relu(blocks_[b + 1]->as<torch::nn::Linear>()->forward(y));
+      h = h + y;  // residual block
+    }
+    est = est + out_->forward(h);
+  }
+  auto transl = est.narrow(1, 0, 3);
+  auto rot6 = est.narrow(1, 3, 22 * 6).reshape({N, 22, 6});
+  auto aa = rot::matrixToAa(rot::cont6dToMatrix(rot6)).reshape({N, 66});
+  auto hands = est.narrow(1, 3 + 132, 24);
+  return torch::cat({transl, aa, hands}, 1);
+}
+
+}  // namespace gm

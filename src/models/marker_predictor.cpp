@@ -1,0 +1,70 @@
+#include "models/marker_predictor.h"
+
+#include <torch/nn/modules/activation.h>
+
+namespace gm {
+namespace {
+
+// The official MLP applies tanh after every layer, the last one included.
+torch::nn::Sequential tanhMlp(int64_t in, const std::vector<int64_t>& dims) {
+  torch::nn::Sequential s;
+  for (int64_t d : dims) {
+    s->push_back(torch::nn::Linear(in, d));
+    s->push_back(torch::nn::Tanh());
+    in = d;
+  }
+  return s;
+}
+
+}  // namespace
+
+MarkerPredictorImpl::MarkerPredictorImpl(const MarkerPredictorOptions& o) : options(o) {
+  const int64_t D = o.in_dim(), H = o.h_dim(), Z = o.z_dim();
+  x_enc_ = register_module("x_enc", torch::nn::GRU(torch::nn::GRUOptions(D, H).batch_first(true)));
+  e_rnn_ = register_module("e_rnn", torch::nn::GRU(torch::nn::GRUOptions(D, H).batch_first(true)));
+  e_mlp_ = register_module("e_mlp", tanhMlp(2 * H, o.hdims_mlp()));
+  e_mu_ = register_module("e_mu", torch::nn::Linear(o.hdims_mlp().back(), Z));
+  e_logvar_ = register_module("e_logvar", torch::nn::Linear(o.hdims_mlp().back(), Z));
+  std::vector<int64_t> dd = o.hdims_mlp();
+  dd.push_back(H);
+  drnn_mlp_ = register_module("drnn_mlp", tanhMlp(H, dd));
+  d_rnn_ = register_module("d_rnn", torch::nn::GRUCell(torch::nn::GRUCellOptions(H + Z + D, H)));
+  d_mlp_ = register_module("d_mlp", tanhMlp(H, o.hdims_mlp()));
+  d_out_ = register_module("d_out", torch::nn::Linear(o.hdims_mlp().back(), D));
+}
+
+torch::Tensor MarkerPredictorImpl::encodeSeed(const torch::Tensor& x) {
+  auto out = x_enc_->forward(x);
+  return std::get<1>(out).squeeze(0);  // final hidden state [B,H]
+}
+
+PredictorOutput MarkerPredictorImpl::forward(const torch::Tensor& x, const torch::Tensor& y) {
+  auto hx = encodeSeed(x);
+  auto hy = std::get<1>(e_rnn_->forward(y)).squeeze(0);
+  auto h = e_mlp_->forward(torch::cat({hx, hy}, -1));
+  auto mu = e_mu_->forward(h), logvar = e_logvar_->forward(h);
+  auto z = mu + torch::randn_like(mu) * torch::exp(0.5 * logvar);
+  PredictorOutput out;
+  out.mu = mu;
+  out.logvar = logvar;
+  out.y = decode(x, z);
+  return out;
+}
+
+torch::Tensor MarkerPredictorImpl::decode(const torch::Tensor& x, const torch::Tensor& z) {
+  auto hx = encodeSeed(x);
+  auto h = drnn_mlp_->forward(hx);
+  auto prev = x.select(1, x.size(1) - 1);
+  std::vector<torch::Tensor> frames;
+  frames.reserve(options.t_pred());
+  for (int64_t t = 0; t < options.t_pred(); ++t) {
+    h = d_rnn_->forward(torch::cat({hx, z, prev}, -1), h);
+    auto y = d_out_->forward(d_mlp_->forward(h));
+    if (options.residual()) y = y + prev;
+    frames.push_back(y);
+    prev = y;
+  }
+  return torch::stack(frames, 1);
+}
+
+}  // namespace gm

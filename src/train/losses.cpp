@@ -1,0 +1,40 @@
+#include "train/losses.h"
+
+#include <ATen/ATen.h>
+
+#include <algorithm>
+
+namespace gm {
+
+at::Tensor gaussianKld(const at::Tensor& mu, const at::Tensor& logvar) {
+  return 0.5 * (-1.0 - logvar + mu * mu + logvar.exp()).mean();
+}
+
+at::Tensor robustKld(const at::Tensor& kld) {
+  return (1.0 + kld * kld).sqrt() - 1.0;
+}
+
+PredictorLoss predictorLoss(const at::Tensor& y, const at::Tensor& y_rec, const at::Tensor& mu,
+                            const at::Tensor& logvar, const PredictorLossWeights& w) {
+  PredictorLoss l;
+  l.rec = (y - y_rec).abs().mean();
+  const int64_t T = y.size(1);
+  if (T > 1) {
+    auto dy = y.narrow(1, 1, T - 1) - y.narrow(1, 0, T - 1);
+    auto dr = y_rec.narrow(1, 1, T - 1) - y_rec.narrow(1, 0, T - 1);
+    l.td = (dy - dr).abs().mean();
+  } else {
+    l.td = at::zeros({}, y.options());
+  }
+  auto kld = gaussianKld(mu, logvar);
+  l.kld = w.robust ? robustKld(kld) : kld;
+  l.total = w.rec * l.rec + w.td * l.td + w.kld * l.kld;
+  return l;
+}
+
+double lrFactor(int epoch, int num_epochs, int num_epochs_fix) {
+  return 1.0 -
+         std::max(0, epoch - num_epochs_fix) / static_cast<double>(num_epochs - num_epochs_fix + 1);
+}
+
+}  // namespace gm

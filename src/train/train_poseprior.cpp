@@ -1,0 +1,102 @@
+// The pose-prior trainer: a VAE over standardised 63-number body poses of the prepared
+// primitives; the standardisation statistics are buffers of the model (in checkpoints).
+#include <torch/types.h>
+
+#include <memory>
+
+#include "core/error.h"
+#include "data/dataset.h"
+#include "train/losses.h"
+#include "train/trainers.h"
+
+namespace gm {
+
+PosePrior buildPosePrior(const TrainPosePriorConfig& c) {
+  PosePriorOptions o;
+  o.h_dim(c.h_dim).z_dim(c.z_dim);
+  return PosePrior(o);
+}
+
+namespace {
+
+torch::Tensor poses(const PrimitiveBatch& b) {
+  return b.params.narrow(2, 6, 63).reshape({-1, 63});
+}
+
+class PosePriorTrainer : public Trainer {
+ public:
+  explicit PosePriorTrainer(const TrainPosePriorConfig& c) : c_(c) {
+    train_ = std::make_unique<PrimitiveDataset>(c.data.train);
+    val_ = std::make_unique<PrimitiveDataset>(c.data.val);
+    model_ = buildPosePrior(c);
+    // Standardisation from the training poses (sum and sum of squares, in chunks).
+    torch::Tensor s = torch::zeros({63}, torch::kDouble), s2 = torch::zeros({63}, torch::kDouble);
+    int64_t n = 0;
+    for (int64_t i = 0; i < train_->size(); i += 1024) {
+      std::vector<int64_t> idx;
+      for (int64_t k = i; k < std::min(train_->size(), i + 1024); ++k) idx.push_back(k);
+      auto p = poses(train_->get(idx)).to(torch::kDouble);
+      s += p.sum(0);
+      s2 += (p * p).sum(0);
+      n += p.size(0);
+    }
+    auto mean = s / n;
+    auto var = (s2 / n - mean * mean).clamp_min(0);
+    model_->setNormalization(mean.to(torch::kFloat), var.sqrt().to(torch::kFloat));
+  }
+  std::string kind() const override { return "poseprior"; }
+  torch::nn::Module& module() override { return *model_; }
+  int64_t trainSize() const override { return train_->size(); }
+  StepLoss step(const std::vector<int64_t>& idx) override { return loss(*train_, idx); }
+
+  std::vector<std::pair<std::string, double>> validate() override {
+    torch::NoGradGuard ng;
+    std::vector<double> acc(3, 0.0);
+    int64_t n = 0;
+    for (int64_t s = 0; s < val_->size(); s += c_.optim.batch_size) {
+      std::vector<int64_t> idx;
+      for (int64_t i = s; i < std::min(val_->size(), s + c_.optim.batch_size); ++i)
+        idx.push_back(i);
+      StepLoss l = loss(*val_, idx);
+      for (size_t k = 0; k < 3; ++k) acc[k] += idx.size() * l.terms[k].second;
+      n += static_cast<int64_t>(idx.size());
+    }
+    return {{"loss", acc[0] / n}, {"rec", acc[1] / n}, {"kld", acc[2] / n}};
+  }
+
+ private:
+  StepLoss loss(const PrimitiveDataset& ds, const std::vector<int64_t>& idx) {
+    auto p = poses(ds.get(idx));
+    auto out = model_->forward(p);
+    auto rec = (out.pose - p).abs().mean();
+    auto kld = gaussianKld(out.mu, out.logvar);
+    StepLoss s;
+    s.total = rec + c_.weight_kld * kld;
+    s.terms = {
+        {"loss", s.total.item<double>()}, {"rec", rec.item<double>()}, {"kld", kld.item<double>()}};
+    s.samples = p.size(0);
+    return s;
+  }
+
+  TrainPosePriorConfig c_;
+  std::unique_ptr<PrimitiveDataset> train_, val_;
+  PosePrior model_{nullptr};
+};
+
+}  // namespace
+
+TrainResult trainPosePrior(const TrainPosePriorConfig& c, const TrainFlags& f) {
+  torch::manual_seed(c.optim.seed);  // weight initialisation follows the seed too
+  PosePriorTrainer t(c);
+  TrainOptions o;
+  o.optim = c.optim;
+  o.output_dir = c.output_dir;
+  o.config_yaml = toYaml(c);
+  o.resume = f.resume;
+  o.init_from = f.init_from;
+  o.quiet = f.quiet;
+  o.stop_after = f.stop_after;
+  return runTraining(t, o);
+}
+
+}  // namespace gm

@@ -1,0 +1,147 @@
+// The marker-predictor trainer: Eq. 1 on single primitives, or rollout fine-tuning over
+// chained primitives of the 100-frame clips (seeds from the previous window's
+// prediction, moved into the next ground-truth canonical frame, no BPTT across windows).
+#include <torch/types.h>
+
+#include <memory>
+
+#include "core/canonical.h"
+#include "core/error.h"
+#include "data/dataset.h"
+#include "data/h5.h"
+#include "train/losses.h"
+#include "train/trainers.h"
+
+namespace gm {
+
+MarkerPredictor buildPredictor(const TrainPredictorConfig& c, int64_t K, int64_t frames) {
+  MarkerPredictorOptions o;
+  o.in_dim(K * 3).h_dim(c.h_dim).z_dim(c.z_dim).t_his(c.t_his).t_pred(frames - c.t_his);
+  o.residual(c.residual);
+  return MarkerPredictor(o);
+}
+
+namespace {
+
+class PredictorTrainer : public Trainer {
+ public:
+  explicit PredictorTrainer(const TrainPredictorConfig& c) : c_(c) {
+    PrimitiveDatasetOptions o;
+    o.group = c.rollout ? "clips" : "primitives";
+    train_ = std::make_unique<PrimitiveDataset>(c.data.train, o);
+    val_ = std::make_unique<PrimitiveDataset>(c.data.val, o);
+    len_ = static_cast<int64_t>(H5Reader(c.data.train).attrDouble("/", "primitive_frames"));
+    if (val_->numMarkers() != train_->numMarkers())
+      throw IoError(c.data.val + ": marker count differs from " + c.data.train);
+    model_ = buildPredictor(c, train_->numMarkers(), len_);
+    w_.rec = c.weight_rec;
+    w_.td = c.weight_td;
+    w_.kld = c.weight_kld;
+    w_.robust = c.robust_kld;
+  }
+  std::string kind() const override { return "predictor"; }
+  torch::nn::Module& module() override { return *model_; }
+  int64_t trainSize() const override { return train_->size(); }
+
+  StepLoss step(const std::vector<int64_t>& idx) override { return loss(*train_, idx); }
+
+  std::vector<std::pair<std::string, double>> validate() override {
+    torch::NoGradGuard ng;
+    double tot = 0, rec = 0, td = 0, kld = 0;
+    int64_t n = 0;
+    const int64_t bs = c_.optim.batch_size;
+    for (int64_t s = 0; s < val_->size(); s += bs) {
+      std::vector<int64_t> idx;
+      for (int64_t i = s; i < std::min(val_->size(), s + bs); ++i) idx.push_back(i);
+      StepLoss l = loss(*val_, idx);
+      const double w = static_cast<double>(idx.size());
+      tot += w * l.total.item<double>();
+      rec += w * l.terms[1].second;
+      td += w * l.terms[2].second;
+      kld += w * l.terms[3].second;
+      n += static_cast<int64_t>(idx.size());
+    }
+    return {{"loss", tot / n}, {"rec", rec / n}, {"td", td / n}, {"kld", kld / n}};
+  }
+
+ private:
+  StepLoss loss(const PrimitiveDataset& ds, const std::vector<int64_t>& idx) {
+    PrimitiveBatch b = ds.get(idx);
+    const int th = c_.t_his;
+    if (!c_.rollout) {
+      auto out = model_->forward(b.seed(th), b.future(th));
+      return pack(predictorLoss(b.future(th), out.y, out.mu, out.logvar, w_), b.markers.size(0), 1);
+    }
+    // Rollout over chained windows of the clip.
+    const int64_t B = b.markers.size(0), K = b.markers.size(2), L = len_, tp = L - th;
+    const int64_t W = std::min<int64_t>(c_.max_rollout, (b.markers.size(1) - L) / tp + 1);
+    PredictorLoss sum;
+    torch::Tensor seed;
+    RigidTransform prev_frame;
+    for (int64_t w = 0; w < W; ++w) {
+      const int64_t s = w * tp;
+      RigidTransform f = canonicalFrame(b.joints.select(1, s));
+      auto gt = f.toLocal(b.markers.narrow(1, s, L).reshape({B, L * K, 3})).reshape({B, L, K * 3});
+      if (w == 0) {
+        seed = gt.narrow(1, 0, th);
+      } else {
+        auto world = prev_frame.toWorld(seed.reshape({B, th * K, 3}));
+        seed = f.toLocal(world).reshape({B, th, K * 3});
+      }
+      auto y = gt.narrow(1, th, tp);
+      auto out = model_->forward(seed, y);
+      PredictorLoss l = predictorLoss(y, out.y, out.mu, out.logvar, w_);
+      if (w == 0)
+        sum = l;
+      else {
+        sum.total = sum.total + l.total;
+        sum.rec = sum.rec + l.rec;
+        sum.td = sum.td + l.td;
+        sum.kld = sum.kld + l.kld;
+      }
+      // Next seed: the last t_his frames of this window's (seed + prediction), detached.
+      seed = torch::cat({seed, out.y}, 1).narrow(1, L - th, th).detach();
+      prev_frame = f;
+    }
+    sum.total = sum.total / static_cast<double>(W);
+    sum.rec = sum.rec / static_cast<double>(W);
+    sum.td = sum.td / static_cast<double>(W);
+    sum.kld = sum.kld / static_cast<double>(W);
+    return pack(sum, B, W);
+  }
+
+  static StepLoss pack(const PredictorLoss& l, int64_t B, int64_t W) {
+    StepLoss s;
+    s.total = l.total;
+    s.terms = {{"loss", l.total.item<double>()},
+               {"rec", l.rec.item<double>()},
+               {"td", l.td.item<double>()},
+               {"kld", l.kld.item<double>()}};
+    s.samples = B * W;
+    return s;
+  }
+
+  TrainPredictorConfig c_;
+  std::unique_ptr<PrimitiveDataset> train_, val_;
+  int64_t len_ = 10;
+  MarkerPredictor model_{nullptr};
+  PredictorLossWeights w_;
+};
+
+}  // namespace
+
+TrainResult trainPredictor(const TrainPredictorConfig& c, const TrainFlags& f) {
+  torch::manual_seed(c.optim.seed);  // weight initialisation follows the seed too
+  PredictorTrainer t(c);
+  TrainOptions o;
+  o.optim = c.optim;
+  o.output_dir = c.output_dir;
+  o.config_yaml = toYaml(c);
+  o.resume = f.resume;
+  o.init_from = f.init_from;
+  o.quiet = f.quiet;
+  o.stop_after = f.stop_after;
+  return runTraining(t, o);
+}
+
+}  // namespace gm

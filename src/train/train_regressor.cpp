@@ -1,0 +1,114 @@
+// The body-regressor trainer (Eq. 2): L1 between the input markers and the markers of
+// the regressed body through the body model's marker-only path, plus a hand-pose L2.
+#include <torch/types.h>
+
+#include <filesystem>
+#include <memory>
+
+#include "body/body_model.h"
+#include "core/error.h"
+#include "data/dataset.h"
+#include "data/h5.h"
+#include "data/prepare.h"
+#include "train/trainers.h"
+
+namespace fs = std::filesystem;
+
+namespace gm {
+
+BodyRegressor buildRegressor(const TrainRegressorConfig& c, int64_t K) {
+  BodyRegressorOptions o;
+  o.in_dim(K * 3).num_betas(c.body.num_betas).h_dim(c.h_dim).n_blocks(c.n_blocks);
+  o.n_recur(c.n_recur);
+  return BodyRegressor(o);
+}
+
+namespace {
+
+class RegressorTrainer : public Trainer {
+ public:
+  explicit RegressorTrainer(const TrainRegressorConfig& c) : c_(c) {
+    const Gender g = parseGender(c.gender);
+    PrimitiveDatasetOptions o;
+    o.gender = genderCode(g);
+    train_ = std::make_unique<PrimitiveDataset>(c.data.train, o);
+    val_ = std::make_unique<PrimitiveDataset>(c.data.val, o);
+    if (train_->size() == 0)
+      throw IoError(c.data.train + ": no " + c.gender + " primitives to train the regressor on");
+    if (val_->size() == 0) throw IoError(c.data.val + ": no " + c.gender + " primitives");
+    ids_ = H5Reader(c.data.train).attrInts("/", "marker_vertex_ids");
+    BodyModelOptions bo;
+    bo.num_betas = c.body.num_betas;
+    bo.num_pca_comps = c.body.num_pca_comps;
+    bo.flat_hand_mean = c.body.flat_hand_mean;
+    body_ = std::make_unique<BodyModel>(
+        BodyModel::load((fs::path(c.body.model_dir) / bodyModelFileName(g)).string(), bo));
+    model_ = buildRegressor(c, train_->numMarkers());
+  }
+  std::string kind() const override { return "regressor"; }
+  torch::nn::Module& module() override { return *model_; }
+  int64_t trainSize() const override { return train_->size(); }
+  StepLoss step(const std::vector<int64_t>& idx) override { return loss(*train_, idx); }
+
+  std::vector<std::pair<std::string, double>> validate() override {
+    torch::NoGradGuard ng;
+    std::vector<double> acc(4, 0.0);
+    int64_t n = 0;
+    for (int64_t s = 0; s < val_->size(); s += c_.optim.batch_size) {
+      std::vector<int64_t> idx;
+      for (int64_t i = s; i < std::min(val_->size(), s + c_.optim.batch_size); ++i)
+        idx.push_back(i);
+      StepLoss l = loss(*val_, idx);
+      for (size_t k = 0; k < 4; ++k) acc[k] += idx.size() * l.terms[k].second;
+      n += static_cast<int64_t>(idx.size());
+    }
+    return {
+        {"loss", acc[0] / n}, {"rec", acc[1] / n}, {"hand", acc[2] / n}, {"marker_mm", acc[3] / n}};
+  }
+
+ private:
+  StepLoss loss(const PrimitiveDataset& ds, const std::vector<int64_t>& idx) {
+    PrimitiveBatch b = ds.get(idx);
+    const int64_t B = b.markers.size(0), F = b.markers.size(1), K = b.markers.size(2);
+    auto markers = b.markers.reshape({B * F, K * 3});
+    auto betas = b.betas.repeat_interleave(F, 0);
+    auto params = model_->forward(markers, betas);
+    ShapeCache cache = body_->prepare({b.betas, {}}, ids_);  // poses are body-major
+    auto fk = body_->forwardSelected(cache, BodyPose::fromParams93(params)).vertices;
+    auto gt = markers.reshape({B * F, K, 3});
+    auto rec = (fk - gt).abs().mean();
+    auto hand = params.narrow(1, 69, 24).pow(2).mean();
+    StepLoss s;
+    s.total = c_.weight_rec * rec + c_.weight_hand * hand;
+    s.terms = {{"loss", s.total.item<double>()},
+               {"rec", rec.item<double>()},
+               {"hand", hand.item<double>()},
+               {"marker_mm", 1000.0 * (fk - gt).norm(2, -1).mean().item<double>()}};
+    s.samples = B;
+    return s;
+  }
+
+  TrainRegressorConfig c_;
+  std::unique_ptr<PrimitiveDataset> train_, val_;
+  std::unique_ptr<BodyModel> body_;
+  std::vector<int64_t> ids_;
+  BodyRegressor model_{nullptr};
+};
+
+}  // namespace
+
+TrainResult trainRegressor(const TrainRegressorConfig& c, const TrainFlags& f) {
+  torch::manual_seed(c.optim.seed);  // weight initialisation follows the seed too
+  RegressorTrainer t(c);
+  TrainOptions o;
+  o.optim = c.optim;
+  o.output_dir = c.output_dir;
+  o.config_yaml = toYaml(c);
+  o.resume = f.resume;
+  o.init_from = f.init_from;
+  o.quiet = f.quiet;
+  o.stop_after = f.stop_after;
+  return runTraining(t, o);
+}
+
+}  // namespace gm

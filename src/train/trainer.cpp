@@ -1,0 +1,255 @@
+#include "train/trainer.h"
+
+#include <torch/nn/utils/clip_grad.h>
+#include <torch/optim/adam.h>
+#include <torch/serialize/archive.h>
+
+#include <chrono>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+#include "core/error.h"
+#include "core/fs.h"
+#include "core/plot.h"
+#include "data/dataset.h"
+#include "train/losses.h"
+
+namespace fs = std::filesystem;
+
+namespace gm {
+
+void saveCheckpoint(const std::string& path, const std::string& kind, torch::nn::Module& module,
+                    torch::optim::Optimizer* optimizer, int epoch, uint64_t seed,
+                    const std::string& config_yaml) {
+  torch::serialize::OutputArchive ar, m;
+  module.save(m);
+  ar.write("model", m);
+  if (optimizer) {
+    torch::serialize::OutputArchive o;
+    optimizer->save(o);
+    ar.write("optimizer", o);
+  }
+  ar.write("kind", c10::IValue(kind));
+  ar.write("epoch", c10::IValue(static_cast<int64_t>(epoch)));
+  ar.write("seed", c10::IValue(static_cast<int64_t>(seed)));
+  ar.write("config", c10::IValue(config_yaml));
+  ar.write("format", c10::IValue(std::string("gamma-checkpoint-1")));
+  const std::string tmp = temporaryNameFor(path);
+  ar.save_to(tmp);
+  commitTemporary(tmp, path);
+}
+
+CheckpointInfo loadCheckpoint(const std::string& path, torch::nn::Module& module,
+                              torch::optim::Optimizer* optimizer, const std::string& expect_kind) {
+  if (!fs::exists(path)) throw IoError(path + ": checkpoint not found");
+  torch::serialize::InputArchive ar;
+  CheckpointInfo info;
+  try {
+    ar.load_from(path);
+    c10::IValue v;
+    if (!ar.try_read("format", v)) throw IoError(path + ": not a gamma checkpoint");
+    ar.read("kind", v);
+    info.kind = v.toStringRef();
+    if (!expect_kind.empty() && info.kind != expect_kind)
+      throw IoError(path + ": checkpoint holds a " + info.kind + ", expected a " + expect_kind);
+    ar.read("epoch", v);
+    info.epoch = static_cast<int>(v.toInt());
+    ar.read("seed", v);
+    info.seed = static_cast<uint64_t>(v.toInt());
+    ar.read("config", v);
+    info.config_yaml = v.toStringRef();
+    torch::serialize::InputArchive m;
+    ar.read("model", m);
+    module.load(m);
+    if (optimizer) {
+      torch::serialize::InputArchive o;
+      ar.read("optimizer", o);
+      optimizer->load(o);
+    }
+  } catch (const IoError&) {
+    throw;
+  } catch (const std::exception& e) {
+    std::string what = e.what();
+    throw IoError(path + ": cannot load checkpoint (" + what.substr(0, what.find('\n')) + ")");
+  }
+  return info;
+}
+
+namespace {
+
+std::string hms(double s) {
+  char b[32];
+  const int t = static_cast<int>(s);
+  std::snprintf(b, sizeof(b), "%02d:%02d:%02d", t / 3600, (t / 60) % 60, t % 60);
+  return b;
+}
+
+struct LogRow {
+  int epoch;
+  double lr, samples_per_s, seconds;
+  std::vector<std::pair<std::string, double>> train, val;
+};
+
+void writeLog(const std::string& path, const std::vector<LogRow>& rows) {
+  if (rows.empty()) return;
+  std::ostringstream os;
+  os << "epoch,lr";
+  for (auto& t : rows[0].train) os << ",train_" << t.first;
+  for (auto& t : rows[0].val) os << ",val_" << t.first;
+  os << ",samples_per_s,seconds\n";
+  os.precision(8);
+  for (const auto& r : rows) {
+    os << r.epoch << "," << r.lr;
+    for (auto& t : r.train) os << "," << t.second;
+    for (auto& t : r.val) os << "," << t.second;
+    os << "," << r.samples_per_s << "," << r.seconds << "\n";
+  }
+  writeFileAtomic(path, os.str());
+}
+
+// Rows of an earlier run's log up to `epoch` (for --resume).
+std::vector<LogRow> readLog(const std::string& path, int upto) {
+  std::vector<LogRow> rows;
+  std::ifstream f(path);
+  std::string header, line;
+  if (!std::getline(f, header)) return rows;
+  std::vector<std::string> cols;
+  std::stringstream hs(header);
+  for (std::string c; std::getline(hs, c, ',');) cols.push_back(c);
+  while (std::getline(f, line)) {
+    std::stringstream ls(line);
+    std::vector<double> v;
+    for (std::string c; std::getline(ls, c, ',');) v.push_back(std::stod(c));
+    if (v.size() != cols.size() || static_cast<int>(v[0]) > upto) continue;
+    LogRow r{static_cast<int>(v[0]), v[1], v[v.size() - 2], v.back(), {}, {}};
+    for (size_t i = 2; i + 2 < cols.size(); ++i) {
+      if (cols[i].rfind("train_", 0) == 0) r.train.emplace_back(cols[i].substr(6), v[i]);
+      if (cols[i].rfind("val_", 0) == 0) r.val.emplace_back(cols[i].substr(4), v[i]);
+    }
+    rows.push_back(r);
+  }
+  return rows;
+}
+
+void plotLog(const std::string& path, const std::string& kind, const std::vector<LogRow>& rows) {
+  if (rows.empty()) return;
+  std::vector<PlotSeries> series;
+  auto add = [&](const std::string& name, bool val, size_t k) {
+    PlotSeries s{name, {}, {}};
+    for (const auto& r : rows) {
+      s.x.push_back(r.epoch);
+      s.y.push_back(val ? r.val[k].second : r.train[k].second);
+    }
+    series.push_back(s);
+  };
+  for (size_t k = 0; k < rows[0].train.size(); ++k)
+    add("train " + rows[0].train[k].first, false, k);
+  for (size_t k = 0; k < rows[0].val.size(); ++k) add("val " + rows[0].val[k].first, true, k);
+  PlotOptions o;
+  o.title = kind + " losses";
+  o.xlabel = "epoch";
+  o.log_y = true;
+  writeLinePlot(path, series, o);
+}
+
+}  // namespace
+
+TrainResult runTraining(Trainer& tr, const TrainOptions& opt) {
+  const OptimConfig& oc = opt.optim;
+  const std::string ckdir = (fs::path(opt.output_dir) / "checkpoints").string();
+  ensureDirectory(ckdir);
+  TrainResult res;
+  res.log_csv = (fs::path(opt.output_dir) / "log.csv").string();
+  res.plot_png = (fs::path(opt.output_dir) / "losses.png").string();
+  writeFileAtomic((fs::path(opt.output_dir) / "config.yaml").string(), opt.config_yaml);
+
+  torch::optim::Adam adam(tr.module().parameters(), torch::optim::AdamOptions(oc.learning_rate));
+  int start = 0;
+  std::vector<LogRow> rows;
+  const std::string last = (fs::path(ckdir) / "last.pt").string();
+  if (opt.resume) {
+    if (!fs::exists(last))
+      throw IoError(last + ": nothing to resume (no checkpoint in " + ckdir + ")");
+    CheckpointInfo info = loadCheckpoint(last, tr.module(), &adam, tr.kind());
+    start = info.epoch;
+    rows = readLog(res.log_csv, start);
+  } else if (!opt.init_from.empty()) {
+    loadCheckpoint(opt.init_from, tr.module(), nullptr, tr.kind());
+  }
+
+  const int64_t n = tr.trainSize();
+  if (n < oc.batch_size)
+    throw ConfigError("optim.batch_size " + std::to_string(oc.batch_size) + " exceeds the " +
+                      std::to_string(n) + " training items");
+  auto t_all = std::chrono::steady_clock::now();
+  double sps_sum = 0;
+  for (int epoch = start; epoch < oc.num_epochs; ++epoch) {
+    const double lr = oc.learning_rate * lrFactor(epoch, oc.num_epochs, oc.num_epochs_fix);
+    for (auto& g : adam.param_groups()) static_cast<torch::optim::AdamOptions&>(g.options()).lr(lr);
+    // Everything random in this epoch follows from (seed, epoch).
+    torch::manual_seed(static_cast<uint64_t>(oc.seed) * 1000003ull + epoch);
+    BatchSampler sampler(n, oc.batch_size, oc.seed * 7919ull + epoch);
+    auto t0 = std::chrono::steady_clock::now();
+    tr.module().train();
+    std::vector<std::pair<std::string, double>> sums;
+    int64_t samples = 0, batches = 0;
+    for (const auto& b : sampler.epoch()) {
+      adam.zero_grad();
+      StepLoss l = tr.step(b);
+      l.total.backward();
+      if (oc.grad_clip > 0)
+        torch::nn::utils::clip_grad_norm_(tr.module().parameters(), oc.grad_clip);
+      adam.step();
+      if (sums.empty())
+        sums = l.terms;
+      else
+        for (size_t k = 0; k < sums.size(); ++k) sums[k].second += l.terms[k].second;
+      samples += l.samples;
+      ++batches;
+    }
+    for (auto& s : sums) s.second /= std::max<int64_t>(1, batches);
+    const double train_s =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    tr.module().eval();
+    torch::manual_seed(static_cast<uint64_t>(oc.seed) * 1000003ull +
+                       999999);  // same noise each epoch
+    auto val = tr.validate();
+    const double sec = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    LogRow row{epoch + 1, lr, samples / std::max(1e-9, train_s), sec, sums, val};
+    rows.push_back(row);
+    sps_sum += row.samples_per_s;
+    res.epochs_run++;
+    if (!opt.quiet) {
+      const double elapsed =
+          std::chrono::duration<double>(std::chrono::steady_clock::now() - t_all).count();
+      std::printf("%s epoch %d/%d  lr %.2e ", tr.kind().c_str(), epoch + 1, oc.num_epochs, lr);
+      for (auto& s : sums) std::printf(" %s %.5f", s.first.c_str(), s.second);
+      std::printf("  | val");
+      for (auto& s : val) std::printf(" %s %.5f", s.first.c_str(), s.second);
+      std::printf("  | %.0f samples/s  ETA %s\n", row.samples_per_s,
+                  hms(elapsed / res.epochs_run * (oc.num_epochs - epoch - 1)).c_str());
+      std::fflush(stdout);
+    }
+    writeLog(res.log_csv, rows);
+    const bool stopping = opt.stop_after > 0 && res.epochs_run >= opt.stop_after;
+    const bool final = epoch + 1 == oc.num_epochs || stopping;
+    if ((epoch + 1) % oc.save_every == 0 || final) {
+      char name[32];
+      std::snprintf(name, sizeof(name), "epoch-%04d.pt", epoch + 1);
+      res.checkpoint = (fs::path(ckdir) / name).string();
+      saveCheckpoint(res.checkpoint, tr.kind(), tr.module(), &adam, epoch + 1, oc.seed,
+                     opt.config_yaml);
+      saveCheckpoint(last, tr.kind(), tr.module(), &adam, epoch + 1, oc.seed, opt.config_yaml);
+    }
+    res.last_train = sums;
+    res.last_val = val;
+    if (stopping) break;
+  }
+  res.samples_per_s = res.epochs_run ? sps_sum / res.epochs_run : 0;
+  plotLog(res.plot_png, tr.kind(), rows);
+  return res;
+}
+
+}  // namespace gm

@@ -1,0 +1,72 @@
+#pragma once
+// The training loop shared by all trainers: Adam with GAMMA's constant-then-linear
+// learning-rate schedule, optional gradient clipping, validation every epoch, a progress
+// line per epoch, a CSV log, a PNG of the loss curves, and atomic checkpoints holding
+// weights, optimizer state, epoch, seed and the resolved config. Batches and sampling
+// noise are derived from (seed, epoch), so `resume` reaches the uninterrupted result.
+#include <torch/nn/module.h>
+
+#include <map>
+#include <string>
+#include <vector>
+
+#include "core/config.h"
+
+namespace torch::optim {
+class Optimizer;
+}
+
+namespace gm {
+
+struct StepLoss {
+  torch::Tensor total;                                // with gradient
+  std::vector<std::pair<std::string, double>> terms;  // for the log
+  int64_t samples = 0;
+};
+
+class Trainer {
+ public:
+  virtual ~Trainer() = default;
+  virtual std::string kind() const = 0;  // "predictor", "regressor", "poseprior"
+  virtual torch::nn::Module& module() = 0;
+  virtual int64_t trainSize() const = 0;  // items the sampler draws from
+  virtual StepLoss step(const std::vector<int64_t>& batch) = 0;
+  // Validation terms (no gradient); must include "loss".
+  virtual std::vector<std::pair<std::string, double>> validate() = 0;
+};
+
+struct TrainOptions {
+  OptimConfig optim;
+  std::string output_dir;
+  std::string config_yaml;  // the resolved config, stored in checkpoints and next to them
+  bool resume = false;      // continue from <output_dir>/checkpoints/last.pt
+  std::string init_from;    // start from these weights (fine-tuning)
+  bool quiet = false;       // no progress lines (tests)
+  int stop_after = -1;      // stop after this many epochs in this call (-1 = run to the end)
+};
+
+struct TrainResult {
+  int epochs_run = 0;  // in this call
+  std::vector<std::pair<std::string, double>> last_train, last_val;
+  double samples_per_s = 0;
+  std::string checkpoint, log_csv, plot_png;
+};
+
+TrainResult runTraining(Trainer& trainer, const TrainOptions& options);
+
+struct CheckpointInfo {
+  std::string kind, config_yaml;
+  int epoch = 0;  // epochs completed
+  uint64_t seed = 0;
+};
+
+// Atomic: written to a temporary name, then renamed.
+void saveCheckpoint(const std::string& path, const std::string& kind, torch::nn::Module& module,
+                    torch::optim::Optimizer* optimizer, int epoch, uint64_t seed,
+                    const std::string& config_yaml);
+// Loads weights (and optimizer state when given); IoError naming the file otherwise.
+CheckpointInfo loadCheckpoint(const std::string& path, torch::nn::Module& module,
+                              torch::optim::Optimizer* optimizer = nullptr,
+                              const std::string& expect_kind = "");
+
+}  // namespace gm

@@ -1,0 +1,31 @@
+#pragma once
+// `gamma train predictor|regressor|poseprior`: build the model from its config, wire
+// it to the prepared datasets, and run the shared training loop.
+#include <string>
+
+#include "core/config.h"
+#include "models/body_regressor.h"
+#include "models/marker_predictor.h"
+#include "models/pose_prior.h"
+#include "train/trainer.h"
+
+namespace gm {
+
+struct TrainFlags {
+  bool resume = false;
+  std::string init_from;
+  bool quiet = false;
+  int stop_after = -1;  // epochs to run in this call, -1 = to the end (see --resume)
+};
+
+// Models exactly as the trainers build them (marker count and frames from the data).
+MarkerPredictor buildPredictor(const TrainPredictorConfig& c, int64_t num_markers,
+                               int64_t primitive_frames);
+BodyRegressor buildRegressor(const TrainRegressorConfig& c, int64_t num_markers);
+PosePrior buildPosePrior(const TrainPosePriorConfig& c);
+
+TrainResult trainPredictor(const TrainPredictorConfig& c, const TrainFlags& f = {});
+TrainResult trainRegressor(const TrainRegressorConfig& c, const TrainFlags& f = {});
+TrainResult trainPosePrior(const TrainPosePriorConfig& c, const TrainFlags& f = {});
+
+}  // namespace gm

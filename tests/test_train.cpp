@@ -1,0 +1,292 @@
+#include <ATen/ATen.h>
+#include <gtest/gtest.h>
+#include <torch/serialize/archive.h>
+
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <numeric>
+
+#include "core/config.h"
+#include "core/error.h"
+#include "core/fs.h"
+#include "data/dataset.h"
+#include "data/motion.h"
+#include "data/prepare.h"
+#include "data/procedural.h"
+#include "test_util.h"
+#include "train/losses.h"
+#include "train/trainers.h"
+
+namespace fs = std::filesystem;
+
+namespace gm {
+namespace {
+
+TEST(Losses, HandComputedValues) {
+  EXPECT_NEAR(robustKld(at::tensor(0.75)).item<double>(), 0.25, 1e-7);
+  EXPECT_NEAR(robustKld(at::tensor(0.0)).item<double>(), 0.0, 1e-9);
+  // KL of N(1, 1) and N(0, 2) against N(0, 1), averaged over the two dims.
+  auto mu = at::tensor({1.0, 0.0}, at::kDouble).reshape({1, 2});
+  auto lv = at::tensor({0.0, std::log(2.0)}, at::kDouble).reshape({1, 2});
+  EXPECT_NEAR(gaussianKld(mu, lv).item<double>(), 0.25 * (2 - std::log(2.0)), 1e-12);
+  // y = [0, 1, 3], y_rec = [0, 2, 2]: rec = 2/3, td = mean(|1-2|, |2-0|) = 1.5.
+  auto y = at::tensor({0.0, 1.0, 3.0}, at::kDouble).reshape({1, 3, 1});
+  auto yr = at::tensor({0.0, 2.0, 2.0}, at::kDouble).reshape({1, 3, 1});
+  PredictorLossWeights w;
+  PredictorLoss l = predictorLoss(y, yr, mu, lv, w);
+  EXPECT_NEAR(l.rec.item<double>(), 2.0 / 3.0, 1e-12);
+  EXPECT_NEAR(l.td.item<double>(), 1.5, 1e-12);
+  const double k = 0.25 * (2 - std::log(2.0));
+  EXPECT_NEAR(l.kld.item<double>(), std::sqrt(1 + k * k) - 1, 1e-12);
+  EXPECT_NEAR(l.total.item<double>(), 2.0 / 3.0 + 3 * 1.5 + std::sqrt(1 + k * k) - 1, 1e-12);
+  w.robust = false;
+  EXPECT_NEAR(predictorLoss(y, yr, mu, lv, w).kld.item<double>(), k, 1e-12);
+}
+
+TEST(Losses, LearningRateScheduleIsConstantThenLinear) {
+  EXPECT_DOUBLE_EQ(lrFactor(0, 10, 4), 1.0);
+  EXPECT_DOUBLE_EQ(lrFactor(4, 10, 4), 1.0);
+  EXPECT_DOUBLE_EQ(lrFactor(5, 10, 4), 1.0 - 1.0 / 7.0);
+  EXPECT_DOUBLE_EQ(lrFactor(9, 10, 4), 1.0 - 5.0 / 7.0);
+}
+
+// A small prepared synthetic set: 6 training and 2 validation sequences of 8 s.
+const std::string& smokeData() {
+  static const std::string dir = [] {
+    const std::string root = test::scratchDir("train_data");
+    const int counts[2] = {6, 2};
+    const char* subs[2] = {"T", "V"};
+    for (int s = 0; s < 2; ++s) {
+      ensureDirectory(root + "/amass/" + subs[s]);
+      for (int k = 0; k < counts[s]; ++k) {
+        Gender g = k % 2 ? Gender::Female : Gender::Male;
+        BodyModel m = BodyModel::load(test::smallBodyDir() + "/" + bodyModelFileName(g));
+        std::mt19937_64 rng(100 * s + k);
+        LocomotionOptions o;
+        o.duration = 8;
+        o.fps = 40;
+        std::vector<float> betas(10, 0.f);
+        betas[0] = 0.3f * k - 0.6f;
+        auto l = synthesizeLocomotion(m, g, betas, o, rng);
+        writeAmassSmplx(root + "/amass/" + subs[s] + "/s" + std::to_string(k) + ".npz", l.seq);
+      }
+    }
+    std::ofstream(root + "/p.yaml") << "body:\n  model_dir: " << test::smallBodyDir()
+                                    << "\ninput_dir: amass\noutput_dir: prepared\n"
+                                       "splits:\n  train: [T]\n  val: [V]\n";
+    runDataPrepare(loadDataPrepareConfig(root + "/p.yaml"));
+    return root + "/prepared";
+  }();
+  return dir;
+}
+
+TrainPredictorConfig smokePredictor(const std::string& out, int t_his = 1) {
+  TrainPredictorConfig c;
+  c.data = {smokeData() + "/train.h5", smokeData() + "/val.h5"};
+  c.output_dir = out;
+  c.t_his = t_his;
+  c.h_dim = 48;
+  c.z_dim = 8;
+  c.optim.learning_rate = 2e-3;
+  c.optim.batch_size = 16;
+  c.optim.num_epochs = 6;
+  c.optim.num_epochs_fix = 3;
+  c.optim.save_every = 3;
+  c.optim.seed = 1;
+  return c;
+}
+
+std::vector<double> valColumn(const std::string& csv, const std::string& col) {
+  std::ifstream f(csv);
+  std::string line;
+  std::getline(f, line);
+  std::vector<std::string> cols;
+  std::stringstream hs(line);
+  for (std::string c; std::getline(hs, c, ',');) cols.push_back(c);
+  const size_t k = std::find(cols.begin(), cols.end(), col) - cols.begin();
+  std::vector<double> out;
+  while (std::getline(f, line)) {
+    std::stringstream ls(line);
+    std::string c;
+    for (size_t i = 0; i <= k && std::getline(ls, c, ','); ++i) {
+    }
+    out.push_back(std::stod(c));
+  }
+  return out;
+}
+
+TEST(Train, PredictorSmokeLowersValidationLoss) {
+  TrainFlags q;
+  q.quiet = true;
+  for (int t_his : {1, 2}) {
+    SCOPED_TRACE(t_his);
+    const std::string out = test::scratchDir("train_pred" + std::to_string(t_his));
+    TrainResult r = trainPredictor(smokePredictor(out, t_his), q);
+    auto val = valColumn(r.log_csv, "val_loss");
+    ASSERT_EQ(val.size(), 6u);
+    EXPECT_LT(val.back(), 0.6 * val.front());  // stated margin: at least 40 % lower
+    EXPECT_TRUE(fs::exists(r.plot_png));
+    EXPECT_TRUE(fs::exists(out + "/checkpoints/epoch-0003.pt"));
+    EXPECT_TRUE(fs::exists(out + "/config.yaml"));
+  }
+}
+
+TEST(Train, RolloutFineTuningStartsFromATrainedModel) {
+  const std::string base = test::scratchDir("train_roll_base");
+  TrainFlags q;
+  q.quiet = true;
+  trainPredictor(smokePredictor(base), q);
+  TrainPredictorConfig c = smokePredictor(test::scratchDir("train_roll"));
+  c.rollout = true;
+  c.max_rollout = 4;
+  c.optim.batch_size = 2;  // 100-frame clips: 6 sequences x 3 clips
+  c.optim.num_epochs = 3;
+  c.optim.num_epochs_fix = 1;
+  TrainFlags f = q;
+  f.init_from = base + "/checkpoints/last.pt";
+  TrainResult r = trainPredictor(c, f);
+  auto val = valColumn(r.log_csv, "val_loss");
+  ASSERT_EQ(val.size(), 3u);
+  for (double v : val) EXPECT_TRUE(std::isfinite(v));
+  EXPECT_LT(val.back(), val.front());
+  // Fine-tuning from the trained model starts far lower than from scratch.
+  TrainPredictorConfig scratch = c;
+  scratch.output_dir = test::scratchDir("train_roll_scratch");
+  scratch.optim.num_epochs = 1;
+  TrainResult s = trainPredictor(scratch, q);
+  EXPECT_LT(val.front(), valColumn(s.log_csv, "val_loss").front());
+}
+
+TEST(Train, RegressorSmokeReachesMillimetreBound) {
+  TrainRegressorConfig c;
+  c.data = {smokeData() + "/train.h5", smokeData() + "/val.h5"};
+  c.body.model_dir = test::smallBodyDir();
+  c.gender = "male";
+  c.output_dir = test::scratchDir("train_reg");
+  c.h_dim = 128;
+  c.n_blocks = 3;
+  c.optim.learning_rate = 1e-3;
+  c.optim.batch_size = 8;
+  c.optim.num_epochs = 40;
+  c.optim.num_epochs_fix = 30;
+  c.optim.save_every = 40;
+  TrainFlags q;
+  q.quiet = true;
+  TrainResult r = trainRegressor(c, q);
+  auto mm = valColumn(r.log_csv, "val_marker_mm");
+  auto loss = valColumn(r.log_csv, "val_loss");
+  EXPECT_LT(loss.back(), 0.5 * loss.front());
+  EXPECT_LT(mm.back(), 40.0) << "mean marker error on held-out motion, mm";
+}
+
+TEST(Train, PosePriorSmokeLowersValidationLoss) {
+  TrainPosePriorConfig c;
+  c.data = {smokeData() + "/train.h5", smokeData() + "/val.h5"};
+  c.output_dir = test::scratchDir("train_pp");
+  c.h_dim = 64;
+  c.z_dim = 8;
+  c.optim.batch_size = 8;
+  c.optim.num_epochs = 6;
+  c.optim.num_epochs_fix = 3;
+  c.optim.save_every = 6;
+  TrainFlags q;
+  q.quiet = true;
+  TrainResult r = trainPosePrior(c, q);
+  auto val = valColumn(r.log_csv, "val_loss");
+  EXPECT_LT(val.back(), 0.7 * val.front());
+  // Better than the trivial prior that returns the mean training pose.
+  PrimitiveDataset tr(c.data.train), va(c.data.val);
+  std::vector<int64_t> ti(tr.size()), vi(va.size());
+  std::iota(ti.begin(), ti.end(), 0);
+  std::iota(vi.begin(), vi.end(), 0);
+  auto mean = tr.get(ti).params.narrow(2, 6, 63).reshape({-1, 63}).mean(0);
+  auto vp = va.get(vi).params.narrow(2, 6, 63).reshape({-1, 63});
+  const double baseline = (vp - mean).abs().mean().item<double>();
+  EXPECT_LT(valColumn(r.log_csv, "val_rec").back(), 0.6 * baseline);
+}
+
+TEST(Train, ResumeEqualsAnUninterruptedRun) {
+  TrainFlags q;
+  q.quiet = true;
+  TrainPredictorConfig a = smokePredictor(test::scratchDir("resume_a"));
+  a.optim.num_epochs = 4;
+  a.optim.save_every = 1;
+  TrainPredictorConfig b = a;
+  b.output_dir = test::scratchDir("resume_b");
+  trainPredictor(a, q);
+  TrainFlags stop = q;
+  stop.stop_after = 2;  // as if killed after epoch 2
+  trainPredictor(b, stop);
+  TrainFlags resume = q;
+  resume.resume = true;
+  TrainResult rb = trainPredictor(b, resume);
+  EXPECT_EQ(rb.epochs_run, 2);
+  auto ma = buildPredictor(a, 67, 10), mb = buildPredictor(b, 67, 10);
+  loadCheckpoint(a.output_dir + "/checkpoints/last.pt", *ma, nullptr, "predictor");
+  loadCheckpoint(b.output_dir + "/checkpoints/last.pt", *mb, nullptr, "predictor");
+  auto pa = ma->parameters(), pb = mb->parameters();
+  ASSERT_EQ(pa.size(), pb.size());
+  for (size_t i = 0; i < pa.size(); ++i) EXPECT_TRUE(at::allclose(pa[i], pb[i], 1e-5, 1e-6)) << i;
+  EXPECT_EQ(valColumn(a.output_dir + "/log.csv", "val_loss").size(),
+            valColumn(b.output_dir + "/log.csv", "val_loss").size());
+}
+
+TEST(Train, SaveLoadGivesIdenticalForward) {
+  const std::string dir = test::scratchDir("save_load");
+  torch::manual_seed(1);
+  TrainPredictorConfig pc = smokePredictor(dir);
+  auto a = buildPredictor(pc, 67, 10);
+  torch::manual_seed(2);
+  auto b = buildPredictor(pc, 67, 10);
+  saveCheckpoint(dir + "/p.pt", "predictor", *a, nullptr, 1, 0, "x");
+  loadCheckpoint(dir + "/p.pt", *b, nullptr, "predictor");
+  auto x = torch::randn({3, 1, 201}), z = torch::randn({3, 8});
+  EXPECT_TRUE(at::equal(a->decode(x, z), b->decode(x, z)));
+  TrainRegressorConfig rc;
+  rc.h_dim = 32;
+  rc.n_blocks = 2;
+  auto ra = buildRegressor(rc, 67), rb = buildRegressor(rc, 67);
+  saveCheckpoint(dir + "/r.pt", "regressor", *ra, nullptr, 1, 0, "x");
+  loadCheckpoint(dir + "/r.pt", *rb, nullptr, "regressor");
+  auto m = torch::randn({5, 201}), be = torch::randn({5, 10});
+  EXPECT_TRUE(at::equal(ra->forward(m, be), rb->forward(m, be)));
+  TrainPosePriorConfig ppc;
+  ppc.h_dim = 32;
+  ppc.z_dim = 4;
+  auto pa = buildPosePrior(ppc), pb = buildPosePrior(ppc);
+  pa->setNormalization(torch::full({63}, 0.1), torch::full({63}, 2.0));
+  saveCheckpoint(dir + "/pp.pt", "poseprior", *pa, nullptr, 1, 0, "x");
+  loadCheckpoint(dir + "/pp.pt", *pb, nullptr, "poseprior");
+  auto zz = torch::randn({4, 4});
+  EXPECT_TRUE(at::equal(pa->decode(zz), pb->decode(zz)));  // normalisation travels too
+  // The wrong kind or a missing file is a clear error.
+  EXPECT_THROW(loadCheckpoint(dir + "/pp.pt", *ra, nullptr, "regressor"), IoError);
+  EXPECT_THROW(loadCheckpoint(dir + "/none.pt", *ra), IoError);
+}
+
+TEST(Train, BadConfigsAndMissingDataAreClearErrors) {
+  const std::string dir = test::scratchDir("train_cfg");
+  std::ofstream(dir + "/p.yaml") << "data:\n  train: a.h5\n  val: b.h5\noutput_dir: o\n"
+                                    "model:\n  t_his: 1\n  h_dimm: 3\n";
+  try {
+    loadTrainPredictorConfig(dir + "/p.yaml");
+    FAIL();
+  } catch (const ConfigError& e) {
+    EXPECT_NE(std::string(e.what()).find("model.h_dimm"), std::string::npos) << e.what();
+  }
+  std::ofstream(dir + "/q.yaml") << "data:\n  train: missing.h5\n  val: b.h5\noutput_dir: o\n";
+  auto c = loadTrainPredictorConfig(dir + "/q.yaml");
+  try {
+    trainPredictor(c);
+    FAIL();
+  } catch (const IoError& e) {
+    EXPECT_NE(std::string(e.what()).find("missing.h5"), std::string::npos) << e.what();
+  }
+  std::ofstream(dir + "/r.yaml") << "data:\n  train: a.h5\n  val: b.h5\noutput_dir: o\n"
+                                    "model:\n  t_his: 3\n";
+  EXPECT_THROW(loadTrainPredictorConfig(dir + "/r.yaml"), ConfigError);
+}
+
+}  // namespace
+}  // namespace gm
