@@ -1,0 +1,8 @@
+body:
+  model_dir: ../../models/synthetic
+input_dir: ../../out/smoke/synth_amass
+output_dir: ../../out/smoke/prepared
+splits:
+  train: [SmokeTrain]
+  val: [SmokeVal]
+workers: 2
