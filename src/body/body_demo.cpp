@@ -7,6 +7,7 @@
 #include <memory>
 #include <random>
 
+#include "body/body_loading.h"
 #include "body/body_model.h"
 #include "body/marker_set.h"
 #include "core/error.h"
@@ -18,20 +19,10 @@ namespace fs = std::filesystem;
 namespace gm {
 
 BodyDemoResult runBodyDemo(const BodyDemoConfig& c) {
-  BodyModelOptions mo;
-  mo.num_betas = c.body.num_betas;
-  mo.num_pca_comps = c.body.num_pca_comps;
-  mo.flat_hand_mean = c.body.flat_hand_mean;
   std::map<Gender, std::unique_ptr<BodyModel>> models;
   auto model = [&](Gender g) -> const BodyModel& {
     auto& m = models[g];
-    if (!m) {
-      const std::string p = (fs::path(c.body.model_dir) / bodyModelFileName(g)).string();
-      if (!fs::exists(p))
-        throw IoError(p + ": body model not found (run `gamma body synth --out " +
-                      c.body.model_dir + "` or point body.model_dir at SMPL-X files)");
-      m = std::make_unique<BodyModel>(BodyModel::load(p, mo));
-    }
+    if (!m) m = std::make_unique<BodyModel>(loadBodyModel(c.body, g));
     return *m;
   };
 

@@ -12,6 +12,7 @@
 #include <nlohmann/json.hpp>
 #include <thread>
 
+#include "body/body_loading.h"
 #include "body/body_model.h"
 #include "body/marker_set.h"
 #include "core/canonical.h"
@@ -87,14 +88,10 @@ struct SeqResult {
 class Preparer {
  public:
   explicit Preparer(const DataPrepareConfig& c) : c_(c) {
-    BodyModelOptions o;
-    o.num_betas = c.body.num_betas;
-    o.num_pca_comps = c.body.num_pca_comps;
-    o.flat_hand_mean = c.body.flat_hand_mean;
     for (Gender g : {Gender::Male, Gender::Female, Gender::Neutral}) {
-      const std::string p = (fs::path(c.body.model_dir) / bodyModelFileName(g)).string();
-      if (fs::exists(p))
-        models_[genderCode(g)] = std::make_unique<BodyModel>(BodyModel::load(p, o));
+      // Genders without a model file are skipped per sequence, with the reason.
+      if (fs::exists(fs::path(c.body.model_dir) / bodyModelFileName(g)))
+        models_[genderCode(g)] = std::make_unique<BodyModel>(loadBodyModel(c.body, g));
     }
     if (models_.empty())
       throw IoError(c.body.model_dir + ": no SMPLX_{MALE,FEMALE,NEUTRAL}.npz body model found");

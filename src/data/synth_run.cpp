@@ -10,6 +10,7 @@
 #include <random>
 #include <thread>
 
+#include "body/body_loading.h"
 #include "core/error.h"
 #include "core/fs.h"
 #include "core/progress.h"
@@ -20,19 +21,10 @@ namespace fs = std::filesystem;
 namespace gm {
 
 SynthReport runDataSynth(const DataSynthConfig& c) {
-  BodyModelOptions mo;
-  mo.num_betas = c.body.num_betas;
-  mo.num_pca_comps = c.body.num_pca_comps;
-  mo.flat_hand_mean = c.body.flat_hand_mean;
   std::map<Gender, std::unique_ptr<BodyModel>> models;
   for (Gender g : {Gender::Male, Gender::Female, Gender::Neutral}) {
-    const std::string p = (fs::path(c.body.model_dir) / bodyModelFileName(g)).string();
     const bool wanted = c.gender == "random" ? g != Gender::Neutral : parseGender(c.gender) == g;
-    if (!wanted) continue;
-    if (!fs::exists(p))
-      throw IoError(p +
-                    ": body model not found (key 'body.model_dir'; `gamma body synth` makes one)");
-    models[g] = std::make_unique<BodyModel>(BodyModel::load(p, mo));
+    if (wanted) models[g] = std::make_unique<BodyModel>(loadBodyModel(c.body, g));
   }
   const MarkerSet markers = loadMarkerSet(c.markers, models.begin()->second->numVertices());
 

@@ -50,18 +50,8 @@ class PosePriorTrainer : public Trainer {
   StepLoss step(const std::vector<int64_t>& idx) override { return loss(*train_, idx); }
 
   std::vector<std::pair<std::string, double>> validate() override {
-    torch::NoGradGuard ng;
-    std::vector<double> acc(3, 0.0);
-    int64_t n = 0;
-    for (int64_t s = 0; s < val_->size(); s += c_.optim.batch_size) {
-      std::vector<int64_t> idx;
-      for (int64_t i = s; i < std::min(val_->size(), s + c_.optim.batch_size); ++i)
-        idx.push_back(i);
-      StepLoss l = loss(*val_, idx);
-      for (size_t k = 0; k < 3; ++k) acc[k] += idx.size() * l.terms[k].second;
-      n += static_cast<int64_t>(idx.size());
-    }
-    return {{"loss", acc[0] / n}, {"rec", acc[1] / n}, {"kld", acc[2] / n}};
+    return averageTerms(val_->size(), c_.optim.batch_size,
+                        [&](const std::vector<int64_t>& idx) { return loss(*val_, idx); });
   }
 
  private:
@@ -88,15 +78,7 @@ class PosePriorTrainer : public Trainer {
 TrainResult trainPosePrior(const TrainPosePriorConfig& c, const TrainFlags& f) {
   torch::manual_seed(c.optim.seed);  // weight initialisation follows the seed too
   PosePriorTrainer t(c);
-  TrainOptions o;
-  o.optim = c.optim;
-  o.output_dir = c.output_dir;
-  o.config_yaml = toYaml(c);
-  o.resume = f.resume;
-  o.init_from = f.init_from;
-  o.quiet = f.quiet;
-  o.stop_after = f.stop_after;
-  return runTraining(t, o);
+  return runTraining(t, {c.optim, c.output_dir, toYaml(c), f});
 }
 
 }  // namespace gm

@@ -46,22 +46,8 @@ class PredictorTrainer : public Trainer {
   StepLoss step(const std::vector<int64_t>& idx) override { return loss(*train_, idx); }
 
   std::vector<std::pair<std::string, double>> validate() override {
-    torch::NoGradGuard ng;
-    double tot = 0, rec = 0, td = 0, kld = 0;
-    int64_t n = 0;
-    const int64_t bs = c_.optim.batch_size;
-    for (int64_t s = 0; s < val_->size(); s += bs) {
-      std::vector<int64_t> idx;
-      for (int64_t i = s; i < std::min(val_->size(), s + bs); ++i) idx.push_back(i);
-      StepLoss l = loss(*val_, idx);
-      const double w = static_cast<double>(idx.size());
-      tot += w * l.total.item<double>();
-      rec += w * l.terms[1].second;
-      td += w * l.terms[2].second;
-      kld += w * l.terms[3].second;
-      n += static_cast<int64_t>(idx.size());
-    }
-    return {{"loss", tot / n}, {"rec", rec / n}, {"td", td / n}, {"kld", kld / n}};
+    return averageTerms(val_->size(), c_.optim.batch_size,
+                        [&](const std::vector<int64_t>& idx) { return loss(*val_, idx); });
   }
 
  private:
@@ -133,15 +119,7 @@ class PredictorTrainer : public Trainer {
 TrainResult trainPredictor(const TrainPredictorConfig& c, const TrainFlags& f) {
   torch::manual_seed(c.optim.seed);  // weight initialisation follows the seed too
   PredictorTrainer t(c);
-  TrainOptions o;
-  o.optim = c.optim;
-  o.output_dir = c.output_dir;
-  o.config_yaml = toYaml(c);
-  o.resume = f.resume;
-  o.init_from = f.init_from;
-  o.quiet = f.quiet;
-  o.stop_after = f.stop_after;
-  return runTraining(t, o);
+  return runTraining(t, {c.optim, c.output_dir, toYaml(c), f});
 }
 
 }  // namespace gm

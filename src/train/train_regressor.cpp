@@ -5,6 +5,7 @@
 #include <filesystem>
 #include <memory>
 
+#include "body/body_loading.h"
 #include "body/body_model.h"
 #include "core/error.h"
 #include "data/dataset.h"
@@ -37,12 +38,7 @@ class RegressorTrainer : public Trainer {
       throw IoError(c.data.train + ": no " + c.gender + " primitives to train the regressor on");
     if (val_->size() == 0) throw IoError(c.data.val + ": no " + c.gender + " primitives");
     ids_ = H5Reader(c.data.train).attrInts("/", "marker_vertex_ids");
-    BodyModelOptions bo;
-    bo.num_betas = c.body.num_betas;
-    bo.num_pca_comps = c.body.num_pca_comps;
-    bo.flat_hand_mean = c.body.flat_hand_mean;
-    body_ = std::make_unique<BodyModel>(
-        BodyModel::load((fs::path(c.body.model_dir) / bodyModelFileName(g)).string(), bo));
+    body_ = std::make_unique<BodyModel>(loadBodyModel(c.body, g));
     model_ = buildRegressor(c, train_->numMarkers());
   }
   std::string kind() const override { return "regressor"; }
@@ -51,19 +47,8 @@ class RegressorTrainer : public Trainer {
   StepLoss step(const std::vector<int64_t>& idx) override { return loss(*train_, idx); }
 
   std::vector<std::pair<std::string, double>> validate() override {
-    torch::NoGradGuard ng;
-    std::vector<double> acc(4, 0.0);
-    int64_t n = 0;
-    for (int64_t s = 0; s < val_->size(); s += c_.optim.batch_size) {
-      std::vector<int64_t> idx;
-      for (int64_t i = s; i < std::min(val_->size(), s + c_.optim.batch_size); ++i)
-        idx.push_back(i);
-      StepLoss l = loss(*val_, idx);
-      for (size_t k = 0; k < 4; ++k) acc[k] += idx.size() * l.terms[k].second;
-      n += static_cast<int64_t>(idx.size());
-    }
-    return {
-        {"loss", acc[0] / n}, {"rec", acc[1] / n}, {"hand", acc[2] / n}, {"marker_mm", acc[3] / n}};
+    return averageTerms(val_->size(), c_.optim.batch_size,
+                        [&](const std::vector<int64_t>& idx) { return loss(*val_, idx); });
   }
 
  private:
@@ -100,15 +85,7 @@ class RegressorTrainer : public Trainer {
 TrainResult trainRegressor(const TrainRegressorConfig& c, const TrainFlags& f) {
   torch::manual_seed(c.optim.seed);  // weight initialisation follows the seed too
   RegressorTrainer t(c);
-  TrainOptions o;
-  o.optim = c.optim;
-  o.output_dir = c.output_dir;
-  o.config_yaml = toYaml(c);
-  o.resume = f.resume;
-  o.init_from = f.init_from;
-  o.quiet = f.quiet;
-  o.stop_after = f.stop_after;
-  return runTraining(t, o);
+  return runTraining(t, {c.optim, c.output_dir, toYaml(c), f});
 }
 
 }  // namespace gm

@@ -3,6 +3,7 @@
 #include <torch/nn/utils/clip_grad.h>
 #include <torch/optim/adam.h>
 #include <torch/serialize/archive.h>
+#include <torch/types.h>
 
 #include <chrono>
 #include <cstdio>
@@ -156,6 +157,25 @@ void plotLog(const std::string& path, const std::string& kind, const std::vector
 
 }  // namespace
 
+std::vector<std::pair<std::string, double>> averageTerms(
+    int64_t n, int64_t batch, const std::function<StepLoss(const std::vector<int64_t>&)>& loss) {
+  torch::NoGradGuard ng;
+  std::vector<std::pair<std::string, double>> acc;
+  int64_t count = 0;
+  for (int64_t s = 0; s < n; s += batch) {
+    std::vector<int64_t> idx;
+    for (int64_t i = s; i < std::min(n, s + batch); ++i) idx.push_back(i);
+    StepLoss l = loss(idx);
+    const double w = static_cast<double>(idx.size());
+    if (acc.empty())
+      for (auto& t : l.terms) acc.emplace_back(t.first, 0.0);
+    for (size_t k = 0; k < acc.size(); ++k) acc[k].second += w * l.terms[k].second;
+    count += static_cast<int64_t>(idx.size());
+  }
+  for (auto& a : acc) a.second /= std::max<int64_t>(1, count);
+  return acc;
+}
+
 TrainResult runTraining(Trainer& tr, const TrainOptions& opt) {
   const OptimConfig& oc = opt.optim;
   const std::string ckdir = (fs::path(opt.output_dir) / "checkpoints").string();
@@ -169,14 +189,14 @@ TrainResult runTraining(Trainer& tr, const TrainOptions& opt) {
   int start = 0;
   std::vector<LogRow> rows;
   const std::string last = (fs::path(ckdir) / "last.pt").string();
-  if (opt.resume) {
+  if (opt.flags.resume) {
     if (!fs::exists(last))
       throw IoError(last + ": nothing to resume (no checkpoint in " + ckdir + ")");
     CheckpointInfo info = loadCheckpoint(last, tr.module(), &adam, tr.kind());
     start = info.epoch;
     rows = readLog(res.log_csv, start);
-  } else if (!opt.init_from.empty()) {
-    loadCheckpoint(opt.init_from, tr.module(), nullptr, tr.kind());
+  } else if (!opt.flags.init_from.empty()) {
+    loadCheckpoint(opt.flags.init_from, tr.module(), nullptr, tr.kind());
   }
 
   const int64_t n = tr.trainSize();
@@ -221,7 +241,7 @@ TrainResult runTraining(Trainer& tr, const TrainOptions& opt) {
     rows.push_back(row);
     sps_sum += row.samples_per_s;
     res.epochs_run++;
-    if (!opt.quiet) {
+    if (!opt.flags.quiet) {
       const double elapsed =
           std::chrono::duration<double>(std::chrono::steady_clock::now() - t_all).count();
       std::printf("%s epoch %d/%d  lr %.2e ", tr.kind().c_str(), epoch + 1, oc.num_epochs, lr);
@@ -233,7 +253,7 @@ TrainResult runTraining(Trainer& tr, const TrainOptions& opt) {
       std::fflush(stdout);
     }
     writeLog(res.log_csv, rows);
-    const bool stopping = opt.stop_after > 0 && res.epochs_run >= opt.stop_after;
+    const bool stopping = opt.flags.stop_after > 0 && res.epochs_run >= opt.flags.stop_after;
     const bool final = epoch + 1 == oc.num_epochs || stopping;
     if ((epoch + 1) % oc.save_every == 0 || final) {
       char name[32];

@@ -6,6 +6,7 @@
 // noise are derived from (seed, epoch), so `resume` reaches the uninterrupted result.
 #include <torch/nn/module.h>
 
+#include <functional>
 #include <map>
 #include <string>
 #include <vector>
@@ -35,15 +36,24 @@ class Trainer {
   virtual std::vector<std::pair<std::string, double>> validate() = 0;
 };
 
+struct TrainFlags {
+  bool resume = false;    // continue from <output_dir>/checkpoints/last.pt
+  std::string init_from;  // start from these weights (fine-tuning)
+  bool quiet = false;     // no progress lines (tests)
+  int stop_after = -1;    // stop after this many epochs in this call (-1 = run to the end)
+};
+
 struct TrainOptions {
   OptimConfig optim;
   std::string output_dir;
   std::string config_yaml;  // the resolved config, stored in checkpoints and next to them
-  bool resume = false;      // continue from <output_dir>/checkpoints/last.pt
-  std::string init_from;    // start from these weights (fine-tuning)
-  bool quiet = false;       // no progress lines (tests)
-  int stop_after = -1;      // stop after this many epochs in this call (-1 = run to the end)
+  TrainFlags flags;
 };
+
+// Averages of the step terms over all n items in batches, weighted by batch size (no
+// gradient): the validation pass of every trainer.
+std::vector<std::pair<std::string, double>> averageTerms(
+    int64_t n, int64_t batch, const std::function<StepLoss(const std::vector<int64_t>&)>& loss);
 
 struct TrainResult {
   int epochs_run = 0;  // in this call

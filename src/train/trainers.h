@@ -11,13 +11,6 @@
 
 namespace gm {
 
-struct TrainFlags {
-  bool resume = false;
-  std::string init_from;
-  bool quiet = false;
-  int stop_after = -1;  // epochs to run in this call, -1 = to the end (see --resume)
-};
-
 // Models exactly as the trainers build them (marker count and frames from the data).
 MarkerPredictor buildPredictor(const TrainPredictorConfig& c, int64_t num_markers,
                                int64_t primitive_frames);

@@ -1,0 +1,12 @@
+#pragma once
+// Loading the gender's SMPL-X-format model named by a config's `body:` section.
+#include "body/body_model.h"
+#include "core/config.h"
+
+namespace gm {
+
+BodyModelOptions bodyModelOptions(const BodyModelConfig& c);
+// <model_dir>/SMPLX_<GENDER>.npz; IoError naming the path (and how to make one) if missing.
+BodyModel loadBodyModel(const BodyModelConfig& c, Gender g);
+
+}  // namespace gm
