@@ -47,12 +47,16 @@ PredictorOutput MarkerPredictorImpl::forward(const torch::Tensor& x, const torch
   PredictorOutput out;
   out.mu = mu;
   out.logvar = logvar;
-  out.y = decode(x, z);
+  out.y = decodeFrom(hx, x, z);  // the seed is encoded once
   return out;
 }
 
 torch::Tensor MarkerPredictorImpl::decode(const torch::Tensor& x, const torch::Tensor& z) {
-  auto hx = encodeSeed(x);
+  return decodeFrom(encodeSeed(x), x, z);
+}
+
+torch::Tensor MarkerPredictorImpl::decodeFrom(const torch::Tensor& hx, const torch::Tensor& x,
+                                              const torch::Tensor& z) {
   auto h = drnn_mlp_->forward(hx);
   auto prev = x.select(1, x.size(1) - 1);
   std::vector<torch::Tensor> frames;

@@ -40,6 +40,7 @@ class MarkerPredictorImpl : public torch::nn::Module {
 
  private:
   torch::Tensor encodeSeed(const torch::Tensor& x);  // [B,h_dim]
+  torch::Tensor decodeFrom(const torch::Tensor& hx, const torch::Tensor& x, const torch::Tensor& z);
   torch::nn::GRU x_enc_{nullptr}, e_rnn_{nullptr};
   torch::nn::Sequential e_mlp_{nullptr}, drnn_mlp_{nullptr}, d_mlp_{nullptr};
   torch::nn::Linear e_mu_{nullptr}, e_logvar_{nullptr}, d_out_{nullptr};
