@@ -108,3 +108,18 @@ TEST(Rotation, GradientsMatchFiniteDifferences) {
 
 }  // namespace
 }  // namespace gm
+
+namespace gm {
+namespace {
+
+// Half turns (w = 0) must not poison gradients through the unused small-angle branch.
+TEST(Rotation, GradientsStayFiniteAtHalfTurns) {
+  auto aa = at::tensor({M_PI, 0.0, 0.0, 0.0, M_PI, 0.0}, at::kDouble).reshape({2, 3});
+  auto x = rot::aaToMatrix(aa).clone().set_requires_grad(true);
+  auto y = rot::matrixToAa(x);
+  auto g = torch::autograd::grad({y.sum()}, {x})[0];
+  EXPECT_TRUE(at::isfinite(g).all().item<bool>()) << g;
+}
+
+}  // namespace
+}  // namespace gm

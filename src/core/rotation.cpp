@@ -74,8 +74,11 @@ at::Tensor quatToAa(const at::Tensor& qin) {
   auto small = s2 < kSmall * kSmall;
   auto s = at::where(small, at::ones_like(s2), s2).sqrt();
   auto angle = 2 * at::atan2(s, w);
-  // angle/s -> 2/w as s -> 0 (w -> 1); second-order term keeps gradients smooth.
-  auto ratio = at::where(small, 2.0 / w * (1.0 - s2 / (3.0 * w * w)), angle / s);
+  // angle/s -> 2/w as s -> 0 (w -> 1); second-order term keeps gradients smooth. The
+  // unused branch must stay finite too (w = 0 at half turns), or its zero-weighted
+  // gradient becomes 0 * inf = NaN.
+  auto ws = at::where(small, w, at::ones_like(w));
+  auto ratio = at::where(small, 2.0 / ws * (1.0 - s2 / (3.0 * ws * ws)), angle / s);
   return v * ratio;
 }
 

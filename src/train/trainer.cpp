@@ -6,6 +6,7 @@
 #include <torch/types.h>
 
 #include <chrono>
+#include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -218,6 +219,11 @@ TrainResult runTraining(Trainer& tr, const TrainOptions& opt) {
     for (const auto& b : sampler.epoch()) {
       adam.zero_grad();
       StepLoss l = tr.step(b);
+      // Stop rather than train on (and checkpoint) garbage; earlier checkpoints stay.
+      if (!std::isfinite(l.terms.at(0).second))
+        throw CheckError(tr.kind() + ": non-finite loss in epoch " + std::to_string(epoch + 1) +
+                         " (batch " + std::to_string(batches + 1) +
+                         "); the last good checkpoint is " + last);
       l.total.backward();
       if (oc.grad_clip > 0)
         torch::nn::utils::clip_grad_norm_(tr.module().parameters(), oc.grad_clip);
@@ -236,6 +242,10 @@ TrainResult runTraining(Trainer& tr, const TrainOptions& opt) {
     torch::manual_seed(static_cast<uint64_t>(oc.seed) * 1000003ull +
                        999999);  // same noise each epoch
     auto val = tr.validate();
+    for (const auto& t : val)
+      if (!std::isfinite(t.second))
+        throw CheckError(tr.kind() + ": non-finite validation " + t.first + " after epoch " +
+                         std::to_string(epoch + 1) + "; the last good checkpoint is " + last);
     const double sec = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     LogRow row{epoch + 1, lr, samples / std::max(1e-9, train_s), sec, sums, val};
     rows.push_back(row);
