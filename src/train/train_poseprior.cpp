@@ -6,6 +6,7 @@
 
 #include "core/error.h"
 #include "data/dataset.h"
+#include "train/dataset_trainer.h"
 #include "train/losses.h"
 #include "train/trainers.h"
 
@@ -23,11 +24,10 @@ torch::Tensor poses(const PrimitiveBatch& b) {
   return b.params.narrow(2, 6, 63).reshape({-1, 63});
 }
 
-class PosePriorTrainer : public Trainer {
+class PosePriorTrainer : public DatasetTrainer {
  public:
   explicit PosePriorTrainer(const TrainPosePriorConfig& c) : c_(c) {
-    train_ = std::make_unique<PrimitiveDataset>(c.data.train);
-    val_ = std::make_unique<PrimitiveDataset>(c.data.val);
+    openData(c.data, {}, c.optim.batch_size, "primitives");
     model_ = buildPosePrior(c);
     // Standardisation from the training poses (sum and sum of squares, in chunks).
     torch::Tensor s = torch::zeros({63}, torch::kDouble), s2 = torch::zeros({63}, torch::kDouble);
@@ -46,16 +46,9 @@ class PosePriorTrainer : public Trainer {
   }
   std::string kind() const override { return "poseprior"; }
   torch::nn::Module& module() override { return *model_; }
-  int64_t trainSize() const override { return train_->size(); }
-  StepLoss step(const std::vector<int64_t>& idx) override { return loss(*train_, idx); }
-
-  std::vector<std::pair<std::string, double>> validate() override {
-    return averageTerms(val_->size(), c_.optim.batch_size,
-                        [&](const std::vector<int64_t>& idx) { return loss(*val_, idx); });
-  }
 
  private:
-  StepLoss loss(const PrimitiveDataset& ds, const std::vector<int64_t>& idx) {
+  StepLoss loss(const PrimitiveDataset& ds, const std::vector<int64_t>& idx) override {
     auto p = poses(ds.get(idx));
     auto out = model_->forward(p);
     auto rec = (out.pose - p).abs().mean();
@@ -69,7 +62,6 @@ class PosePriorTrainer : public Trainer {
   }
 
   TrainPosePriorConfig c_;
-  std::unique_ptr<PrimitiveDataset> train_, val_;
   PosePrior model_{nullptr};
 };
 

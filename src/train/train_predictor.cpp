@@ -9,6 +9,7 @@
 #include "core/error.h"
 #include "data/dataset.h"
 #include "data/h5.h"
+#include "train/dataset_trainer.h"
 #include "train/losses.h"
 #include "train/trainers.h"
 
@@ -23,16 +24,13 @@ MarkerPredictor buildPredictor(const TrainPredictorConfig& c, int64_t K, int64_t
 
 namespace {
 
-class PredictorTrainer : public Trainer {
+class PredictorTrainer : public DatasetTrainer {
  public:
   explicit PredictorTrainer(const TrainPredictorConfig& c) : c_(c) {
     PrimitiveDatasetOptions o;
     o.group = c.rollout ? "clips" : "primitives";
-    train_ = std::make_unique<PrimitiveDataset>(c.data.train, o);
-    val_ = std::make_unique<PrimitiveDataset>(c.data.val, o);
+    openData(c.data, o, c.optim.batch_size, c.rollout ? "clips" : "primitives");
     len_ = static_cast<int64_t>(H5Reader(c.data.train).attrDouble("/", "primitive_frames"));
-    if (val_->numMarkers() != train_->numMarkers())
-      throw IoError(c.data.val + ": marker count differs from " + c.data.train);
     model_ = buildPredictor(c, train_->numMarkers(), len_);
     w_.rec = c.weight_rec;
     w_.td = c.weight_td;
@@ -41,17 +39,9 @@ class PredictorTrainer : public Trainer {
   }
   std::string kind() const override { return "predictor"; }
   torch::nn::Module& module() override { return *model_; }
-  int64_t trainSize() const override { return train_->size(); }
-
-  StepLoss step(const std::vector<int64_t>& idx) override { return loss(*train_, idx); }
-
-  std::vector<std::pair<std::string, double>> validate() override {
-    return averageTerms(val_->size(), c_.optim.batch_size,
-                        [&](const std::vector<int64_t>& idx) { return loss(*val_, idx); });
-  }
 
  private:
-  StepLoss loss(const PrimitiveDataset& ds, const std::vector<int64_t>& idx) {
+  StepLoss loss(const PrimitiveDataset& ds, const std::vector<int64_t>& idx) override {
     PrimitiveBatch b = ds.get(idx);
     const int th = c_.t_his;
     if (!c_.rollout) {
@@ -108,7 +98,6 @@ class PredictorTrainer : public Trainer {
   }
 
   TrainPredictorConfig c_;
-  std::unique_ptr<PrimitiveDataset> train_, val_;
   int64_t len_ = 10;
   MarkerPredictor model_{nullptr};
   PredictorLossWeights w_;

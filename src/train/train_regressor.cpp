@@ -11,6 +11,7 @@
 #include "data/dataset.h"
 #include "data/h5.h"
 #include "data/prepare.h"
+#include "train/dataset_trainer.h"
 #include "train/trainers.h"
 
 namespace fs = std::filesystem;
@@ -26,33 +27,22 @@ BodyRegressor buildRegressor(const TrainRegressorConfig& c, int64_t K) {
 
 namespace {
 
-class RegressorTrainer : public Trainer {
+class RegressorTrainer : public DatasetTrainer {
  public:
   explicit RegressorTrainer(const TrainRegressorConfig& c) : c_(c) {
     const Gender g = parseGender(c.gender);
     PrimitiveDatasetOptions o;
     o.gender = genderCode(g);
-    train_ = std::make_unique<PrimitiveDataset>(c.data.train, o);
-    val_ = std::make_unique<PrimitiveDataset>(c.data.val, o);
-    if (train_->size() == 0)
-      throw IoError(c.data.train + ": no " + c.gender + " primitives to train the regressor on");
-    if (val_->size() == 0) throw IoError(c.data.val + ": no " + c.gender + " primitives");
+    openData(c.data, o, c.optim.batch_size, c.gender + " primitives");
     ids_ = H5Reader(c.data.train).attrInts("/", "marker_vertex_ids");
     body_ = std::make_unique<BodyModel>(loadBodyModel(c.body, g));
     model_ = buildRegressor(c, train_->numMarkers());
   }
   std::string kind() const override { return "regressor"; }
   torch::nn::Module& module() override { return *model_; }
-  int64_t trainSize() const override { return train_->size(); }
-  StepLoss step(const std::vector<int64_t>& idx) override { return loss(*train_, idx); }
-
-  std::vector<std::pair<std::string, double>> validate() override {
-    return averageTerms(val_->size(), c_.optim.batch_size,
-                        [&](const std::vector<int64_t>& idx) { return loss(*val_, idx); });
-  }
 
  private:
-  StepLoss loss(const PrimitiveDataset& ds, const std::vector<int64_t>& idx) {
+  StepLoss loss(const PrimitiveDataset& ds, const std::vector<int64_t>& idx) override {
     PrimitiveBatch b = ds.get(idx);
     const int64_t B = b.markers.size(0), F = b.markers.size(1), K = b.markers.size(2);
     auto markers = b.markers.reshape({B * F, K * 3});
@@ -74,7 +64,6 @@ class RegressorTrainer : public Trainer {
   }
 
   TrainRegressorConfig c_;
-  std::unique_ptr<PrimitiveDataset> train_, val_;
   std::unique_ptr<BodyModel> body_;
   std::vector<int64_t> ids_;
   BodyRegressor model_{nullptr};
