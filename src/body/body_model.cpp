@@ -177,6 +177,10 @@ BodyModel BodyModel::load(const std::string& path, const BodyModelOptions& opts)
     m.hand_mean_r_.zero_();
   }
 
+  std::vector<int64_t> par(m.parents_.begin(), m.parents_.end());
+  par[0] = 0;  // the root's "bone" is its position; rigidChain overwrites it
+  m.parent_index_ = at::tensor(par, at::kLong);
+
   // Joints grouped by depth, so the chain runs as ~11 batched steps instead of 54.
   std::vector<int> depth(kJoints, 0);
   int max_depth = 0;
@@ -244,10 +248,7 @@ at::Tensor BodyModel::pelvisOffset(const BodyShape& shape) const {
 
 BodyModel::Chain BodyModel::rigidChain(const at::Tensor& R, const at::Tensor& J) const {
   const int64_t N = R.size(0);
-  std::vector<int64_t> par(parents_.begin(), parents_.end());
-  par[0] = 0;
-  auto parent_idx = at::tensor(par, at::kLong);
-  auto rel = J - J.index_select(1, parent_idx);  // bone vectors in the rest pose
+  auto rel = J - J.index_select(1, parent_index_);  // bone vectors in the rest pose
   rel.select(1, 0).copy_(J.select(1, 0));
   // World rotation and position of each joint: G_i = G_parent(i) * [R_i | rel_i].
   auto Rw = at::empty_like(R);

@@ -118,6 +118,7 @@ class BodyModel {
   at::Tensor hand_comp_l_, hand_comp_r_;  // [P,45]
   at::Tensor hand_mean_l_, hand_mean_r_;  // [45]
   std::vector<int64_t> parents_;
+  at::Tensor parent_index_;  // [55] parents, root mapped to itself (built once at load)
   std::vector<at::Tensor> level_joints_, level_parents_;  // chain by tree depth
   int num_expr_ = 0;
 };

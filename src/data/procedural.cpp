@@ -4,6 +4,7 @@
 
 #include <Eigen/Dense>
 #include <algorithm>
+#include <array>
 #include <cmath>
 
 #include "core/error.h"
@@ -88,9 +89,11 @@ Locomotion synthesizeLocomotion(const BodyModel& model, Gender gender,
   at::NoGradGuard ng;
   auto betas = at::tensor(betas_in).reshape({1, -1});
   auto Jt = model.restJoints({betas, {}})[0].to(at::kDouble).contiguous();
-  auto J = [&](int j) {
-    return Vector3d(Jt[j][0].item<double>(), Jt[j][1].item<double>(), Jt[j][2].item<double>());
-  };
+  // Rest joints copied out once: the per-frame IK below reads them many times.
+  std::array<Vector3d, 55> Jrest;
+  const double* jp = Jt.data_ptr<double>();
+  for (int j = 0; j < 55; ++j) Jrest[j] = Vector3d(jp[3 * j], jp[3 * j + 1], jp[3 * j + 2]);
+  auto J = [&](int j) -> const Vector3d& { return Jrest[j]; };
   BodyPose zero;
   zero.body_pose = at::zeros({1, 63});
   const double sole_y =
