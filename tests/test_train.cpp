@@ -81,19 +81,17 @@ const std::string& smokeData() {
   return dir;
 }
 
-TrainPredictorConfig smokePredictor(const std::string& out, int t_his = 1) {
-  TrainPredictorConfig c;
+// The shipped smoke configs, pointed at the test's data and scratch output.
+std::string smokeConfig(const std::string& name) {
+  return std::string(GAMMA_SOURCE_DIR) + "/configs/train/" + name;
+}
+
+TrainPredictorConfig smokePredictor(const std::string& out, int t_his = 1,
+                                    const std::string& file = "") {
+  TrainPredictorConfig c = loadTrainPredictorConfig(
+      smokeConfig(file.empty() ? "predictor_" + std::to_string(t_his) + "f_smoke.yaml" : file));
   c.data = {smokeData() + "/train.h5", smokeData() + "/val.h5"};
   c.output_dir = out;
-  c.t_his = t_his;
-  c.h_dim = 48;
-  c.z_dim = 8;
-  c.optim.learning_rate = 2e-3;
-  c.optim.batch_size = 16;
-  c.optim.num_epochs = 6;
-  c.optim.num_epochs_fix = 3;
-  c.optim.save_every = 3;
-  c.optim.seed = 1;
   return c;
 }
 
@@ -137,12 +135,10 @@ TEST(Train, RolloutFineTuningStartsFromATrainedModel) {
   TrainFlags q;
   q.quiet = true;
   trainPredictor(smokePredictor(base), q);
-  TrainPredictorConfig c = smokePredictor(test::scratchDir("train_roll"));
-  c.rollout = true;
-  c.max_rollout = 4;
-  c.optim.batch_size = 2;  // 100-frame clips: 6 sequences x 3 clips
-  c.optim.num_epochs = 3;
-  c.optim.num_epochs_fix = 1;
+  // 100-frame clips, 2 per batch, 4 chained windows, 3 epochs.
+  TrainPredictorConfig c =
+      smokePredictor(test::scratchDir("train_roll"), 1, "predictor_1f_rollout_smoke.yaml");
+  ASSERT_TRUE(c.rollout);
   TrainFlags f = q;
   f.init_from = base + "/checkpoints/last.pt";
   TrainResult r = trainPredictor(c, f);
@@ -159,18 +155,10 @@ TEST(Train, RolloutFineTuningStartsFromATrainedModel) {
 }
 
 TEST(Train, RegressorSmokeReachesMillimetreBound) {
-  TrainRegressorConfig c;
+  TrainRegressorConfig c = loadTrainRegressorConfig(smokeConfig("regressor_male_smoke.yaml"));
   c.data = {smokeData() + "/train.h5", smokeData() + "/val.h5"};
   c.body.model_dir = test::smallBodyDir();
-  c.gender = "male";
   c.output_dir = test::scratchDir("train_reg");
-  c.h_dim = 128;
-  c.n_blocks = 3;
-  c.optim.learning_rate = 1e-3;
-  c.optim.batch_size = 8;
-  c.optim.num_epochs = 40;
-  c.optim.num_epochs_fix = 30;
-  c.optim.save_every = 40;
   TrainFlags q;
   q.quiet = true;
   TrainResult r = trainRegressor(c, q);
@@ -181,15 +169,9 @@ TEST(Train, RegressorSmokeReachesMillimetreBound) {
 }
 
 TEST(Train, PosePriorSmokeLowersValidationLoss) {
-  TrainPosePriorConfig c;
+  TrainPosePriorConfig c = loadTrainPosePriorConfig(smokeConfig("poseprior_smoke.yaml"));
   c.data = {smokeData() + "/train.h5", smokeData() + "/val.h5"};
   c.output_dir = test::scratchDir("train_pp");
-  c.h_dim = 64;
-  c.z_dim = 8;
-  c.optim.batch_size = 8;
-  c.optim.num_epochs = 6;
-  c.optim.num_epochs_fix = 3;
-  c.optim.save_every = 6;
   TrainFlags q;
   q.quiet = true;
   TrainResult r = trainPosePrior(c, q);
