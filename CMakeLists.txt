@@ -30,6 +30,7 @@ find_package(ZLIB REQUIRED)
 find_package(nlohmann_json REQUIRED)
 find_package(PNG REQUIRED)
 find_library(MINIZIP_LIBRARY minizip REQUIRED)
+find_package(TinyGLTF REQUIRED)
 
 # ---- the library everything links ------------------------------------------
 file(GLOB_RECURSE GAMMA_LIB_SOURCES CONFIGURE_DEPENDS
@@ -44,7 +45,7 @@ add_library(gamma_lib STATIC ${GAMMA_LIB_SOURCES})
 target_include_directories(gamma_lib PUBLIC ${CMAKE_SOURCE_DIR}/src)
 target_compile_options(gamma_lib PRIVATE -Wall -Wextra -Wno-unused-parameter)
 target_link_libraries(gamma_lib PUBLIC torch Eigen3::Eigen yaml-cpp nlohmann_json::nlohmann_json
-  PRIVATE HDF5::HDF5 PNG::PNG ${MINIZIP_LIBRARY} ZLIB::ZLIB)
+  PRIVATE HDF5::HDF5 PNG::PNG ${MINIZIP_LIBRARY} ZLIB::ZLIB TinyGLTF::TinyGLTF)
 
 # ---- thin command-line front end -------------------------------------------
 file(GLOB GAMMA_CLI_SOURCES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/src/cli/*.cpp)

@@ -73,5 +73,5 @@ void BM_BodyMarkerOnly(benchmark::State& st) {
 }  // namespace
 
 BENCHMARK(BM_BodyFullMesh)->Arg(320)->Unit(benchmark::kMillisecond)->MinTime(2.0);
-BENCHMARK(BM_BodyMarkerOnly)->Arg(320)->Unit(benchmark::kMillisecond)->MinTime(2.0);
+BENCHMARK(BM_BodyMarkerOnly)->Arg(320)->Arg(2560)->Unit(benchmark::kMillisecond)->MinTime(2.0);
 BENCHMARK_MAIN();

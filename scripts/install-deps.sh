@@ -8,6 +8,7 @@ PACKAGES=(
   libtorch-dev libopenblas0-pthread   # OpenBLAS explicitly: the reference BLAS is ~20x slower
   libeigen3-dev libhdf5-dev libcxxopts-dev libyaml-cpp-dev nlohmann-json3-dev
   libgtest-dev libgmock-dev libbenchmark-dev zlib1g-dev libminizip-dev libpng-dev
+  libtinygltf-dev librecast-dev libtinyobjloader-dev  # GLB export, navmeshes, scene OBJs
   python3-numpy python3-h5py          # tests check that numpy and h5py read what we write
 )
 

@@ -99,19 +99,30 @@ namespace {
 TEST(Config, EveryShippedConfigLoads) {
   setenv("GAMMA_DATA", "/data", 1);
   int n = 0;
-  for (const auto& e : std::filesystem::recursive_directory_iterator(std::string(GAMMA_SOURCE_DIR) +
-                                                                      "/configs")) {
+  for (const auto& e :
+       std::filesystem::recursive_directory_iterator(std::string(GAMMA_SOURCE_DIR) + "/configs")) {
     if (e.path().extension() != ".yaml") continue;
     const std::string p = e.path().string(), name = e.path().filename().string();
     const std::string dir = e.path().parent_path().filename().string();
     SCOPED_TRACE(p);
-    if (dir == "body") EXPECT_NO_THROW(loadBodyDemoConfig(p));
-    else if (name.rfind("synth", 0) == 0) EXPECT_NO_THROW(loadDataSynthConfig(p));
-    else if (name.rfind("prepare", 0) == 0) EXPECT_NO_THROW(loadDataPrepareConfig(p));
-    else if (name.rfind("predictor", 0) == 0) EXPECT_NO_THROW(loadTrainPredictorConfig(p));
-    else if (name.rfind("regressor", 0) == 0) EXPECT_NO_THROW(loadTrainRegressorConfig(p));
-    else if (name.rfind("poseprior", 0) == 0) EXPECT_NO_THROW(loadTrainPosePriorConfig(p));
-    else ADD_FAILURE() << "no loader for " << p;
+    if (dir == "body")
+      EXPECT_NO_THROW(loadBodyDemoConfig(p));
+    else if (name.rfind("synth", 0) == 0)
+      EXPECT_NO_THROW(loadDataSynthConfig(p));
+    else if (name.rfind("prepare", 0) == 0)
+      EXPECT_NO_THROW(loadDataPrepareConfig(p));
+    else if (name.rfind("predictor", 0) == 0)
+      EXPECT_NO_THROW(loadTrainPredictorConfig(p));
+    else if (name.rfind("regressor", 0) == 0)
+      EXPECT_NO_THROW(loadTrainRegressorConfig(p));
+    else if (name.rfind("poseprior", 0) == 0)
+      EXPECT_NO_THROW(loadTrainPosePriorConfig(p));
+    else if (dir == "generate")
+      EXPECT_NO_THROW(loadGenerateConfig(p));
+    else if (dir == "evaluate" && name.rfind("realism", 0) == 0)
+      EXPECT_NO_THROW(loadEvaluateRealismConfig(p));
+    else
+      ADD_FAILURE() << "no loader for " << p;
     ++n;
   }
   unsetenv("GAMMA_DATA");

@@ -334,6 +334,9 @@ ShapeCache BodyModel::prepare(const BodyShape& shape, const std::vector<int64_t>
   // Columns of posedirs for vertex v are 3v, 3v+1, 3v+2.
   auto cols = (idx.unsqueeze(1) * 3 + at::arange(3, at::kLong)).reshape({-1});
   c.posedirs = posedirs_.index_select(1, cols).contiguous();
+  // Bodies without pose correctives (our synthetic one) skip the largest matmul of the
+  // marker path; the result is identical.
+  if (!c.posedirs.any().item<bool>()) c.posedirs = at::Tensor();
   c.weights = weights_.index_select(0, idx).contiguous();
   return c;
 }
@@ -342,14 +345,32 @@ BodyOutput BodyModel::forwardSelected(const ShapeCache& c, const BodyPose& pose)
   const int64_t N = inferBatch(pose);
   auto J = expandToPoses(c.joints_rest, N);
   auto v = expandToPoses(c.verts_rest, N);
-  auto R = rot::aaToMatrix(fullPose(pose, N));
-  auto eye = at::eye(3, R.options());
-  auto feat = (R.narrow(1, 1, kJoints - 1) - eye).reshape({N, -1});
-  auto v_posed = v + at::matmul(feat, c.posedirs).reshape({N, -1, 3});
-  auto chain = rigidChain(R, J);
-  auto verts = skin(chain.A, c.weights, v_posed);
-  auto tr = orZeros(pose.transl, N, 3, v_template_.options()).unsqueeze(1);
-  return {verts + tr, chain.joints + tr};
+  // Chunks of a few hundred poses: the intermediates of one large batch fall out of
+  // cache and are page-faulted afresh (2560 poses in one call took 31x the time of 320).
+  constexpr int64_t kChunk = 256;
+  BodyOutput out;
+  if (N > kChunk) {
+    out.vertices = at::empty({N, v.size(1), 3}, v.options());
+    out.joints = at::empty({N, J.size(1), 3}, J.options());
+  }
+  for (int64_t s0 = 0; s0 < N; s0 += kChunk) {
+    const int64_t n = std::min(kChunk, N - s0);
+    BodyPose p = N > kChunk ? slicePose(pose, s0, n) : pose;
+    auto R = rot::aaToMatrix(fullPose(p, n));
+    at::Tensor v_posed = v.narrow(0, s0, n);
+    if (c.posedirs.defined()) {
+      auto eye = at::eye(3, R.options());
+      auto feat = (R.narrow(1, 1, kJoints - 1) - eye).reshape({n, -1});
+      v_posed = v_posed + at::matmul(feat, c.posedirs).reshape({n, -1, 3});
+    }
+    auto chain = rigidChain(R, J.narrow(0, s0, n));
+    auto verts = skin(chain.A, c.weights, v_posed);
+    auto tr = orZeros(p.transl, n, 3, v_template_.options()).unsqueeze(1);
+    if (N <= kChunk) return {verts + tr, chain.joints + tr};
+    out.vertices.narrow(0, s0, n).copy_(verts + tr);
+    out.joints.narrow(0, s0, n).copy_(chain.joints + tr);
+  }
+  return out;
 }
 
 }  // namespace gm

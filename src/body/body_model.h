@@ -59,7 +59,7 @@ struct BodyOutput {
 struct ShapeCache {
   at::Tensor joints_rest;  // [S,55,3] shaped rest joints
   at::Tensor verts_rest;   // [S,K,3] shaped rest vertices at the selection
-  at::Tensor posedirs;     // [486,K*3] pose correctives of the selection
+  at::Tensor posedirs;     // [486,K*3] pose correctives of the selection (undefined: all zero)
   at::Tensor weights;      // [K,55] skinning weights of the selection
   int64_t numBodies() const { return joints_rest.size(0); }
 };
@@ -81,6 +81,9 @@ class BodyModel {
   // Full mesh. shape batch must be 1 or B (broadcast).
   BodyOutput forward(const BodyShape& shape, const BodyPose& pose) const;
 
+  const at::Tensor& skinningWeights() const { return weights_; }  // [V,55]
+  // Shaped rest vertices (every joint rotation identity, no pose correctives), [S,V,3].
+  at::Tensor restVertices(const BodyShape& shape) const { return shapedVertices(shape, nullptr); }
   // Rest joints of the shaped body, [S,55,3] (no pose, no translation).
   at::Tensor restJoints(const BodyShape& shape) const;
   // Pelvis of the body at zero translation and orientation, [S,3]: the offset that

@@ -10,6 +10,8 @@ int dataInspect(int argc, char** argv);
 int trainPredictorCmd(int argc, char** argv);
 int trainRegressorCmd(int argc, char** argv);
 int trainPosePriorCmd(int argc, char** argv);
+int generateCmd(int argc, char** argv);
+int evaluateRealismCmd(int argc, char** argv);
 
 // Applies the common --threads option (call after parsing).
 void applyThreads(int threads);

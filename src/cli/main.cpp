@@ -35,6 +35,10 @@ const std::map<std::string, Command>& commands() {
        {"train the body regressor (one gender) from a YAML config", gm::cli::trainRegressorCmd}},
       {"train poseprior",
        {"train the pose prior VAE from a YAML config", gm::cli::trainPosePriorCmd}},
+      {"generate",
+       {"random long-term motion to npz, HDF5 and GLB from a YAML config", gm::cli::generateCmd}},
+      {"evaluate realism",
+       {"contact score (Eq. 11) and realism metrics per variant", gm::cli::evaluateRealismCmd}},
   };
   return c;
 }

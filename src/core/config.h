@@ -122,9 +122,105 @@ struct TrainPosePriorConfig {
   OptimConfig optim{1e-3, 64, 100, 20, 0, 10, 0};
 };
 
+// ---- inference ----------------------------------------------------------------
+
+// Trained checkpoints an inference run loads (section `models:`). Empty = not used;
+// a run that needs a missing one says which key to set.
+struct ModelsConfig {
+  std::string predictor_1f;       // path: `gamma train predictor` checkpoint, t_his 1
+  std::string predictor_2f;       // path: checkpoint with t_his 2
+  std::string regressor_male;     // path: `gamma train regressor` checkpoint (gender male)
+  std::string regressor_female;   // path
+  std::string regressor_neutral;  // path (optional: neutral bodies only)
+  std::string pose_prior;         // path: `gamma train poseprior` checkpoint
+};
+
+// How primitives are chained (section `synthesis:`; paper 3.3, official GenOP).
+struct SynthesisConfig {
+  double reproj_factor = 0.5;  // [-] 0..1, weight of the reprojected markers in the next seed
+  bool blend_params = true;    // smooth the first-frame parameter jump
+  bool use_2frame = true;      // 2-frame model after the first primitive (false: 1-frame only)
+};
+
+// Tree-based search (section `search:`; paper 3.3.2). children 1 = no search.
+struct SearchConfig {
+  int children = 1;            // [count] 1..1024, candidates drawn per kept node and level
+  int keep = 1;                // [count] 1..64, nodes kept per level (K; 1 = greedy)
+  double floor_slack = 0.05;   // [m] 0..1, tolerated lowest-marker distance to the floor
+  double speed_slack = 0.075;  // [m/s] 0..10, tolerated speed of the slowest marker
+  double weight_floor = 1.0;   // [1/m] 0..1e3
+  double weight_skate = 1.0;   // [s/m] 0..1e3
+  double weight_goal = 0.05;   // [1/m] 0..1e3, xy distance of the last pelvis to the goal
+  double weight_facing = 0.1;  // [-] 0..1e3, times (1 - cos) of facing vs goal direction
+};
+
+// Start bodies (section `start:`).
+struct StartConfig {
+  std::string source = "pose_prior";  // pose_prior | dataset (static poses of a prepared split)
+  std::string dataset;                // path: prepared .h5 when source is dataset
+  std::string gender = "random";      // random | male | female (dataset: the data's own)
+  double betas_std = 1.0;             // [std-devs] 0..3 (pose_prior source)
+  double spacing = 3.0;               // [m] 0..100, bodies start on a grid of this pitch
+};
+
+// `gamma generate --config`: random long-term motion (paper 4.1).
+struct GenerateConfig {
+  BodyModelConfig body;
+  std::string markers;  // path: marker JSON; empty = <model_dir>/markers_ssm2_67.json
+  ModelsConfig models;
+  SynthesisConfig synthesis;
+  SearchConfig search;
+  StartConfig start;
+  int num_sequences = 4;  // [count] 1..100000 bodies
+  double duration = 10;   // [s] 0.25..36000 per sequence
+  int batch = 128;        // [bodies] 1..4096 generated together
+  uint64_t seed = 0;      // [-] >= 0
+  std::string output_dir;
+  bool write_npz = true;      // AMASS-format SMPL-X npz per sequence
+  bool write_details = true;  // primitive-level HDF5 per sequence
+  bool write_glb = true;      // animated skinned mesh per sequence
+};
+
+// One column of the realism box plot: models and synthesis switches.
+struct RealismVariant {
+  std::string name;
+  std::string predictor_1f, predictor_2f;  // path: empty = the `models:` ones
+  SynthesisConfig synthesis;
+};
+
+// `gamma evaluate realism --config`: contact score (Eq. 11) and friends (paper Fig. 3).
+struct EvaluateRealismConfig {
+  BodyModelConfig body;
+  std::string markers;
+  ModelsConfig models;
+  std::vector<RealismVariant> variants;
+  StartConfig start;
+  int num_sequences = 100;     // [count] 1..100000 per variant
+  double duration = 10;        // [s] 0.25..3600
+  int batch = 128;             // [bodies] 1..4096
+  uint64_t seed = 0;           // [-] >= 0
+  std::string real_data;       // path: held-out prepared .h5 scored as "real" (empty = none)
+  int real_primitives = 2000;  // [count] 1..1e7, primitives of real data scored
+  std::string contact_markers = "all";  // all | feet (the six DIMOS foot markers)
+  std::string output_dir;
+};
+
+GenerateConfig loadGenerateConfig(const std::string& path);
+EvaluateRealismConfig loadEvaluateRealismConfig(const std::string& path);
+std::string toYaml(const GenerateConfig& c);
+std::string toYaml(const EvaluateRealismConfig& c);
+
 TrainPredictorConfig loadTrainPredictorConfig(const std::string& path);
 TrainRegressorConfig loadTrainRegressorConfig(const std::string& path);
 TrainPosePriorConfig loadTrainPosePriorConfig(const std::string& path);
+// The same from YAML text (e.g. the config stored in a checkpoint); `origin` names it
+// in errors and anchors relative paths.
+TrainPredictorConfig loadTrainPredictorConfigText(const std::string& text,
+                                                  const std::string& origin);
+TrainRegressorConfig loadTrainRegressorConfigText(const std::string& text,
+                                                  const std::string& origin);
+TrainPosePriorConfig loadTrainPosePriorConfigText(const std::string& text,
+                                                  const std::string& origin);
 std::string toYaml(const TrainPredictorConfig& c);
 std::string toYaml(const TrainRegressorConfig& c);
 std::string toYaml(const TrainPosePriorConfig& c);

@@ -106,6 +106,29 @@ std::string num(double v) {
   return b;
 }
 
+void savePng(const Canvas& cv, const std::string& path) {
+  const std::string tmp = temporaryNameFor(path);
+  FILE* fp = std::fopen(tmp.c_str(), "wb");
+  if (!fp) throw IoError(path + ": cannot open for writing");
+  png_structp png = png_create_write_struct(PNG_LIBPNG_VER_STRING, nullptr, nullptr, nullptr);
+  png_infop info = png_create_info_struct(png);
+  if (setjmp(png_jmpbuf(png))) {
+    png_destroy_write_struct(&png, &info);
+    std::fclose(fp);
+    std::remove(tmp.c_str());
+    throw IoError(path + ": PNG encoding failed");
+  }
+  png_init_io(png, fp);
+  png_set_IHDR(png, info, cv.w, cv.h, 8, PNG_COLOR_TYPE_RGB, PNG_INTERLACE_NONE,
+               PNG_COMPRESSION_TYPE_DEFAULT, PNG_FILTER_TYPE_DEFAULT);
+  png_write_info(png, info);
+  for (int y = 0; y < cv.h; ++y) png_write_row(png, &cv.px[y * cv.w * 3]);
+  png_write_end(png, nullptr);
+  png_destroy_write_struct(&png, &info);
+  std::fclose(fp);
+  commitTemporary(tmp, path);
+}
+
 }  // namespace
 
 void writeLinePlot(const std::string& path, const std::vector<PlotSeries>& series,
@@ -160,26 +183,76 @@ void writeLinePlot(const std::string& path, const std::vector<PlotSeries>& serie
     cv.text(R - 198, ly, s.name, black);
   }
 
-  const std::string tmp = temporaryNameFor(path);
-  FILE* fp = std::fopen(tmp.c_str(), "wb");
-  if (!fp) throw IoError(path + ": cannot open for writing");
-  png_structp png = png_create_write_struct(PNG_LIBPNG_VER_STRING, nullptr, nullptr, nullptr);
-  png_infop info = png_create_info_struct(png);
-  if (setjmp(png_jmpbuf(png))) {
-    png_destroy_write_struct(&png, &info);
-    std::fclose(fp);
-    std::remove(tmp.c_str());
-    throw IoError(path + ": PNG encoding failed");
+  savePng(cv, path);
+}
+
+void writeBoxPlot(const std::string& path, const std::vector<BoxGroup>& groups,
+                  const PlotOptions& o) {
+  Canvas cv(o.width, o.height);
+  const int L = 90, R = o.width - 20, T = 40, B = o.height - 70;
+  double y0 = 1e300, y1 = -1e300;
+  std::vector<std::vector<double>> sorted;
+  for (const auto& g : groups) {
+    std::vector<double> v;
+    for (double x : g.values)
+      if (std::isfinite(x)) v.push_back(x);
+    std::sort(v.begin(), v.end());
+    for (double x : v) y0 = std::min(y0, x), y1 = std::max(y1, x);
+    sorted.push_back(v);
   }
-  png_init_io(png, fp);
-  png_set_IHDR(png, info, cv.w, cv.h, 8, PNG_COLOR_TYPE_RGB, PNG_INTERLACE_NONE,
-               PNG_COMPRESSION_TYPE_DEFAULT, PNG_FILTER_TYPE_DEFAULT);
-  png_write_info(png, info);
-  for (int y = 0; y < cv.h; ++y) png_write_row(png, &cv.px[y * cv.w * 3]);
-  png_write_end(png, nullptr);
-  png_destroy_write_struct(&png, &info);
-  std::fclose(fp);
-  commitTemporary(tmp, path);
+  if (y0 > y1) y0 = 0, y1 = 1;
+  if (y1 - y0 < 1e-12) y1 = y0 + 1;
+  const double pad = 0.05 * (y1 - y0);
+  y0 -= pad;
+  y1 += pad;
+  auto Y = [&](double y) { return B - (y - y0) / (y1 - y0) * (B - T); };
+  const uint8_t black[3] = {0, 0, 0}, grey[3] = {215, 215, 215}, blue[3] = {31, 119, 180},
+                red[3] = {214, 39, 40};
+  for (int k = 0; k <= 4; ++k) {
+    const double yv = y0 + (y1 - y0) * k / 4.0, py = B - (B - T) * k / 4.0;
+    cv.line(L, py, R, py, grey);
+    cv.text(4, static_cast<int>(py) - 7, num(yv), black);
+  }
+  cv.line(L, B, R, B, black);
+  cv.line(L, T, L, B, black);
+  cv.text(L, 10, o.title, black);
+  const double slot = static_cast<double>(R - L) / std::max<size_t>(1, groups.size());
+  auto q = [](const std::vector<double>& v, double f) {
+    if (v.empty()) return 0.0;
+    const double i = f * (v.size() - 1);
+    const size_t a = static_cast<size_t>(i), b = std::min(a + 1, v.size() - 1);
+    return v[a] + (i - a) * (v[b] - v[a]);
+  };
+  for (size_t gi = 0; gi < groups.size(); ++gi) {
+    const auto& v = sorted[gi];
+    const double cx = L + slot * (gi + 0.5), hw = std::min(40.0, slot * 0.3);
+    cv.text(static_cast<int>(cx - 3.0 * groups[gi].name.size()), B + 10, groups[gi].name, black, 1);
+    if (v.empty()) continue;
+    const double q1 = q(v, 0.25), md = q(v, 0.5), q3 = q(v, 0.75), iqr = q3 - q1;
+    double lo = v.front(), hi = v.back();
+    for (double x : v)
+      if (x >= q1 - 1.5 * iqr) {
+        lo = x;
+        break;
+      }
+    for (auto it = v.rbegin(); it != v.rend(); ++it)
+      if (*it <= q3 + 1.5 * iqr) {
+        hi = *it;
+        break;
+      }
+    cv.line(cx - hw, Y(q1), cx + hw, Y(q1), blue, 2);
+    cv.line(cx - hw, Y(q3), cx + hw, Y(q3), blue, 2);
+    cv.line(cx - hw, Y(q1), cx - hw, Y(q3), blue, 2);
+    cv.line(cx + hw, Y(q1), cx + hw, Y(q3), blue, 2);
+    cv.line(cx - hw, Y(md), cx + hw, Y(md), red, 2);
+    cv.line(cx, Y(q3), cx, Y(hi), black);
+    cv.line(cx, Y(q1), cx, Y(lo), black);
+    cv.line(cx - hw / 2, Y(hi), cx + hw / 2, Y(hi), black);
+    cv.line(cx - hw / 2, Y(lo), cx + hw / 2, Y(lo), black);
+    cv.text(static_cast<int>(cx - 18), static_cast<int>(Y(md)) - 18, num(md), red);
+  }
+  cv.text((L + R) / 2 - 30, B + 40, o.xlabel, black);
+  savePng(cv, path);
 }
 
 }  // namespace gm

@@ -1,5 +1,5 @@
 #pragma once
-// Minimal PNG line plots (libpng, a built-in 5x7 font): loss curves and similar.
+// Minimal PNG line and box plots (libpng, a built-in 5x7 font): loss curves and similar.
 #include <string>
 #include <vector>
 
@@ -19,5 +19,15 @@ struct PlotOptions {
 // Writes the plot atomically; IoError if the file cannot be written.
 void writeLinePlot(const std::string& path, const std::vector<PlotSeries>& series,
                    const PlotOptions& opts);
+
+struct BoxGroup {
+  std::string name;
+  std::vector<double> values;
+};
+
+// Box plot: boxes at the quartiles, the median drawn and printed, whiskers at the
+// furthest values within 1.5 IQR (as matplotlib). Atomic write.
+void writeBoxPlot(const std::string& path, const std::vector<BoxGroup>& groups,
+                  const PlotOptions& opts);
 
 }  // namespace gm

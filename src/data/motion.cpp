@@ -108,10 +108,15 @@ void writeAmassSmplx(const std::string& path, const MotionSequence& s) {
                   static_cast<int64_t>(s.root_orient.size()) == T * 3 &&
                   static_cast<int64_t>(s.pose_body.size()) == T * 63,
               "writeAmassSmplx: arrays do not match ", T, " frames");
+  GAMMA_CHECK(s.pose_hand.empty() || static_cast<int64_t>(s.pose_hand.size()) == T * 90,
+              "writeAmassSmplx: pose_hand does not match ", T, " frames");
   std::vector<double> poses(T * 165, 0.0), trans(s.transl.begin(), s.transl.end());
   for (int64_t t = 0; t < T; ++t) {
     for (int k = 0; k < 3; ++k) poses[t * 165 + k] = s.root_orient[t * 3 + k];
     for (int k = 0; k < 63; ++k) poses[t * 165 + 3 + k] = s.pose_body[t * 63 + k];
+    // SMPL-X order: root, body, jaw, eyes (zero), then the hands from 75.
+    if (!s.pose_hand.empty())
+      for (int k = 0; k < 90; ++k) poses[t * 165 + 75 + k] = s.pose_hand[t * 90 + k];
   }
   std::vector<double> betas(16, 0.0);
   for (size_t i = 0; i < s.betas.size() && i < 16; ++i) betas[i] = s.betas[i];
@@ -128,6 +133,9 @@ void writeAmassSmplx(const std::string& path, const MotionSequence& s) {
       std::vector<double>(s.root_orient.begin(), s.root_orient.end()), {T, 3});
   a["pose_body"] =
       NpyArray::fromDoubles(std::vector<double>(s.pose_body.begin(), s.pose_body.end()), {T, 63});
+  if (!s.pose_hand.empty())
+    a["pose_hand"] =
+        NpyArray::fromDoubles(std::vector<double>(s.pose_hand.begin(), s.pose_hand.end()), {T, 90});
   writeNpz(path, a, true);
 }
 

@@ -19,6 +19,8 @@ struct MotionSequence {
   std::vector<float> transl;       // [frames*3]
   std::vector<float> root_orient;  // [frames*3] axis-angle, model -> world
   std::vector<float> pose_body;    // [frames*63] 21 body joints, axis-angle
+  std::vector<float> pose_hand;    // [frames*90] left then right hand, full axis-angle
+                                   // (optional: empty = zero hands)
 };
 
 // What `readAmass` found: the sequence, or why the file is not one.

@@ -43,25 +43,53 @@ void saveCheckpoint(const std::string& path, const std::string& kind, torch::nn:
   commitTemporary(tmp, path);
 }
 
+namespace {
+
+// Reads the metadata of an open archive; IoError naming the file when it is not ours.
+CheckpointInfo readInfo(torch::serialize::InputArchive& ar, const std::string& path,
+                        const std::string& expect_kind) {
+  CheckpointInfo info;
+  c10::IValue v;
+  if (!ar.try_read("format", v)) throw IoError(path + ": not a gamma checkpoint");
+  ar.read("kind", v);
+  info.kind = v.toStringRef();
+  if (!expect_kind.empty() && info.kind != expect_kind)
+    throw IoError(path + ": checkpoint holds a " + info.kind + ", expected a " + expect_kind);
+  ar.read("epoch", v);
+  info.epoch = static_cast<int>(v.toInt());
+  ar.read("seed", v);
+  info.seed = static_cast<uint64_t>(v.toInt());
+  ar.read("config", v);
+  info.config_yaml = v.toStringRef();
+  return info;
+}
+
+template <typename F>
+CheckpointInfo withArchive(const std::string& path, const std::string& expect_kind, F&& body) {
+  if (!fs::exists(path)) throw IoError(path + ": checkpoint not found");
+  try {
+    torch::serialize::InputArchive ar;
+    ar.load_from(path);
+    CheckpointInfo info = readInfo(ar, path, expect_kind);
+    body(ar);
+    return info;
+  } catch (const IoError&) {
+    throw;
+  } catch (const std::exception& e) {
+    std::string what = e.what();
+    throw IoError(path + ": cannot load checkpoint (" + what.substr(0, what.find('\n')) + ")");
+  }
+}
+
+}  // namespace
+
+CheckpointInfo readCheckpointInfo(const std::string& path, const std::string& expect_kind) {
+  return withArchive(path, expect_kind, [](torch::serialize::InputArchive&) {});
+}
+
 CheckpointInfo loadCheckpoint(const std::string& path, torch::nn::Module& module,
                               torch::optim::Optimizer* optimizer, const std::string& expect_kind) {
-  if (!fs::exists(path)) throw IoError(path + ": checkpoint not found");
-  torch::serialize::InputArchive ar;
-  CheckpointInfo info;
-  try {
-    ar.load_from(path);
-    c10::IValue v;
-    if (!ar.try_read("format", v)) throw IoError(path + ": not a gamma checkpoint");
-    ar.read("kind", v);
-    info.kind = v.toStringRef();
-    if (!expect_kind.empty() && info.kind != expect_kind)
-      throw IoError(path + ": checkpoint holds a " + info.kind + ", expected a " + expect_kind);
-    ar.read("epoch", v);
-    info.epoch = static_cast<int>(v.toInt());
-    ar.read("seed", v);
-    info.seed = static_cast<uint64_t>(v.toInt());
-    ar.read("config", v);
-    info.config_yaml = v.toStringRef();
+  return withArchive(path, expect_kind, [&](torch::serialize::InputArchive& ar) {
     torch::serialize::InputArchive m;
     ar.read("model", m);
     module.load(m);
@@ -70,13 +98,7 @@ CheckpointInfo loadCheckpoint(const std::string& path, torch::nn::Module& module
       ar.read("optimizer", o);
       optimizer->load(o);
     }
-  } catch (const IoError&) {
-    throw;
-  } catch (const std::exception& e) {
-    std::string what = e.what();
-    throw IoError(path + ": cannot load checkpoint (" + what.substr(0, what.find('\n')) + ")");
-  }
-  return info;
+  });
 }
 
 namespace {

@@ -74,6 +74,8 @@ struct CheckpointInfo {
 void saveCheckpoint(const std::string& path, const std::string& kind, torch::nn::Module& module,
                     torch::optim::Optimizer* optimizer, int epoch, uint64_t seed,
                     const std::string& config_yaml);
+// The metadata only (kind, epoch, seed, stored config); IoError as below.
+CheckpointInfo readCheckpointInfo(const std::string& path, const std::string& expect_kind = "");
 // Loads weights (and optimizer state when given); IoError naming the file otherwise.
 CheckpointInfo loadCheckpoint(const std::string& path, torch::nn::Module& module,
                               torch::optim::Optimizer* optimizer = nullptr,

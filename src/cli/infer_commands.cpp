@@ -1,0 +1,69 @@
+#include <cstdio>
+#include <cxxopts.hpp>
+#include <iostream>
+
+#include "cli/commands.h"
+#include "core/config.h"
+#include "core/error.h"
+#include "infer/evaluate_realism.h"
+#include "infer/generate.h"
+
+namespace gm::cli {
+namespace {
+
+// --config FILE [--threads N] [--quiet]; returns "" after printing help.
+std::string parseConfigOnly(int argc, char** argv, const char* name, const char* help,
+                            bool* quiet) {
+  cxxopts::Options o(name, help);
+  o.add_options()("config", "YAML config", cxxopts::value<std::string>())(
+      "quiet", "no progress lines")("threads", "intra-op threads",
+                                    cxxopts::value<int>()->default_value("1"))("h,help",
+                                                                               "show help");
+  auto r = o.parse(argc, argv);
+  if (r.count("help")) {
+    std::cout << o.help() << "\n";
+    return "";
+  }
+  if (!r.count("config")) throw CheckError("--config FILE is required");
+  applyThreads(r["threads"].as<int>());
+  *quiet = r.count("quiet") > 0;
+  return r["config"].as<std::string>();
+}
+
+}  // namespace
+
+int generateCmd(int argc, char** argv) {
+  bool quiet = false;
+  const std::string cfg = parseConfigOnly(
+      argc, argv, "gamma generate",
+      "Random long-term motion: npz (AMASS SMPL-X), primitive HDF5 and GLB per sequence.", &quiet);
+  if (cfg.empty()) return 0;
+  const GenerateConfig c = loadGenerateConfig(cfg);
+  GenerateResult g = runGenerate(c, quiet);
+  std::printf("generated %zu sequences, %.1f body-seconds in %.2f s (%.1f body-s/s)\n",
+              g.run.sequences.size(), g.run.body_seconds, g.run.seconds,
+              g.run.seconds > 0 ? g.run.body_seconds / g.run.seconds : 0.0);
+  std::printf("outputs in %s (summary.json, seq_NNNN.{npz,glb}, seq_NNNN_primitives.h5)\n",
+              c.output_dir.c_str());
+  return 0;
+}
+
+int evaluateRealismCmd(int argc, char** argv) {
+  bool quiet = false;
+  const std::string cfg = parseConfigOnly(
+      argc, argv, "gamma evaluate realism",
+      "Contact score (Eq. 11), skating, jitter and pose-prior plausibility per variant.", &quiet);
+  if (cfg.empty()) return 0;
+  const EvaluateRealismConfig c = loadEvaluateRealismConfig(cfg);
+  RealismResult r = runEvaluateRealism(c, quiet);
+  std::printf("%-22s %9s %8s %8s %8s %9s %10s %8s\n", "variant", "prims", "q1", "median", "q3",
+              "skating", "jerk", "prior");
+  for (const auto& row : r.rows)
+    std::printf("%-22s %9lld %8.3f %8.3f %8.3f %9.3f %10.1f %8.3f\n", row.name.c_str(),
+                static_cast<long long>(row.contact.count), row.contact.q1, row.contact.median,
+                row.contact.q3, row.skating, row.jerk, row.prior_norm);
+  std::printf("written: %s, %s, %s\n", r.csv.c_str(), r.json.c_str(), r.png.c_str());
+  return 0;
+}
+
+}  // namespace gm::cli

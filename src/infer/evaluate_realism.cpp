@@ -1,0 +1,177 @@
+#include "infer/evaluate_realism.h"
+
+#include <torch/torch.h>
+
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <sstream>
+
+#include "core/error.h"
+#include "core/fs.h"
+#include "core/plot.h"
+#include "core/progress.h"
+#include "data/dataset.h"
+#include "infer/generate.h"
+#include "infer/models.h"
+
+namespace gm {
+
+namespace {
+
+std::vector<double> toDoubles(const at::Tensor& t) {
+  auto c = t.to(at::kDouble).contiguous();
+  return std::vector<double>(c.data_ptr<double>(), c.data_ptr<double>() + c.numel());
+}
+
+struct Scored {
+  std::vector<double> contact;
+  double skating_sum = 0, jerk_sum = 0, prior_sum = 0;
+  int64_t n = 0, prior_n = 0;
+};
+
+// Scores one motion: markers [T,K,3] of the body mesh (world), body pose [T,63].
+void score(Scored& s, const at::Tensor& markers, const at::Tensor& pose,
+           const std::vector<int64_t>& contact_idx, const std::vector<int64_t>& feet,
+           InferenceModels& models) {
+  ContactOptions co;
+  auto sel = markers.index_select(1, at::tensor(contact_idx, at::kLong));
+  auto c = contactScore(primitiveWindows(sel), 0.0, co);
+  auto v = toDoubles(c);
+  s.contact.insert(s.contact.end(), v.begin(), v.end());
+  s.skating_sum += footSkatingRatio(markers.index_select(1, at::tensor(feet, at::kLong)), 0.0, co);
+  s.jerk_sum += meanJerk(markers, co.fps);
+  if (models.hasPosePrior()) {
+    s.prior_sum += models.posePrior()->encodeMean(pose).norm(2, 1).mean().item<double>();
+    ++s.prior_n;
+  }
+  ++s.n;
+}
+
+RealismRow rowOf(const std::string& name, const Scored& s) {
+  RealismRow r;
+  r.name = name;
+  r.contact = quartiles(s.contact);
+  r.skating = s.n ? s.skating_sum / s.n : 0;
+  r.jerk = s.n ? s.jerk_sum / s.n : 0;
+  r.prior_norm = s.prior_n ? s.prior_sum / s.prior_n : -1;
+  return r;
+}
+
+// Markers of the body mesh for stitched params [T,93] (what a viewer shows).
+at::Tensor meshMarkers(InferenceModels& models, Gender g, const at::Tensor& betas,
+                       const at::Tensor& params) {
+  const BodyModel& bm = models.body(g);
+  ShapeCache cache = bm.prepare({betas.reshape({1, -1}), {}}, models.markers().vertex_ids);
+  return bm.forwardSelected(cache, BodyPose::fromParams93(params)).vertices;
+}
+
+}  // namespace
+
+RealismResult runEvaluateRealism(const EvaluateRealismConfig& c, bool quiet) {
+  torch::NoGradGuard ng;
+  InferenceModels models =
+      InferenceModels::load(c.models, c.body, c.markers, c.start.source == "pose_prior");
+  ensureDirectory(c.output_dir);
+  writeFileAtomic(c.output_dir + "/config.yaml", toYaml(c));
+  const auto feet = models.markers().footIndices();
+  std::vector<int64_t> contact_idx = feet;
+  if (c.contact_markers == "all") {
+    contact_idx.clear();
+    for (int64_t k = 0; k < models.numMarkers(); ++k) contact_idx.push_back(k);
+  }
+  RealismResult res;
+  std::vector<BoxGroup> boxes;
+  std::ostringstream csv;
+  csv << "variant,sequence,primitive,contact\n";
+
+  if (!c.real_data.empty()) {
+    PrimitiveDataset data(c.real_data);
+    const int64_t n = std::min<int64_t>(c.real_primitives, data.size());
+    Scored s;
+    // Evenly spaced primitives across the whole split.
+    for (int64_t i = 0; i < n; ++i) {
+      const int64_t idx = n == data.size() ? i : i * data.size() / n;
+      PrimitiveBatch b = data.get({idx});
+      const int code = static_cast<int>(b.gender[0].item<int64_t>());
+      const Gender g = code == 0 ? Gender::Male : code == 1 ? Gender::Female : Gender::Neutral;
+      if (!models.hasGender(g)) continue;
+      // World params from the canonical ones; then the same mesh-marker path as generated.
+      RigidTransform to_world{b.transf_rotmat, b.transf_transl.unsqueeze(1)};
+      const BodyModel& bm = models.body(g);
+      auto off = bm.pelvisOffset({b.betas, {}});
+      auto p = reexpressParams(b.params, to_world.inverse(), off)[0];
+      auto m = meshMarkers(models, g, b.betas[0], p);
+      const size_t before = s.contact.size();
+      score(s, m, p.narrow(1, 6, 63), contact_idx, feet, models);
+      for (size_t k = before; k < s.contact.size(); ++k)
+        csv << "real," << i << ",0," << s.contact[k] << "\n";
+    }
+    res.rows.push_back(rowOf("real", s));
+    boxes.push_back({"REAL", s.contact});
+  }
+
+  for (const auto& v : c.variants) {
+    if (!v.predictor_1f.empty())
+      models.setPredictor(1, v.predictor_1f);
+    else if (!c.models.predictor_1f.empty())
+      models.setPredictor(1, c.models.predictor_1f);
+    if (!v.predictor_2f.empty())
+      models.setPredictor(2, v.predictor_2f);
+    else if (!c.models.predictor_2f.empty())
+      models.setPredictor(2, c.models.predictor_2f);
+    Progress prog("realism " + v.name,
+                  primitivesFor(c.duration, v.synthesis.use_2frame) * c.num_sequences, "body-s");
+    SynthesisRun run =
+        synthesizeRandom(models, v.synthesis, SearchConfig{}, c.start, c.num_sequences, c.duration,
+                         c.batch, c.seed, false, quiet ? nullptr : &prog);
+    if (!quiet) prog.finish();
+    Scored s;
+    for (size_t i = 0; i < run.sequences.size(); ++i) {
+      const auto& q = run.sequences[i];
+      auto m = meshMarkers(models, q.gender, q.betas, q.params);
+      const size_t before = s.contact.size();
+      score(s, m, q.params.narrow(1, 6, 63), contact_idx, feet, models);
+      for (size_t k = before; k < s.contact.size(); ++k)
+        csv << v.name << "," << i << "," << (k - before) << "," << s.contact[k] << "\n";
+    }
+    RealismRow row = rowOf(v.name, s);
+    row.body_seconds_per_second = run.seconds > 0 ? run.body_seconds / run.seconds : 0;
+    res.rows.push_back(row);
+    boxes.push_back({v.name, s.contact});
+  }
+
+  nlohmann::json j = nlohmann::json::array();
+  std::ostringstream sum;
+  sum << "variant,primitives,contact_q1,contact_median,contact_q3,contact_mean,skating_ratio,"
+         "mean_jerk,prior_norm,body_seconds_per_second\n";
+  for (const auto& r : res.rows) {
+    j.push_back({{"variant", r.name},
+                 {"primitives", r.contact.count},
+                 {"contact",
+                  {{"q1", r.contact.q1},
+                   {"median", r.contact.median},
+                   {"q3", r.contact.q3},
+                   {"mean", r.contact.mean}}},
+                 {"skating_ratio", r.skating},
+                 {"mean_jerk", r.jerk},
+                 {"prior_norm", r.prior_norm},
+                 {"body_seconds_per_second", r.body_seconds_per_second}});
+    sum << r.name << "," << r.contact.count << "," << r.contact.q1 << "," << r.contact.median << ","
+        << r.contact.q3 << "," << r.contact.mean << "," << r.skating << "," << r.jerk << ","
+        << r.prior_norm << "," << r.body_seconds_per_second << "\n";
+  }
+  res.csv = c.output_dir + "/summary.csv";
+  res.json = c.output_dir + "/summary.json";
+  res.png = c.output_dir + "/contact_boxplot.png";
+  writeFileAtomic(res.csv, sum.str());
+  writeFileAtomic(res.json, j.dump(2) + "\n");
+  writeFileAtomic(c.output_dir + "/contact_scores.csv", csv.str());
+  PlotOptions po;
+  po.title = "CONTACT SCORE PER PRIMITIVE (EQ. 11)";
+  po.xlabel = "";
+  po.width = std::max(600, 140 * static_cast<int>(boxes.size()) + 120);
+  writeBoxPlot(res.png, boxes, po);
+  return res;
+}
+
+}  // namespace gm

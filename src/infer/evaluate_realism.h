@@ -1,0 +1,29 @@
+#pragma once
+// `gamma evaluate realism`: per-primitive contact scores (Eq. 11) of generated motion
+// for each configured variant and of held-out real data, through the same code; plus
+// foot skating, jitter and pose-prior plausibility. CSV, JSON and a box plot (Fig. 3).
+#include <string>
+#include <vector>
+
+#include "core/config.h"
+#include "infer/realism.h"
+
+namespace gm {
+
+struct RealismRow {
+  std::string name;
+  Quartiles contact;
+  double skating = 0;     // share of contact frames that skate
+  double jerk = 0;        // m/s^3
+  double prior_norm = 0;  // mean |pose-prior encoder mean| (lower = more typical); -1 n/a
+  double body_seconds_per_second = 0;  // generation rate (0 for real data)
+};
+
+struct RealismResult {
+  std::vector<RealismRow> rows;
+  std::string csv, json, png;  // written files
+};
+
+RealismResult runEvaluateRealism(const EvaluateRealismConfig& c, bool quiet = false);
+
+}  // namespace gm

@@ -1,0 +1,36 @@
+#pragma once
+// Where the CVAE latents come from. Random generation draws z ~ N(0, I); the policy
+// (src/rl) implements the same interface and sees what it needs to act: each
+// candidate's seed markers and goal in its own canonical frame.
+#include <ATen/core/Generator.h>
+#include <ATen/core/Tensor.h>
+
+#include <cstdint>
+
+namespace gm {
+
+struct LatentRequest {
+  int t_his = 1;      // seed frames of the predictor that will decode z (1 or 2)
+  int64_t depth = 0;  // primitive index in the sequence (0 = first)
+  at::Tensor seed;    // [N,t_his,K*3] candidate seeds, canonical frame
+  at::Tensor goal;    // [N,3] goal in the candidate's canonical frame, or undefined
+  int64_t z_dim = 0;
+};
+
+class LatentSource {
+ public:
+  virtual ~LatentSource() = default;
+  virtual at::Tensor sample(const LatentRequest& request) = 0;  // [N,z_dim]
+};
+
+// z ~ N(0, I) from its own generator: the same seed gives the same latents.
+class GaussianLatent : public LatentSource {
+ public:
+  explicit GaussianLatent(uint64_t seed);
+  at::Tensor sample(const LatentRequest& request) override;
+
+ private:
+  at::Generator gen_;
+};
+
+}  // namespace gm

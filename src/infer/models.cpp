@@ -1,0 +1,120 @@
+#include "infer/models.h"
+
+#include "body/body_loading.h"
+#include "core/error.h"
+#include "train/trainers.h"
+
+namespace gm {
+
+namespace {
+
+// GAMMA's primitives are 10 frames at 40 fps; the predictor's t_pred follows from it.
+constexpr int64_t kPrimitiveFrames = 10;
+
+std::string storedConfig(const std::string& path, const std::string& kind) {
+  return readCheckpointInfo(path, kind).config_yaml;
+}
+
+template <typename M>
+void eval(M& m) {
+  m->eval();
+  for (auto& p : m->parameters()) p.set_requires_grad(false);
+}
+
+}  // namespace
+
+MarkerPredictor loadPredictorCheckpoint(const std::string& path, int64_t num_markers) {
+  const auto c = loadTrainPredictorConfigText(storedConfig(path, "predictor"), path);
+  MarkerPredictor m = buildPredictor(c, num_markers, kPrimitiveFrames);
+  loadCheckpoint(path, *m, nullptr, "predictor");
+  eval(m);
+  return m;
+}
+
+BodyRegressor loadRegressorCheckpoint(const std::string& path, int64_t num_markers,
+                                      std::string* gender) {
+  const auto c = loadTrainRegressorConfigText(storedConfig(path, "regressor"), path);
+  BodyRegressor m = buildRegressor(c, num_markers);
+  loadCheckpoint(path, *m, nullptr, "regressor");
+  eval(m);
+  if (gender) *gender = c.gender;
+  return m;
+}
+
+PosePrior loadPosePriorCheckpoint(const std::string& path) {
+  const auto c = loadTrainPosePriorConfigText(storedConfig(path, "poseprior"), path);
+  PosePrior m = buildPosePrior(c);
+  loadCheckpoint(path, *m, nullptr, "poseprior");
+  eval(m);
+  return m;
+}
+
+InferenceModels InferenceModels::load(const ModelsConfig& mc, const BodyModelConfig& body,
+                                      const std::string& markers_path, bool need_pose_prior) {
+  InferenceModels r;
+  r.markers_ = loadMarkerSet(markers_path);
+  if (!mc.predictor_1f.empty()) r.p1_ = loadPredictorCheckpoint(mc.predictor_1f, r.numMarkers());
+  if (!mc.predictor_2f.empty()) r.p2_ = loadPredictorCheckpoint(mc.predictor_2f, r.numMarkers());
+  const std::pair<Gender, std::string> regs[] = {{Gender::Male, mc.regressor_male},
+                                                 {Gender::Female, mc.regressor_female},
+                                                 {Gender::Neutral, mc.regressor_neutral}};
+  for (const auto& [g, path] : regs) {
+    if (path.empty()) continue;
+    std::string trained_for;
+    r.regressors_.emplace(g, loadRegressorCheckpoint(path, r.numMarkers(), &trained_for));
+    if (trained_for != genderName(g))
+      throw ConfigError(path + ": key 'models.regressor_" + std::string(genderName(g)) +
+                        "' holds a regressor trained for " + trained_for + " bodies");
+    r.bodies_.emplace(g, loadBodyModel(body, g));
+  }
+  if (r.regressors_.empty())
+    throw ConfigError(
+        "key 'models.regressor_male' / 'models.regressor_female': at least one "
+        "body regressor is needed");
+  if (!mc.pose_prior.empty()) r.pose_prior_ = loadPosePriorCheckpoint(mc.pose_prior);
+  if (need_pose_prior && r.pose_prior_.is_empty())
+    throw ConfigError("key 'models.pose_prior': a pose-prior checkpoint is needed here");
+  return r;
+}
+
+bool InferenceModels::hasPredictor(int t_his) const {
+  return t_his == 1 ? !p1_.is_empty() : !p2_.is_empty();
+}
+
+MarkerPredictor& InferenceModels::predictor(int t_his) {
+  if (!hasPredictor(t_his))
+    throw ConfigError("key 'models.predictor_" + std::to_string(t_his) + "f': this run needs the " +
+                      std::to_string(t_his) + "-frame predictor");
+  return t_his == 1 ? p1_ : p2_;
+}
+
+void InferenceModels::setPredictor(int t_his, const std::string& checkpoint) {
+  (t_his == 1 ? p1_ : p2_) = loadPredictorCheckpoint(checkpoint, numMarkers());
+}
+
+BodyRegressor& InferenceModels::regressor(Gender g) {
+  auto it = regressors_.find(g);
+  if (it == regressors_.end())
+    throw ConfigError(std::string("key 'models.regressor_") + genderName(g) +
+                      "': no body regressor for " + genderName(g) + " bodies");
+  return it->second;
+}
+
+const BodyModel& InferenceModels::body(Gender g) const {
+  auto it = bodies_.find(g);
+  GAMMA_CHECK(it != bodies_.end(), std::string("no body model loaded for ") + genderName(g));
+  return it->second;
+}
+
+PosePrior& InferenceModels::posePrior() {
+  if (pose_prior_.is_empty()) throw ConfigError("key 'models.pose_prior': not given");
+  return pose_prior_;
+}
+
+int64_t InferenceModels::zDim() const {
+  if (!p1_.is_empty()) return p1_->options.z_dim();
+  GAMMA_CHECK(!p2_.is_empty(), "no predictor loaded");
+  return p2_->options.z_dim();
+}
+
+}  // namespace gm

@@ -1,0 +1,67 @@
+#include "infer/realism.h"
+
+#include <torch/torch.h>
+
+#include <algorithm>
+
+#include "core/error.h"
+
+namespace gm {
+
+at::Tensor contactScore(const at::Tensor& w, double floor, const ContactOptions& o) {
+  GAMMA_CHECK(w.dim() == 4 && w.size(1) >= 3 && w.size(3) == 3,
+              "contactScore: expected windows [P,F>=3,K,3], got ", w.sizes());
+  const int64_t P = w.size(0), F = w.size(1);
+  auto h = (w.select(-1, 2) - floor).abs().reshape({P, -1}).amin(1);
+  auto v = (w.narrow(1, 2, F - 2) - w.narrow(1, 0, F - 2)).norm(2, -1) * (o.fps / 2);
+  auto vmin = v.reshape({P, -1}).amin(1);
+  return at::exp(-(h - o.height).clamp_min(0)) * at::exp(-(vmin - o.speed).clamp_min(0));
+}
+
+at::Tensor primitiveWindows(const at::Tensor& m, int64_t frames) {
+  const int64_t P = m.size(0) / frames;
+  return m.narrow(0, 0, P * frames).reshape({P, frames, m.size(1), 3});
+}
+
+double footSkatingRatio(const at::Tensor& feet, double floor, const ContactOptions& o) {
+  const int64_t T = feet.size(0);
+  if (T < 3) return 0;
+  auto mid = feet.narrow(0, 1, T - 2);
+  auto d = (feet.narrow(0, 2, T - 2) - feet.narrow(0, 0, T - 2)).narrow(-1, 0, 2);
+  auto speed = d.norm(2, -1) * (o.fps / 2);                     // [T-2,6]
+  auto contact = (mid.select(-1, 2) - floor).abs() < o.height;  // [T-2,6]
+  auto any = contact.any(1);
+  auto slow_contact = (contact & (speed <= o.speed)).any(1);
+  const double n = any.sum().item<double>();
+  if (n == 0) return 0;
+  return (any & ~slow_contact).sum().item<double>() / n;
+}
+
+double meanJerk(const at::Tensor& m, double fps) {
+  const int64_t T = m.size(0);
+  if (T < 4) return 0;
+  auto j = m.narrow(0, 3, T - 3) - 3 * m.narrow(0, 2, T - 3) + 3 * m.narrow(0, 1, T - 3) -
+           m.narrow(0, 0, T - 3);
+  return (j.norm(2, -1) * (fps * fps * fps)).mean().item<double>();
+}
+
+Quartiles quartiles(std::vector<double> v) {
+  Quartiles q;
+  q.count = static_cast<int64_t>(v.size());
+  if (v.empty()) return q;
+  std::sort(v.begin(), v.end());
+  auto at = [&](double f) {
+    const double i = f * (v.size() - 1);
+    const size_t a = static_cast<size_t>(i), b = std::min(a + 1, v.size() - 1);
+    return v[a] + (i - a) * (v[b] - v[a]);
+  };
+  q.q1 = at(0.25);
+  q.median = at(0.5);
+  q.q3 = at(0.75);
+  double s = 0;
+  for (double x : v) s += x;
+  q.mean = s / v.size();
+  return q;
+}
+
+}  // namespace gm

@@ -1,0 +1,40 @@
+#pragma once
+// Motion-realism metrics (paper 4.1): the contact score of Eq. 11 per primitive, and
+// foot skating, jitter and pose-prior plausibility. The same functions score generated
+// and real motion, both through body-model markers in world coordinates (Z up).
+#include <ATen/core/Tensor.h>
+
+#include <vector>
+
+namespace gm {
+
+struct ContactOptions {
+  double height = 0.05;  // [m] Eq. 11 height threshold
+  double speed = 0.075;  // [m/s] Eq. 11 speed threshold
+  double fps = 40;       // [Hz]
+};
+
+// Eq. 11 on windows [P,F,K,3] (F >= 3): s = exp(-(min|z - floor| - h)+) *
+// exp(-(min|v| - v0)+), minima over the markers and frames of each window, speeds by
+// central differences. Returns [P].
+at::Tensor contactScore(const at::Tensor& windows, double floor, const ContactOptions& o);
+
+// A stitched motion [T,K,3] cut into consecutive 10-frame windows [P,10,K,3].
+at::Tensor primitiveWindows(const at::Tensor& markers, int64_t frames = 10);
+
+// Share of contact frames that skate: frames where some foot marker is within `height`
+// of the floor and every such marker moves faster than `speed` horizontally, over the
+// frames with a foot marker within `height`. feet [T,6,3].
+double footSkatingRatio(const at::Tensor& feet, double floor, const ContactOptions& o);
+
+// Mean jerk magnitude of markers [T,K,3] (third differences), m/s^3.
+double meanJerk(const at::Tensor& markers, double fps);
+
+// Median, quartiles and mean of a score list.
+struct Quartiles {
+  double q1 = 0, median = 0, q3 = 0, mean = 0;
+  int64_t count = 0;
+};
+Quartiles quartiles(std::vector<double> v);
+
+}  // namespace gm

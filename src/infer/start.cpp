@@ -1,0 +1,92 @@
+#include "infer/start.h"
+
+#include <torch/torch.h>
+
+#include <cmath>
+#include <random>
+
+#include "core/error.h"
+#include "data/dataset.h"
+#include "infer/models.h"
+
+namespace gm {
+
+namespace {
+
+Gender pickGender(InferenceModels& models, const std::string& want, std::mt19937_64& rng) {
+  if (want != "random") {
+    Gender g = parseGender(want);
+    models.regressor(g);  // clear error if missing
+    return g;
+  }
+  std::vector<Gender> have;
+  for (Gender g : {Gender::Male, Gender::Female})
+    if (models.hasGender(g)) have.push_back(g);
+  if (have.empty()) have.push_back(Gender::Neutral);
+  return have[rng() % have.size()];
+}
+
+}  // namespace
+
+StartBodies makeStartBodies(InferenceModels& models, const StartConfig& c, uint64_t seed,
+                            int64_t first, int64_t n) {
+  torch::NoGradGuard ng;
+  StartBodies s;
+  std::vector<float> betas, params, xy, facing;
+  const int nb = models
+                     .body(models.hasGender(Gender::Male)     ? Gender::Male
+                           : models.hasGender(Gender::Female) ? Gender::Female
+                                                              : Gender::Neutral)
+                     .options()
+                     .num_betas;
+  std::unique_ptr<PrimitiveDataset> data;
+  if (c.source == "dataset") data = std::make_unique<PrimitiveDataset>(c.dataset);
+  const int64_t cols = std::max<int64_t>(1, static_cast<int64_t>(std::ceil(std::sqrt(first + n))));
+  for (int64_t i = first; i < first + n; ++i) {
+    std::mt19937_64 rng(seed * 1000003ull + static_cast<uint64_t>(i));
+    std::normal_distribution<float> normal;
+    std::uniform_real_distribution<float> uni(-M_PI, M_PI);
+    std::vector<float> p(93, 0.f), b(nb, 0.f);
+    Gender g;
+    if (data) {
+      // A static pose: the first frame of a random held-out primitive whose gender we
+      // have a regressor for.
+      PrimitiveBatch pb;
+      for (int tries = 0;; ++tries) {
+        if (tries > 1000 || data->size() == 0)
+          throw ConfigError(c.dataset +
+                            ": key 'start.dataset': no primitive of a gender the "
+                            "models have a regressor for");
+        pb = data->get({static_cast<int64_t>(rng() % data->size())});
+        const int code = static_cast<int>(pb.gender[0].item<int64_t>());
+        g = code == 0 ? Gender::Male : code == 1 ? Gender::Female : Gender::Neutral;
+        if (models.hasGender(g) && (c.gender == "random" || parseGender(c.gender) == g)) break;
+      }
+      auto pp = pb.params[0][0].contiguous();
+      std::copy(pp.data_ptr<float>(), pp.data_ptr<float>() + 93, p.begin());
+      auto bb = pb.betas[0].contiguous();
+      for (int k = 0; k < nb && k < bb.numel(); ++k) b[k] = bb.data_ptr<float>()[k];
+    } else {
+      g = pickGender(models, c.gender, rng);
+      for (auto& x : b) x = static_cast<float>(c.betas_std) * normal(rng);
+      std::vector<float> z(models.posePrior()->options.z_dim());
+      for (auto& x : z) x = normal(rng);
+      auto pose = models.posePrior()->decode(at::tensor(z).reshape({1, -1}))[0].contiguous();
+      std::copy(pose.data_ptr<float>(), pose.data_ptr<float>() + 63, p.begin() + 6);
+      p[3] = static_cast<float>(M_PI / 2);  // upright: SMPL-X's Y-up model in a Z-up world
+    }
+    s.genders.push_back(g);
+    betas.insert(betas.end(), b.begin(), b.end());
+    params.insert(params.end(), p.begin(), p.end());
+    xy.push_back(static_cast<float>(c.spacing * (i % cols)));
+    xy.push_back(static_cast<float>(c.spacing * (i / cols)));
+    facing.push_back(uni(rng));
+  }
+  s.betas = at::tensor(betas).reshape({n, nb});
+  auto raw = at::tensor(params).reshape({n, 93});
+  s.params = placeBodies(models, s.genders, s.betas, raw, at::tensor(xy).reshape({n, 2}),
+                         at::tensor(facing), at::zeros({n}));
+  return s;
+}
+
+}  // namespace gm

@@ -1,0 +1,340 @@
+#include "infer/synthesizer.h"
+
+#include <torch/torch.h>
+
+#include <chrono>
+
+#include "core/error.h"
+#include "infer/latent.h"
+#include "infer/models.h"
+
+namespace gm {
+
+namespace {
+
+using Clock = std::chrono::steady_clock;
+double since(Clock::time_point t0) {
+  return std::chrono::duration<double>(Clock::now() - t0).count();
+}
+
+// Hip-frame forward (y) axis from joints [N,3,3] (pelvis, left hip, right hip).
+at::Tensor facingOf(const at::Tensor& j) {
+  return canonicalFrame(j).R.select(2, 1);  // [N,3]
+}
+
+}  // namespace
+
+SearchCostTerms searchCost(const at::Tensor& markers, const at::Tensor& floor,
+                           const at::Tensor& pelvis_last, const at::Tensor& facing_last,
+                           const at::Tensor& goal, const SearchConfig& c, double fps) {
+  SearchCostTerms t;
+  const int64_t N = markers.size(0), L = markers.size(1);
+  auto z = markers.select(-1, 2).reshape({N, -1}) - floor.unsqueeze(1);
+  t.floor = (z.amin(1).abs() - c.floor_slack).clamp_min(0);
+  // Central differences, h = 1/fps: speed of frame f from f-1 and f+1.
+  auto v = (markers.narrow(1, 2, L - 2) - markers.narrow(1, 0, L - 2)).norm(2, -1) * (fps / 2);
+  t.skate = (v.reshape({N, -1}).amin(1) - c.speed_slack).clamp_min(0);
+  t.total = c.weight_floor * t.floor + c.weight_skate * t.skate;
+  if (goal.defined()) {
+    auto d = (goal - pelvis_last).narrow(1, 0, 2);
+    auto dist = d.norm(2, 1);
+    auto dir = d / dist.unsqueeze(1).clamp_min(1e-6);
+    auto cosf = (facing_last.narrow(1, 0, 2) * dir).sum(1);
+    t.goal = dist;
+    t.facing = 1 - cosf;
+    t.total = t.total + c.weight_goal * t.goal + c.weight_facing * t.facing;
+  } else {
+    t.goal = at::zeros({N}, markers.options());
+    t.facing = at::zeros({N}, markers.options());
+  }
+  return t;
+}
+
+void blendFirstFrameJump(at::Tensor& p, int t) {
+  if (p.size(1) < t + 3) return;
+  auto pose = p.narrow(2, 6, p.size(2) - 6);
+  pose.select(1, t).copy_((pose.select(1, t - 1) + pose.select(1, t + 1)) * 0.5);
+  pose.select(1, t + 1).copy_((pose.select(1, t) + pose.select(1, t + 2)) * 0.5);
+}
+
+Synthesizer::Synthesizer(InferenceModels& models, const SynthesisConfig& synthesis,
+                         const SearchConfig& search, bool record_markers)
+    : models_(models), syn_(synthesis), search_(search), record_markers_(record_markers) {
+  marker_ids_ = models_.markers().vertex_ids;
+}
+
+void Synthesizer::start(const StartBodies& s) {
+  torch::NoGradGuard ng;
+  const int64_t B = static_cast<int64_t>(s.genders.size());
+  GAMMA_CHECK(B > 0 && s.betas.size(0) == B && s.params.size(0) == B && s.params.size(1) == 93,
+              "Synthesizer::start: expected B genders, betas [B,nb] and params [B,93]");
+  genders_ = s.genders;
+  betas_ = s.betas.to(at::kFloat).contiguous();
+  groups_.clear();
+  levels_.clear();
+  timing_ = {};
+  pelvis_offset_ = at::zeros({B, 3});
+  for (Gender g : {Gender::Male, Gender::Female, Gender::Neutral}) {
+    GenderGroup grp;
+    grp.gender = g;
+    for (int64_t b = 0; b < B; ++b)
+      if (genders_[b] == g) grp.bodies.push_back(b);
+    if (grp.bodies.empty()) continue;
+    models_.regressor(g);  // a clear error now if this gender has no regressor
+    auto idx = at::tensor(grp.bodies, at::kLong);
+    grp.betas = betas_.index_select(0, idx);
+    const BodyModel& bm = models_.body(g);
+    grp.cache = bm.prepare({grp.betas, {}}, marker_ids_);
+    grp.pelvis_offset = bm.pelvisOffset({grp.betas, {}});
+    pelvis_offset_.index_copy_(0, idx, grp.pelvis_offset);
+    groups_.push_back(std::move(grp));
+  }
+  // The start frame: one static seed frame per body.
+  auto params = s.params.to(at::kFloat).reshape({B, 1, 93}).contiguous();
+  at::Tensor markers, joints;
+  forwardKinematics(params, 1, markers, joints);
+  seed_markers_ = markers;  // [B,1,K,3]
+  seed_params_ = params;
+  seed_joints_ = joints;
+  nodes_per_body_ = 1;
+  t_his_ = 1;
+}
+
+at::Tensor Synthesizer::nodeBodyIndex(int64_t per_body) const {
+  return at::arange(numBodies(), at::kLong).repeat_interleave(per_body);
+}
+
+void Synthesizer::forwardKinematics(const at::Tensor& params, int64_t m, at::Tensor& markers,
+                                    at::Tensor& joints) const {
+  const int64_t N = params.size(0), L = params.size(1), K = marker_ids_.size();
+  markers = at::empty({N, L, K, 3});
+  joints = at::empty({N, L, 3, 3});
+  for (const auto& g : groups_) {
+    // Candidates of body b are rows [b*m, (b+1)*m).
+    auto rows =
+        (at::tensor(g.bodies, at::kLong).unsqueeze(1) * m + at::arange(m, at::kLong)).reshape({-1});
+    auto p = params.index_select(0, rows).reshape({-1, 93});
+    BodyOutput o = models_.body(g.gender).forwardSelected(g.cache, BodyPose::fromParams93(p));
+    const int64_t n = rows.size(0);
+    markers.index_copy_(0, rows, o.vertices.reshape({n, L, K, 3}));
+    joints.index_copy_(0, rows, o.joints.narrow(1, 0, 3).reshape({n, L, 3, 3}));
+  }
+}
+
+at::Tensor Synthesizer::regress(const at::Tensor& y, int64_t m) const {
+  const int64_t N = y.size(0), P = y.size(1);
+  auto out = at::empty({N, P, 93});
+  for (const auto& g : groups_) {
+    auto rows =
+        (at::tensor(g.bodies, at::kLong).unsqueeze(1) * m + at::arange(m, at::kLong)).reshape({-1});
+    auto x = y.index_select(0, rows).reshape({-1, y.size(2)});
+    auto betas = g.betas.repeat_interleave(m * P, 0);
+    auto p = models_.regressor(g.gender)->forward(x, betas);
+    out.index_copy_(0, rows, p.reshape({-1, P, 93}));
+  }
+  return out;
+}
+
+at::Tensor Synthesizer::pelvis() const {
+  return seed_joints_.select(1, -1).select(1, 0);
+}
+
+const PrimitiveLevel& Synthesizer::step(LatentSource& latents, const at::Tensor& goal,
+                                        const at::Tensor& floor) {
+  torch::NoGradGuard ng;
+  GAMMA_CHECK(seed_markers_.defined(), "Synthesizer::step before start()");
+  const int64_t B = numBodies(), npb = nodes_per_body_, NB = B * npb;
+  const int64_t C = search_.children, K = marker_ids_.size(), L = kFrames;
+  const int64_t m = npb * C, N = NB * C;  // candidates per body, in all
+  const int t = t_his_, P = static_cast<int>(L) - t;
+  auto t0 = Clock::now();
+
+  // Canonical frame of every node from its first seed frame (official: frame 8 of the
+  // previous primitive), and the seed in it.
+  RigidTransform frame = canonicalFrame(seed_joints_.select(1, 0));
+  auto seed_local = frame.toLocal(seed_markers_.reshape({NB, t * K, 3}));
+  auto node_body = nodeBodyIndex(npb);
+  auto seed_par_local =
+      reexpressParams(seed_params_, frame, pelvis_offset_.index_select(0, node_body));
+  // Candidates: C children of each node, body-major.
+  RigidTransform cf{frame.R.repeat_interleave(C, 0), frame.t.repeat_interleave(C, 0)};
+  auto x = seed_local.reshape({NB, t, K * 3}).repeat_interleave(C, 0);
+  LatentRequest req;
+  req.t_his = t;
+  req.depth = depth();
+  req.seed = x;
+  req.z_dim = models_.zDim();
+  at::Tensor goal_c;
+  if (goal.defined()) {
+    goal_c = goal.to(at::kFloat).index_select(0, node_body).repeat_interleave(C, 0);
+    req.goal = cf.toLocal(goal_c.unsqueeze(1)).squeeze(1);
+  }
+  auto z = latents.sample(req);
+  timing_.blend += since(t0);
+
+  t0 = Clock::now();
+  auto y = models_.predictor(t)->decode(x, z);  // [N,P,K*3]
+  timing_.predictor += since(t0);
+
+  t0 = Clock::now();
+  auto params = at::cat({seed_par_local.repeat_interleave(C, 0), regress(y, m)}, 1);
+  if (syn_.blend_params) blendFirstFrameJump(params, t);
+  timing_.regressor += since(t0);
+
+  t0 = Clock::now();
+  at::Tensor proj, joints;
+  forwardKinematics(params, m, proj, joints);
+  timing_.body += since(t0);
+
+  t0 = Clock::now();
+  auto pred = at::cat({x.reshape({N, t, K, 3}), y.reshape({N, P, K, 3})}, 1);
+  auto blended = pred.clone();
+  const double f = syn_.reproj_factor;
+  blended.narrow(1, t, P).mul_(1 - f).add_(proj.narrow(1, t, P), f);
+  auto blended_w = cf.toWorld(blended.reshape({N, L * K, 3})).reshape({N, L, K, 3});
+  auto joints_w = cf.toWorld(joints.reshape({N, L * 3, 3})).reshape({N, L, 3, 3});
+  timing_.blend += since(t0);
+
+  // Search: the best `keep` of the m candidates of every body.
+  t0 = Clock::now();
+  const int64_t keep = std::min<int64_t>(search_.keep, m);
+  at::Tensor sel, cost;
+  if (m > keep || goal.defined()) {
+    auto fl = floor.defined()
+                  ? floor.to(at::kFloat).index_select(0, node_body).repeat_interleave(C, 0)
+                  : at::zeros({N});
+    auto jl = joints_w.select(1, L - 1);
+    cost = searchCost(blended_w, fl, jl.select(1, 0), facingOf(jl), goal_c, search_, kFps).total;
+  } else {
+    cost = at::zeros({N});
+  }
+  if (m > keep) {
+    auto best = std::get<1>(cost.reshape({B, m}).topk(keep, 1, /*largest=*/false, true));
+    sel = (best + at::arange(B, at::kLong).unsqueeze(1) * m).reshape({-1});
+  } else {
+    sel = at::arange(N, at::kLong);
+  }
+  timing_.search += since(t0);
+
+  t0 = Clock::now();
+  PrimitiveLevel lv;
+  lv.t_his = t;
+  auto sel_frame = RigidTransform{cf.R.index_select(0, sel), cf.t.index_select(0, sel)};
+  auto sel_body = sel.div(m, "floor");
+  auto par_w = reexpressParams(params.index_select(0, sel), sel_frame.inverse(),
+                               pelvis_offset_.index_select(0, sel_body));
+  lv.params = par_w;
+  lv.blended = blended_w.index_select(0, sel);
+  if (record_markers_) {
+    lv.markers = cf.toWorld(pred.reshape({N, L * K, 3})).reshape({N, L, K, 3}).index_select(0, sel);
+  }
+  lv.transf_R = sel_frame.R;
+  lv.transf_t = sel_frame.t.squeeze(1);
+  lv.z = z.index_select(0, sel);
+  lv.cost = cost.index_select(0, sel);
+  if (m > keep) lv.candidates_cost = cost.reshape({B, m});
+  lv.parent = depth() == 0 ? at::full({sel.size(0)}, -1, at::kLong) : sel.div(C, "floor");
+
+  // The next seed: the last t' frames of the kept children.
+  const int tn = syn_.use_2frame ? 2 : 1;
+  seed_markers_ = lv.blended.narrow(1, L - tn, tn).contiguous();
+  seed_params_ = par_w.narrow(1, L - tn, tn).contiguous();
+  seed_joints_ = joints_w.index_select(0, sel).narrow(1, L - tn, tn).contiguous();
+  nodes_per_body_ = keep;
+  t_his_ = tn;
+  if (!record_markers_) lv.blended = at::Tensor();
+  levels_.push_back(std::move(lv));
+  timing_.blend += since(t0);
+  return levels_.back();
+}
+
+std::vector<SynthesizedSequence> Synthesizer::finish() const {
+  std::vector<SynthesizedSequence> out(numBodies());
+  if (levels_.empty()) return out;
+  const int64_t B = numBodies(), D = depth();
+  // Backtrack: the best leaf of body b is node b * npb (top-k sorts ascending).
+  std::vector<std::vector<int64_t>> path(B, std::vector<int64_t>(D));
+  for (int64_t b = 0; b < B; ++b) {
+    int64_t node = b * levels_.back().parent.size(0) / B;
+    for (int64_t d = D - 1; d >= 0; --d) {
+      path[b][d] = node;
+      if (d > 0) node = levels_[d].parent[node].item<int64_t>();
+    }
+  }
+  for (int64_t b = 0; b < B; ++b) {
+    SynthesizedSequence& s = out[b];
+    s.gender = genders_[b];
+    s.betas = betas_[b].clone();
+    std::vector<at::Tensor> pm, pb, pp, R, T, Z, Cst, stitched_p, stitched_m;
+    for (int64_t d = 0; d < D; ++d) {
+      const PrimitiveLevel& lv = levels_[d];
+      const int64_t n = path[b][d];
+      const int64_t from = d == 0 ? 0 : lv.t_his;
+      s.t_his.push_back(lv.t_his);
+      pp.push_back(lv.params[n]);
+      stitched_p.push_back(lv.params[n].narrow(0, from, kFrames - from));
+      if (lv.markers.defined()) pm.push_back(lv.markers[n]);
+      if (lv.blended.defined()) {
+        pb.push_back(lv.blended[n]);
+        stitched_m.push_back(lv.blended[n].narrow(0, from, kFrames - from));
+      }
+      R.push_back(lv.transf_R[n]);
+      T.push_back(lv.transf_t[n]);
+      Z.push_back(lv.z[n]);
+      Cst.push_back(lv.cost[n]);
+    }
+    s.params = at::cat(stitched_p, 0);
+    s.prim_params = at::stack(pp);
+    if (!pm.empty()) s.prim_markers = at::stack(pm);
+    if (!pb.empty()) {
+      s.prim_blended = at::stack(pb);
+      s.markers = at::cat(stitched_m, 0);
+    }
+    s.transf_R = at::stack(R);
+    s.transf_t = at::stack(T);
+    s.z = at::stack(Z);
+    s.cost = at::stack(Cst);
+  }
+  return out;
+}
+
+at::Tensor placeBodies(InferenceModels& models, const std::vector<Gender>& genders,
+                       const at::Tensor& betas, const at::Tensor& params, const at::Tensor& xy,
+                       const at::Tensor& facing, const at::Tensor& floor) {
+  torch::NoGradGuard ng;
+  const int64_t B = params.size(0);
+  auto out = params.to(at::kFloat).clone();
+  for (Gender g : {Gender::Male, Gender::Female, Gender::Neutral}) {
+    std::vector<int64_t> ids;
+    for (int64_t b = 0; b < B; ++b)
+      if (genders[b] == g) ids.push_back(b);
+    if (ids.empty()) continue;
+    auto idx = at::tensor(ids, at::kLong);
+    const BodyModel& bm = models.body(g);
+    BodyShape shape{betas.index_select(0, idx).to(at::kFloat), {}};
+    auto p = out.index_select(0, idx);
+    auto offset = bm.pelvisOffset(shape);
+    auto joints = bm.forward(shape, BodyPose::fromParams93(p)).joints;
+    RigidTransform F = canonicalFrame(joints);
+    // Target frame G: pelvis over xy at the same height, forward along `facing`.
+    auto a = facing.index_select(0, idx).to(at::kFloat);
+    auto zero = at::zeros_like(a), one = at::ones_like(a);
+    // Columns x = (sin a, -cos a, 0), y = (cos a, sin a, 0) (forward), z = up.
+    auto Rg = at::stack({at::stack({a.sin(), -a.cos(), zero}, 1),
+                         at::stack({a.cos(), a.sin(), zero}, 1), at::stack({zero, zero, one}, 1)},
+                        2);
+    auto tg = at::cat({xy.index_select(0, idx).to(at::kFloat), F.t.select(1, 0).narrow(1, 2, 1)}, 1)
+                  .unsqueeze(1);
+    RigidTransform G{Rg, tg};
+    // New world = G o F^-1 (old); the new world frame in old coordinates is F o G^-1.
+    p = reexpressParams(p, F.compose(G.inverse()), offset);
+    // Lowest mesh vertex onto the floor.
+    auto v = bm.forward(shape, BodyPose::fromParams93(p)).vertices;
+    auto lift = floor.index_select(0, idx).to(at::kFloat) - v.select(2, 2).amin(1);
+    p.select(1, 2).add_(lift);
+    out.index_copy_(0, idx, p);
+  }
+  return out;
+}
+
+}  // namespace gm

@@ -1,0 +1,140 @@
+#pragma once
+// Recursive motion synthesis with tree-based search (paper 3.3; official GenOP,
+// gen_motion_long_in_Cubes[_parallel].py). Every level, each kept node draws
+// `children` latents, the predictor decodes the next primitive's markers in the node's
+// canonical frame, the regressor turns them into body parameters (first-frame jump
+// smoothed), the body model reprojects them, and the next seed is the blend of
+// predicted and reprojected markers. The best `keep` children per body survive by the
+// search cost (children = keep = 1: plain generation). Batched over bodies, nodes and
+// candidates; bodies of different genders share a batch.
+#include <ATen/core/Tensor.h>
+
+#include <vector>
+
+#include "body/body_model.h"
+#include "core/canonical.h"
+#include "core/config.h"
+
+namespace gm {
+
+class InferenceModels;
+class LatentSource;
+
+// B start bodies, one static frame each, in world coordinates (Z up).
+struct StartBodies {
+  std::vector<Gender> genders;  // [B]
+  at::Tensor betas;             // [B,num_betas]
+  at::Tensor params;            // [B,93] GAMMA layout
+};
+
+// One level of the tree for the kept nodes, world frame; L = 10 frames.
+struct PrimitiveLevel {
+  int t_his = 1;               // seed frames at the start of this primitive
+  at::Tensor markers;          // [M,L,K,3] seed + predicted markers (undefined if not recorded)
+  at::Tensor blended;          // [M,L,K,3] seed + blended markers (undefined if not recorded)
+  at::Tensor params;           // [M,L,93]
+  at::Tensor transf_R;         // [M,3,3] canonical -> world of this primitive
+  at::Tensor transf_t;         // [M,3]
+  at::Tensor z;                // [M,z_dim]
+  at::Tensor cost;             // [M] search cost (zeros without search)
+  at::Tensor candidates_cost;  // [B,m] cost of every candidate of each body (search only)
+  at::Tensor parent;           // [M] int64, node of the previous level (-1 at level 0)
+};
+
+// A finished sequence of one body: the best leaf traced back to the root.
+struct SynthesizedSequence {
+  Gender gender = Gender::Neutral;
+  at::Tensor betas;        // [num_betas]
+  at::Tensor params;       // [T,93] stitched: seed frames of later primitives dropped
+  at::Tensor markers;      // [T,K,3] blended (the motion the search saw), if recorded
+  std::vector<int> t_his;  // per primitive
+  at::Tensor prim_markers, prim_blended, prim_params;  // [P,L,...] per primitive
+  at::Tensor transf_R, transf_t, z, cost;              // [P,...]
+};
+
+struct SearchCostTerms {
+  at::Tensor floor, skate, goal, facing, total;  // [N]
+};
+
+// Search cost of candidates (official searchop / parallel demo): markers [N,L,K,3]
+// world, floor [N] world height, pelvis_last [N,3], facing_last [N,3] (hip-frame y
+// axis), goal [N,3] or undefined (no goal terms). fps for the marker speeds.
+SearchCostTerms searchCost(const at::Tensor& markers, const at::Tensor& floor,
+                           const at::Tensor& pelvis_last, const at::Tensor& facing_last,
+                           const at::Tensor& goal, const SearchConfig& c, double fps);
+
+// Param blending of the official code (dims 6.. only, axis-angle averages):
+// frame t_his = mean(t_his-1, t_his+1), then frame t_his+1 = mean(t_his, t_his+2).
+void blendFirstFrameJump(at::Tensor& params, int t_his);  // [N,L,93], in place
+
+class Synthesizer {
+ public:
+  static constexpr int64_t kFrames = 10;  // primitive length
+  static constexpr double kFps = 40;
+
+  Synthesizer(InferenceModels& models, const SynthesisConfig& synthesis, const SearchConfig& search,
+              bool record_markers = true);
+
+  void start(const StartBodies& bodies);
+  // One level. goal: [B,3] world (undefined: no goal); floor: [B] world floor height
+  // under each body (undefined: 0).
+  const PrimitiveLevel& step(LatentSource& latents, const at::Tensor& goal = {},
+                             const at::Tensor& floor = {});
+
+  int64_t numBodies() const { return static_cast<int64_t>(genders_.size()); }
+  int64_t depth() const { return static_cast<int64_t>(levels_.size()); }
+  int64_t nodesPerBody() const { return nodes_per_body_; }
+  // Last seed frame of every kept node, [B*nodesPerBody,3] world; node n is body n / npb.
+  at::Tensor pelvis() const;
+  // The current seed (world): markers [nodes,t,K,3], params [nodes,t,93].
+  const at::Tensor& seedMarkers() const { return seed_markers_; }
+  const at::Tensor& seedParams() const { return seed_params_; }
+  const std::vector<PrimitiveLevel>& levels() const { return levels_; }
+
+  // Traces the lowest-cost leaf of every body back to the root and stitches it.
+  std::vector<SynthesizedSequence> finish() const;
+
+  // Timing of the stages, accumulated over all steps [s].
+  struct Timing {
+    double predictor = 0, regressor = 0, body = 0, blend = 0, search = 0;
+  };
+  const Timing& timing() const { return timing_; }
+
+ private:
+  struct GenderGroup {
+    Gender gender;
+    std::vector<int64_t> bodies;  // body indices of this gender, ascending
+    ShapeCache cache;             // prepared for those bodies
+    at::Tensor betas;             // [S,nb]
+    at::Tensor pelvis_offset;     // [S,3]
+  };
+  // FK of local params [N,L,93] of candidates grouped by body (m per body) ->
+  // markers [N,L,K,3], joints [N,L,3,3] (pelvis, hips).
+  void forwardKinematics(const at::Tensor& params, int64_t m, at::Tensor& markers,
+                         at::Tensor& joints) const;
+  at::Tensor regress(const at::Tensor& markers, int64_t m) const;  // [N,P,K*3] -> [N,P,93]
+  at::Tensor nodeBodyIndex(int64_t per_body) const;                // [B*per_body]
+
+  InferenceModels& models_;
+  SynthesisConfig syn_;
+  SearchConfig search_;
+  bool record_markers_;
+  std::vector<Gender> genders_;
+  at::Tensor betas_, pelvis_offset_;  // [B,nb], [B,3]
+  std::vector<GenderGroup> groups_;
+  std::vector<int64_t> marker_ids_;
+  int64_t nodes_per_body_ = 1;
+  int t_his_ = 1;
+  at::Tensor seed_markers_, seed_params_, seed_joints_;  // world
+  std::vector<PrimitiveLevel> levels_;
+  Timing timing_;
+};
+
+// Places static start bodies: pelvis at xy [B,2], facing the horizontal direction at
+// angle `facing` [B] (radians from +x), lowest mesh vertex on the floor height [B].
+// params [B,93] in any frame; returns world params.
+at::Tensor placeBodies(InferenceModels& models, const std::vector<Gender>& genders,
+                       const at::Tensor& betas, const at::Tensor& params, const at::Tensor& xy,
+                       const at::Tensor& facing, const at::Tensor& floor);
+
+}  // namespace gm

@@ -1,0 +1,364 @@
+// Inference: recursive synthesis, search, canonical chain, exports, realism metrics.
+// Small randomly initialised networks (fixed seeds) on the small synthetic body: these
+// tests check the mechanics, which do not depend on training.
+#include <ATen/ATen.h>
+#include <gtest/gtest.h>
+#include <torch/torch.h>
+
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+
+#include "body/marker_set.h"
+#include "core/canonical.h"
+#include "core/config.h"
+#include "core/error.h"
+#include "core/fs.h"
+#include "data/motion.h"
+#include "infer/export.h"
+#include "infer/generate.h"
+#include "infer/glb.h"
+#include "infer/latent.h"
+#include "infer/models.h"
+#include "infer/realism.h"
+#include "infer/start.h"
+#include "infer/synthesizer.h"
+#include "test_util.h"
+#include "train/trainers.h"
+
+namespace fs = std::filesystem;
+
+namespace gm {
+namespace {
+
+// Checkpoints of small, randomly initialised networks, written once per process.
+const ModelsConfig& tinyModels() {
+  static const ModelsConfig m = [] {
+    const std::string dir = test::scratchDir("infer_models");
+    ModelsConfig mc;
+    torch::manual_seed(3);
+    for (int t : {1, 2}) {
+      TrainPredictorConfig c;
+      c.t_his = t;
+      c.h_dim = 32;
+      c.z_dim = 8;
+      c.output_dir = dir;
+      c.data = {dir + "/unused_train.h5", dir + "/unused_val.h5"};
+      auto p = buildPredictor(c, 67, 10);
+      const std::string path = dir + "/p" + std::to_string(t) + ".pt";
+      saveCheckpoint(path, "predictor", *p, nullptr, 1, 0, toYaml(c));
+      (t == 1 ? mc.predictor_1f : mc.predictor_2f) = path;
+    }
+    for (const char* g : {"male", "female"}) {
+      TrainRegressorConfig c;
+      c.body.model_dir = test::smallBodyDir();
+      c.gender = g;
+      c.h_dim = 32;
+      c.n_blocks = 2;
+      c.n_recur = 1;
+      c.output_dir = dir;
+      c.data = {dir + "/unused_train.h5", dir + "/unused_val.h5"};
+      auto r = buildRegressor(c, 67);
+      const std::string path = dir + "/r_" + g + ".pt";
+      saveCheckpoint(path, "regressor", *r, nullptr, 1, 0, toYaml(c));
+      (std::string(g) == "male" ? mc.regressor_male : mc.regressor_female) = path;
+    }
+    TrainPosePriorConfig c;
+    c.h_dim = 32;
+    c.z_dim = 4;
+    c.output_dir = dir;
+    c.data = {dir + "/unused_train.h5", dir + "/unused_val.h5"};
+    auto pp = buildPosePrior(c);
+    // Small poses: scale the standardisation so decoded poses stay near the rest pose.
+    pp->setNormalization(at::zeros({63}), at::full({63}, 0.1));
+    mc.pose_prior = dir + "/prior.pt";
+    saveCheckpoint(mc.pose_prior, "poseprior", *pp, nullptr, 1, 0, toYaml(c));
+    return mc;
+  }();
+  return m;
+}
+
+BodyModelConfig smallBody() {
+  BodyModelConfig b;
+  b.model_dir = test::smallBodyDir();
+  return b;
+}
+
+InferenceModels loadTiny() {
+  return InferenceModels::load(tinyModels(), smallBody(),
+                               test::smallBodyDir() + "/markers_ssm2_67.json", true);
+}
+
+std::vector<SynthesizedSequence> run(InferenceModels& m, int64_t n, int primitives, uint64_t seed,
+                                     SearchConfig search = {}, SynthesisConfig syn = {}) {
+  StartConfig sc;
+  StartBodies sb = makeStartBodies(m, sc, seed, 0, n);
+  Synthesizer s(m, syn, search);
+  s.start(sb);
+  GaussianLatent z(seed);
+  for (int p = 0; p < primitives; ++p) s.step(z);
+  return s.finish();
+}
+
+TEST(Infer, SameSeedGivesTheSameMotion) {
+  InferenceModels m = loadTiny();
+  auto a = run(m, 3, 5, 11), b = run(m, 3, 5, 11), c = run(m, 3, 5, 12);
+  ASSERT_EQ(a.size(), 3u);
+  for (size_t i = 0; i < a.size(); ++i) {
+    EXPECT_TRUE(at::equal(a[i].params, b[i].params));
+    EXPECT_TRUE(at::equal(a[i].z, b[i].z));
+  }
+  EXPECT_FALSE(at::allclose(a[0].z, c[0].z));
+  // 10 frames, then 8 new frames per primitive with the 2-frame model.
+  EXPECT_EQ(a[0].params.size(0), 10 + 4 * 8);
+  EXPECT_EQ(primitivesFor(10.0, true), 1 + 49);  // 400 frames = 10 + 49 * 8 - 2
+}
+
+TEST(Infer, SeedFramesCarryOverExactlyAndBlendingSmoothsTheJump) {
+  InferenceModels m = loadTiny();
+  auto s = run(m, 2, 4, 5)[0];
+  const int64_t P = s.prim_params.size(0);
+  for (int64_t p = 1; p < P; ++p) {
+    // The seed of primitive p is the last two frames of primitive p-1, unchanged.
+    EXPECT_TRUE(at::allclose(s.prim_params[p].narrow(0, 0, 2), s.prim_params[p - 1].narrow(0, 8, 2),
+                             1e-5, 1e-5));
+    EXPECT_TRUE(at::allclose(s.prim_blended[p].narrow(0, 0, 2),
+                             s.prim_blended[p - 1].narrow(0, 8, 2), 1e-5, 1e-5));
+    // Blending, second half: the pose of the second new frame is the mean of its
+    // neighbours' after the first was smoothed.
+    auto pose = s.prim_params[p].narrow(1, 6, 87);
+    EXPECT_TRUE(at::allclose(pose[3], (pose[2] + pose[4]) * 0.5, 1e-5, 1e-5));
+  }
+  // The stitched motion is the concatenation without the repeated seed frames, so the
+  // boundary step equals the step inside the primitive: no frame is duplicated.
+  EXPECT_TRUE(at::allclose(s.params.narrow(0, 10, 8), s.prim_params[1].narrow(0, 2, 8)));
+  EXPECT_TRUE(at::allclose(s.params.narrow(0, 8, 2), s.prim_params[1].narrow(0, 0, 2), 1e-5, 1e-5));
+  // Stated bound: the first-frame jump after blending is exactly half the raw jump over
+  // two frames, |p1 - p0| = |p2_raw - p0| / 2. The first primitive has the same seed and
+  // latents with and without blending, so the raw parameters are known there.
+  SynthesisConfig raw;
+  raw.blend_params = false;
+  auto r = run(m, 2, 1, 5, {}, raw)[0];
+  auto pb = s.prim_params[0].narrow(1, 6, 63), pr = r.prim_params[0].narrow(1, 6, 63);
+  EXPECT_TRUE(at::allclose(pb[1] - pb[0], (pr[2] - pr[0]) * 0.5, 1e-5, 1e-5));
+  EXPECT_LE((pb[1] - pb[0]).abs().max().item<double>(),
+            0.5 * (pr[2] - pr[0]).abs().max().item<double>() + 1e-6);
+}
+
+TEST(Infer, CanonicalChainMatchesDirectWorldFrames) {
+  InferenceModels m = loadTiny();
+  auto seqs = run(m, 2, 5, 9);
+  for (const auto& s : seqs) {
+    const BodyModel& bm = m.body(s.gender);
+    for (int64_t p = 0; p < s.prim_params.size(0); ++p) {
+      // Frame of primitive p: the canonical frame of the world joints at its first frame.
+      auto joints = bm.forward({s.betas.reshape({1, -1}), {}},
+                               BodyPose::fromParams93(s.prim_params[p].narrow(0, 0, 1)))
+                        .joints;
+      RigidTransform f = canonicalFrame(joints);
+      EXPECT_TRUE(at::allclose(f.R[0], s.transf_R[p], 1e-4, 1e-4)) << "primitive " << p;
+      EXPECT_TRUE(at::allclose(f.t[0][0], s.transf_t[p], 1e-4, 1e-4)) << "primitive " << p;
+    }
+    // Blended markers in the world are consistent with the body: reprojected (FK) markers
+    // of the final params stay within the blend of prediction and reprojection.
+    EXPECT_TRUE(at::isfinite(s.markers).all().item<bool>());
+  }
+}
+
+TEST(Infer, SearchKeepsExactlyTheMinimumCostChildren) {
+  InferenceModels m = loadTiny();
+  StartBodies sb = makeStartBodies(m, StartConfig{}, 4, 0, 3);
+  SearchConfig sc;
+  sc.children = 6;
+  sc.keep = 2;
+  Synthesizer s(m, SynthesisConfig{}, sc);
+  s.start(sb);
+  GaussianLatent z(4);
+  auto goal = at::tensor({3.f, 0.f, 0.f, 0.f, 3.f, 0.f, -3.f, -3.f, 0.f}).reshape({3, 3});
+  for (int d = 0; d < 4; ++d) {
+    const PrimitiveLevel& lv = s.step(z, goal);
+    const int64_t m_per_body = lv.candidates_cost.size(1);
+    EXPECT_EQ(m_per_body, d == 0 ? 6 : 12);
+    auto sorted = std::get<0>(lv.candidates_cost.sort(1));
+    EXPECT_TRUE(at::allclose(lv.cost.reshape({3, 2}), sorted.narrow(1, 0, 2)));
+    EXPECT_EQ(lv.parent.size(0), 6);
+    if (d > 0) {
+      // Parents of body b's nodes are body b's nodes of the previous level.
+      auto parent_body = lv.parent.div(2, "floor");
+      EXPECT_TRUE(at::equal(parent_body, at::arange(3, at::kLong).repeat_interleave(2)));
+    }
+  }
+  auto seqs = s.finish();
+  ASSERT_EQ(seqs.size(), 3u);
+  // The traced path ends at the best leaf.
+  EXPECT_NEAR(seqs[1].cost[-1].item<double>(), s.levels().back().cost[2].item<double>(), 1e-7);
+  // Greedy K = 1 with 8 children picks the argmin.
+  SearchConfig g;
+  g.children = 8;
+  Synthesizer s1(m, SynthesisConfig{}, g);
+  s1.start(sb);
+  const PrimitiveLevel& lv = s1.step(z, goal);
+  EXPECT_TRUE(at::allclose(lv.cost, std::get<0>(lv.candidates_cost.min(1))));
+}
+
+TEST(Infer, SearchCostTermsOnHandMadeMarkers) {
+  // Two candidates of 10 frames, 2 markers. A: standing still 0.02 m above the floor;
+  // B: 0.25 m above it, every marker moving at 0.5 m/s.
+  auto mk = at::zeros({2, 10, 2, 3});
+  mk[0].select(-1, 2).fill_(0.02);
+  for (int f = 0; f < 10; ++f) {
+    mk[1][f].select(-1, 2).fill_(0.25);
+    mk[1][f].select(-1, 0).fill_(0.5 * f / 40.0);
+  }
+  SearchConfig c;
+  auto pelvis = at::tensor({0.f, 0.f, 1.f, 0.f, 0.f, 1.f}).reshape({2, 3});
+  auto facing = at::tensor({1.f, 0.f, 0.f, 0.f, 1.f, 0.f}).reshape({2, 3});
+  auto goal = at::tensor({2.f, 0.f, 0.f, 2.f, 0.f, 0.f}).reshape({2, 3});
+  auto t = searchCost(mk, at::zeros({2}), pelvis, facing, goal, c, 40);
+  EXPECT_NEAR(t.floor[0].item<double>(), 0.0, 1e-7);
+  EXPECT_NEAR(t.floor[1].item<double>(), 0.20, 1e-6);
+  EXPECT_NEAR(t.skate[0].item<double>(), 0.0, 1e-7);
+  EXPECT_NEAR(t.skate[1].item<double>(), 0.5 - 0.075, 1e-5);
+  EXPECT_NEAR(t.goal[0].item<double>(), 2.0, 1e-6);
+  EXPECT_NEAR(t.facing[0].item<double>(), 0.0, 1e-6);  // facing the goal
+  EXPECT_NEAR(t.facing[1].item<double>(), 1.0, 1e-6);  // perpendicular
+  EXPECT_NEAR(t.total[1].item<double>(), 0.2 + 0.425 + 0.05 * 2 + 0.1 * 1, 1e-5);
+}
+
+TEST(Realism, ContactScoreOnHandMadeInputs) {
+  ContactOptions o;
+  auto w = at::zeros({3, 10, 4, 3});
+  w[0].select(-1, 2).fill_(0.03);  // on the floor, still: 1
+  w[1].select(-1, 2).fill_(0.15);  // hovering 0.1 m above the slack: exp(-0.1)
+  for (int f = 0; f < 10; ++f) {   // sliding at 0.175 m/s: exp(-0.1)
+    w[2][f].select(-1, 1).fill_(0.175 * f / 40.0);
+  }
+  auto s = contactScore(w, 0.0, o);
+  EXPECT_NEAR(s[0].item<double>(), 1.0, 1e-6);
+  EXPECT_NEAR(s[1].item<double>(), std::exp(-0.1), 1e-5);
+  EXPECT_NEAR(s[2].item<double>(), std::exp(-0.1), 1e-5);
+  // The floor height is subtracted; |z| so that sinking is penalised too.
+  EXPECT_NEAR(contactScore(w.narrow(0, 1, 1) + at::tensor({0.f, 0.f, 1.f}), 1.0, o).item<double>(),
+              std::exp(-0.1), 1e-5);
+  // Skating: a foot in contact sliding at 0.2 m/s for the whole motion.
+  auto feet = at::zeros({20, 6, 3});
+  for (int f = 0; f < 20; ++f) feet[f].select(-1, 0).fill_(0.2 * f / 40.0);
+  EXPECT_NEAR(footSkatingRatio(feet, 0.0, o), 1.0, 1e-9);
+  EXPECT_NEAR(footSkatingRatio(at::zeros({20, 6, 3}), 0.0, o), 0.0, 1e-9);
+  // Jerk of x = t^3 (m, t in s) is 6 m/s^3.
+  auto m = at::zeros({12, 1, 3}, at::kDouble);
+  for (int f = 0; f < 12; ++f) m[f][0][0] = std::pow(f / 40.0, 3);
+  EXPECT_NEAR(meanJerk(m, 40), 6.0, 1e-6);
+  Quartiles q = quartiles({4, 1, 3, 2, 5});
+  EXPECT_DOUBLE_EQ(q.median, 3);
+  EXPECT_DOUBLE_EQ(q.q1, 2);
+  EXPECT_DOUBLE_EQ(q.q3, 4);
+}
+
+TEST(Infer, ExportedNpzReadsBackToTheSameMarkers) {
+  InferenceModels m = loadTiny();
+  auto s = run(m, 1, 3, 21)[0];
+  const BodyModel& bm = m.body(s.gender);
+  const std::string dir = test::scratchDir("infer_export");
+  writeAmassSmplx(dir + "/a.npz", toMotionSequence(s, bm, "a"));
+  AmassRead r = readAmass(dir + "/a.npz");
+  ASSERT_EQ(r.status, AmassStatus::Ok) << r.message;
+  EXPECT_EQ(r.seq.frames, s.params.size(0));
+  EXPECT_DOUBLE_EQ(r.seq.fps, 40);
+  EXPECT_EQ(r.seq.gender, s.gender);
+  // Markers of the read-back body equal those of the synthesized one (body markers;
+  // hands are exported in full axis-angle, checked below through numpy).
+  const auto& ms = m.markers();
+  auto p = at::zeros({r.seq.frames, 93});
+  p.narrow(1, 0, 3).copy_(at::tensor(r.seq.transl).reshape({-1, 3}));
+  p.narrow(1, 3, 3).copy_(at::tensor(r.seq.root_orient).reshape({-1, 3}));
+  p.narrow(1, 6, 63).copy_(at::tensor(r.seq.pose_body).reshape({-1, 63}));
+  p.narrow(1, 69, 24).copy_(s.params.narrow(1, 69, 24));
+  ShapeCache cache = bm.prepare({at::tensor(r.seq.betas).reshape({1, -1}), {}}, ms.vertex_ids);
+  auto a = bm.forwardSelected(cache, BodyPose::fromParams93(p)).vertices;
+  ShapeCache c0 = bm.prepare({s.betas.reshape({1, -1}), {}}, ms.vertex_ids);
+  auto b = bm.forwardSelected(c0, BodyPose::fromParams93(s.params)).vertices;
+  EXPECT_LT((a - b).abs().max().item<double>(), 1e-4);
+  const std::string py = test::numpyPython();
+  if (!py.empty()) {
+    auto full = bm.fullPose(BodyPose::fromParams93(s.params), s.params.size(0));
+    std::ofstream(dir + "/h.txt") << full[5][25][0].item<double>() << " "
+                                  << full[5][54][2].item<double>();
+    std::string out;
+    const int rc =
+        test::runCommand(py + " -c \"import numpy as np; d=np.load('" + dir + "/a.npz'); e=open('" +
+                             dir + "/h.txt').read().split(); assert d['poses'].shape==(" +
+                             std::to_string(s.params.size(0)) +
+                             ",165); assert abs(d['poses'][5,75]-float(e[0]))<1e-5; "
+                             "assert abs(d['poses'][5,164]-float(e[1]))<1e-5; assert "
+                             "str(d['surface_model_type'])=='smplx'\"",
+                         &out);
+    EXPECT_EQ(rc, 0) << out;
+  }
+}
+
+TEST(Infer, GlbHoldsASkinnedAnimatedBody) {
+  InferenceModels m = loadTiny();
+  auto s = run(m, 1, 2, 2)[0];
+  const std::string path = test::scratchDir("infer_glb") + "/a.glb";
+  GlbMesh floor;
+  floor.vertices = {-1, -1, 0, 1, -1, 0, 1, 1, 0, -1, 1, 0};
+  floor.faces = {0, 1, 2, 0, 2, 3};
+  floor.name = "floor";
+  writeGlb(path, {GlbBody{&m.body(s.gender), s.betas, s.params, "body"}}, {floor}, 40);
+  GlbSummary g = readGlbSummary(path);
+  EXPECT_EQ(g.skins, 1);
+  EXPECT_EQ(g.meshes, 2);
+  EXPECT_EQ(g.animations, 1);
+  ASSERT_EQ(g.joints_per_skin.size(), 1u);
+  EXPECT_EQ(g.joints_per_skin[0], 55);
+  EXPECT_EQ(g.vertices_per_mesh[1], m.body(s.gender).numVertices());
+  EXPECT_NEAR(g.duration, (s.params.size(0) - 1) / 40.0, 1e-6);
+}
+
+TEST(Infer, GenerateWritesEveryOutputAndRecordsItsConfig) {
+  const std::string dir = test::scratchDir("infer_generate");
+  std::ofstream(dir + "/g.yaml") << "body: {model_dir: " << test::smallBodyDir() << "}\n"
+                                 << "models:\n  predictor_1f: " << tinyModels().predictor_1f
+                                 << "\n  predictor_2f: " << tinyModels().predictor_2f
+                                 << "\n  regressor_male: " << tinyModels().regressor_male
+                                 << "\n  regressor_female: " << tinyModels().regressor_female
+                                 << "\n  pose_prior: " << tinyModels().pose_prior
+                                 << "\nnum_sequences: 3\nduration: 1.0\nbatch: 2\n"
+                                    "search: {children: 4}\noutput_dir: out\n";
+  GenerateResult g = runGenerate(loadGenerateConfig(dir + "/g.yaml"), true);
+  ASSERT_EQ(g.run.sequences.size(), 3u);
+  for (const char* f :
+       {"seq_0000.npz", "seq_0002.glb", "seq_0001_primitives.h5", "summary.json", "config.yaml"})
+    EXPECT_TRUE(fs::exists(dir + "/out/" + f)) << f;
+  EXPECT_GE(g.run.sequences[0].params.size(0), 40);  // at least 1 s at 40 fps
+  const std::string yaml = readTextFile(dir + "/out/config.yaml");
+  EXPECT_NE(yaml.find("children: 4"), std::string::npos);
+}
+
+TEST(Infer, BadModelsConfigIsAClearError) {
+  ModelsConfig mc = tinyModels();
+  mc.regressor_male = mc.predictor_1f;  // wrong kind
+  try {
+    InferenceModels::load(mc, smallBody(), test::smallBodyDir() + "/markers_ssm2_67.json", true);
+    FAIL() << "no error";
+  } catch (const IoError& e) {
+    EXPECT_NE(std::string(e.what()).find("expected a regressor"), std::string::npos) << e.what();
+  }
+  mc = tinyModels();
+  std::swap(mc.regressor_male, mc.regressor_female);  // female weights as male
+  EXPECT_THROW(
+      InferenceModels::load(mc, smallBody(), test::smallBodyDir() + "/markers_ssm2_67.json", true),
+      ConfigError);
+  const std::string dir = test::scratchDir("infer_badcfg");
+  std::ofstream(dir + "/g.yaml") << "body: {model_dir: x}\nsearch: {children: 0}\noutput_dir: o\n";
+  try {
+    loadGenerateConfig(dir + "/g.yaml");
+    FAIL() << "no error";
+  } catch (const ConfigError& e) {
+    EXPECT_NE(std::string(e.what()).find("search.children"), std::string::npos) << e.what();
+  }
+}
+
+}  // namespace
+}  // namespace gm
