@@ -23,6 +23,7 @@
 #include "infer/realism.h"
 #include "infer/start.h"
 #include "infer/synthesizer.h"
+#include "test_models.h"
 #include "test_util.h"
 #include "train/trainers.h"
 
@@ -30,64 +31,6 @@ namespace fs = std::filesystem;
 
 namespace gm {
 namespace {
-
-// Checkpoints of small, randomly initialised networks, written once per process.
-const ModelsConfig& tinyModels() {
-  static const ModelsConfig m = [] {
-    const std::string dir = test::scratchDir("infer_models");
-    ModelsConfig mc;
-    torch::manual_seed(3);
-    for (int t : {1, 2}) {
-      TrainPredictorConfig c;
-      c.t_his = t;
-      c.h_dim = 32;
-      c.z_dim = 8;
-      c.output_dir = dir;
-      c.data = {dir + "/unused_train.h5", dir + "/unused_val.h5"};
-      auto p = buildPredictor(c, 67, 10);
-      const std::string path = dir + "/p" + std::to_string(t) + ".pt";
-      saveCheckpoint(path, "predictor", *p, nullptr, 1, 0, toYaml(c));
-      (t == 1 ? mc.predictor_1f : mc.predictor_2f) = path;
-    }
-    for (const char* g : {"male", "female"}) {
-      TrainRegressorConfig c;
-      c.body.model_dir = test::smallBodyDir();
-      c.gender = g;
-      c.h_dim = 32;
-      c.n_blocks = 2;
-      c.n_recur = 1;
-      c.output_dir = dir;
-      c.data = {dir + "/unused_train.h5", dir + "/unused_val.h5"};
-      auto r = buildRegressor(c, 67);
-      const std::string path = dir + "/r_" + g + ".pt";
-      saveCheckpoint(path, "regressor", *r, nullptr, 1, 0, toYaml(c));
-      (std::string(g) == "male" ? mc.regressor_male : mc.regressor_female) = path;
-    }
-    TrainPosePriorConfig c;
-    c.h_dim = 32;
-    c.z_dim = 4;
-    c.output_dir = dir;
-    c.data = {dir + "/unused_train.h5", dir + "/unused_val.h5"};
-    auto pp = buildPosePrior(c);
-    // Small poses: scale the standardisation so decoded poses stay near the rest pose.
-    pp->setNormalization(at::zeros({63}), at::full({63}, 0.1));
-    mc.pose_prior = dir + "/prior.pt";
-    saveCheckpoint(mc.pose_prior, "poseprior", *pp, nullptr, 1, 0, toYaml(c));
-    return mc;
-  }();
-  return m;
-}
-
-BodyModelConfig smallBody() {
-  BodyModelConfig b;
-  b.model_dir = test::smallBodyDir();
-  return b;
-}
-
-InferenceModels loadTiny() {
-  return InferenceModels::load(tinyModels(), smallBody(),
-                               test::smallBodyDir() + "/markers_ssm2_67.json", true);
-}
 
 std::vector<SynthesizedSequence> run(InferenceModels& m, int64_t n, int primitives, uint64_t seed,
                                      SearchConfig search = {}, SynthesisConfig syn = {}) {
@@ -101,7 +44,7 @@ std::vector<SynthesizedSequence> run(InferenceModels& m, int64_t n, int primitiv
 }
 
 TEST(Infer, SameSeedGivesTheSameMotion) {
-  InferenceModels m = loadTiny();
+  InferenceModels m = test::loadTiny();
   auto a = run(m, 3, 5, 11), b = run(m, 3, 5, 11), c = run(m, 3, 5, 12);
   ASSERT_EQ(a.size(), 3u);
   for (size_t i = 0; i < a.size(); ++i) {
@@ -115,7 +58,7 @@ TEST(Infer, SameSeedGivesTheSameMotion) {
 }
 
 TEST(Infer, SeedFramesCarryOverExactlyAndBlendingSmoothsTheJump) {
-  InferenceModels m = loadTiny();
+  InferenceModels m = test::loadTiny();
   auto s = run(m, 2, 4, 5)[0];
   const int64_t P = s.prim_params.size(0);
   for (int64_t p = 1; p < P; ++p) {
@@ -146,7 +89,7 @@ TEST(Infer, SeedFramesCarryOverExactlyAndBlendingSmoothsTheJump) {
 }
 
 TEST(Infer, CanonicalChainMatchesDirectWorldFrames) {
-  InferenceModels m = loadTiny();
+  InferenceModels m = test::loadTiny();
   auto seqs = run(m, 2, 5, 9);
   for (const auto& s : seqs) {
     const BodyModel& bm = m.body(s.gender);
@@ -166,7 +109,7 @@ TEST(Infer, CanonicalChainMatchesDirectWorldFrames) {
 }
 
 TEST(Infer, SearchKeepsExactlyTheMinimumCostChildren) {
-  InferenceModels m = loadTiny();
+  InferenceModels m = test::loadTiny();
   StartBodies sb = makeStartBodies(m, StartConfig{}, 4, 0, 3);
   SearchConfig sc;
   sc.children = 6;
@@ -256,7 +199,7 @@ TEST(Realism, ContactScoreOnHandMadeInputs) {
 }
 
 TEST(Infer, ExportedNpzReadsBackToTheSameMarkers) {
-  InferenceModels m = loadTiny();
+  InferenceModels m = test::loadTiny();
   auto s = run(m, 1, 3, 21)[0];
   const BodyModel& bm = m.body(s.gender);
   const std::string dir = test::scratchDir("infer_export");
@@ -298,7 +241,7 @@ TEST(Infer, ExportedNpzReadsBackToTheSameMarkers) {
 }
 
 TEST(Infer, GlbHoldsASkinnedAnimatedBody) {
-  InferenceModels m = loadTiny();
+  InferenceModels m = test::loadTiny();
   auto s = run(m, 1, 2, 2)[0];
   const std::string path = test::scratchDir("infer_glb") + "/a.glb";
   GlbMesh floor;
@@ -319,11 +262,11 @@ TEST(Infer, GlbHoldsASkinnedAnimatedBody) {
 TEST(Infer, GenerateWritesEveryOutputAndRecordsItsConfig) {
   const std::string dir = test::scratchDir("infer_generate");
   std::ofstream(dir + "/g.yaml") << "body: {model_dir: " << test::smallBodyDir() << "}\n"
-                                 << "models:\n  predictor_1f: " << tinyModels().predictor_1f
-                                 << "\n  predictor_2f: " << tinyModels().predictor_2f
-                                 << "\n  regressor_male: " << tinyModels().regressor_male
-                                 << "\n  regressor_female: " << tinyModels().regressor_female
-                                 << "\n  pose_prior: " << tinyModels().pose_prior
+                                 << "models:\n  predictor_1f: " << test::tinyModels().predictor_1f
+                                 << "\n  predictor_2f: " << test::tinyModels().predictor_2f
+                                 << "\n  regressor_male: " << test::tinyModels().regressor_male
+                                 << "\n  regressor_female: " << test::tinyModels().regressor_female
+                                 << "\n  pose_prior: " << test::tinyModels().pose_prior
                                  << "\nnum_sequences: 3\nduration: 1.0\nbatch: 2\n"
                                     "search: {children: 4}\noutput_dir: out\n";
   GenerateResult g = runGenerate(loadGenerateConfig(dir + "/g.yaml"), true);
@@ -337,19 +280,20 @@ TEST(Infer, GenerateWritesEveryOutputAndRecordsItsConfig) {
 }
 
 TEST(Infer, BadModelsConfigIsAClearError) {
-  ModelsConfig mc = tinyModels();
+  ModelsConfig mc = test::tinyModels();
   mc.regressor_male = mc.predictor_1f;  // wrong kind
   try {
-    InferenceModels::load(mc, smallBody(), test::smallBodyDir() + "/markers_ssm2_67.json", true);
+    InferenceModels::load(mc, test::smallBody(), test::smallBodyDir() + "/markers_ssm2_67.json",
+                          true);
     FAIL() << "no error";
   } catch (const IoError& e) {
     EXPECT_NE(std::string(e.what()).find("expected a regressor"), std::string::npos) << e.what();
   }
-  mc = tinyModels();
+  mc = test::tinyModels();
   std::swap(mc.regressor_male, mc.regressor_female);  // female weights as male
-  EXPECT_THROW(
-      InferenceModels::load(mc, smallBody(), test::smallBodyDir() + "/markers_ssm2_67.json", true),
-      ConfigError);
+  EXPECT_THROW(InferenceModels::load(mc, test::smallBody(),
+                                     test::smallBodyDir() + "/markers_ssm2_67.json", true),
+               ConfigError);
   const std::string dir = test::scratchDir("infer_badcfg");
   std::ofstream(dir + "/g.yaml") << "body: {model_dir: x}\nsearch: {children: 0}\noutput_dir: o\n";
   try {

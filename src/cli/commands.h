@@ -12,6 +12,8 @@ int trainRegressorCmd(int argc, char** argv);
 int trainPosePriorCmd(int argc, char** argv);
 int generateCmd(int argc, char** argv);
 int evaluateRealismCmd(int argc, char** argv);
+int evaluateControlCmd(int argc, char** argv);
+int trainPolicyCmd(int argc, char** argv);
 
 // Applies the common --threads option (call after parsing).
 void applyThreads(int threads);

@@ -205,6 +205,84 @@ struct EvaluateRealismConfig {
   std::string output_dir;
 };
 
+// ---- goal-driven policy (paper 3.3.1, 4.2) ----------------------------------------
+
+// Reward of Eq. 4 as a weighted sum of named terms, each in [0, 1]; weight 0 = off.
+struct RewardConfig {
+  double weight_path = 1.0;     // [-] 0..100, Eq. 5
+  double weight_ori = 0.5;      // [-] 0..100, Eq. 6 (official body_ori_weight)
+  double weight_contact = 1.0;  // [-] 0..100, Eq. 7
+  double weight_vposer = 1.0;   // [-] 0..100, Eq. 8 (needs models.pose_prior)
+  double weight_goal = 1.0;     // [-] 0..100, Eq. 9, added to every step of an episode
+};
+
+// The simulated ground world (section `env:`).
+struct PolicyEnvConfig {
+  double area = 20;           // [m] 1..1000, side of the square area, start at its centre
+  double goal_thresh = 0.75;  // [m] 0.05..10, horizontal pelvis distance that counts as reached
+  double goal_min = 0;        // [m] 0..1000, goals are at least this far (0 = anywhere)
+  double goal_max = 0;        // [m] 0..1000, and at most this far (0 = anywhere in the area)
+  int max_depth = 60;         // [primitives] 1..10000 per episode
+  int clones = 32;            // [count] 1..1024 copies of each start body
+  int episodes = 8;           // [count] 1..100000 per epoch (training) or in all (evaluation)
+  double betas_std = 1.0;     // [std-devs] 0..3
+};
+
+// `gamma train policy --config`: PPO in the CVAE latent space (Eq. 10).
+struct TrainPolicyConfig {
+  BodyModelConfig body;
+  std::string markers;
+  ModelsConfig models;
+  SynthesisConfig synthesis;
+  PolicyEnvConfig env;
+  RewardConfig reward;
+  int h_dim = 512;              // [-] 8..4096
+  int n_blocks = 2;             // [count] 1..20
+  double min_logvar = -2.5;     // [-] -20..0
+  double max_logvar = 2.5;      // [-] 0..20
+  double discount = 0.99;       // [-] 0..1
+  double clip = 0.2;            // [-] 0..1, PPO ratio clip
+  double kld_weight = 10.0;     // [-] 0..1e4, alpha of Eq. 10
+  double target_kl = 0.02;      // [-] 0..10, stop the passes of an epoch beyond this approx. KL
+  int passes = 3;               // [count] 1..100 over each pool per epoch
+  int minibatch = 1024;         // [samples] 1..1e6
+  double learning_rate = 3e-4;  // [-] 1e-7..1
+  int num_epochs = 500;         // [epochs] 1..1e6
+  int save_every = 25;          // [epochs] 1..1e6
+  uint64_t seed = 0;
+  std::string output_dir;
+};
+
+// One row of Table 1.
+struct ControlRow {
+  std::string name;
+  std::string latent = "policy";           // policy | gaussian (the g-CVAE and random baselines)
+  std::string policy;                      // path: policy checkpoint (latent policy)
+  std::string predictor_1f, predictor_2f;  // path: override the models (e.g. g-CVAE)
+  int keep = 0;              // [count] 0..64: 0 = no search (independent clones), else top-K
+  bool policy_mean = false;  // use the policy mean instead of sampling
+};
+
+// `gamma evaluate control --config`: the Table-1 protocol.
+struct EvaluateControlConfig {
+  BodyModelConfig body;
+  std::string markers;
+  ModelsConfig models;
+  SynthesisConfig synthesis;
+  PolicyEnvConfig env;  // episodes = character-goal pairs (100 in the paper)
+  SearchConfig search;  // cost weights of the top-K rows (children = clones / keep)
+  std::vector<ControlRow> rows;
+  int batch_episodes = 10;  // [count] 1..1000 simulated together
+  uint64_t seed = 0;
+  std::string output_dir;
+};
+
+TrainPolicyConfig loadTrainPolicyConfig(const std::string& path);
+TrainPolicyConfig loadTrainPolicyConfigText(const std::string& text, const std::string& origin);
+EvaluateControlConfig loadEvaluateControlConfig(const std::string& path);
+std::string toYaml(const TrainPolicyConfig& c);
+std::string toYaml(const EvaluateControlConfig& c);
+
 GenerateConfig loadGenerateConfig(const std::string& path);
 EvaluateRealismConfig loadEvaluateRealismConfig(const std::string& path);
 std::string toYaml(const GenerateConfig& c);

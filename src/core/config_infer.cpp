@@ -54,6 +54,64 @@ void readMarkers(Section& s, std::string& markers, const BodyModelConfig& body) 
   if (markers.empty()) markers = body.model_dir + "/markers_ssm2_67.json";
 }
 
+void readEnv(Section s, PolicyEnvConfig& c) {
+  s.number("area", c.area, 1, 1000, "m");
+  s.number("goal_thresh", c.goal_thresh, 0.05, 10, "m");
+  s.number("goal_min", c.goal_min, 0, 1000, "m");
+  s.number("goal_max", c.goal_max, 0, 1000, "m");
+  s.number("max_depth", c.max_depth, 1, 10000, "primitives");
+  s.number("clones", c.clones, 1, 1024, "count");
+  s.number("episodes", c.episodes, 1, 100000, "count");
+  s.number("betas_std", c.betas_std, 0, 3, "std-devs");
+  s.finish();
+  if (c.goal_max > 0 && c.goal_max < c.goal_min)
+    s.fail(s.full("goal_max"), "a value >= goal_min (or 0)");
+}
+
+void readReward(Section s, RewardConfig& c) {
+  s.number("weight_path", c.weight_path, 0, 100, "");
+  s.number("weight_ori", c.weight_ori, 0, 100, "");
+  s.number("weight_contact", c.weight_contact, 0, 100, "");
+  s.number("weight_vposer", c.weight_vposer, 0, 100, "");
+  s.number("weight_goal", c.weight_goal, 0, 100, "");
+  s.finish();
+}
+
+TrainPolicyConfig parsePolicy(const YAML::Node& root, const std::string& path) {
+  TrainPolicyConfig c;
+  Section s(root, path, "");
+  readBodyModel(s.sub("body"), c.body);
+  readMarkers(s, c.markers, c.body);
+  readModels(s.sub("models"), c.models);
+  Section syn = s.sub("synthesis");
+  readSynthesisKeys(syn, c.synthesis);
+  syn.finish();
+  readEnv(s.sub("env"), c.env);
+  readReward(s.sub("reward"), c.reward);
+  Section m = s.sub("model");
+  m.number("h_dim", c.h_dim, 8, 4096, "");
+  m.number("n_blocks", c.n_blocks, 1, 20, "count");
+  m.number("min_logvar", c.min_logvar, -20, 0, "");
+  m.number("max_logvar", c.max_logvar, 0, 20, "");
+  m.finish();
+  Section p = s.sub("ppo");
+  p.number("discount", c.discount, 0, 1, "");
+  p.number("clip", c.clip, 0, 1, "");
+  p.number("kld_weight", c.kld_weight, 0, 1e4, "alpha of Eq. 10");
+  p.number("target_kl", c.target_kl, 0, 10, "");
+  p.number("passes", c.passes, 1, 100, "count");
+  p.number("minibatch", c.minibatch, 1, 1e6, "samples");
+  p.number("learning_rate", c.learning_rate, 1e-7, 1, "");
+  p.number("num_epochs", c.num_epochs, 1, 1e6, "epochs");
+  p.number("save_every", c.save_every, 1, 1e6, "epochs");
+  p.number("seed", c.seed, 0, 1e18, "");
+  p.finish();
+  s.path("output_dir", c.output_dir);
+  s.finish();
+  if (c.output_dir.empty()) s.fail("output_dir", "a folder for checkpoints and logs");
+  return c;
+}
+
 }  // namespace
 
 GenerateConfig loadGenerateConfig(const std::string& path) {
@@ -115,6 +173,55 @@ EvaluateRealismConfig loadEvaluateRealismConfig(const std::string& path) {
   s.finish();
   if (c.variants.empty()) s.fail("variants", "at least one variant");
   if (c.output_dir.empty()) s.fail("output_dir", "a folder for the scores and plots");
+  return c;
+}
+
+TrainPolicyConfig loadTrainPolicyConfig(const std::string& path) {
+  return parsePolicy(loadYamlFile(path), path);
+}
+
+TrainPolicyConfig loadTrainPolicyConfigText(const std::string& text, const std::string& origin) {
+  return parsePolicy(parseYamlText(text, origin), origin);
+}
+
+EvaluateControlConfig loadEvaluateControlConfig(const std::string& path) {
+  EvaluateControlConfig c;
+  c.env.episodes = 100;
+  Section s(loadYamlFile(path), path, "");
+  readBodyModel(s.sub("body"), c.body);
+  readMarkers(s, c.markers, c.body);
+  readModels(s.sub("models"), c.models);
+  Section syn = s.sub("synthesis");
+  readSynthesisKeys(syn, c.synthesis);
+  syn.finish();
+  readEnv(s.sub("env"), c.env);
+  readSearch(s.sub("search"), c.search);
+  s.number("batch_episodes", c.batch_episodes, 1, 1000, "count");
+  s.number("seed", c.seed, 0, 1e18, "");
+  s.path("output_dir", c.output_dir);
+  YAML::Node rs = s.take("rows");
+  if (rs) {
+    if (!rs.IsSequence()) s.fail("rows", "a list of mappings with a 'name' each");
+    for (size_t i = 0; i < rs.size(); ++i) {
+      Section r(rs[i], path, "rows[" + std::to_string(i) + "]");
+      ControlRow row;
+      r.string("name", row.name);
+      if (row.name.empty()) r.fail(r.full("name"), "a non-empty row name");
+      r.choice("latent", row.latent, {"policy", "gaussian"});
+      r.path("policy", row.policy);
+      r.path("predictor_1f", row.predictor_1f);
+      r.path("predictor_2f", row.predictor_2f);
+      r.number("keep", row.keep, 0, 64, "count, 0 = no search");
+      r.boolean("policy_mean", row.policy_mean);
+      r.finish();
+      if (row.latent == "policy" && row.policy.empty())
+        r.fail(r.full("policy"), "a policy checkpoint when latent is policy");
+      c.rows.push_back(row);
+    }
+  }
+  s.finish();
+  if (c.rows.empty()) s.fail("rows", "at least one row");
+  if (c.output_dir.empty()) s.fail("output_dir", "a folder for the table");
   return c;
 }
 
@@ -201,6 +308,99 @@ std::string toYaml(const EvaluateRealismConfig& c) {
     kv(e, "predictor_1f", v.predictor_1f);
     kv(e, "predictor_2f", v.predictor_2f);
     emitSynthesisKeys(e, v.synthesis);
+    e << YAML::EndMap;
+  }
+  e << YAML::EndSeq << YAML::EndMap;
+  return std::string(e.c_str()) + "\n";
+}
+
+namespace {
+void emitEnv(YAML::Emitter& e, const PolicyEnvConfig& c) {
+  e << YAML::Key << "env" << YAML::Value << YAML::BeginMap;
+  kv(e, "area", c.area);
+  kv(e, "goal_thresh", c.goal_thresh);
+  kv(e, "goal_min", c.goal_min);
+  kv(e, "goal_max", c.goal_max);
+  kv(e, "max_depth", c.max_depth);
+  kv(e, "clones", c.clones);
+  kv(e, "episodes", c.episodes);
+  kv(e, "betas_std", c.betas_std);
+  e << YAML::EndMap;
+}
+}  // namespace
+
+std::string toYaml(const TrainPolicyConfig& c) {
+  YAML::Emitter e;
+  e << YAML::BeginMap;
+  emitBody(e, c.body);
+  kv(e, "markers", c.markers);
+  emitModels(e, c.models);
+  e << YAML::Key << "synthesis" << YAML::Value << YAML::BeginMap;
+  emitSynthesisKeys(e, c.synthesis);
+  e << YAML::EndMap;
+  emitEnv(e, c.env);
+  e << YAML::Key << "reward" << YAML::Value << YAML::BeginMap;
+  kv(e, "weight_path", c.reward.weight_path);
+  kv(e, "weight_ori", c.reward.weight_ori);
+  kv(e, "weight_contact", c.reward.weight_contact);
+  kv(e, "weight_vposer", c.reward.weight_vposer);
+  kv(e, "weight_goal", c.reward.weight_goal);
+  e << YAML::EndMap;
+  e << YAML::Key << "model" << YAML::Value << YAML::BeginMap;
+  kv(e, "h_dim", c.h_dim);
+  kv(e, "n_blocks", c.n_blocks);
+  kv(e, "min_logvar", c.min_logvar);
+  kv(e, "max_logvar", c.max_logvar);
+  e << YAML::EndMap;
+  e << YAML::Key << "ppo" << YAML::Value << YAML::BeginMap;
+  kv(e, "discount", c.discount);
+  kv(e, "clip", c.clip);
+  kv(e, "kld_weight", c.kld_weight);
+  kv(e, "target_kl", c.target_kl);
+  kv(e, "passes", c.passes);
+  kv(e, "minibatch", c.minibatch);
+  kv(e, "learning_rate", c.learning_rate);
+  kv(e, "num_epochs", c.num_epochs);
+  kv(e, "save_every", c.save_every);
+  kv(e, "seed", c.seed);
+  e << YAML::EndMap;
+  kv(e, "output_dir", c.output_dir);
+  e << YAML::EndMap;
+  return std::string(e.c_str()) + "\n";
+}
+
+std::string toYaml(const EvaluateControlConfig& c) {
+  YAML::Emitter e;
+  e << YAML::BeginMap;
+  emitBody(e, c.body);
+  kv(e, "markers", c.markers);
+  emitModels(e, c.models);
+  e << YAML::Key << "synthesis" << YAML::Value << YAML::BeginMap;
+  emitSynthesisKeys(e, c.synthesis);
+  e << YAML::EndMap;
+  emitEnv(e, c.env);
+  const SearchConfig& q = c.search;
+  e << YAML::Key << "search" << YAML::Value << YAML::BeginMap;
+  kv(e, "floor_slack", q.floor_slack);
+  kv(e, "speed_slack", q.speed_slack);
+  kv(e, "weight_floor", q.weight_floor);
+  kv(e, "weight_skate", q.weight_skate);
+  kv(e, "weight_goal", q.weight_goal);
+  kv(e, "weight_facing", q.weight_facing);
+  e << YAML::EndMap;
+  kv(e, "batch_episodes", c.batch_episodes);
+  kv(e, "seed", c.seed);
+  kv(e, "output_dir", c.output_dir);
+  e << YAML::Key << "rows" << YAML::Value << YAML::BeginSeq;
+  for (const auto& r : c.rows) {
+    e << YAML::BeginMap;
+    kv(e, "name", r.name);
+    kv(e, "latent", r.latent);
+    kv(e, "policy", r.policy);
+    kv(e, "predictor_1f", r.predictor_1f);
+    kv(e, "predictor_2f", r.predictor_2f);
+    kv(e, "keep", r.keep);
+    kv(e, "policy_mean", r.policy_mean);
     e << YAML::EndMap;
   }
   e << YAML::EndSeq << YAML::EndMap;

@@ -143,6 +143,11 @@ const PrimitiveLevel& Synthesizer::step(LatentSource& latents, const at::Tensor&
                                         const at::Tensor& floor) {
   torch::NoGradGuard ng;
   GAMMA_CHECK(seed_markers_.defined(), "Synthesizer::step before start()");
+  // Without recording, a level's markers live until the next step (rewards read them).
+  if (!record_markers_ && !levels_.empty()) {
+    levels_.back().blended = at::Tensor();
+    levels_.back().joints = at::Tensor();
+  }
   const int64_t B = numBodies(), npb = nodes_per_body_, NB = B * npb;
   const int64_t C = search_.children, K = marker_ids_.size(), L = kFrames;
   const int64_t m = npb * C, N = NB * C;  // candidates per body, in all
@@ -239,10 +244,10 @@ const PrimitiveLevel& Synthesizer::step(LatentSource& latents, const at::Tensor&
   const int tn = syn_.use_2frame ? 2 : 1;
   seed_markers_ = lv.blended.narrow(1, L - tn, tn).contiguous();
   seed_params_ = par_w.narrow(1, L - tn, tn).contiguous();
-  seed_joints_ = joints_w.index_select(0, sel).narrow(1, L - tn, tn).contiguous();
+  lv.joints = joints_w.index_select(0, sel);
+  seed_joints_ = lv.joints.narrow(1, L - tn, tn).contiguous();
   nodes_per_body_ = keep;
   t_his_ = tn;
-  if (!record_markers_) lv.blended = at::Tensor();
   levels_.push_back(std::move(lv));
   timing_.blend += since(t0);
   return levels_.back();
@@ -283,6 +288,8 @@ std::vector<SynthesizedSequence> Synthesizer::finish() const {
       Z.push_back(lv.z[n]);
       Cst.push_back(lv.cost[n]);
     }
+    if (static_cast<int64_t>(pb.size()) != D) pb.clear(), stitched_m.clear();
+    if (static_cast<int64_t>(pm.size()) != D) pm.clear();
     s.params = at::cat(stitched_p, 0);
     s.prim_params = at::stack(pp);
     if (!pm.empty()) s.prim_markers = at::stack(pm);

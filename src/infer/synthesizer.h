@@ -33,6 +33,7 @@ struct PrimitiveLevel {
   at::Tensor markers;          // [M,L,K,3] seed + predicted markers (undefined if not recorded)
   at::Tensor blended;          // [M,L,K,3] seed + blended markers (undefined if not recorded)
   at::Tensor params;           // [M,L,93]
+  at::Tensor joints;           // [M,L,3,3] pelvis, left hip, right hip (world)
   at::Tensor transf_R;         // [M,3,3] canonical -> world of this primitive
   at::Tensor transf_t;         // [M,3]
   at::Tensor z;                // [M,z_dim]

@@ -1,0 +1,116 @@
+#include "rl/evaluate_control.h"
+
+#include <torch/torch.h>
+
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <limits>
+#include <sstream>
+
+#include "core/fs.h"
+#include "core/progress.h"
+#include "infer/latent.h"
+#include "infer/models.h"
+#include "rl/episodes.h"
+#include "rl/policy_latent.h"
+#include "rl/train_policy.h"
+
+namespace gm {
+
+ControlResult runEvaluateControl(const EvaluateControlConfig& c, bool quiet) {
+  torch::NoGradGuard ng;
+  InferenceModels models = InferenceModels::load(c.models, c.body, c.markers, true);
+  ensureDirectory(c.output_dir);
+  writeFileAtomic(c.output_dir + "/config.yaml", toYaml(c));
+  ControlResult res;
+  PosePrior* prior = &models.posePrior();
+  for (const auto& row : c.rows) {
+    const auto t0 = std::chrono::steady_clock::now();
+    models.setPredictor(1, row.predictor_1f.empty() ? c.models.predictor_1f : row.predictor_1f);
+    models.setPredictor(2, row.predictor_2f.empty() ? c.models.predictor_2f : row.predictor_2f);
+    GammaPolicy policy{nullptr};
+    if (row.latent == "policy")
+      policy = loadPolicyCheckpoint(row.policy, models.numMarkers(), models.zDim());
+    // Search rows: one body per pair, K kept nodes with clones/K children each.
+    PolicyEnvConfig env = c.env;
+    SearchConfig search = c.search;
+    if (row.keep > 0) {
+      env.clones = 1;
+      search.keep = row.keep;
+      search.children = std::max(1, c.env.clones / row.keep);
+    } else {
+      search.children = 1;
+      search.keep = 1;
+    }
+    RolloutOptions ro;
+    ro.goal_thresh = c.env.goal_thresh;
+    ro.area = c.env.area;
+    ro.max_depth = c.env.max_depth;
+    ro.stop = RolloutOptions::Stop::EpisodeAtGoal;
+    double steps_sum = 0, dist_sum = 0, contact_sum = 0;
+    int64_t success = 0, nodes = 0, prims = 0;
+    Progress prog("control " + row.name, c.env.episodes, "pairs");
+    for (int64_t first = 0, bi = 0; first < c.env.episodes; first += c.batch_episodes, ++bi) {
+      const int64_t E = std::min<int64_t>(c.batch_episodes, c.env.episodes - first);
+      // The same pairs for every row: episodes depend on (seed, index) only.
+      Episodes ep = makeEpisodes(models, env, c.seed, first, E);
+      Synthesizer synth(models, c.synthesis, search, false);
+      synth.start(ep.bodies);
+      const uint64_t zs = c.seed * 7919ull + static_cast<uint64_t>(bi) + 1;
+      GaussianLatent gauss(zs);
+      std::unique_ptr<PolicyLatent> pl;
+      if (!policy.is_empty()) pl = std::make_unique<PolicyLatent>(policy, zs, row.policy_mean);
+      LatentSource& lat = pl ? static_cast<LatentSource&>(*pl) : gauss;
+      Rollout r = runEpisodes(synth, lat, ep, ro, prior);
+      const int64_t NB = r.final_dist.size(0), per_ep = NB / E;
+      for (int64_t e = 0; e < E; ++e) {
+        auto rs = r.reached_step.narrow(0, e * per_ep, per_ep);
+        auto hit = rs.masked_select(rs >= 0);
+        if (hit.numel() > 0) {
+          ++success;
+          steps_sum += hit.min().item<double>();
+        }
+      }
+      dist_sum += r.final_dist.sum().item<double>();
+      nodes += NB;
+      for (int64_t d = 0; d < r.steps; ++d) {
+        auto a = r.alive[d];
+        contact_sum += r.contact[d].masked_select(a).sum().item<double>();
+        prims += a.sum().item<int64_t>();
+      }
+      if (!quiet) prog.update(first + E, static_cast<double>(first + E));
+    }
+    if (!quiet) prog.finish();
+    ControlRowResult rr;
+    rr.name = row.name;
+    rr.pairs = c.env.episodes;
+    rr.success = static_cast<double>(success) / c.env.episodes;
+    rr.steps = success ? steps_sum / success : std::numeric_limits<double>::quiet_NaN();
+    rr.avg_dist = dist_sum / std::max<int64_t>(1, nodes);
+    rr.contact = contact_sum / std::max<int64_t>(1, prims);
+    rr.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    res.rows.push_back(rr);
+  }
+  std::ostringstream md, csv;
+  md << "| method | steps (fewer is better) | success rate | avg. dist. [m] | contact score |\n"
+     << "|---|---|---|---|---|\n";
+  csv << "method,steps,success_rate,avg_dist_m,contact_score,pairs,seconds\n";
+  for (const auto& r : res.rows) {
+    char b[256];
+    std::snprintf(b, sizeof(b), "| %s | %.1f | %.2f | %.2f | %.2f |\n", r.name.c_str(), r.steps,
+                  r.success, r.avg_dist, r.contact);
+    md << b;
+    std::snprintf(b, sizeof(b), "%s,%.4g,%.4g,%.4g,%.4g,%lld,%.1f\n", r.name.c_str(), r.steps,
+                  r.success, r.avg_dist, r.contact, static_cast<long long>(r.pairs), r.seconds);
+    csv << b;
+  }
+  res.markdown = md.str();
+  res.md_path = c.output_dir + "/table1.md";
+  res.csv_path = c.output_dir + "/table1.csv";
+  writeFileAtomic(res.md_path, res.markdown);
+  writeFileAtomic(res.csv_path, csv.str());
+  return res;
+}
+
+}  // namespace gm

@@ -1,0 +1,42 @@
+#include "rl/policy_latent.h"
+
+#include <ATen/CPUGeneratorImpl.h>
+#include <torch/torch.h>
+
+#include "core/error.h"
+
+namespace gm {
+
+at::Tensor policyState(const at::Tensor& seed, const at::Tensor& goal) {
+  const int64_t N = seed.size(0), t = seed.size(1), D = seed.size(2);
+  auto m = seed.reshape({N, t, D / 3, 3});
+  auto d = goal.reshape({N, 1, 1, 3}) - m;
+  auto u = d / d.norm(2, -1, true).clamp_min(1e-6);
+  return at::cat({seed, u.reshape({N, t, D})}, 2);
+}
+
+PolicyLatent::PolicyLatent(GammaPolicy policy, uint64_t seed, bool use_mean, bool record)
+    : policy_(std::move(policy)),
+      gen_(at::make_generator<at::CPUGeneratorImpl>(seed)),
+      use_mean_(use_mean),
+      record_(record) {}
+
+at::Tensor PolicyLatent::sample(const LatentRequest& r) {
+  GAMMA_CHECK(r.goal.defined(), "the policy needs a goal for every candidate");
+  torch::NoGradGuard ng;
+  auto s = policyState(r.seed, r.goal);
+  PolicyOutput o = policy_->forward(s);
+  auto z = use_mean_ ? o.mu : o.mu + at::randn(o.mu.sizes(), gen_) * at::exp(0.5 * o.logvar);
+  if (record_) {
+    Step st;
+    st.t_his = r.t_his;
+    st.states = s;
+    st.z = z;
+    st.logp = gaussianLogProb(z, o.mu, o.logvar);
+    st.value = o.value;
+    steps.push_back(std::move(st));
+  }
+  return z;
+}
+
+}  // namespace gm

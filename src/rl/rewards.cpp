@@ -1,0 +1,50 @@
+#include "rl/rewards.h"
+
+#include <torch/torch.h>
+
+#include "core/canonical.h"
+#include "infer/synthesizer.h"
+
+namespace gm {
+
+namespace {
+at::Tensor unitXy(const at::Tensor& v) {
+  auto xy = v.narrow(-1, 0, 2);
+  return xy / xy.norm(2, -1, true).clamp_min(1e-6);
+}
+}  // namespace
+
+StepRewards stepRewards(const at::Tensor& markers, const at::Tensor& joints,
+                        const at::Tensor& body_pose, const at::Tensor& goal, const RewardConfig& w,
+                        PosePrior* prior, double fps) {
+  const int64_t N = markers.size(0), L = markers.size(1);
+  StepRewards r;
+  auto p0 = joints.select(1, 0).select(1, 0), pT = joints.select(1, L - 1).select(1, 0);
+  r.path = ((unitXy(pT - p0) * unitXy(goal - p0)).sum(1) + 1) / 2;
+  auto facing = canonicalFrame(joints.select(1, L - 1)).R.select(2, 1);
+  r.ori = ((unitXy(facing) * unitXy(goal - pT)).sum(1) + 1) / 2;
+  auto v = (markers.narrow(1, 2, L - 2) - markers.narrow(1, 0, L - 2)).norm(2, -1) * (fps / 2);
+  r.contact =
+      at::exp(-(pT.select(1, 2) - p0.select(1, 2)).abs()) * at::exp(-v.reshape({N, -1}).amin(1));
+  if (prior && w.weight_vposer > 0) {
+    auto mu = (*prior)->encodeMean(body_pose.reshape({N * L, -1}));
+    r.vposer = at::exp(-mu.norm(2, 1).reshape({N, L}).mean(1));
+  } else {
+    r.vposer = at::zeros({N}, markers.options());
+  }
+  r.dist = (goal - pT).narrow(1, 0, 2).norm(2, 1);
+  r.total = w.weight_path * r.path + w.weight_ori * r.ori + w.weight_contact * r.contact +
+            w.weight_vposer * r.vposer;
+  return r;
+}
+
+StepRewards stepRewards(const PrimitiveLevel& lv, const at::Tensor& goal, const RewardConfig& w,
+                        PosePrior* prior, double fps) {
+  return stepRewards(lv.blended, lv.joints, lv.params.narrow(2, 6, 63), goal, w, prior, fps);
+}
+
+at::Tensor goalBonus(const at::Tensor& d, double area, double thresh) {
+  return at::where(d <= thresh, at::ones_like(d), ((area - d) / area).clamp_min(0));
+}
+
+}  // namespace gm

@@ -1,0 +1,31 @@
+#pragma once
+// The per-primitive reward of Eq. 4-9 as named terms, each in [0, 1], and the episode's
+// goal bonus. Computed on the blended markers and joints of a synthesized level in the
+// world frame (the terms are invariant to the canonical frame the official code uses).
+#include <ATen/core/Tensor.h>
+
+#include "core/config.h"
+#include "models/pose_prior.h"
+
+namespace gm {
+
+struct PrimitiveLevel;
+
+struct StepRewards {
+  at::Tensor path, ori, contact, vposer;  // [N] Eq. 5, 6, 7, 8 (vposer zeros without prior)
+  at::Tensor dist;                        // [N] xy pelvis-goal distance at the last frame
+  at::Tensor total;                       // [N] weighted sum without the goal bonus
+};
+
+// Markers [N,L,K,3], joints [N,L,3,3] (pelvis, hips), body pose [N,L,63], goal [N,3].
+StepRewards stepRewards(const at::Tensor& markers, const at::Tensor& joints,
+                        const at::Tensor& body_pose, const at::Tensor& goal, const RewardConfig& w,
+                        PosePrior* prior, double fps);
+StepRewards stepRewards(const PrimitiveLevel& level, const at::Tensor& goal, const RewardConfig& w,
+                        PosePrior* prior, double fps);
+
+// Eq. 9 from the smallest distance d* of an episode: ((area - d*) / area)+, or 1 once
+// d* <= thresh. [N].
+at::Tensor goalBonus(const at::Tensor& min_dist, double area, double thresh);
+
+}  // namespace gm

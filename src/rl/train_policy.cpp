@@ -1,0 +1,211 @@
+#include "rl/train_policy.h"
+
+#include <torch/optim/adam.h>
+#include <torch/torch.h>
+
+#include <chrono>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <random>
+#include <sstream>
+
+#include "core/error.h"
+#include "core/fs.h"
+#include "core/plot.h"
+#include "infer/models.h"
+#include "rl/episodes.h"
+#include "rl/policy_latent.h"
+#include "rl/ppo.h"
+
+namespace gm {
+
+GammaPolicy buildPolicy(const TrainPolicyConfig& c, int64_t K, int64_t z_dim) {
+  GammaPolicyOptions o;
+  o.state_dim(2 * K * 3).h_dim(c.h_dim).z_dim(z_dim).n_blocks(c.n_blocks);
+  o.min_logvar(c.min_logvar).max_logvar(c.max_logvar);
+  return GammaPolicy(o);
+}
+
+GammaPolicy loadPolicyCheckpoint(const std::string& path, int64_t K, int64_t z_dim) {
+  const auto c = loadTrainPolicyConfigText(readCheckpointInfo(path, "policy").config_yaml, path);
+  GammaPolicy p = buildPolicy(c, K, z_dim);
+  loadCheckpoint(path, *p, nullptr, "policy");
+  p->eval();
+  return p;
+}
+
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+std::string csvHeader() {
+  return "epoch,success,mean_reward,worst_reward,mean_dist,worst_dist,collect_s,update_s,"
+         "env_steps_per_s,policy_loss,value_loss,kld\n";
+}
+
+std::string csvRow(const PolicyEpochLog& l) {
+  char b[512];
+  std::snprintf(b, sizeof(b), "%d,%.6g,%.6g,%.6g,%.6g,%.6g,%.4g,%.4g,%.6g,%.6g,%.6g,%.6g\n",
+                l.epoch, l.success, l.mean_reward, l.worst_reward, l.mean_dist, l.worst_dist,
+                l.collect_s, l.update_s, l.env_steps_per_s, l.policy_loss, l.value_loss, l.kld);
+  return b;
+}
+
+void plotCurves(const std::string& path, const std::vector<PolicyEpochLog>& rows) {
+  PlotSeries s{"SUCCESS", {}, {}}, r{"MEAN REWARD / 5", {}, {}}, d{"MEAN DIST / 10 M", {}, {}};
+  for (const auto& l : rows) {
+    s.x.push_back(l.epoch), s.y.push_back(l.success);
+    r.x.push_back(l.epoch), r.y.push_back(l.mean_reward / 5);
+    d.x.push_back(l.epoch), d.y.push_back(l.mean_dist / 10);
+  }
+  PlotOptions o;
+  o.title = "POLICY TRAINING";
+  o.xlabel = "EPOCH";
+  writeLinePlot(path, {s, r, d}, o);
+}
+
+}  // namespace
+
+PolicyTrainResult trainPolicy(const TrainPolicyConfig& c, const TrainFlags& f) {
+  InferenceModels models = InferenceModels::load(c.models, c.body, c.markers, true);
+  const int64_t K = models.numMarkers();
+  torch::manual_seed(c.seed);
+  GammaPolicy policy = buildPolicy(c, K, models.zDim());
+  torch::optim::Adam opt(policy->parameters(), torch::optim::AdamOptions(c.learning_rate));
+  const std::string ck = c.output_dir + "/checkpoints";
+  ensureDirectory(ck);
+  const std::string yaml = toYaml(c);
+  writeFileAtomic(c.output_dir + "/config.yaml", yaml);
+  PolicyTrainResult res;
+  res.log_csv = c.output_dir + "/log.csv";
+  res.plot_png = c.output_dir + "/training.png";
+  int start = 0;
+  std::vector<PolicyEpochLog> history;
+  std::string csv = csvHeader();
+  if (f.resume) {
+    start = loadCheckpoint(ck + "/last.pt", *policy, &opt, "policy").epoch;
+    // Keep the earlier log rows up to the checkpoint.
+    std::ifstream in(res.log_csv);
+    std::string line;
+    std::getline(in, line);
+    while (std::getline(in, line)) {
+      if (std::stoi(line.substr(0, line.find(','))) > start) break;
+      csv += line + "\n";
+    }
+  } else if (!f.init_from.empty()) {
+    loadCheckpoint(f.init_from, *policy, nullptr, "policy");
+  }
+  PpoSettings ps;
+  ps.clip = c.clip;
+  ps.kld_weight = c.kld_weight;
+  ps.target_kl = c.target_kl;
+  ps.passes = c.passes;
+  ps.minibatch = c.minibatch;
+  RolloutOptions ro;
+  ro.reward = c.reward;
+  ro.goal_thresh = c.env.goal_thresh;
+  ro.area = c.env.area;
+  ro.max_depth = c.env.max_depth;
+  ro.stop = RolloutOptions::Stop::CloneAtGoal;
+  PosePrior* prior = &models.posePrior();
+  const int end = f.stop_after > 0 ? std::min(c.num_epochs, start + f.stop_after) : c.num_epochs;
+  const auto t_run = Clock::now();
+  for (int epoch = start; epoch < end; ++epoch) {
+    // Collect.
+    auto t0 = Clock::now();
+    const uint64_t es = c.seed * 1000003ull + static_cast<uint64_t>(epoch);
+    Episodes ep = makeEpisodes(models, c.env, es, 0, c.env.episodes);
+    policy->eval();
+    Synthesizer synth(models, c.synthesis, SearchConfig{}, false);
+    synth.start(ep.bodies);
+    PolicyLatent latent(policy, es + 17, false, true);
+    Rollout ro_out = runEpisodes(synth, latent, ep, ro, prior);
+    auto returns = discountedReturns(ro_out.reward, ro_out.alive, c.discount);
+    PolicyEpochLog l;
+    l.epoch = epoch + 1;
+    l.collect_s = std::chrono::duration<double>(Clock::now() - t0).count();
+    {
+      auto rsum = at::zeros({ep.bodies.params.size(0)}), rcnt = at::zeros_like(rsum);
+      double steps = 0;
+      for (int64_t d = 0; d < ro_out.steps; ++d) {
+        auto a = ro_out.alive[d].to(at::kFloat);
+        rsum += ro_out.reward[d] * a;
+        rcnt += a;
+        steps += a.sum().item<double>();
+      }
+      auto per_clone = rsum / rcnt.clamp_min(1);
+      l.mean_reward = per_clone.mean().item<double>();
+      l.worst_reward = per_clone.min().item<double>();
+      l.success = (ro_out.reached_step >= 0).to(at::kFloat).mean().item<double>();
+      l.mean_dist = ro_out.final_dist.mean().item<double>();
+      l.worst_dist = ro_out.final_dist.max().item<double>();
+      l.env_steps_per_s = steps / std::max(1e-9, l.collect_s);
+    }
+    // Update: the 1-frame pool (first primitives), then the 2-frame pool.
+    t0 = Clock::now();
+    policy->train();
+    std::mt19937_64 rng(es + 99);
+    for (int t : {1, 2}) {
+      std::vector<at::Tensor> s, z, lp, v, R, al;
+      for (size_t d = 0; d < latent.steps.size(); ++d) {
+        if (latent.steps[d].t_his != t) continue;
+        s.push_back(latent.steps[d].states);
+        z.push_back(latent.steps[d].z);
+        lp.push_back(latent.steps[d].logp);
+        v.push_back(latent.steps[d].value);
+        R.push_back(returns[d]);
+        al.push_back(ro_out.alive[d]);
+      }
+      PpoStats st = ppoUpdate(policy, opt, makePool(s, z, lp, v, R, al), ps, rng);
+      if (t == 2 || st.samples > 0) {
+        l.policy_loss = st.policy_loss;
+        l.value_loss = st.value_loss;
+        l.kld = st.kld;
+      }
+    }
+    l.update_s = std::chrono::duration<double>(Clock::now() - t0).count();
+    if (!std::isfinite(l.policy_loss) || !std::isfinite(l.value_loss))
+      throw CheckError("policy epoch " + std::to_string(l.epoch) +
+                       ": non-finite loss; nothing was checkpointed for this epoch");
+    history.push_back(l);
+    csv += csvRow(l);
+    writeFileAtomic(res.log_csv, csv);
+    if (!f.quiet) {
+      const double el = std::chrono::duration<double>(Clock::now() - t_run).count();
+      const double eta = el / (epoch + 1 - start) * (end - epoch - 1);
+      std::fprintf(stderr,
+                   "policy epoch %d/%d  success %.3f  reward %.3f (worst %.3f)  dist %.2f m "
+                   "(worst %.2f)  collect %.1f s  update %.1f s  %.0f env-steps/s  ETA %.0f s\n",
+                   l.epoch, c.num_epochs, l.success, l.mean_reward, l.worst_reward, l.mean_dist,
+                   l.worst_dist, l.collect_s, l.update_s, l.env_steps_per_s, eta);
+    }
+    const bool last = epoch + 1 == end;
+    if ((epoch + 1) % c.save_every == 0 || last || epoch + 1 == c.num_epochs) {
+      char name[64];
+      std::snprintf(name, sizeof(name), "/epoch-%04d.pt", epoch + 1);
+      saveCheckpoint(ck + name, "policy", *policy, &opt, epoch + 1, c.seed, yaml);
+      saveCheckpoint(ck + "/last.pt", "policy", *policy, &opt, epoch + 1, c.seed, yaml);
+      res.checkpoint = ck + "/last.pt";
+    }
+  }
+  // The curves of the whole run (earlier rows of a resumed run included).
+  std::vector<PolicyEpochLog> all;
+  {
+    std::istringstream in(csv);
+    std::string line;
+    std::getline(in, line);
+    while (std::getline(in, line)) {
+      PolicyEpochLog l;
+      std::sscanf(line.c_str(), "%d,%lf,%lf,%lf,%lf", &l.epoch, &l.success, &l.mean_reward,
+                  &l.worst_reward, &l.mean_dist);
+      all.push_back(l);
+    }
+  }
+  plotCurves(res.plot_png, all);
+  res.epochs_run = end - start;
+  res.log = history;
+  return res;
+}
+
+}  // namespace gm

@@ -1,0 +1,13 @@
+#pragma once
+// Checkpoints of small, randomly initialised networks (fixed seeds) for the inference
+// and policy tests: they exercise the mechanics, which do not depend on training.
+#include "core/config.h"
+#include "infer/models.h"
+
+namespace gm::test {
+
+const ModelsConfig& tinyModels();  // written once per process
+BodyModelConfig smallBody();       // the small synthetic body of test_util
+InferenceModels loadTiny();
+
+}  // namespace gm::test

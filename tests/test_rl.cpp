@@ -1,0 +1,273 @@
+// Goal-driven policy: reward terms on hand-made configurations, PPO on a toy problem,
+// minibatch alignment, episodes and the control evaluation on small random networks.
+#include <ATen/ATen.h>
+#include <gtest/gtest.h>
+#include <torch/optim/adam.h>
+#include <torch/torch.h>
+
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <random>
+
+#include "core/config.h"
+#include "core/error.h"
+#include "core/fs.h"
+#include "models/gamma_policy.h"
+#include "rl/evaluate_control.h"
+#include "rl/policy_latent.h"
+#include "rl/ppo.h"
+#include "rl/rewards.h"
+#include "rl/train_policy.h"
+#include "test_models.h"
+#include "test_util.h"
+#include "train/losses.h"
+
+namespace gm {
+namespace {
+
+// One primitive of 10 frames, 2 markers: pelvis walking +x at 1 m/s on flat ground,
+// hips across the x axis so the body faces +y... unless rotated.
+struct Walk {
+  at::Tensor markers = at::zeros({1, 10, 2, 3});
+  at::Tensor joints = at::zeros({1, 10, 3, 3});
+  at::Tensor pose = at::zeros({1, 10, 63});
+};
+
+Walk walkX(double dz = 0) {
+  Walk w;
+  for (int f = 0; f < 10; ++f) {
+    const float x = static_cast<float>(f / 40.0);
+    const float z = 0.9f + static_cast<float>(dz * f / 9.0);
+    // pelvis, left hip (+y side), right hip (-y side): x axis = left->right = -y, so the
+    // facing y axis = z cross x = +x.
+    w.joints[0][f][0] = at::tensor({x, 0.f, z});
+    w.joints[0][f][1] = at::tensor({x, 0.1f, z});
+    w.joints[0][f][2] = at::tensor({x, -0.1f, z});
+    w.markers[0][f][0] = at::tensor({x, 0.f, 0.02f});
+    w.markers[0][f][1] = at::tensor({0.f, 0.f, 0.02f});  // a planted foot
+  }
+  return w;
+}
+
+TEST(Rewards, TermsOnHandMadeConfigurations) {
+  RewardConfig w;
+  w.weight_vposer = 0;
+  Walk a = walkX();
+  // Goal straight ahead: path and orientation rewards are 1.
+  auto ahead = at::tensor({5.f, 0.f, 0.f}).reshape({1, 3});
+  StepRewards r = stepRewards(a.markers, a.joints, a.pose, ahead, w, nullptr, 40);
+  EXPECT_NEAR(r.path.item<double>(), 1.0, 1e-6);
+  EXPECT_NEAR(r.ori.item<double>(), 1.0, 1e-6);
+  // Planted marker (speed 0) and no pelvis height change: contact reward 1.
+  EXPECT_NEAR(r.contact.item<double>(), 1.0, 1e-6);
+  EXPECT_NEAR(r.dist.item<double>(), 5.0 - 9.0 / 40.0, 1e-5);
+  EXPECT_NEAR(r.total.item<double>(), 1 + 0.5 + 1, 1e-5);
+  // Goal behind: both 0. Goal to the side: both 1/2.
+  auto behind = at::tensor({-5.f, 0.f, 0.f}).reshape({1, 3});
+  r = stepRewards(a.markers, a.joints, a.pose, behind, w, nullptr, 40);
+  EXPECT_NEAR(r.path.item<double>(), 0.0, 1e-6);
+  EXPECT_NEAR(r.ori.item<double>(), 0.0, 1e-6);
+  auto side = at::tensor({9.f / 40.f, 5.f, 0.f}).reshape({1, 3});
+  r = stepRewards(a.markers, a.joints, a.pose, side, w, nullptr, 40);
+  EXPECT_NEAR(r.ori.item<double>(), 0.5, 1e-5);
+  // Pelvis rising 0.1 m within the primitive: exp(-0.1).
+  Walk b = walkX(0.1);
+  r = stepRewards(b.markers, b.joints, b.pose, ahead, w, nullptr, 40);
+  EXPECT_NEAR(r.contact.item<double>(), std::exp(-0.1), 1e-5);
+  // Every marker moving at 1 m/s (no planted foot): exp(-1).
+  b = walkX();
+  b.markers.select(2, 1).copy_(b.markers.select(2, 0));
+  r = stepRewards(b.markers, b.joints, b.pose, ahead, w, nullptr, 40);
+  EXPECT_NEAR(r.contact.item<double>(), std::exp(-1.0), 1e-4);
+  // Goal bonus (Eq. 9): (L - d)/L, 1 once within the threshold, 0 beyond L.
+  auto gb = goalBonus(at::tensor({5.0, 0.5, 25.0}), 20, 0.75);
+  EXPECT_NEAR(gb[0].item<double>(), 0.75, 1e-9);
+  EXPECT_NEAR(gb[1].item<double>(), 1.0, 1e-9);
+  EXPECT_NEAR(gb[2].item<double>(), 0.0, 1e-9);
+}
+
+TEST(Rewards, PolicyStateHoldsUnitVectorsToTheGoal) {
+  auto seed = at::tensor({0.f, 0.f, 0.f, 1.f, 0.f, 0.f}).reshape({1, 1, 6});
+  auto goal = at::tensor({0.f, 2.f, 0.f}).reshape({1, 3});
+  auto s = policyState(seed, goal);
+  ASSERT_EQ(s.size(2), 12);
+  EXPECT_TRUE(at::allclose(s[0][0].narrow(0, 0, 6), seed[0][0]));
+  EXPECT_TRUE(at::allclose(s[0][0].narrow(0, 6, 3), at::tensor({0.f, 1.f, 0.f})));
+  const float r5 = static_cast<float>(1 / std::sqrt(5.0));
+  EXPECT_TRUE(at::allclose(s[0][0].narrow(0, 9, 3), at::tensor({-r5, 2 * r5, 0.f}), 1e-5));
+}
+
+TEST(Ppo, ReturnsAreDiscountedAndMasked) {
+  // Two nodes, three steps; node 1 stops after step 1.
+  std::vector<at::Tensor> r = {at::tensor({1.0, 1.0}), at::tensor({1.0, 2.0}),
+                               at::tensor({1.0, 5.0})};
+  std::vector<at::Tensor> a = {at::ones({2}, at::kBool), at::ones({2}, at::kBool),
+                               at::tensor({1, 0}).to(at::kBool)};
+  auto R = discountedReturns(r, a, 0.5);
+  EXPECT_NEAR(R[0][0].item<double>(), 1 + 0.5 + 0.25, 1e-12);
+  EXPECT_NEAR(R[1][1].item<double>(), 2.0, 1e-12);  // no bootstrap from the dead step
+  EXPECT_NEAR(R[0][1].item<double>(), 1 + 0.5 * 2, 1e-12);
+}
+
+TEST(Ppo, MinibatchesKeepStatesActionsAndReturnsAligned) {
+  // Row i carries the value i in every tensor: any misalignment shows up.
+  const int64_t n = 103;
+  auto ids = at::arange(n, at::kFloat);
+  std::vector<at::Tensor> states = {ids.reshape({n, 1, 1}).expand({n, 1, 4}).contiguous()};
+  std::vector<at::Tensor> z = {ids.reshape({n, 1}).expand({n, 3}).contiguous()};
+  std::vector<at::Tensor> alive = {at::ones({n}, at::kBool)};
+  PpoPool p = makePool(states, z, {ids}, {at::zeros({n})}, {ids}, alive);
+  std::mt19937_64 rng(5);
+  int64_t seen = 0;
+  for (const auto& idx : minibatchIndices(n, 16, rng)) {
+    auto s = p.states.index_select(0, idx).select(2, 0).select(1, 0);
+    EXPECT_TRUE(at::equal(s, p.returns.index_select(0, idx)));
+    EXPECT_TRUE(at::equal(s, p.z.index_select(0, idx).select(1, 2)));
+    EXPECT_TRUE(at::equal(s, p.logp.index_select(0, idx)));
+    seen += idx.numel();
+  }
+  EXPECT_EQ(seen, n);
+  // Advantages are normalised returns - values here.
+  EXPECT_NEAR(p.adv.mean().item<double>(), 0.0, 1e-5);
+  EXPECT_NEAR(p.adv.std().item<double>(), 1.0, 1e-4);
+}
+
+TEST(Ppo, ToyProblemImprovesTheObjective) {
+  // One-step bandit: reward = -|z - target|^2 with target = (1.5, -1, ...). PPO must move
+  // the policy mean toward the target and raise the mean reward.
+  torch::manual_seed(0);
+  GammaPolicyOptions o;
+  o.state_dim(4).h_dim(32).z_dim(2).n_blocks(1);
+  GammaPolicy pi(o);
+  torch::optim::Adam opt(pi->parameters(), torch::optim::AdamOptions(3e-3));
+  auto target = at::tensor({1.5f, -1.0f});
+  auto states = at::ones({256, 1, 4});
+  PpoSettings s;
+  s.kld_weight = 0.0;
+  s.minibatch = 64;
+  s.target_kl = 1.0;
+  std::mt19937_64 rng(1);
+  auto mean_reward = [&] {
+    torch::NoGradGuard ng;
+    auto out = pi->forward(states.narrow(0, 0, 1));
+    return -(out.mu[0] - target).pow(2).sum().item<double>();
+  };
+  const double before = mean_reward();
+  for (int it = 0; it < 60; ++it) {
+    at::Tensor z, logp, v;
+    {
+      torch::NoGradGuard ng;
+      auto out = pi->forward(states);
+      z = out.mu + at::randn(out.mu.sizes()) * at::exp(0.5 * out.logvar);
+      logp = gaussianLogProb(z, out.mu, out.logvar);
+      v = out.value;
+    }
+    auto r = -(z - target).pow(2).sum(1);
+    PpoPool p = makePool({states}, {z}, {logp}, {v}, {r}, {at::ones({256}, at::kBool)});
+    ppoUpdate(pi, opt, p, s, rng);
+  }
+  const double after = mean_reward();
+  EXPECT_GT(after, before + 1.0) << "before " << before << " after " << after;
+  EXPECT_GT(after, -0.3);
+  // With a large KL weight the policy instead stays near N(0, I).
+  s.kld_weight = 100;
+  for (int it = 0; it < 40; ++it) {
+    at::Tensor z, logp, v;
+    {
+      torch::NoGradGuard ng;
+      auto out = pi->forward(states);
+      z = out.mu + at::randn(out.mu.sizes()) * at::exp(0.5 * out.logvar);
+      logp = gaussianLogProb(z, out.mu, out.logvar);
+      v = out.value;
+    }
+    auto r = -(z - target).pow(2).sum(1);
+    ppoUpdate(pi, opt, makePool({states}, {z}, {logp}, {v}, {r}, {at::ones({256}, at::kBool)}), s,
+              rng);
+  }
+  torch::NoGradGuard ng;
+  EXPECT_LT(pi->forward(states.narrow(0, 0, 1)).mu.abs().max().item<double>(), 0.8);
+}
+
+TEST(Ppo, LogProbMatchesTheGaussianDensity) {
+  auto z = at::tensor({0.5, -1.0}, at::kDouble).reshape({1, 2});
+  auto mu = at::tensor({0.0, 0.0}, at::kDouble).reshape({1, 2});
+  auto lv = at::tensor({0.0, std::log(4.0)}, at::kDouble).reshape({1, 2});
+  const double want = -0.5 * 0.25 - 0.5 * std::log(2 * M_PI) +
+                      (-0.5 * 1.0 / 4.0 - 0.5 * std::log(4.0) - 0.5 * std::log(2 * M_PI));
+  EXPECT_NEAR(gaussianLogProb(z, mu, lv).item<double>(), want, 1e-12);
+}
+
+std::string modelsYaml() {
+  const ModelsConfig& m = test::tinyModels();
+  return "body: {model_dir: " + test::smallBodyDir() +
+         "}\nmodels:\n  predictor_1f: " + m.predictor_1f + "\n  predictor_2f: " + m.predictor_2f +
+         "\n  regressor_male: " + m.regressor_male + "\n  regressor_female: " + m.regressor_female +
+         "\n  pose_prior: " + m.pose_prior + "\n";
+}
+
+TEST(Policy, TrainingRunsResumesAndFeedsTheControlTable) {
+  const std::string dir = test::scratchDir("rl_train");
+  std::ofstream(dir + "/p.yaml") << modelsYaml()
+                                 << "env: {episodes: 2, clones: 4, max_depth: 5}\n"
+                                    "model: {h_dim: 32, n_blocks: 1}\n"
+                                    "ppo: {num_epochs: 3, save_every: 2, minibatch: 16}\n"
+                                    "output_dir: pol\n";
+  TrainPolicyConfig c = loadTrainPolicyConfig(dir + "/p.yaml");
+  TrainFlags f;
+  f.quiet = true;
+  f.stop_after = 2;
+  PolicyTrainResult a = trainPolicy(c, f);
+  EXPECT_EQ(a.epochs_run, 2);
+  ASSERT_EQ(a.log.size(), 2u);
+  EXPECT_GT(a.log[0].env_steps_per_s, 0);
+  EXPECT_GE(a.log[0].success, 0);
+  EXPECT_LE(a.log[0].success, 1);
+  f.stop_after = -1;
+  f.resume = true;
+  PolicyTrainResult b = trainPolicy(c, f);
+  EXPECT_EQ(b.epochs_run, 1);
+  EXPECT_EQ(b.log[0].epoch, 3);
+  EXPECT_TRUE(std::filesystem::exists(dir + "/pol/training.png"));
+  // The log keeps one row per epoch across the resume.
+  std::ifstream in(dir + "/pol/log.csv");
+  int lines = 0;
+  for (std::string l; std::getline(in, l);) ++lines;
+  EXPECT_EQ(lines, 4);
+
+  std::ofstream(dir + "/e.yaml")
+      << modelsYaml()
+      << "env: {episodes: 3, clones: 4, max_depth: 4}\n"
+         "rows:\n  - {name: random, latent: gaussian}\n"
+         "  - {name: policy, policy: pol/checkpoints/last.pt}\n"
+         "  - {name: policy top2, policy: pol/checkpoints/last.pt, keep: 2}\n"
+         "output_dir: eval\n";
+  ControlResult r = runEvaluateControl(loadEvaluateControlConfig(dir + "/e.yaml"), true);
+  ASSERT_EQ(r.rows.size(), 3u);
+  for (const auto& row : r.rows) {
+    EXPECT_EQ(row.pairs, 3);
+    EXPECT_GE(row.success, 0);
+    EXPECT_LE(row.success, 1);
+    EXPECT_GT(row.avg_dist, 0);
+    EXPECT_GT(row.contact, 0);
+    EXPECT_LE(row.contact, 1);
+  }
+  EXPECT_NE(r.markdown.find("| policy top2 |"), std::string::npos);
+  EXPECT_TRUE(std::filesystem::exists(dir + "/eval/table1.csv"));
+}
+
+TEST(Policy, ConfigErrorsNameTheKey) {
+  const std::string dir = test::scratchDir("rl_cfg");
+  std::ofstream(dir + "/e.yaml") << modelsYaml() << "rows:\n  - {name: x}\noutput_dir: o\n";
+  try {
+    loadEvaluateControlConfig(dir + "/e.yaml");
+    FAIL();
+  } catch (const ConfigError& e) {
+    EXPECT_NE(std::string(e.what()).find("rows[0].policy"), std::string::npos) << e.what();
+  }
+  std::ofstream(dir + "/p.yaml") << modelsYaml() << "ppo: {clip: 3}\noutput_dir: o\n";
+  EXPECT_THROW(loadTrainPolicyConfig(dir + "/p.yaml"), ConfigError);
+}
+
+}  // namespace
+}  // namespace gm
