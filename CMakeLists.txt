@@ -31,6 +31,10 @@ find_package(nlohmann_json REQUIRED)
 find_package(PNG REQUIRED)
 find_library(MINIZIP_LIBRARY minizip REQUIRED)
 find_package(TinyGLTF REQUIRED)
+find_package(tinyobjloader REQUIRED)
+find_library(RECAST_LIBRARY Recast REQUIRED)
+find_library(DETOUR_LIBRARY Detour REQUIRED)
+find_path(RECAST_INCLUDE_DIR Recast.h PATH_SUFFIXES recastnavigation REQUIRED)
 
 # ---- the library everything links ------------------------------------------
 file(GLOB_RECURSE GAMMA_LIB_SOURCES CONFIGURE_DEPENDS
@@ -40,12 +44,14 @@ file(GLOB_RECURSE GAMMA_LIB_SOURCES CONFIGURE_DEPENDS
   ${CMAKE_SOURCE_DIR}/src/models/*.cpp
   ${CMAKE_SOURCE_DIR}/src/train/*.cpp
   ${CMAKE_SOURCE_DIR}/src/rl/*.cpp
-  ${CMAKE_SOURCE_DIR}/src/infer/*.cpp)
+  ${CMAKE_SOURCE_DIR}/src/infer/*.cpp
+  ${CMAKE_SOURCE_DIR}/src/scene/*.cpp)
 add_library(gamma_lib STATIC ${GAMMA_LIB_SOURCES})
-target_include_directories(gamma_lib PUBLIC ${CMAKE_SOURCE_DIR}/src)
+target_include_directories(gamma_lib PUBLIC ${CMAKE_SOURCE_DIR}/src PRIVATE ${RECAST_INCLUDE_DIR})
 target_compile_options(gamma_lib PRIVATE -Wall -Wextra -Wno-unused-parameter)
 target_link_libraries(gamma_lib PUBLIC torch Eigen3::Eigen yaml-cpp nlohmann_json::nlohmann_json
-  PRIVATE HDF5::HDF5 PNG::PNG ${MINIZIP_LIBRARY} ZLIB::ZLIB TinyGLTF::TinyGLTF)
+  PRIVATE HDF5::HDF5 PNG::PNG ${MINIZIP_LIBRARY} ZLIB::ZLIB TinyGLTF::TinyGLTF
+  tinyobjloader::tinyobjloader ${RECAST_LIBRARY} ${DETOUR_LIBRARY})
 
 # ---- thin command-line front end -------------------------------------------
 file(GLOB GAMMA_CLI_SOURCES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/src/cli/*.cpp)

@@ -14,6 +14,9 @@ int generateCmd(int argc, char** argv);
 int evaluateRealismCmd(int argc, char** argv);
 int evaluateControlCmd(int argc, char** argv);
 int trainPolicyCmd(int argc, char** argv);
+int sceneDemoCmd(int argc, char** argv);
+int populateCmd(int argc, char** argv);
+int modelsHalfCmd(int argc, char** argv);
 
 // Applies the common --threads option (call after parsing).
 void applyThreads(int threads);

@@ -283,6 +283,50 @@ EvaluateControlConfig loadEvaluateControlConfig(const std::string& path);
 std::string toYaml(const TrainPolicyConfig& c);
 std::string toYaml(const EvaluateControlConfig& c);
 
+// ---- scenes and population (paper 5, Fig. 1) ----------------------------------------
+
+// Recast navmesh baking (section `navmesh:`), in metres and degrees.
+struct NavmeshConfig {
+  double cell_size = 0.05;     // [m] 0.01..1, horizontal voxel size
+  double cell_height = 0.02;   // [m] 0.005..1, vertical voxel size
+  double agent_radius = 0.25;  // [m] 0..5, clearance kept from walls and obstacles
+  double agent_height = 1.8;   // [m] 0.1..5, headroom needed
+  double max_climb = 0.2;      // [m] 0..5, highest step walked up
+  double max_slope = 45;       // [deg] 0..89, steepest walkable slope
+  double min_region = 0.5;     // [m^2] 0..1e4, smaller islands are dropped
+};
+
+struct SceneConfig {
+  std::string mesh;     // path: OBJ of the scene
+  bool y_up = false;    // the OBJ is Y-up (default: Z-up, as AMASS)
+  std::string navmesh;  // path: baked navmesh file; baked and saved here when missing
+  NavmeshConfig bake;
+};
+
+// `gamma populate --config`: bodies walking navmesh paths with the policy and search.
+struct PopulateConfig {
+  BodyModelConfig body;
+  std::string markers;
+  ModelsConfig models;
+  std::string policy;  // path: policy checkpoint (empty: z ~ N(0, I) with the search)
+  SynthesisConfig synthesis;
+  SearchConfig search;
+  SceneConfig scene;
+  int num_bodies = 10;                             // [count] 1..10000
+  std::vector<std::vector<double>> starts, goals;  // [[x, y], ...] optional; else random
+  double min_path = 3;            // [m] 0..1000, random start-goal pairs at least this far apart
+  double max_seconds = 60;        // [s] 1..36000 of motion per body at most
+  double waypoint_thresh = 0.75;  // [m] 0.05..10, advance to the next waypoint within this
+  double betas_std = 1.0;         // [std-devs] 0..3
+  int batch = 64;                 // [bodies] 1..4096 simulated together
+  uint64_t seed = 0;
+  std::string output_dir;
+  bool write_npz = true, write_details = true, write_glb = true;
+};
+
+PopulateConfig loadPopulateConfig(const std::string& path);
+std::string toYaml(const PopulateConfig& c);
+
 GenerateConfig loadGenerateConfig(const std::string& path);
 EvaluateRealismConfig loadEvaluateRealismConfig(const std::string& path);
 std::string toYaml(const GenerateConfig& c);

@@ -407,4 +407,125 @@ std::string toYaml(const EvaluateControlConfig& c) {
   return std::string(e.c_str()) + "\n";
 }
 
+PopulateConfig loadPopulateConfig(const std::string& path) {
+  PopulateConfig c;
+  c.search.children = 8;
+  Section s(loadYamlFile(path), path, "");
+  readBodyModel(s.sub("body"), c.body);
+  readMarkers(s, c.markers, c.body);
+  readModels(s.sub("models"), c.models);
+  s.path("policy", c.policy);
+  Section syn = s.sub("synthesis");
+  readSynthesisKeys(syn, c.synthesis);
+  syn.finish();
+  readSearch(s.sub("search"), c.search);
+  Section sc = s.sub("scene");
+  sc.path("mesh", c.scene.mesh);
+  sc.boolean("y_up", c.scene.y_up);
+  sc.path("navmesh", c.scene.navmesh);
+  Section b = sc.sub("bake");
+  b.number("cell_size", c.scene.bake.cell_size, 0.01, 1, "m");
+  b.number("cell_height", c.scene.bake.cell_height, 0.005, 1, "m");
+  b.number("agent_radius", c.scene.bake.agent_radius, 0, 5, "m");
+  b.number("agent_height", c.scene.bake.agent_height, 0.1, 5, "m");
+  b.number("max_climb", c.scene.bake.max_climb, 0, 5, "m");
+  b.number("max_slope", c.scene.bake.max_slope, 0, 89, "deg");
+  b.number("min_region", c.scene.bake.min_region, 0, 1e4, "m^2");
+  b.finish();
+  sc.finish();
+  if (c.scene.mesh.empty()) sc.fail(sc.full("mesh"), "a path to the scene OBJ");
+  s.number("num_bodies", c.num_bodies, 1, 10000, "count");
+  for (auto* pts : {&c.starts, &c.goals}) {
+    const char* key = pts == &c.starts ? "starts" : "goals";
+    YAML::Node n = s.take(key);
+    if (!n) continue;
+    const std::string expect = "a list of [x, y] points in metres";
+    if (!n.IsSequence()) s.fail(key, expect);
+    for (const auto& p : n) {
+      if (!p.IsSequence() || p.size() != 2) s.fail(key, expect);
+      try {
+        pts->push_back({p[0].as<double>(), p[1].as<double>()});
+      } catch (const YAML::Exception&) {
+        s.fail(key, expect);
+      }
+    }
+  }
+  s.number("min_path", c.min_path, 0, 1000, "m");
+  s.number("max_seconds", c.max_seconds, 1, 36000, "s");
+  s.number("waypoint_thresh", c.waypoint_thresh, 0.05, 10, "m");
+  s.number("betas_std", c.betas_std, 0, 3, "std-devs");
+  s.number("batch", c.batch, 1, 4096, "bodies");
+  s.number("seed", c.seed, 0, 1e18, "");
+  s.path("output_dir", c.output_dir);
+  Section w = s.sub("write");
+  w.boolean("npz", c.write_npz);
+  w.boolean("details", c.write_details);
+  w.boolean("glb", c.write_glb);
+  w.finish();
+  s.finish();
+  if (!c.starts.empty() && static_cast<int>(c.starts.size()) != c.num_bodies)
+    s.fail("starts", "one point per body (num_bodies = " + std::to_string(c.num_bodies) + ")");
+  if (!c.goals.empty() && static_cast<int>(c.goals.size()) != c.num_bodies)
+    s.fail("goals", "one point per body (num_bodies = " + std::to_string(c.num_bodies) + ")");
+  if (c.output_dir.empty()) s.fail("output_dir", "a folder for the population");
+  return c;
+}
+
+std::string toYaml(const PopulateConfig& c) {
+  YAML::Emitter e;
+  e << YAML::BeginMap;
+  emitBody(e, c.body);
+  kv(e, "markers", c.markers);
+  emitModels(e, c.models);
+  kv(e, "policy", c.policy);
+  e << YAML::Key << "synthesis" << YAML::Value << YAML::BeginMap;
+  emitSynthesisKeys(e, c.synthesis);
+  e << YAML::EndMap;
+  const SearchConfig& q = c.search;
+  e << YAML::Key << "search" << YAML::Value << YAML::BeginMap;
+  kv(e, "children", q.children);
+  kv(e, "keep", q.keep);
+  kv(e, "floor_slack", q.floor_slack);
+  kv(e, "speed_slack", q.speed_slack);
+  kv(e, "weight_floor", q.weight_floor);
+  kv(e, "weight_skate", q.weight_skate);
+  kv(e, "weight_goal", q.weight_goal);
+  kv(e, "weight_facing", q.weight_facing);
+  e << YAML::EndMap;
+  e << YAML::Key << "scene" << YAML::Value << YAML::BeginMap;
+  kv(e, "mesh", c.scene.mesh);
+  kv(e, "y_up", c.scene.y_up);
+  kv(e, "navmesh", c.scene.navmesh);
+  const NavmeshConfig& n = c.scene.bake;
+  e << YAML::Key << "bake" << YAML::Value << YAML::BeginMap;
+  kv(e, "cell_size", n.cell_size);
+  kv(e, "cell_height", n.cell_height);
+  kv(e, "agent_radius", n.agent_radius);
+  kv(e, "agent_height", n.agent_height);
+  kv(e, "max_climb", n.max_climb);
+  kv(e, "max_slope", n.max_slope);
+  kv(e, "min_region", n.min_region);
+  e << YAML::EndMap << YAML::EndMap;
+  kv(e, "num_bodies", c.num_bodies);
+  for (const auto* pts : {&c.starts, &c.goals}) {
+    if (pts->empty()) continue;
+    e << YAML::Key << (pts == &c.starts ? "starts" : "goals") << YAML::Value << YAML::BeginSeq;
+    for (const auto& p : *pts) e << YAML::Flow << YAML::BeginSeq << p[0] << p[1] << YAML::EndSeq;
+    e << YAML::EndSeq;
+  }
+  kv(e, "min_path", c.min_path);
+  kv(e, "max_seconds", c.max_seconds);
+  kv(e, "waypoint_thresh", c.waypoint_thresh);
+  kv(e, "betas_std", c.betas_std);
+  kv(e, "batch", c.batch);
+  kv(e, "seed", c.seed);
+  kv(e, "output_dir", c.output_dir);
+  e << YAML::Key << "write" << YAML::Value << YAML::BeginMap;
+  kv(e, "npz", c.write_npz);
+  kv(e, "details", c.write_details);
+  kv(e, "glb", c.write_glb);
+  e << YAML::EndMap << YAML::EndMap;
+  return std::string(e.c_str()) + "\n";
+}
+
 }  // namespace gm

@@ -255,4 +255,48 @@ void writeBoxPlot(const std::string& path, const std::vector<BoxGroup>& groups,
   savePng(cv, path);
 }
 
+void writeTopDown(const std::string& path, const std::vector<TopDownLayer>& layers,
+                  const std::string& title, int width) {
+  double x0 = 1e300, x1 = -1e300, y0 = 1e300, y1 = -1e300;
+  for (const auto& l : layers)
+    for (const auto& pl : l.polylines)
+      for (size_t i = 0; i + 1 < pl.size(); i += 2) {
+        x0 = std::min(x0, pl[i]), x1 = std::max(x1, pl[i]);
+        y0 = std::min(y0, pl[i + 1]), y1 = std::max(y1, pl[i + 1]);
+      }
+  if (x0 > x1) x0 = 0, x1 = 1, y0 = 0, y1 = 1;
+  const double pad = 0.03 * std::max(x1 - x0, y1 - y0) + 1e-6;
+  x0 -= pad, x1 += pad, y0 -= pad, y1 += pad;
+  const int top = 40, margin = 10;
+  const double scale = (width - 2 * margin) / (x1 - x0);
+  const int height = top + margin + static_cast<int>(std::ceil((y1 - y0) * scale));
+  Canvas cv(width, height);
+  auto X = [&](double x) { return margin + (x - x0) * scale; };
+  auto Y = [&](double y) { return height - margin - (y - y0) * scale; };
+  const uint8_t black[3] = {0, 0, 0};
+  cv.text(margin, 10, title, black);
+  // A 1 m grid for scale.
+  const uint8_t grid[3] = {235, 235, 235};
+  for (double gx = std::ceil(x0); gx <= x1; gx += 1) cv.line(X(gx), Y(y0), X(gx), Y(y1), grid);
+  for (double gy = std::ceil(y0); gy <= y1; gy += 1) cv.line(X(x0), Y(gy), X(x1), Y(gy), grid);
+  for (const auto& l : layers)
+    for (const auto& pl : l.polylines) {
+      const size_t n = pl.size() / 2;
+      for (size_t i = 1; i < n; ++i)
+        cv.line(X(pl[2 * i - 2]), Y(pl[2 * i - 1]), X(pl[2 * i]), Y(pl[2 * i + 1]), l.rgb, l.thick);
+      if (l.closed && n > 2)
+        cv.line(X(pl[2 * n - 2]), Y(pl[2 * n - 1]), X(pl[0]), Y(pl[1]), l.rgb, l.thick);
+      if (l.endpoints && n > 0) {
+        const double sx = X(pl[0]), sy = Y(pl[1]), ex = X(pl[2 * n - 2]), ey = Y(pl[2 * n - 1]);
+        for (int a = 0; a < 24; ++a) {
+          const double t0 = a * M_PI / 12, t1 = (a + 1) * M_PI / 12;
+          cv.line(sx + 5 * std::cos(t0), sy + 5 * std::sin(t0), sx + 5 * std::cos(t1),
+                  sy + 5 * std::sin(t1), l.rgb, 2);
+        }
+        for (int d = -4; d <= 4; ++d) cv.line(ex - 4, ey + d, ex + 4, ey + d, l.rgb);
+      }
+    }
+  savePng(cv, path);
+}
+
 }  // namespace gm

@@ -17,6 +17,7 @@ std::string storedConfig(const std::string& path, const std::string& kind) {
 
 template <typename M>
 void eval(M& m) {
+  m->to(at::kFloat);  // shipped checkpoints hold half-precision weights
   m->eval();
   for (auto& p : m->parameters()) p.set_requires_grad(false);
 }

@@ -140,7 +140,7 @@ at::Tensor Synthesizer::pelvis() const {
 }
 
 const PrimitiveLevel& Synthesizer::step(LatentSource& latents, const at::Tensor& goal,
-                                        const at::Tensor& floor) {
+                                        const at::Tensor& floor, const ExtraCost& extra_cost) {
   torch::NoGradGuard ng;
   GAMMA_CHECK(seed_markers_.defined(), "Synthesizer::step before start()");
   // Without recording, a level's markers live until the next step (rewards read them).
@@ -210,6 +210,7 @@ const PrimitiveLevel& Synthesizer::step(LatentSource& latents, const at::Tensor&
                   : at::zeros({N});
     auto jl = joints_w.select(1, L - 1);
     cost = searchCost(blended_w, fl, jl.select(1, 0), facingOf(jl), goal_c, search_, kFps).total;
+    if (extra_cost) cost = cost + extra_cost(blended_w, joints_w);
   } else {
     cost = at::zeros({N});
   }

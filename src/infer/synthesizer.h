@@ -9,6 +9,7 @@
 // candidates; bodies of different genders share a batch.
 #include <ATen/core/Tensor.h>
 
+#include <functional>
 #include <vector>
 
 #include "body/body_model.h"
@@ -79,8 +80,11 @@ class Synthesizer {
   void start(const StartBodies& bodies);
   // One level. goal: [B,3] world (undefined: no goal); floor: [B] world floor height
   // under each body (undefined: 0).
+  // extra_cost: optional scene term added to the search cost of every candidate, given
+  // its world markers [N,L,K,3] and joints [N,L,3,3] (e.g. leaving the navmesh).
+  using ExtraCost = std::function<at::Tensor(const at::Tensor&, const at::Tensor&)>;
   const PrimitiveLevel& step(LatentSource& latents, const at::Tensor& goal = {},
-                             const at::Tensor& floor = {});
+                             const at::Tensor& floor = {}, const ExtraCost& extra_cost = {});
 
   int64_t numBodies() const { return static_cast<int64_t>(genders_.size()); }
   int64_t depth() const { return static_cast<int64_t>(levels_.size()); }

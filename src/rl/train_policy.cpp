@@ -31,6 +31,7 @@ GammaPolicy loadPolicyCheckpoint(const std::string& path, int64_t K, int64_t z_d
   const auto c = loadTrainPolicyConfigText(readCheckpointInfo(path, "policy").config_yaml, path);
   GammaPolicy p = buildPolicy(c, K, z_dim);
   loadCheckpoint(path, *p, nullptr, "policy");
+  p->to(at::kFloat);  // shipped checkpoints hold half-precision weights
   p->eval();
   return p;
 }

@@ -83,6 +83,44 @@ CheckpointInfo withArchive(const std::string& path, const std::string& expect_ki
 
 }  // namespace
 
+namespace {
+void copyHalf(torch::serialize::InputArchive& in, torch::serialize::OutputArchive& out) {
+  for (const auto& k : in.keys()) {
+    torch::Tensor t;
+    torch::serialize::InputArchive sub;
+    if (in.try_read(k, t)) {
+      out.write(k, t.is_floating_point() ? t.to(torch::kHalf) : t);
+    } else if (in.try_read(k, sub)) {
+      torch::serialize::OutputArchive o;
+      copyHalf(sub, o);
+      out.write(k, o);
+    }
+  }
+}
+}  // namespace
+
+int64_t writeHalfCheckpoint(const std::string& in, const std::string& out) {
+  torch::serialize::OutputArchive ar, m;
+  withArchive(in, "", [&](torch::serialize::InputArchive& a) {
+    torch::serialize::InputArchive model;
+    a.read("model", model);
+    copyHalf(model, m);
+    for (const char* k : {"kind", "epoch", "seed", "config", "format"}) {
+      c10::IValue v;
+      a.read(k, v);
+      ar.write(k, v);
+    }
+  });
+  ar.write("model", m);
+  ar.write("precision", c10::IValue(std::string("half")));
+  ensureDirectory(
+      fs::path(out).parent_path().string().empty() ? "." : fs::path(out).parent_path().string());
+  const std::string tmp = temporaryNameFor(out);
+  ar.save_to(tmp);
+  commitTemporary(tmp, out);
+  return static_cast<int64_t>(fs::file_size(out));
+}
+
 CheckpointInfo readCheckpointInfo(const std::string& path, const std::string& expect_kind) {
   return withArchive(path, expect_kind, [](torch::serialize::InputArchive&) {});
 }

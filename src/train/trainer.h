@@ -76,6 +76,9 @@ void saveCheckpoint(const std::string& path, const std::string& kind, torch::nn:
                     const std::string& config_yaml);
 // The metadata only (kind, epoch, seed, stored config); IoError as below.
 CheckpointInfo readCheckpointInfo(const std::string& path, const std::string& expect_kind = "");
+// Copies a checkpoint without its optimizer state, floating-point weights in half
+// precision (shipping size); loaders turn them back to float. Atomic. Returns bytes.
+int64_t writeHalfCheckpoint(const std::string& in, const std::string& out);
 // Loads weights (and optimizer state when given); IoError naming the file otherwise.
 CheckpointInfo loadCheckpoint(const std::string& path, torch::nn::Module& module,
                               torch::optim::Optimizer* optimizer = nullptr,

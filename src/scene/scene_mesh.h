@@ -1,0 +1,27 @@
+#pragma once
+// A static scene as a triangle soup in our world frame (Z up, metres), loaded from OBJ
+// with tinyobjloader (Y-up files are turned Z-up), and validated: empty meshes,
+// degenerate geometry and scenes without an upward-facing floor are clear errors.
+#include <string>
+#include <vector>
+
+namespace gm {
+
+struct SceneMesh {
+  std::vector<float> vertices;  // xyz, Z up
+  std::vector<int> triangles;   // 3 indices each
+  std::string source;
+  float bmin[3] = {0, 0, 0}, bmax[3] = {0, 0, 0};
+  int64_t numTriangles() const { return static_cast<int64_t>(triangles.size() / 3); }
+};
+
+SceneMesh loadSceneObj(const std::string& path, bool y_up = false);
+// Throws IoError naming the source when the mesh is unusable for walking.
+void validateScene(const SceneMesh& m);
+void writeSceneObj(const std::string& path, const SceneMesh& m);  // Z up, atomic
+
+// The project's demo scene: a 16 x 10 m floor with outer walls, three rooms off a
+// corridor (walls with door gaps), and box obstacles (tables, cabinets).
+SceneMesh makeDemoScene();
+
+}  // namespace gm

@@ -1,0 +1,173 @@
+// Scenes and navmeshes: OBJ loading and validation, Recast baking, Detour paths (around
+// obstacles, unreachable goals), save/load, and a small population run.
+#include <gtest/gtest.h>
+
+#include <array>
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+
+#include "core/config.h"
+#include "core/error.h"
+#include "scene/navmesh.h"
+#include "scene/populate.h"
+#include "scene/scene_mesh.h"
+#include "test_models.h"
+#include "test_util.h"
+
+namespace gm {
+namespace {
+
+// Box helper mirroring the demo scene's (outward faces).
+void box(std::ostream& os, int& base, float x0, float y0, float z0, float x1, float y1, float z1) {
+  const float c[8][3] = {{x0, y0, z0}, {x1, y0, z0}, {x1, y1, z0}, {x0, y1, z0},
+                         {x0, y0, z1}, {x1, y0, z1}, {x1, y1, z1}, {x0, y1, z1}};
+  for (const auto& v : c) os << "v " << v[0] << " " << v[1] << " " << v[2] << "\n";
+  const int f[12][3] = {{0, 2, 1}, {0, 3, 2}, {4, 5, 6}, {4, 6, 7}, {0, 1, 5}, {0, 5, 4},
+                        {1, 2, 6}, {1, 6, 5}, {2, 3, 7}, {2, 7, 6}, {3, 0, 4}, {3, 4, 7}};
+  for (const auto& t : f)
+    os << "f " << base + t[0] + 1 << " " << base + t[1] + 1 << " " << base + t[2] + 1 << "\n";
+  base += 8;
+}
+
+// A W x H room with walls; extra boxes given as {x0,y0,x1,y1,height}.
+std::string room(const std::string& name, float W, float H,
+                 const std::vector<std::array<float, 5>>& boxes = {}) {
+  const std::string path = test::scratchDir("scene_" + name) + "/" + name + ".obj";
+  std::ofstream os(path);
+  int b = 0;
+  box(os, b, 0, 0, -0.1f, W, H, 0);
+  box(os, b, 0, 0, 0, W, 0.1f, 2);
+  box(os, b, 0, H - 0.1f, 0, W, H, 2);
+  box(os, b, 0, 0, 0, 0.1f, H, 2);
+  box(os, b, W - 0.1f, 0, 0, W, H, 2);
+  for (const auto& x : boxes) box(os, b, x[0], x[1], 0, x[2], x[3], x[4]);
+  return path;
+}
+
+NavmeshConfig fine() {
+  NavmeshConfig c;
+  c.cell_size = 0.05;
+  c.agent_radius = 0.2;
+  return c;
+}
+
+TEST(Navmesh, BoxRoomIsWalkableInsideOnly) {
+  NavMesh n = NavMesh::bake(loadSceneObj(room("box", 4, 4)), fine());
+  EXPECT_GT(n.numPolygons(), 0);
+  float z = 1;
+  ASSERT_TRUE(n.heightAt(2, 2, &z));
+  EXPECT_NEAR(z, 0.0, 0.05);
+  EXPECT_FALSE(n.heightAt(-1, 2, &z));
+  EXPECT_FALSE(n.heightAt(2, 0.1f, &z));  // inside the wall's clearance band
+  EXPECT_NEAR(n.distanceOff(2, 2), 0.0, 1e-4);
+  EXPECT_NEAR(n.distanceOff(2, -0.7f), 0.7 + 0.1 + 0.2, 0.08);  // wall 0.1 + radius 0.2
+  const float a[3] = {0.8f, 0.8f, 0}, b[3] = {3.2f, 3.2f, 0};
+  NavPath p = n.findPath(a, b);
+  EXPECT_EQ(p.status, PathStatus::Ok);
+  EXPECT_NEAR(p.length(), std::hypot(2.4, 2.4), 0.05);  // straight across the open room
+}
+
+TEST(Navmesh, PathGoesAroundAnObstacle) {
+  // A 6 x 4 room; a wall-like block from y = 0 to 3 at x in [2.8, 3.2].
+  NavMesh n = NavMesh::bake(loadSceneObj(room("obst", 6, 4, {{{2.8f, 0, 3.2f, 3, 1.5f}}})), fine());
+  const float a[3] = {1, 1, 0}, b[3] = {5, 1, 0};
+  NavPath p = n.findPath(a, b);
+  ASSERT_EQ(p.status, PathStatus::Ok) << p.message;
+  // Over the top of the block: at least up to y = 3 + radius and back.
+  EXPECT_GT(p.length(), 2 * std::hypot(2.0, 2.2) - 0.1);
+  double top = 0;
+  for (size_t i = 1; i < p.points.size(); i += 3) top = std::max<double>(top, p.points[i]);
+  EXPECT_GE(top, 3.0 + 0.2 - 0.05);
+  // No corner inside the block (with its clearance).
+  for (size_t i = 0; i + 2 < p.points.size(); i += 3)
+    EXPECT_FALSE(p.points[i] > 2.65 && p.points[i] < 3.35 && p.points[i + 1] < 3.0)
+        << p.points[i] << " " << p.points[i + 1];
+  // Save and load give the same path.
+  const std::string f = test::scratchDir("scene_save") + "/n.navmesh";
+  n.save(f);
+  NavMesh m = NavMesh::load(f);
+  NavPath q = m.findPath(a, b);
+  EXPECT_EQ(q.status, PathStatus::Ok);
+  EXPECT_NEAR(q.length(), p.length(), 1e-4);
+}
+
+TEST(Navmesh, UnreachableGoalsAreReportedNotCrashes) {
+  // A full-height wall across the room at x in [2.9, 3.1]: two disconnected halves.
+  NavMesh n = NavMesh::bake(loadSceneObj(room("split", 6, 4, {{{2.9f, 0, 3.1f, 4, 2}}})), fine());
+  const float a[3] = {1, 2, 0}, b[3] = {5, 2, 0};
+  NavPath p = n.findPath(a, b);
+  EXPECT_NE(p.status, PathStatus::Ok);
+  EXPECT_FALSE(p.message.empty());
+  if (p.status == PathStatus::Partial) {
+    ASSERT_GE(p.points.size(), 3u);
+    EXPECT_LT(p.points[p.points.size() - 3], 3.0);  // ends on the start's side
+  }
+  const float far[3] = {100, 100, 0};
+  NavPath q = n.findPath(a, far);
+  EXPECT_EQ(q.status, PathStatus::NoPath);
+  EXPECT_NE(q.message.find("goal"), std::string::npos) << q.message;
+  EXPECT_THROW(NavMesh::load(test::scratchDir("scene_bad") + "/missing.navmesh"), IoError);
+}
+
+TEST(Scene, ValidationNamesTheProblem) {
+  const std::string d = test::scratchDir("scene_valid");
+  std::ofstream(d + "/empty.obj") << "# nothing\n";
+  std::ofstream(d + "/walls.obj") << "v 0 0 0\nv 1 0 0\nv 1 0 1\nf 1 2 3\n";  // vertical only
+  std::ofstream(d + "/degen.obj") << "v 0 0 0\nv 1 0 0\nv 2 0 0\nf 1 2 3\n";  // collinear
+  std::ofstream(d + "/yup.obj") << "v 0 0 0\nv 1 0 0\nv 0 0 -1\nf 1 2 3\n";   // floor, Y up
+  auto msg = [](const std::string& p, bool yup = false) {
+    try {
+      loadSceneObj(p, yup);
+    } catch (const IoError& e) {
+      return std::string(e.what());
+    }
+    return std::string();
+  };
+  EXPECT_NE(msg(d + "/empty.obj").find("empty"), std::string::npos);
+  EXPECT_NE(msg(d + "/walls.obj").find("floor not found"), std::string::npos);
+  EXPECT_NE(msg(d + "/degen.obj").find("degenerate"), std::string::npos);
+  EXPECT_NE(msg(d + "/yup.obj").find("floor not found"), std::string::npos);
+  EXPECT_EQ(msg(d + "/yup.obj", true), "");  // as Y-up it is a floor
+  EXPECT_NE(msg(d + "/none.obj").find("not found"), std::string::npos);
+  // The demo scene is valid and has walkable rooms connected by doors.
+  SceneMesh demo = makeDemoScene();
+  EXPECT_NO_THROW(validateScene(demo));
+  NavMesh n = NavMesh::bake(demo, NavmeshConfig{});
+  const float a[3] = {2, 2, 0}, b[3] = {14, 8, 0};  // south-west room to north-east
+  EXPECT_EQ(n.findPath(a, b).status, PathStatus::Ok);
+}
+
+TEST(Populate, WritesPerBodyAndSceneOutputs) {
+  const std::string d = test::scratchDir("scene_pop");
+  const std::string scene = room("pop", 6, 4);
+  const ModelsConfig& m = test::tinyModels();
+  std::ofstream(d + "/p.yaml") << "body: {model_dir: " << test::smallBodyDir() << "}\n"
+                               << "models: {predictor_1f: " << m.predictor_1f
+                               << ", predictor_2f: " << m.predictor_2f
+                               << ", regressor_male: " << m.regressor_male
+                               << ", regressor_female: " << m.regressor_female
+                               << ", pose_prior: " << m.pose_prior << "}\n"
+                               << "scene: {mesh: " << scene << ", navmesh: nav.bin}\n"
+                               << "num_bodies: 2\nstarts: [[1, 1], [1, 3]]\n"
+                                  "goals: [[5, 1], [100, 100]]\nmax_seconds: 1\n"
+                                  "search: {children: 4}\noutput_dir: out\n";
+  PopulateResult r = runPopulate(loadPopulateConfig(d + "/p.yaml"), true);
+  ASSERT_EQ(r.bodies.size(), 2u);
+  EXPECT_EQ(r.bodies[0].path_status, "ok");
+  EXPECT_EQ(r.bodies[1].path_status, "no path");  // goal outside the scene: skipped
+  EXPECT_GT(r.bodies[0].seconds, 0.9);
+  EXPECT_EQ(r.bodies[1].seconds, 0);
+  EXPECT_GT(r.bake_seconds, 0);
+  for (const char* f : {"scene.glb", "topdown.png", "summary.json", "summary.csv", "body_000.npz",
+                        "body_000_primitives.h5", "config.yaml"})
+    EXPECT_TRUE(std::filesystem::exists(d + "/out/" + f)) << f;
+  EXPECT_TRUE(std::filesystem::exists(d + "/nav.bin"));
+  // Second run loads the saved navmesh instead of baking.
+  PopulateResult r2 = runPopulate(loadPopulateConfig(d + "/p.yaml"), true);
+  EXPECT_EQ(r2.bake_seconds, 0);
+  EXPECT_NEAR(r2.bodies[0].path_length, r.bodies[0].path_length, 1e-5);
+}
+
+}  // namespace
+}  // namespace gm
