@@ -1,11 +1,13 @@
 #!/usr/bin/env bash
 # The main job on the embedded defaults: install dependencies, build, write the
-# synthetic SMPL-X-format body, and run the body-model demo.
+# synthetic SMPL-X-format body, and populate the project's demo scene with 10 bodies of
+# random gender and shape walking navmesh paths (shipped models in models/default).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 scripts/install-deps.sh
 cmake -S . -B build
 cmake --build build -j2
 build/gamma body synth --out models/synthetic
-build/gamma body demo --config configs/body/demo.yaml
-echo "demo: open out/body_demo/bodies.obj (and bodies_markers.obj) in Blender or any OBJ viewer"
+build/gamma populate --config configs/populate/demo.yaml
+echo "demo: open out/populate/demo/scene.glb in Blender or any glTF viewer;"
+echo "      out/populate/demo/topdown.png shows the navmesh, paths and trajectories"

@@ -121,6 +121,8 @@ TEST(Config, EveryShippedConfigLoads) {
       EXPECT_NO_THROW(loadGenerateConfig(p));
     else if (dir == "policy")
       EXPECT_NO_THROW(loadTrainPolicyConfig(p));
+    else if (dir == "populate")
+      EXPECT_NO_THROW(loadPopulateConfig(p));
     else if (dir == "evaluate" && name.rfind("control", 0) == 0)
       EXPECT_NO_THROW(loadEvaluateControlConfig(p));
     else if (dir == "evaluate" && name.rfind("realism", 0) == 0)

@@ -153,26 +153,8 @@ TEST(Ppo, ToyProblemImprovesTheObjective) {
     auto out = pi->forward(states.narrow(0, 0, 1));
     return -(out.mu[0] - target).pow(2).sum().item<double>();
   };
-  const double before = mean_reward();
-  for (int it = 0; it < 60; ++it) {
-    at::Tensor z, logp, v;
-    {
-      torch::NoGradGuard ng;
-      auto out = pi->forward(states);
-      z = out.mu + at::randn(out.mu.sizes()) * at::exp(0.5 * out.logvar);
-      logp = gaussianLogProb(z, out.mu, out.logvar);
-      v = out.value;
-    }
-    auto r = -(z - target).pow(2).sum(1);
-    PpoPool p = makePool({states}, {z}, {logp}, {v}, {r}, {at::ones({256}, at::kBool)});
-    ppoUpdate(pi, opt, p, s, rng);
-  }
-  const double after = mean_reward();
-  EXPECT_GT(after, before + 1.0) << "before " << before << " after " << after;
-  EXPECT_GT(after, -0.3);
-  // With a large KL weight the policy instead stays near N(0, I).
-  s.kld_weight = 100;
-  for (int it = 0; it < 40; ++it) {
+  // One PPO iteration: sample 256 actions, reward them, update.
+  auto iterate = [&] {
     at::Tensor z, logp, v;
     {
       torch::NoGradGuard ng;
@@ -184,7 +166,15 @@ TEST(Ppo, ToyProblemImprovesTheObjective) {
     auto r = -(z - target).pow(2).sum(1);
     ppoUpdate(pi, opt, makePool({states}, {z}, {logp}, {v}, {r}, {at::ones({256}, at::kBool)}), s,
               rng);
-  }
+  };
+  const double before = mean_reward();
+  for (int it = 0; it < 60; ++it) iterate();
+  const double after = mean_reward();
+  EXPECT_GT(after, before + 1.0) << "before " << before << " after " << after;
+  EXPECT_GT(after, -0.3);
+  // With a large KL weight the policy instead stays near N(0, I).
+  s.kld_weight = 100;
+  for (int it = 0; it < 40; ++it) iterate();
   torch::NoGradGuard ng;
   EXPECT_LT(pi->forward(states.narrow(0, 0, 1)).mu.abs().max().item<double>(), 0.8);
 }

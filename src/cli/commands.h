@@ -1,5 +1,7 @@
 #pragma once
 // One function per CLI command; each parses its own options with cxxopts.
+#include <string>
+
 namespace gm::cli {
 
 int bodySynth(int argc, char** argv);
@@ -17,6 +19,9 @@ int trainPolicyCmd(int argc, char** argv);
 int sceneDemoCmd(int argc, char** argv);
 int populateCmd(int argc, char** argv);
 int modelsHalfCmd(int argc, char** argv);
+
+// Parses `--config FILE [--threads N] [--quiet] [--help]`; returns "" after printing help.
+std::string parseConfigOnly(int argc, char** argv, const char* name, const char* help, bool* quiet);
 
 // Applies the common --threads option (call after parsing).
 void applyThreads(int threads);

@@ -11,8 +11,6 @@
 #include "rl/train_policy.h"
 
 namespace gm::cli {
-namespace {
-
 // --config FILE [--threads N] [--quiet]; returns "" after printing help.
 std::string parseConfigOnly(int argc, char** argv, const char* name, const char* help,
                             bool* quiet) {
@@ -31,8 +29,6 @@ std::string parseConfigOnly(int argc, char** argv, const char* name, const char*
   *quiet = r.count("quiet") > 0;
   return r["config"].as<std::string>();
 }
-
-}  // namespace
 
 int generateCmd(int argc, char** argv) {
   bool quiet = false;

@@ -30,21 +30,13 @@ int sceneDemoCmd(int argc, char** argv) {
 }
 
 int populateCmd(int argc, char** argv) {
-  cxxopts::Options o("gamma populate",
-                     "Bodies of random shape walk navmesh paths in a scene (policy + search).");
-  o.add_options()("config", "YAML config", cxxopts::value<std::string>())(
-      "quiet", "no progress lines")("threads", "intra-op threads",
-                                    cxxopts::value<int>()->default_value("1"))("h,help",
-                                                                               "show help");
-  auto r = o.parse(argc, argv);
-  if (r.count("help")) {
-    std::cout << o.help() << "\n";
-    return 0;
-  }
-  if (!r.count("config")) throw CheckError("--config FILE is required");
-  applyThreads(r["threads"].as<int>());
-  const PopulateConfig c = loadPopulateConfig(r["config"].as<std::string>());
-  PopulateResult res = runPopulate(c, r.count("quiet") > 0);
+  bool quiet = false;
+  const std::string cfg = parseConfigOnly(
+      argc, argv, "gamma populate",
+      "Bodies of random shape walk navmesh paths in a scene (policy + search).", &quiet);
+  if (cfg.empty()) return 0;
+  const PopulateConfig c = loadPopulateConfig(cfg);
+  PopulateResult res = runPopulate(c, quiet);
   int reached = 0;
   for (const auto& b : res.bodies) reached += b.reached;
   if (res.bake_seconds > 0) std::printf("navmesh baked in %.2f s\n", res.bake_seconds);

@@ -226,6 +226,19 @@ EvaluateControlConfig loadEvaluateControlConfig(const std::string& path) {
 }
 
 namespace {
+void emitSearch(YAML::Emitter& e, const SearchConfig& q) {
+  e << YAML::Key << "search" << YAML::Value << YAML::BeginMap;
+  kv(e, "children", q.children);
+  kv(e, "keep", q.keep);
+  kv(e, "floor_slack", q.floor_slack);
+  kv(e, "speed_slack", q.speed_slack);
+  kv(e, "weight_floor", q.weight_floor);
+  kv(e, "weight_skate", q.weight_skate);
+  kv(e, "weight_goal", q.weight_goal);
+  kv(e, "weight_facing", q.weight_facing);
+  e << YAML::EndMap;
+}
+
 void emitModels(YAML::Emitter& e, const ModelsConfig& m) {
   e << YAML::Key << "models" << YAML::Value << YAML::BeginMap;
   kv(e, "predictor_1f", m.predictor_1f);
@@ -261,17 +274,7 @@ std::string toYaml(const GenerateConfig& c) {
   e << YAML::Key << "synthesis" << YAML::Value << YAML::BeginMap;
   emitSynthesisKeys(e, c.synthesis);
   e << YAML::EndMap;
-  const SearchConfig& q = c.search;
-  e << YAML::Key << "search" << YAML::Value << YAML::BeginMap;
-  kv(e, "children", q.children);
-  kv(e, "keep", q.keep);
-  kv(e, "floor_slack", q.floor_slack);
-  kv(e, "speed_slack", q.speed_slack);
-  kv(e, "weight_floor", q.weight_floor);
-  kv(e, "weight_skate", q.weight_skate);
-  kv(e, "weight_goal", q.weight_goal);
-  kv(e, "weight_facing", q.weight_facing);
-  e << YAML::EndMap;
+  emitSearch(e, c.search);
   emitStart(e, c.start);
   kv(e, "num_sequences", c.num_sequences);
   kv(e, "duration", c.duration);
@@ -379,15 +382,7 @@ std::string toYaml(const EvaluateControlConfig& c) {
   emitSynthesisKeys(e, c.synthesis);
   e << YAML::EndMap;
   emitEnv(e, c.env);
-  const SearchConfig& q = c.search;
-  e << YAML::Key << "search" << YAML::Value << YAML::BeginMap;
-  kv(e, "floor_slack", q.floor_slack);
-  kv(e, "speed_slack", q.speed_slack);
-  kv(e, "weight_floor", q.weight_floor);
-  kv(e, "weight_skate", q.weight_skate);
-  kv(e, "weight_goal", q.weight_goal);
-  kv(e, "weight_facing", q.weight_facing);
-  e << YAML::EndMap;
+  emitSearch(e, c.search);
   kv(e, "batch_episodes", c.batch_episodes);
   kv(e, "seed", c.seed);
   kv(e, "output_dir", c.output_dir);
@@ -481,17 +476,7 @@ std::string toYaml(const PopulateConfig& c) {
   e << YAML::Key << "synthesis" << YAML::Value << YAML::BeginMap;
   emitSynthesisKeys(e, c.synthesis);
   e << YAML::EndMap;
-  const SearchConfig& q = c.search;
-  e << YAML::Key << "search" << YAML::Value << YAML::BeginMap;
-  kv(e, "children", q.children);
-  kv(e, "keep", q.keep);
-  kv(e, "floor_slack", q.floor_slack);
-  kv(e, "speed_slack", q.speed_slack);
-  kv(e, "weight_floor", q.weight_floor);
-  kv(e, "weight_skate", q.weight_skate);
-  kv(e, "weight_goal", q.weight_goal);
-  kv(e, "weight_facing", q.weight_facing);
-  e << YAML::EndMap;
+  emitSearch(e, c.search);
   e << YAML::Key << "scene" << YAML::Value << YAML::BeginMap;
   kv(e, "mesh", c.scene.mesh);
   kv(e, "y_up", c.scene.y_up);

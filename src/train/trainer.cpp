@@ -130,7 +130,12 @@ CheckpointInfo loadCheckpoint(const std::string& path, torch::nn::Module& module
   return withArchive(path, expect_kind, [&](torch::serialize::InputArchive& ar) {
     torch::serialize::InputArchive m;
     ar.read("model", m);
+    // Half-precision copies (writeHalfCheckpoint) load into a half module, then float.
+    c10::IValue precision;
+    const bool half = ar.try_read("precision", precision) && precision.toStringRef() == "half";
+    if (half) module.to(torch::kHalf);
     module.load(m);
+    if (half) module.to(torch::kFloat);
     if (optimizer) {
       torch::serialize::InputArchive o;
       ar.read("optimizer", o);

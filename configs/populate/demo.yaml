@@ -1,0 +1,37 @@
+# The README's main job: 10 bodies of random gender and shape walk navmesh paths
+# through the project's demo rooms with the shipped default models (models/default,
+# trained on the procedural data; see docs/training.md) and the synthetic body.
+body:
+  model_dir: ../../models/synthetic
+models:
+  predictor_1f: ../../models/default/predictor_1f.pt
+  predictor_2f: ../../models/default/predictor_2f.pt
+  regressor_male: ../../models/default/regressor_male.pt
+  regressor_female: ../../models/default/regressor_female.pt
+  pose_prior: ../../models/default/pose_prior.pt
+policy: ../../models/default/policy.pt
+synthesis: {reproj_factor: 0.5, blend_params: true, use_2frame: true}
+search:                 # greedy tree search: 16 children per primitive, keep the best
+  children: 16
+  keep: 1
+  weight_floor: 1.0     # [1/m] lowest marker away from the floor (0.05 m slack)
+  weight_skate: 1.0     # [s/m] slowest marker moving (0.075 m/s slack)
+  weight_goal: 1.0      # [1/m] distance to the current waypoint
+  weight_facing: 0.5    # facing away from the waypoint
+scene:
+  mesh: ../scenes/demo_rooms.obj   # written by `gamma scene demo`
+  navmesh: ../../out/populate/demo_rooms.navmesh   # baked once, then loaded
+  bake:
+    cell_size: 0.05     # [m]
+    cell_height: 0.02   # [m]
+    agent_radius: 0.25  # [m]
+    agent_height: 1.8   # [m]
+    max_climb: 0.2      # [m]
+    max_slope: 45       # [deg]
+num_bodies: 10
+min_path: 3             # [m] random start-goal pairs at least this far apart
+max_seconds: 40         # [s] of motion per body at most
+waypoint_thresh: 0.75   # [m]
+batch: 64
+seed: 0
+output_dir: ../../out/populate/demo
