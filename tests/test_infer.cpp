@@ -88,6 +88,26 @@ TEST(Infer, SeedFramesCarryOverExactlyAndBlendingSmoothsTheJump) {
             0.5 * (pr[2] - pr[0]).abs().max().item<double>() + 1e-6);
 }
 
+TEST(Infer, FloorAnchorKeepsTheLowestMarkerAtItsStartHeight) {
+  InferenceModels m = test::loadTiny();
+  SynthesisConfig syn;
+  syn.floor_anchor = true;
+  StartBodies sb = makeStartBodies(m, StartConfig{}, 8, 0, 2);
+  Synthesizer s(m, syn, SearchConfig{});
+  s.start(sb);
+  const auto start = s.seedMarkers().select(-1, 2).reshape({2, -1}).amin(1);
+  GaussianLatent z(8);
+  auto floor = at::full({2}, 0.3f);  // the floor rises by 0.3 m after the start
+  for (int d = 0; d < 6; ++d) {
+    const PrimitiveLevel& lv = s.step(z, {}, d == 0 ? at::zeros({2}) : floor);
+    const int t = lv.t_his;
+    auto low = lv.blended.narrow(1, t, 10 - t).select(-1, 2).reshape({2, -1}).amin(1);
+    EXPECT_TRUE(at::allclose(low, start + (d == 0 ? 0.f : 0.3f), 1e-5, 1e-5)) << "level " << d;
+    // Parameters moved with the markers: the reprojected body follows.
+    EXPECT_TRUE(at::isfinite(lv.params).all().item<bool>());
+  }
+}
+
 TEST(Infer, CanonicalChainMatchesDirectWorldFrames) {
   InferenceModels m = test::loadTiny();
   auto seqs = run(m, 2, 5, 9);

@@ -2,12 +2,12 @@
 # clone reaches the goal (0.75 m) or after 60 primitives.
 body:
   model_dir: ../../models/synthetic
-models:
-  predictor_1f: ../../out/train/predictor_1f_rollout/checkpoints/last.pt
-  predictor_2f: ../../out/train/predictor_2f_rollout/checkpoints/last.pt
-  regressor_male: ../../out/train/regressor_male/checkpoints/last.pt
-  regressor_female: ../../out/train/regressor_female/checkpoints/last.pt
-  pose_prior: ../../out/train/poseprior/checkpoints/last.pt
+models:                 # the shipped defaults (docs/training.md)
+  predictor_1f: ../../models/default/predictor_1f.pt
+  predictor_2f: ../../models/default/predictor_2f.pt
+  regressor_male: ../../models/default/regressor_male.pt
+  regressor_female: ../../models/default/regressor_female.pt
+  pose_prior: ../../models/default/pose_prior.pt
 env:
   area: 20
   goal_thresh: 0.75
@@ -26,12 +26,13 @@ rows:
   - name: random z (no policy)
     latent: gaussian
   - name: policy (10)
-    policy: ../../out/train/policy/checkpoints/last.pt
-  - name: policy (1)
-    policy: ../../out/train/policy_alpha1/checkpoints/last.pt
+    policy: ../../models/default/policy.pt
+  # After `gamma train policy --config configs/policy/policy_alpha1.yaml`:
+  # - name: policy (1)
+  #   policy: ../../out/train/policy_alpha1/checkpoints/last.pt
   - name: policy (10) + top 1
-    policy: ../../out/train/policy/checkpoints/last.pt
+    policy: ../../models/default/policy.pt
     keep: 1
   - name: policy (10) + top 4
-    policy: ../../out/train/policy/checkpoints/last.pt
+    policy: ../../models/default/policy.pt
     keep: 4

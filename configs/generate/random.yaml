@@ -12,6 +12,7 @@ synthesis:
   reproj_factor: 0.5    # [-] weight of reprojected markers in the next seed
   blend_params: true
   use_2frame: true
+  floor_anchor: true    # not in the paper: no vertical drift over minutes (docs/inference.md)
 search:
   children: 1           # 1 = no search; e.g. 32 with keep 1 for the greedy search
   keep: 1

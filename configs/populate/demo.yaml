@@ -10,7 +10,7 @@ models:
   regressor_female: ../../models/default/regressor_female.pt
   pose_prior: ../../models/default/pose_prior.pt
 policy: ../../models/default/policy.pt
-synthesis: {reproj_factor: 0.5, blend_params: true, use_2frame: true}
+synthesis: {reproj_factor: 0.5, blend_params: true, use_2frame: true, floor_anchor: true}
 search:                 # greedy tree search: 16 children per primitive, keep the best
   children: 16
   keep: 1

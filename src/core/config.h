@@ -140,6 +140,10 @@ struct SynthesisConfig {
   double reproj_factor = 0.5;  // [-] 0..1, weight of the reprojected markers in the next seed
   bool blend_params = true;    // smooth the first-frame parameter jump
   bool use_2frame = true;      // 2-frame model after the first primitive (false: 1-frame only)
+  // Not in the paper: keep each new primitive's lowest marker at the start pose's height
+  // above the floor. The regressed translation has a small vertical bias (~1-2 mm per
+  // primitive here) that adds up to metres over minutes; false = the official behaviour.
+  bool floor_anchor = false;
 };
 
 // Tree-based search (section `search:`; paper 3.3.2). children 1 = no search.

@@ -24,6 +24,7 @@ void readSynthesisKeys(Section& s, SynthesisConfig& c) {
   s.number("reproj_factor", c.reproj_factor, 0, 1, "weight of reprojected markers");
   s.boolean("blend_params", c.blend_params);
   s.boolean("use_2frame", c.use_2frame);
+  s.boolean("floor_anchor", c.floor_anchor);
 }
 
 void readSearch(Section s, SearchConfig& c) {
@@ -253,6 +254,7 @@ void emitSynthesisKeys(YAML::Emitter& e, const SynthesisConfig& c) {
   kv(e, "reproj_factor", c.reproj_factor);
   kv(e, "blend_params", c.blend_params);
   kv(e, "use_2frame", c.use_2frame);
+  kv(e, "floor_anchor", c.floor_anchor);
 }
 void emitStart(YAML::Emitter& e, const StartConfig& c) {
   e << YAML::Key << "start" << YAML::Value << YAML::BeginMap;

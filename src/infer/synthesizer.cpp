@@ -96,6 +96,7 @@ void Synthesizer::start(const StartBodies& s) {
   seed_markers_ = markers;  // [B,1,K,3]
   seed_params_ = params;
   seed_joints_ = joints;
+  anchor_ = markers.select(-1, 2).reshape({B, -1}).amin(1);
   nodes_per_body_ = 1;
   t_his_ = 1;
 }
@@ -241,11 +242,25 @@ const PrimitiveLevel& Synthesizer::step(LatentSource& latents, const at::Tensor&
   if (m > keep) lv.candidates_cost = cost.reshape({B, m});
   lv.parent = depth() == 0 ? at::full({sel.size(0)}, -1, at::kLong) : sel.div(C, "floor");
 
+  if (syn_.floor_anchor) {
+    // Shift the new frames of every kept node so that their lowest marker keeps the start
+    // height above the floor under the body.
+    if (depth() == 0) start_floor_ = floor.defined() ? floor.to(at::kFloat) : at::zeros({B});
+    auto fl = floor.defined() ? floor.to(at::kFloat) : at::zeros({B});
+    auto target = (fl + anchor_ - start_floor_).index_select(0, sel_body);
+    auto dz = (target - lv.blended.narrow(1, t, P).select(-1, 2).reshape({sel.size(0), -1}).amin(1))
+                  .view({-1, 1});
+    par_w.narrow(1, t, P).select(2, 2).add_(dz);
+    lv.blended.narrow(1, t, P).select(-1, 2).add_(dz.view({-1, 1, 1}));
+    if (lv.markers.defined()) lv.markers.narrow(1, t, P).select(-1, 2).add_(dz.view({-1, 1, 1}));
+    lv.joints = joints_w.index_select(0, sel);
+    lv.joints.narrow(1, t, P).select(-1, 2).add_(dz.view({-1, 1, 1}));
+  }
   // The next seed: the last t' frames of the kept children.
   const int tn = syn_.use_2frame ? 2 : 1;
   seed_markers_ = lv.blended.narrow(1, L - tn, tn).contiguous();
   seed_params_ = par_w.narrow(1, L - tn, tn).contiguous();
-  lv.joints = joints_w.index_select(0, sel);
+  if (!lv.joints.defined()) lv.joints = joints_w.index_select(0, sel);
   seed_joints_ = lv.joints.narrow(1, L - tn, tn).contiguous();
   nodes_per_body_ = keep;
   t_his_ = tn;

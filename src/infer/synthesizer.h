@@ -126,6 +126,8 @@ class Synthesizer {
   bool record_markers_;
   std::vector<Gender> genders_;
   at::Tensor betas_, pelvis_offset_;  // [B,nb], [B,3]
+  at::Tensor anchor_;                 // [B] lowest marker of the start frame (world z)
+  at::Tensor start_floor_;            // [B] floor under the bodies at the first step
   std::vector<GenderGroup> groups_;
   std::vector<int64_t> marker_ids_;
   int64_t nodes_per_body_ = 1;
