@@ -59,7 +59,7 @@ void usage(std::ostream& os) {
         "usage: gamma <command> [options]    (gamma <command> --help for its options)\n\n"
         "commands:\n";
   for (const auto& [name, cmd] : commands())
-    os << "  " << name << std::string(17 - name.size(), ' ') << cmd.help << "\n";
+    os << "  " << name << std::string(18 - name.size(), ' ') << cmd.help << "\n";
   os << "\nglobal option: --threads N (intra-op threads, default 1; see README)\n";
 }
 

@@ -114,7 +114,8 @@ PosePrior& InferenceModels::posePrior() {
 
 int64_t InferenceModels::zDim() const {
   if (!p1_.is_empty()) return p1_->options.z_dim();
-  GAMMA_CHECK(!p2_.is_empty(), "no predictor loaded");
+  if (p2_.is_empty())
+    throw ConfigError("key 'models.predictor_1f': a marker-predictor checkpoint is needed");
   return p2_->options.z_dim();
 }
 
