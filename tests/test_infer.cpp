@@ -103,9 +103,21 @@ TEST(Infer, FloorAnchorKeepsTheLowestMarkerAtItsStartHeight) {
     const int t = lv.t_his;
     auto low = lv.blended.narrow(1, t, 10 - t).select(-1, 2).reshape({2, -1}).amin(1);
     EXPECT_TRUE(at::allclose(low, start + (d == 0 ? 0.f : 0.3f), 1e-5, 1e-5)) << "level " << d;
-    // Parameters moved with the markers: the reprojected body follows.
     EXPECT_TRUE(at::isfinite(lv.params).all().item<bool>());
   }
+  // The parameters move with the markers: against the same first primitive without the
+  // anchor, translation z and every marker z of the new frames differ by one shift.
+  Synthesizer a(m, syn, SearchConfig{}), b(m, SynthesisConfig{}, SearchConfig{});
+  a.start(sb);
+  b.start(sb);
+  GaussianLatent za(9), zb(9);
+  const PrimitiveLevel& la = a.step(za);
+  const PrimitiveLevel& lb = b.step(zb);
+  auto dm = (la.blended - lb.blended).narrow(1, 1, 9).select(-1, 2);  // [2,9,K]
+  auto dp = (la.params - lb.params).narrow(1, 1, 9).select(-1, 2);    // [2,9]
+  EXPECT_GT(dp.abs().max().item<double>(), 1e-4);                     // it did shift
+  EXPECT_TRUE(at::allclose(dm, dp.unsqueeze(-1).expand_as(dm), 1e-5, 1e-5));
+  EXPECT_TRUE(at::allclose((la.params - lb.params).narrow(2, 3, 90), at::zeros({2, 10, 90})));
 }
 
 TEST(Infer, CanonicalChainMatchesDirectWorldFrames) {
@@ -122,8 +134,6 @@ TEST(Infer, CanonicalChainMatchesDirectWorldFrames) {
       EXPECT_TRUE(at::allclose(f.R[0], s.transf_R[p], 1e-4, 1e-4)) << "primitive " << p;
       EXPECT_TRUE(at::allclose(f.t[0][0], s.transf_t[p], 1e-4, 1e-4)) << "primitive " << p;
     }
-    // Blended markers in the world are consistent with the body: reprojected (FK) markers
-    // of the final params stay within the blend of prediction and reprojection.
     EXPECT_TRUE(at::isfinite(s.markers).all().item<bool>());
   }
 }

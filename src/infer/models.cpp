@@ -54,8 +54,8 @@ InferenceModels InferenceModels::load(const ModelsConfig& mc, const BodyModelCon
                                       const std::string& markers_path, bool need_pose_prior) {
   InferenceModels r;
   r.markers_ = loadMarkerSet(markers_path);
-  if (!mc.predictor_1f.empty()) r.p1_ = loadPredictorCheckpoint(mc.predictor_1f, r.numMarkers());
-  if (!mc.predictor_2f.empty()) r.p2_ = loadPredictorCheckpoint(mc.predictor_2f, r.numMarkers());
+  if (!mc.predictor_1f.empty()) r.setPredictor(1, mc.predictor_1f);
+  if (!mc.predictor_2f.empty()) r.setPredictor(2, mc.predictor_2f);
   const std::pair<Gender, std::string> regs[] = {{Gender::Male, mc.regressor_male},
                                                  {Gender::Female, mc.regressor_female},
                                                  {Gender::Neutral, mc.regressor_neutral}};
@@ -90,7 +90,10 @@ MarkerPredictor& InferenceModels::predictor(int t_his) {
 }
 
 void InferenceModels::setPredictor(int t_his, const std::string& checkpoint) {
+  std::string& current = t_his == 1 ? p1_path_ : p2_path_;
+  if (checkpoint == current) return;
   (t_his == 1 ? p1_ : p2_) = loadPredictorCheckpoint(checkpoint, numMarkers());
+  current = checkpoint;
 }
 
 BodyRegressor& InferenceModels::regressor(Gender g) {

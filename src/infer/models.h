@@ -34,11 +34,13 @@ class InferenceModels {
   const MarkerSet& markers() const { return markers_; }
   int64_t numMarkers() const { return markers_.size(); }
   int64_t zDim() const;  // latent size of the predictors
-  // Replaces a predictor (evaluation variants swap models, keep bodies and regressors).
+  // Replaces a predictor (evaluation variants swap models, keep bodies and regressors);
+  // the checkpoint already loaded for t_his is not read again.
   void setPredictor(int t_his, const std::string& checkpoint);
 
  private:
   MarkerPredictor p1_{nullptr}, p2_{nullptr};
+  std::string p1_path_, p2_path_;  // checkpoints behind p1_, p2_
   std::map<Gender, BodyRegressor> regressors_;
   std::map<Gender, BodyModel> bodies_;
   PosePrior pose_prior_{nullptr};

@@ -19,14 +19,36 @@ Gender pickGender(InferenceModels& models, const std::string& want, std::mt19937
     models.regressor(g);  // clear error if missing
     return g;
   }
-  std::vector<Gender> have;
-  for (Gender g : {Gender::Male, Gender::Female})
-    if (models.hasGender(g)) have.push_back(g);
-  if (have.empty()) have.push_back(Gender::Neutral);
+  const std::vector<Gender> have = randomGenders(models);
   return have[rng() % have.size()];
 }
 
 }  // namespace
+
+std::vector<Gender> randomGenders(const InferenceModels& models) {
+  std::vector<Gender> have;
+  for (Gender g : {Gender::Male, Gender::Female})
+    if (models.hasGender(g)) have.push_back(g);
+  if (have.empty()) have.push_back(Gender::Neutral);
+  return have;
+}
+
+RandomBody sampleRandomBody(InferenceModels& models, Gender gender, double betas_std,
+                            std::mt19937_64& rng) {
+  torch::NoGradGuard ng;
+  std::normal_distribution<float> normal;
+  RandomBody r;
+  r.gender = gender;
+  r.betas.resize(models.body(gender).options().num_betas);
+  for (auto& x : r.betas) x = static_cast<float>(betas_std) * normal(rng);
+  std::vector<float> z(models.posePrior()->options.z_dim());
+  for (auto& x : z) x = normal(rng);
+  auto pose = models.posePrior()->decode(at::tensor(z).reshape({1, -1}))[0].contiguous();
+  r.params.assign(93, 0.f);
+  std::copy(pose.data_ptr<float>(), pose.data_ptr<float>() + 63, r.params.begin() + 6);
+  r.params[3] = static_cast<float>(M_PI / 2);  // upright: Y-up model in the Z-up world
+  return r;
+}
 
 StartBodies makeStartBodies(InferenceModels& models, const StartConfig& c, uint64_t seed,
                             int64_t first, int64_t n) {
@@ -44,7 +66,6 @@ StartBodies makeStartBodies(InferenceModels& models, const StartConfig& c, uint6
   const int64_t cols = std::max<int64_t>(1, static_cast<int64_t>(std::ceil(std::sqrt(first + n))));
   for (int64_t i = first; i < first + n; ++i) {
     std::mt19937_64 rng(seed * 1000003ull + static_cast<uint64_t>(i));
-    std::normal_distribution<float> normal;
     std::uniform_real_distribution<float> uni(-M_PI, M_PI);
     std::vector<float> p(93, 0.f), b(nb, 0.f);
     Gender g;
@@ -68,12 +89,9 @@ StartBodies makeStartBodies(InferenceModels& models, const StartConfig& c, uint6
       for (int k = 0; k < nb && k < bb.numel(); ++k) b[k] = bb.data_ptr<float>()[k];
     } else {
       g = pickGender(models, c.gender, rng);
-      for (auto& x : b) x = static_cast<float>(c.betas_std) * normal(rng);
-      std::vector<float> z(models.posePrior()->options.z_dim());
-      for (auto& x : z) x = normal(rng);
-      auto pose = models.posePrior()->decode(at::tensor(z).reshape({1, -1}))[0].contiguous();
-      std::copy(pose.data_ptr<float>(), pose.data_ptr<float>() + 63, p.begin() + 6);
-      p[3] = static_cast<float>(M_PI / 2);  // upright: SMPL-X's Y-up model in a Z-up world
+      RandomBody rb = sampleRandomBody(models, g, c.betas_std, rng);
+      std::copy(rb.betas.begin(), rb.betas.end(), b.begin());
+      p = rb.params;
     }
     s.genders.push_back(g);
     betas.insert(betas.end(), b.begin(), b.end());

@@ -2,6 +2,8 @@
 // Start bodies for generation (paper 4.1): static poses from a held-out prepared
 // dataset, or pose-prior samples with random shapes; placed on a grid on the floor.
 #include <cstdint>
+#include <random>
+#include <vector>
 
 #include "core/config.h"
 #include "infer/synthesizer.h"
@@ -9,6 +11,19 @@
 namespace gm {
 
 class InferenceModels;
+
+// The genders a random body may have: male and female where the models have their
+// regressors, else neutral.
+std::vector<Gender> randomGenders(const InferenceModels& models);
+
+// A random start body, not yet placed: betas ~ N(0, betas_std^2), then a pose-prior
+// sample with an upright root (SMPL-X's Y-up model in a Z-up world); params in the 93 layout.
+struct RandomBody {
+  Gender gender = Gender::Neutral;
+  std::vector<float> betas, params;
+};
+RandomBody sampleRandomBody(InferenceModels& models, Gender gender, double betas_std,
+                            std::mt19937_64& rng);
 
 // Bodies first..first+n-1 of a run: the same (seed, index) gives the same body whatever
 // the batch size. Genders are those the models have regressors for.

@@ -275,11 +275,17 @@ std::vector<SynthesizedSequence> Synthesizer::finish() const {
   const int64_t B = numBodies(), D = depth();
   // Backtrack: the best leaf of body b is node b * npb (top-k sorts ascending).
   std::vector<std::vector<int64_t>> path(B, std::vector<int64_t>(D));
+  std::vector<const int64_t*> parent(D);
+  std::vector<at::Tensor> keep_alive(D);
+  for (int64_t d = 0; d < D; ++d) {
+    keep_alive[d] = levels_[d].parent.contiguous();
+    parent[d] = keep_alive[d].data_ptr<int64_t>();
+  }
   for (int64_t b = 0; b < B; ++b) {
     int64_t node = b * levels_.back().parent.size(0) / B;
     for (int64_t d = D - 1; d >= 0; --d) {
       path[b][d] = node;
-      if (d > 0) node = levels_[d].parent[node].item<int64_t>();
+      if (d > 0) node = parent[d][node];
     }
   }
   for (int64_t b = 0; b < B; ++b) {

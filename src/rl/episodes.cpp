@@ -8,6 +8,7 @@
 #include "infer/latent.h"
 #include "infer/models.h"
 #include "infer/realism.h"
+#include "infer/start.h"
 #include "rl/rewards.h"
 
 namespace gm {
@@ -20,22 +21,15 @@ Episodes makeEpisodes(InferenceModels& models, const PolicyEnvConfig& env, uint6
   ep.clones = env.clones;
   std::vector<Gender> genders;
   std::vector<float> betas, params, facing, goals;
-  std::vector<Gender> have;
-  for (Gender g : {Gender::Male, Gender::Female})
-    if (models.hasGender(g)) have.push_back(g);
-  if (have.empty()) have.push_back(Gender::Neutral);
+  const std::vector<Gender> have = randomGenders(models);
   const int nb = models.body(have[0]).options().num_betas;
   for (int64_t e = first; e < first + E; ++e) {
     std::mt19937_64 rng(seed * 2654435761ull + static_cast<uint64_t>(e) * 97 + 13);
-    std::normal_distribution<float> normal;
     std::uniform_real_distribution<float> uni(-0.5f, 0.5f), ang(-M_PI, M_PI);
     const Gender g = have[rng() % have.size()];
-    std::vector<float> b(nb), p(93, 0.f), z(models.posePrior()->options.z_dim());
-    for (auto& x : b) x = static_cast<float>(env.betas_std) * normal(rng);
-    for (auto& x : z) x = normal(rng);
-    auto pose = models.posePrior()->decode(at::tensor(z).reshape({1, -1}))[0].contiguous();
-    std::copy(pose.data_ptr<float>(), pose.data_ptr<float>() + 63, p.begin() + 6);
-    p[3] = static_cast<float>(M_PI / 2);  // upright in the Z-up world
+    const RandomBody rb = sampleRandomBody(models, g, env.betas_std, rng);
+    const std::vector<float>& b = rb.betas;
+    const std::vector<float>& p = rb.params;
     // Goal uniform over the area (or over the configured distance band), not already
     // reached at the start.
     float gx = 0, gy = 0;

@@ -19,6 +19,7 @@
 #include "infer/latent.h"
 #include "infer/models.h"
 #include "infer/realism.h"
+#include "infer/start.h"
 #include "rl/policy_latent.h"
 #include "rl/train_policy.h"
 #include "scene/navmesh.h"
@@ -63,23 +64,15 @@ PopulateResult runPopulate(const PopulateConfig& c, bool quiet) {
 
   // Plans: shape, pose, start, goal and the navmesh path of every body.
   std::vector<Plan> plans(c.num_bodies);
-  std::vector<Gender> have;
-  for (Gender g : {Gender::Male, Gender::Female})
-    if (models.hasGender(g)) have.push_back(g);
-  const int nb = models.body(have.empty() ? Gender::Neutral : have[0]).options().num_betas;
+  const std::vector<Gender> have = randomGenders(models);
+  const int nb = models.body(have[0]).options().num_betas;
   for (int i = 0; i < c.num_bodies; ++i) {
     Plan& p = plans[i];
     std::mt19937_64 rng(c.seed * 1000003ull + static_cast<uint64_t>(i));
-    std::normal_distribution<float> normal;
-    p.gender = have.empty() ? Gender::Neutral : have[rng() % have.size()];
-    p.betas.resize(nb);
-    for (auto& b : p.betas) b = static_cast<float>(c.betas_std) * normal(rng);
-    std::vector<float> z(models.posePrior()->options.z_dim());
-    for (auto& x : z) x = normal(rng);
-    auto pose = models.posePrior()->decode(at::tensor(z).reshape({1, -1}))[0].contiguous();
-    p.params.assign(93, 0.f);
-    std::copy(pose.data_ptr<float>(), pose.data_ptr<float>() + 63, p.params.begin() + 6);
-    p.params[3] = static_cast<float>(M_PI / 2);
+    RandomBody rb = sampleRandomBody(models, have[rng() % have.size()], c.betas_std, rng);
+    p.gender = rb.gender;
+    p.betas = std::move(rb.betas);
+    p.params = std::move(rb.params);
     const bool given = !c.starts.empty() || !c.goals.empty();
     for (int tries = 0; tries < 300; ++tries) {
       if (!c.starts.empty()) {
