@@ -8,7 +8,6 @@
 #include "infer/evaluate_realism.h"
 #include "infer/generate.h"
 #include "rl/evaluate_control.h"
-#include "rl/train_policy.h"
 
 namespace gm::cli {
 // --config FILE [--threads N] [--quiet]; returns "" after printing help.
@@ -73,39 +72,6 @@ int evaluateControlCmd(int argc, char** argv) {
   const EvaluateControlConfig c = loadEvaluateControlConfig(cfg);
   ControlResult r = runEvaluateControl(c, quiet);
   std::printf("%s\nwritten: %s, %s\n", r.markdown.c_str(), r.md_path.c_str(), r.csv_path.c_str());
-  return 0;
-}
-
-int trainPolicyCmd(int argc, char** argv) {
-  cxxopts::Options o("gamma train policy",
-                     "PPO of the latent policy in the simulated 20 x 20 m world (Eq. 10).");
-  o.add_options()("config", "YAML config", cxxopts::value<std::string>())(
-      "resume", "continue from <output_dir>/checkpoints/last.pt")(
-      "init-from", "start from the weights of this policy checkpoint",
-      cxxopts::value<std::string>())("stop-after", "run at most N epochs now",
-                                     cxxopts::value<int>())("quiet", "no progress lines")(
-      "threads", "intra-op threads", cxxopts::value<int>()->default_value("1"))("h,help",
-                                                                                "show help");
-  auto r = o.parse(argc, argv);
-  if (r.count("help")) {
-    std::cout << o.help() << "\n";
-    return 0;
-  }
-  if (!r.count("config")) throw CheckError("--config FILE is required");
-  applyThreads(r["threads"].as<int>());
-  TrainFlags f;
-  f.resume = r.count("resume") > 0;
-  if (r.count("init-from")) f.init_from = r["init-from"].as<std::string>();
-  if (r.count("stop-after")) f.stop_after = r["stop-after"].as<int>();
-  f.quiet = r.count("quiet") > 0;
-  PolicyTrainResult res = trainPolicy(loadTrainPolicyConfig(r["config"].as<std::string>()), f);
-  if (!res.log.empty()) {
-    const auto& l = res.log.back();
-    std::printf("done: %d epochs; last success %.3f, mean reward %.3f, mean dist %.2f m\n",
-                res.epochs_run, l.success, l.mean_reward, l.mean_dist);
-  }
-  std::printf("checkpoint %s, log %s, plot %s\n", res.checkpoint.c_str(), res.log_csv.c_str(),
-              res.plot_png.c_str());
   return 0;
 }
 

@@ -5,6 +5,7 @@
 #include "cli/commands.h"
 #include "core/config.h"
 #include "core/error.h"
+#include "rl/train_policy.h"
 #include "train/trainers.h"
 
 namespace gm::cli {
@@ -23,8 +24,9 @@ Parsed parseTrain(int argc, char** argv, const char* name, const char* help) {
       "init-from", "start from the weights of this checkpoint (fine-tuning)",
       cxxopts::value<std::string>())(
       "stop-after", "run at most N epochs now (checkpointed; continue later with --resume)",
-      cxxopts::value<int>())("threads", "intra-op threads",
-                             cxxopts::value<int>()->default_value("1"))("h,help", "show help");
+      cxxopts::value<int>())("quiet", "no progress lines")(
+      "threads", "intra-op threads", cxxopts::value<int>()->default_value("1"))("h,help",
+                                                                                "show help");
   auto r = o.parse(argc, argv);
   Parsed p;
   if (r.count("help")) {
@@ -36,6 +38,7 @@ Parsed parseTrain(int argc, char** argv, const char* name, const char* help) {
   applyThreads(r["threads"].as<int>());
   p.config = r["config"].as<std::string>();
   p.flags.resume = r.count("resume") > 0;
+  p.flags.quiet = r.count("quiet") > 0;
   if (r.count("init-from")) p.flags.init_from = r["init-from"].as<std::string>();
   if (r.count("stop-after")) {
     p.flags.stop_after = r["stop-after"].as<int>();
@@ -76,6 +79,21 @@ int trainPosePriorCmd(int argc, char** argv) {
                         "Train the pose prior (a VAE over body poses).");
   if (p.help) return 0;
   report(trainPosePrior(loadTrainPosePriorConfig(p.config), p.flags));
+  return 0;
+}
+
+int trainPolicyCmd(int argc, char** argv) {
+  Parsed p = parseTrain(argc, argv, "gamma train policy",
+                        "PPO of the latent policy in the simulated 20 x 20 m world (Eq. 10).");
+  if (p.help) return 0;
+  PolicyTrainResult res = trainPolicy(loadTrainPolicyConfig(p.config), p.flags);
+  if (!res.log.empty()) {
+    const auto& l = res.log.back();
+    std::printf("done: %d epochs; last success %.3f, mean reward %.3f, mean dist %.2f m\n",
+                res.epochs_run, l.success, l.mean_reward, l.mean_dist);
+  }
+  std::printf("checkpoint %s, log %s, plot %s\n", res.checkpoint.c_str(), res.log_csv.c_str(),
+              res.plot_png.c_str());
   return 0;
 }
 
