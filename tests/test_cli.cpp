@@ -92,3 +92,23 @@ TEST(Cli, DataSynthPrepareInspect) {
 
 }  // namespace
 }  // namespace gm
+
+namespace gm {
+namespace {
+
+TEST(Cli, ImportBvhChecksItsArguments) {
+  std::string out;
+  EXPECT_NE(
+      test::runCommand(kCli + " data import-bvh --body " + test::smallBodyDir() + " x.bvh", &out),
+      0);
+  EXPECT_NE(out.find("--out"), std::string::npos) << out;
+  EXPECT_NE(test::runCommand(kCli + " data import-bvh --body " + test::smallBodyDir() +
+                                 " --out /tmp/gamma_cli_bvh --skeleton nosuch /nonexistent.bvh",
+                             &out),
+            0);
+  EXPECT_NE(out.find("nosuch"), std::string::npos) << out;
+  EXPECT_EQ(std::count(out.begin(), out.end(), '\n'), 1) << out;
+}
+
+}  // namespace
+}  // namespace gm

@@ -117,6 +117,8 @@ TEST(Config, EveryShippedConfigLoads) {
       EXPECT_NO_THROW(loadTrainRegressorConfig(p));
     else if (name.rfind("poseprior", 0) == 0)
       EXPECT_NO_THROW(loadTrainPosePriorConfig(p));
+    else if (dir == "skeletons")
+      EXPECT_NO_THROW(loadSkeletonMapConfig(p));
     else if (dir == "generate")
       EXPECT_NO_THROW(loadGenerateConfig(p));
     else if (dir == "policy")

@@ -8,6 +8,7 @@ int bodySynth(int argc, char** argv);
 int bodyDemo(int argc, char** argv);
 int dataSynth(int argc, char** argv);
 int dataPrepare(int argc, char** argv);
+int dataImportBvh(int argc, char** argv);
 int dataInspect(int argc, char** argv);
 int trainPredictorCmd(int argc, char** argv);
 int trainRegressorCmd(int argc, char** argv);

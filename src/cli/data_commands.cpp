@@ -1,3 +1,4 @@
+#include <algorithm>
 #include <cstdio>
 #include <cxxopts.hpp>
 #include <iostream>
@@ -5,6 +6,7 @@
 #include "cli/commands.h"
 #include "core/config.h"
 #include "core/error.h"
+#include "data/import_bvh.h"
 #include "data/inspect.h"
 #include "data/prepare.h"
 #include "data/procedural.h"
@@ -73,6 +75,59 @@ int dataSynth(int argc, char** argv) {
   if (cfg.empty()) return 0;
   auto rep = runDataSynth(loadDataSynthConfig(cfg));
   std::printf("%s", formatSynthReport(rep).c_str());
+  return 0;
+}
+
+int dataImportBvh(int argc, char** argv) {
+  cxxopts::Options o("gamma data import-bvh",
+                     "Retarget BVH mocap onto the SMPL-X body tree and write AMASS-format SMPL-X "
+                     "npz sequences (then `gamma data prepare` reads them unchanged).");
+  o.add_options()("skeleton", "bandai, cmu or a skeleton map YAML file",
+                  cxxopts::value<std::string>()->default_value("bandai"))(
+      "body", "target body model folder (SMPLX_<GENDER>.npz)", cxxopts::value<std::string>())(
+      "gender", "neutral, male or female", cxxopts::value<std::string>()->default_value("neutral"))(
+      "fit-betas", "fit the shape coefficients to the source bone lengths")(
+      "fps", "resample to this rate [Hz]; 0 keeps the source rate (prepare resamples to 40)",
+      cxxopts::value<double>()->default_value("0"))(
+      "no-floor", "keep the source heights (default: lowest body vertex at z = 0)")(
+      "out", "output folder", cxxopts::value<std::string>())(
+      "inputs", "BVH files or folders", cxxopts::value<std::vector<std::string>>())(
+      "threads", "intra-op threads", cxxopts::value<int>()->default_value("1"))("h,help",
+                                                                                "show help");
+  o.parse_positional({"inputs"});
+  o.positional_help("IN...");
+  auto r = o.parse(argc, argv);
+  if (r.count("help")) {
+    std::cout << o.help() << "\n";
+    return 0;
+  }
+  applyThreads(r["threads"].as<int>());
+  if (!r.count("body")) throw CheckError("--body MODEL_DIR is required");
+  if (!r.count("out")) throw CheckError("--out DIR is required");
+  if (!r.count("inputs")) throw CheckError("at least one BVH file or folder is required");
+  ImportBvhOptions opt;
+  opt.skeleton = r["skeleton"].as<std::string>();
+  opt.body.model_dir = r["body"].as<std::string>();
+  opt.retarget.gender = parseGender(r["gender"].as<std::string>());
+  opt.retarget.fit_betas = r.count("fit-betas") > 0;
+  opt.retarget.fps = r["fps"].as<double>();
+  if (opt.retarget.fps < 0 || opt.retarget.fps > 1000)
+    throw CheckError("--fps: expected 0 (keep) or a rate in (0, 1000] Hz");
+  opt.retarget.align_floor = r.count("no-floor") == 0;
+  opt.inputs = r["inputs"].as<std::vector<std::string>>();
+  opt.output_dir = r["out"].as<std::string>();
+  auto rep = runImportBvh(opt);
+  double mean = 0, worst = 0;
+  for (const auto& c : rep.clips) {
+    mean += c.report.bone_angle_mean / rep.clips.size();
+    worst = std::max(worst, c.report.bone_angle_max);
+  }
+  std::printf(
+      "%zu clips -> %s (%.1f s); bone directions vs source: mean %.2f deg, max %.1f deg; "
+      "root scale %.3f\nreport %s, skeleton map %s\n",
+      rep.clips.size(), opt.output_dir.c_str(), rep.seconds, mean, worst,
+      rep.clips.empty() ? 1.0 : rep.clips.front().report.root_scale, rep.report_json.c_str(),
+      rep.skeleton_yaml.c_str());
   return 0;
 }
 

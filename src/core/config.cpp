@@ -278,6 +278,47 @@ std::string toYaml(const DataPrepareConfig& c) {
   return std::string(e.c_str()) + "\n";
 }
 
+namespace {
+SkeletonMapConfig readSkeletonMap(const YAML::Node& root, const std::string& origin) {
+  SkeletonMapConfig c;
+  Section s(root, origin, "");
+  s.string("name", c.name);
+  s.number("unit", c.unit, 1e-4, 100, "m per file unit");
+  s.choice("up_axis", c.up_axis, {"y", "z"});
+  s.number("skip_frames", c.skip_frames, 0, 1e6, "frames");
+  YAML::Node j = s.take("joints");
+  const std::string expect = "a mapping of SMPL-X body joint names to BVH joint names";
+  if (!j || !j.IsMap()) s.fail("joints", expect);
+  for (const auto& kv : j) {
+    if (!kv.second.IsScalar()) s.fail("joints." + kv.first.as<std::string>(), expect);
+    c.joints.emplace_back(kv.first.as<std::string>(), kv.second.Scalar());
+  }
+  s.finish();
+  return c;
+}
+}  // namespace
+
+SkeletonMapConfig loadSkeletonMapConfig(const std::string& path) {
+  return readSkeletonMap(loadYamlFile(path), path);
+}
+
+SkeletonMapConfig loadSkeletonMapConfigText(const std::string& text, const std::string& origin) {
+  return readSkeletonMap(parseYamlText(text, origin), origin);
+}
+
+std::string toYaml(const SkeletonMapConfig& c) {
+  YAML::Emitter e;
+  e << YAML::BeginMap;
+  kv(e, "name", c.name);
+  kv(e, "unit", c.unit);
+  kv(e, "up_axis", c.up_axis);
+  kv(e, "skip_frames", c.skip_frames);
+  e << YAML::Key << "joints" << YAML::Value << YAML::BeginMap;
+  for (const auto& [k, v] : c.joints) kv(e, k.c_str(), v);
+  e << YAML::EndMap << YAML::EndMap;
+  return std::string(e.c_str()) + "\n";
+}
+
 std::string toYaml(const BodyDemoConfig& c) {
   YAML::Emitter e;
   e << YAML::BeginMap;

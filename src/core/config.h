@@ -64,6 +64,18 @@ struct DataPrepareConfig {
   int workers = 2;            // [threads] 1..64
 };
 
+// `gamma data import-bvh --skeleton FILE.yaml`: which BVH joint drives each SMPL-X body
+// joint, and the file's units and axes. Built-in maps: bandai, cmu (retarget.cpp).
+struct SkeletonMapConfig {
+  std::string name;             // label written into reports
+  double unit = 0.01;           // [m per file unit] 1e-4..100 (cm: 0.01; CMU: 0.056444)
+  std::string up_axis = "y";    // y | z: the file's vertical axis (y is rotated to z)
+  int skip_frames = 0;          // [frames] 0..1e6, leading frames dropped (CMU: 1, a T-pose)
+  // SMPL-X body joint name (pelvis, left_hip, ... right_wrist) -> BVH joint name. pelvis,
+  // both hips, knees and ankles are required; an unmapped joint follows its neighbours.
+  std::vector<std::pair<std::string, std::string>> joints;
+};
+
 // Optimisation settings shared by the trainers (section `optim:`).
 struct OptimConfig {
   double learning_rate = 5e-4;  // [-] 1e-7..1, Adam step size
@@ -357,6 +369,10 @@ std::string toYaml(const DataSynthConfig& c);
 std::string toYaml(const DataPrepareConfig& c);
 
 BodyDemoConfig loadBodyDemoConfig(const std::string& path);
+
+SkeletonMapConfig loadSkeletonMapConfig(const std::string& path);
+SkeletonMapConfig loadSkeletonMapConfigText(const std::string& text, const std::string& origin);
+std::string toYaml(const SkeletonMapConfig& c);
 
 // Resolves a config path value as described above. `key` is used in errors.
 std::string resolveConfigPath(const std::string& value, const std::string& config_file,
