@@ -14,6 +14,7 @@
 #include "data/motion.h"
 #include "data/prepare.h"
 #include "data/procedural.h"
+#include "models/marker_predictor.h"
 #include "test_util.h"
 #include "train/losses.h"
 #include "train/trainers.h"
@@ -128,6 +129,30 @@ TEST(Train, PredictorSmokeLowersValidationLoss) {
     EXPECT_TRUE(fs::exists(out + "/checkpoints/epoch-0003.pt"));
     EXPECT_TRUE(fs::exists(out + "/config.yaml"));
   }
+}
+
+TEST(Train, GoalConditionedPredictorLearnsAndNeedsItsGoal) {
+  TrainFlags q;
+  q.quiet = true;
+  TrainPredictorConfig c = smokePredictor(test::scratchDir("train_gcvae"));
+  c.goal_cond = true;
+  TrainResult r = trainPredictor(c, q);
+  auto val = valColumn(r.log_csv, "val_loss");
+  ASSERT_EQ(val.size(), 6u);
+  EXPECT_LT(val.back(), 0.6 * val.front());
+  // The seed encoder reads seed and goal features; both entry points check the goal.
+  MarkerPredictor m = buildPredictor(c, 67, 10);
+  EXPECT_EQ(m->options.goal_dim(), 201);
+  auto x = torch::randn({3, 1, 201}), z = torch::randn({3, c.z_dim});
+  auto g = goalFeatures(x, torch::tensor({5.f, 0.f, -1.f}).repeat({3, 1}));
+  EXPECT_NEAR((g.reshape({3, 67, 3}).norm(2, -1) - 1).abs().max().item<float>(), 0, 1e-5);
+  // A marker at the origin sees a goal straight along +x as (1, 0, 0) after normalising.
+  auto g0 = goalFeatures(torch::zeros({1, 1, 3}), torch::tensor({{4.f, 0.f, 0.f}}));
+  EXPECT_NEAR(g0[0][0][0].item<float>(), 1.f, 1e-6);
+  EXPECT_EQ(m->decode(x, z, g).sizes(), (std::vector<int64_t>{3, 9, 201}));
+  EXPECT_THROW(m->decode(x, z), CheckError);
+  c.rollout = true;
+  EXPECT_THROW(loadTrainPredictorConfigText(toYaml(c), "mem"), ConfigError);
 }
 
 TEST(Train, RolloutFineTuningStartsFromATrainedModel) {

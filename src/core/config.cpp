@@ -154,9 +154,15 @@ TrainPredictorConfig parseTrainPredictor(const YAML::Node& root, const std::stri
   r.boolean("enabled", c.rollout);
   r.number("max_rollout", c.max_rollout, 1, 100, "primitives");
   r.finish();
+  Section g = s.sub("goal");
+  g.boolean("enabled", c.goal_cond);
+  g.number("max_distance", c.goal_max_distance, 0, 100, "m");
+  g.finish();
   readOptim(s.sub("optim"), c.optim);
   s.finish();
   requireOutput(s, c.output_dir);
+  if (c.goal_cond && c.rollout)
+    s.fail("goal.enabled", "false with rollout.enabled (the g-CVAE trains on single primitives)");
   return c;
 }
 }  // namespace
@@ -378,6 +384,9 @@ std::string toYaml(const TrainPredictorConfig& c) {
   e << YAML::EndMap << YAML::Key << "rollout" << YAML::Value << YAML::BeginMap;
   kv(e, "enabled", c.rollout);
   kv(e, "max_rollout", c.max_rollout);
+  e << YAML::EndMap << YAML::Key << "goal" << YAML::Value << YAML::BeginMap;
+  kv(e, "enabled", c.goal_cond);
+  kv(e, "max_distance", c.goal_max_distance);
   e << YAML::EndMap;
   emitOptim(e, c.optim);
   e << YAML::EndMap;

@@ -67,10 +67,10 @@ struct DataPrepareConfig {
 // `gamma data import-bvh --skeleton FILE.yaml`: which BVH joint drives each SMPL-X body
 // joint, and the file's units and axes. Built-in maps: bandai, cmu (retarget.cpp).
 struct SkeletonMapConfig {
-  std::string name;             // label written into reports
-  double unit = 0.01;           // [m per file unit] 1e-4..100 (cm: 0.01; CMU: 0.056444)
-  std::string up_axis = "y";    // y | z: the file's vertical axis (y is rotated to z)
-  int skip_frames = 0;          // [frames] 0..1e6, leading frames dropped (CMU: 1, a T-pose)
+  std::string name;           // label written into reports
+  double unit = 0.01;         // [m per file unit] 1e-4..100 (cm: 0.01; CMU: 0.056444)
+  std::string up_axis = "y";  // y | z: the file's vertical axis (y is rotated to z)
+  int skip_frames = 0;        // [frames] 0..1e6, leading frames dropped (CMU: 1, a T-pose)
   // SMPL-X body joint name (pelvis, left_hip, ... right_wrist) -> BVH joint name. pelvis,
   // both hips, knees and ankles are required; an unmapped joint follows its neighbours.
   std::vector<std::pair<std::string, std::string>> joints;
@@ -107,6 +107,13 @@ struct TrainPredictorConfig {
   bool robust_kld = true;   // Psi(s) = sqrt(1 + s^2) - 1
   bool rollout = false;     // fine-tune over chained primitives of the 100-frame clips
   int max_rollout = 8;      // [primitives] 1..100
+  // g-CVAE (the Table-1 baseline): the seed encoder also sees the Eq. 3 goal features
+  // (unit vectors from every seed marker to a goal on the floor). Training goals come from
+  // the data's own future: on the ray from the first to the last pelvis of the primitive,
+  // at a distance uniform in [its length, goal_max_distance] (the future pelvis itself
+  // for primitives that move less than 5 cm).
+  bool goal_cond = false;
+  double goal_max_distance = 10;  // [m] 0..100
   OptimConfig optim;
 };
 

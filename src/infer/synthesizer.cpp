@@ -179,7 +179,15 @@ const PrimitiveLevel& Synthesizer::step(LatentSource& latents, const at::Tensor&
   timing_.blend += since(t0);
 
   t0 = Clock::now();
-  auto y = models_.predictor(t)->decode(x, z);  // [N,P,K*3]
+  auto& predictor = models_.predictor(t);
+  at::Tensor goal_features;  // the g-CVAE baseline reads the Eq. 3 goal features too
+  if (predictor->options.goal_dim() > 0) {
+    GAMMA_CHECK(req.goal.defined(),
+                "a goal-conditioned predictor (g-CVAE) needs a goal: use it in evaluate control "
+                "or populate, not in random generation");
+    goal_features = goalFeatures(x, req.goal);
+  }
+  auto y = predictor->decode(x, z, goal_features);  // [N,P,K*3]
   timing_.predictor += since(t0);
 
   t0 = Clock::now();

@@ -2,6 +2,8 @@
 
 #include <torch/nn/modules/activation.h>
 
+#include "core/error.h"
+
 namespace gm {
 namespace {
 
@@ -18,9 +20,16 @@ torch::nn::Sequential tanhMlp(int64_t in, const std::vector<int64_t>& dims) {
 
 }  // namespace
 
+torch::Tensor goalFeatures(const torch::Tensor& seed, const torch::Tensor& goal) {
+  const int64_t B = seed.size(0), t = seed.size(1), D = seed.size(2);
+  auto d = goal.reshape({B, 1, 1, 3}) - seed.reshape({B, t, D / 3, 3});
+  return (d / d.norm(2, -1, true).clamp_min(1e-6)).reshape({B, t, D});
+}
+
 MarkerPredictorImpl::MarkerPredictorImpl(const MarkerPredictorOptions& o) : options(o) {
   const int64_t D = o.in_dim(), H = o.h_dim(), Z = o.z_dim();
-  x_enc_ = register_module("x_enc", torch::nn::GRU(torch::nn::GRUOptions(D, H).batch_first(true)));
+  x_enc_ = register_module(
+      "x_enc", torch::nn::GRU(torch::nn::GRUOptions(D + o.goal_dim(), H).batch_first(true)));
   e_rnn_ = register_module("e_rnn", torch::nn::GRU(torch::nn::GRUOptions(D, H).batch_first(true)));
   e_mlp_ = register_module("e_mlp", tanhMlp(2 * H, o.hdims_mlp()));
   e_mu_ = register_module("e_mu", torch::nn::Linear(o.hdims_mlp().back(), Z));
@@ -33,13 +42,18 @@ MarkerPredictorImpl::MarkerPredictorImpl(const MarkerPredictorOptions& o) : opti
   d_out_ = register_module("d_out", torch::nn::Linear(o.hdims_mlp().back(), D));
 }
 
-torch::Tensor MarkerPredictorImpl::encodeSeed(const torch::Tensor& x) {
-  auto out = x_enc_->forward(x);
+torch::Tensor MarkerPredictorImpl::encodeSeed(const torch::Tensor& x, const torch::Tensor& goal) {
+  GAMMA_CHECK(goal.defined() == (options.goal_dim() > 0),
+              options.goal_dim() > 0
+                  ? "this predictor is goal-conditioned (g-CVAE): a goal is required"
+                  : "this predictor takes no goal");
+  auto out = x_enc_->forward(goal.defined() ? torch::cat({x, goal}, -1) : x);
   return std::get<1>(out).squeeze(0);  // final hidden state [B,H]
 }
 
-PredictorOutput MarkerPredictorImpl::forward(const torch::Tensor& x, const torch::Tensor& y) {
-  auto hx = encodeSeed(x);
+PredictorOutput MarkerPredictorImpl::forward(const torch::Tensor& x, const torch::Tensor& y,
+                                             const torch::Tensor& goal) {
+  auto hx = encodeSeed(x, goal);
   auto hy = std::get<1>(e_rnn_->forward(y)).squeeze(0);
   auto h = e_mlp_->forward(torch::cat({hx, hy}, -1));
   auto mu = e_mu_->forward(h), logvar = e_logvar_->forward(h);
@@ -51,8 +65,9 @@ PredictorOutput MarkerPredictorImpl::forward(const torch::Tensor& x, const torch
   return out;
 }
 
-torch::Tensor MarkerPredictorImpl::decode(const torch::Tensor& x, const torch::Tensor& z) {
-  return decodeFrom(encodeSeed(x), x, z);
+torch::Tensor MarkerPredictorImpl::decode(const torch::Tensor& x, const torch::Tensor& z,
+                                          const torch::Tensor& goal) {
+  return decodeFrom(encodeSeed(x, goal), x, z);
 }
 
 torch::Tensor MarkerPredictorImpl::decodeFrom(const torch::Tensor& hx, const torch::Tensor& x,

@@ -20,7 +20,14 @@ struct MarkerPredictorOptions {
   TORCH_ARG(int64_t, t_pred) = 9;  // future frames: 10 - t_his
   TORCH_ARG(std::vector<int64_t>, hdims_mlp) = std::vector<int64_t>{512, 256};
   TORCH_ARG(bool, residual) = true;  // each frame = previous frame + network output
+  // g-CVAE: 0 for GAMMA's predictor; in_dim for the goal-conditioned baseline, whose
+  // seed encoder reads [seed | goal features] (Eq. 3 unit vectors, see goalFeatures()).
+  TORCH_ARG(int64_t, goal_dim) = 0;
 };
+
+// Eq. 3 goal features: unit vectors from each marker of the seed [B,t,K*3] to the goal
+// [B,3] (same canonical frame), [B,t,K*3].
+torch::Tensor goalFeatures(const torch::Tensor& seed, const torch::Tensor& goal);
 
 struct PredictorOutput {
   torch::Tensor y;       // [B,t_pred,in_dim] reconstructed / sampled future
@@ -32,14 +39,17 @@ class MarkerPredictorImpl : public torch::nn::Module {
  public:
   explicit MarkerPredictorImpl(const MarkerPredictorOptions& options = {});
   // Training: encode (X, Y), sample z by reparameterisation, decode.
-  PredictorOutput forward(const torch::Tensor& x, const torch::Tensor& y);
+  // `goal` [B,t_his,goal_dim]: goal features, required iff options.goal_dim() > 0.
+  PredictorOutput forward(const torch::Tensor& x, const torch::Tensor& y,
+                          const torch::Tensor& goal = {});
   // Inference: decode the future of seed X with latent z [B,z_dim] (N(0,I) or a policy).
-  torch::Tensor decode(const torch::Tensor& x, const torch::Tensor& z);
+  torch::Tensor decode(const torch::Tensor& x, const torch::Tensor& z,
+                       const torch::Tensor& goal = {});
 
   MarkerPredictorOptions options;
 
  private:
-  torch::Tensor encodeSeed(const torch::Tensor& x);  // [B,h_dim]
+  torch::Tensor encodeSeed(const torch::Tensor& x, const torch::Tensor& goal);  // [B,h_dim]
   torch::Tensor decodeFrom(const torch::Tensor& hx, const torch::Tensor& x, const torch::Tensor& z);
   torch::nn::GRU x_enc_{nullptr}, e_rnn_{nullptr};
   torch::nn::Sequential e_mlp_{nullptr}, drnn_mlp_{nullptr}, d_mlp_{nullptr};

@@ -4,15 +4,12 @@
 #include <torch/torch.h>
 
 #include "core/error.h"
+#include "models/marker_predictor.h"
 
 namespace gm {
 
 at::Tensor policyState(const at::Tensor& seed, const at::Tensor& goal) {
-  const int64_t N = seed.size(0), t = seed.size(1), D = seed.size(2);
-  auto m = seed.reshape({N, t, D / 3, 3});
-  auto d = goal.reshape({N, 1, 1, 3}) - m;
-  auto u = d / d.norm(2, -1, true).clamp_min(1e-6);
-  return at::cat({seed, u.reshape({N, t, D})}, 2);
+  return at::cat({seed, goalFeatures(seed, goal)}, 2);
 }
 
 PolicyLatent::PolicyLatent(GammaPolicy policy, uint64_t seed, bool use_mean, bool record)

@@ -19,6 +19,7 @@ MarkerPredictor buildPredictor(const TrainPredictorConfig& c, int64_t K, int64_t
   MarkerPredictorOptions o;
   o.in_dim(K * 3).h_dim(c.h_dim).z_dim(c.z_dim).t_his(c.t_his).t_pred(frames - c.t_his);
   o.residual(c.residual);
+  if (c.goal_cond) o.goal_dim(K * 3);
   return MarkerPredictor(o);
 }
 
@@ -45,7 +46,9 @@ class PredictorTrainer : public DatasetTrainer {
     PrimitiveBatch b = ds.get(idx);
     const int th = c_.t_his;
     if (!c_.rollout) {
-      auto out = model_->forward(b.seed(th), b.future(th));
+      torch::Tensor goal;
+      if (c_.goal_cond) goal = goalFeatures(b.seed(th), dataGoal(b));
+      auto out = model_->forward(b.seed(th), b.future(th), goal);
       return pack(predictorLoss(b.future(th), out.y, out.mu, out.logvar, w_), b.markers.size(0), 1);
     }
     // Rollout over chained windows of the clip.
@@ -84,6 +87,28 @@ class PredictorTrainer : public DatasetTrainer {
     sum.td = sum.td / static_cast<double>(W);
     sum.kld = sum.kld / static_cast<double>(W);
     return pack(sum, B, W);
+  }
+
+  // g-CVAE training goals in each primitive's canonical frame: on the floor (world z = 0),
+  // on the ray from the first to the last pelvis, at a distance uniform in
+  // [ray length, goal_max_distance], drawn from the trainer's (seed, epoch) generator like
+  // the reparameterisation noise.
+  torch::Tensor dataGoal(const PrimitiveBatch& b) const {
+    const int64_t B = b.joints.size(0), F = b.joints.size(1);
+    auto R = b.transf_rotmat, t = b.transf_transl;  // canonical -> world
+    auto toWorld = [&](const torch::Tensor& p) {
+      return torch::matmul(R, p.unsqueeze(-1)).squeeze(-1) + t;
+    };
+    auto p0 = toWorld(b.joints.select(1, 0).select(1, 0));
+    auto p1 = toWorld(b.joints.select(1, F - 1).select(1, 0));
+    auto d = (p1 - p0).narrow(1, 0, 2);
+    auto len = d.norm(2, 1, true);
+    auto dist = len + torch::rand({B, 1}) * (c_.goal_max_distance - len).clamp_min(0);
+    auto moving = len > 0.05;
+    auto gxy = torch::where(moving, p0.narrow(1, 0, 2) + d / len.clamp_min(1e-6) * dist,
+                            p1.narrow(1, 0, 2));
+    auto gw = torch::cat({gxy, torch::zeros({B, 1})}, 1);
+    return torch::matmul(R.transpose(1, 2), (gw - t).unsqueeze(-1)).squeeze(-1);
   }
 
   static StepLoss pack(const PredictorLoss& l, int64_t B, int64_t W) {
