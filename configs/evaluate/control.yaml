@@ -23,6 +23,11 @@ batch_episodes: 10
 seed: 0
 output_dir: ../../out/evaluate/control
 rows:
+  # After `gamma train predictor --config configs/train/predictor_{1f,2f}_gcvae.yaml`:
+  # - name: g-CVAE
+  #   latent: gaussian
+  #   predictor_1f: ../../out/train/predictor_1f_gcvae/checkpoints/last.pt
+  #   predictor_2f: ../../out/train/predictor_2f_gcvae/checkpoints/last.pt
   - name: random z (no policy)
     latent: gaussian
   - name: policy (10)

@@ -6,7 +6,6 @@ body:
   model_dir: ../../models/synthetic
 models:
   predictor_1f: ../../out/train/bandai/predictor_1f/checkpoints/last.pt
-  predictor_2f: ../../out/train/bandai/predictor_2f/checkpoints/last.pt
   regressor_male: ../../out/train/bandai/regressor_male/checkpoints/last.pt
   pose_prior: ../../models/default/pose_prior.pt   # only for the pose-prior norm column
 start:
@@ -21,6 +20,5 @@ real_primitives: 229    # all of the test split
 contact_markers: feet   # Eq. 11 on the six foot markers (all 67 saturates, docs/benchmarks.md)
 output_dir: ../../out/evaluate/realism_bandai
 variants:
-  - name: bandai-1f
-    use_2frame: false
-  - name: bandai-2f
+  - name: bandai-1f        # the 1-frame model for every primitive (the 2-frame model
+    use_2frame: false       # was not trained in this session)
