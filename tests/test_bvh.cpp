@@ -500,7 +500,7 @@ TEST(RetargetBandai, ImportThenPrepareAndFitBetas) {
   o.output_dir = dir + "/amass/Bandai";
   ImportBvhReport rep = runImportBvh(o);
   ASSERT_EQ(rep.clips.size(), 2u);
-  // Fitted shape: bone lengths closer to the source's than the mean body's (4.0 cm rms
+  // Fitted shape: bone lengths closer to the source's than the mean body's (4.2 cm rms
   // for the small synthetic body, 2.7 cm fitted), and the root scale stays close to 1.
   RetargetOptions plain;
   const RetargetReport mean_body =

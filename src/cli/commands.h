@@ -22,6 +22,7 @@ int populateCmd(int argc, char** argv);
 int modelsHalfCmd(int argc, char** argv);
 
 // Parses `--config FILE [--threads N] [--quiet] [--help]`; returns "" after printing help.
+// `quiet` null: the command has no --quiet option.
 std::string parseConfigOnly(int argc, char** argv, const char* name, const char* help, bool* quiet);
 
 // Applies the common --threads option (call after parsing).

@@ -12,31 +12,13 @@
 #include "data/procedural.h"
 
 namespace gm::cli {
-namespace {
-
-// Parses the common `--config FILE [--threads N]` options; returns "" after --help.
-std::string configOption(int argc, char** argv, const char* name, const char* help) {
-  cxxopts::Options o(name, help);
-  o.add_options()("config", "YAML config", cxxopts::value<std::string>())(
-      "threads", "intra-op threads", cxxopts::value<int>()->default_value("1"))("h,help",
-                                                                                "show help");
-  auto r = o.parse(argc, argv);
-  if (r.count("help")) {
-    std::cout << o.help() << "\n";
-    return "";
-  }
-  if (!r.count("config")) throw CheckError("--config FILE is required");
-  applyThreads(r["threads"].as<int>());
-  return r["config"].as<std::string>();
-}
-
-}  // namespace
 
 int dataPrepare(int argc, char** argv) {
-  const std::string cfg = configOption(
+  const std::string cfg = parseConfigOnly(
       argc, argv, "gamma data prepare",
       "Resample AMASS-format sequences to 40 fps, evaluate the body model and write canonical "
-      "10-frame primitives and 100-frame clips to one HDF5 file per split.");
+      "10-frame primitives and 100-frame clips to one HDF5 file per split.",
+      nullptr);
   if (cfg.empty()) return 0;
   auto rep = runDataPrepare(loadDataPrepareConfig(cfg));
   for (const auto& s : rep.splits)
@@ -68,10 +50,11 @@ int dataInspect(int argc, char** argv) {
 }
 
 int dataSynth(int argc, char** argv) {
-  const std::string cfg = configOption(
+  const std::string cfg = parseConfigOnly(
       argc, argv, "gamma data synth",
       "Write procedural locomotion (walks, turns, stops, standing, side and back steps) as "
-      "AMASS-format SMPL-X npz sequences, with foot-contact statistics.");
+      "AMASS-format SMPL-X npz sequences, with foot-contact statistics.",
+      nullptr);
   if (cfg.empty()) return 0;
   auto rep = runDataSynth(loadDataSynthConfig(cfg));
   std::printf("%s", formatSynthReport(rep).c_str());
@@ -117,17 +100,18 @@ int dataImportBvh(int argc, char** argv) {
   opt.inputs = r["inputs"].as<std::vector<std::string>>();
   opt.output_dir = r["out"].as<std::string>();
   auto rep = runImportBvh(opt);
-  double mean = 0, worst = 0;
+  double mean = 0, worst = 0, scale_lo = 1e9, scale_hi = 0;
   for (const auto& c : rep.clips) {
     mean += c.report.bone_angle_mean / rep.clips.size();
     worst = std::max(worst, c.report.bone_angle_max);
+    scale_lo = std::min(scale_lo, c.report.root_scale);
+    scale_hi = std::max(scale_hi, c.report.root_scale);
   }
   std::printf(
       "%zu clips -> %s (%.1f s); bone directions vs source: mean %.2f deg, max %.1f deg; "
-      "root scale %.3f\nreport %s, skeleton map %s\n",
-      rep.clips.size(), opt.output_dir.c_str(), rep.seconds, mean, worst,
-      rep.clips.empty() ? 1.0 : rep.clips.front().report.root_scale, rep.report_json.c_str(),
-      rep.skeleton_yaml.c_str());
+      "root scale %.3f..%.3f\nreport %s, skeleton map %s\n",
+      rep.clips.size(), opt.output_dir.c_str(), rep.seconds, mean, worst, scale_lo, scale_hi,
+      rep.report_json.c_str(), rep.skeleton_yaml.c_str());
   return 0;
 }
 

@@ -15,9 +15,9 @@ std::string parseConfigOnly(int argc, char** argv, const char* name, const char*
                             bool* quiet) {
   cxxopts::Options o(name, help);
   o.add_options()("config", "YAML config", cxxopts::value<std::string>())(
-      "quiet", "no progress lines")("threads", "intra-op threads",
-                                    cxxopts::value<int>()->default_value("1"))("h,help",
-                                                                               "show help");
+      "threads", "intra-op threads", cxxopts::value<int>()->default_value("1"))("h,help",
+                                                                                "show help");
+  if (quiet) o.add_options()("quiet", "no progress lines");
   auto r = o.parse(argc, argv);
   if (r.count("help")) {
     std::cout << o.help() << "\n";
@@ -25,7 +25,7 @@ std::string parseConfigOnly(int argc, char** argv, const char* name, const char*
   }
   if (!r.count("config")) throw CheckError("--config FILE is required");
   applyThreads(r["threads"].as<int>());
-  *quiet = r.count("quiet") > 0;
+  if (quiet) *quiet = r.count("quiet") > 0;
   return r["config"].as<std::string>();
 }
 

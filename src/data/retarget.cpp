@@ -370,7 +370,6 @@ Retargeted retargetBvh(const BvhClip& clip, const SkeletonMapConfig& map, const 
   // Target global rotations, joint by joint (parents first).
   std::vector<Mat3> Gt(T * kJ, Mat3::Identity());
   std::vector<Mat3> C(kJ, Mat3::Identity());
-  std::vector<int> corr_from(kJ, -1);  // joint whose correction an end joint reuses
   for (int j = 0; j < kJ; ++j) {
     const int p = kParent[j];
     if (src[j] < 0) {
