@@ -1,32 +1,42 @@
 // The shipped default models (models/default) on the default synthetic body: a
-// two-body population on short paths through the demo scene reaches its goals.
+// two-body population on short paths through the demo scene reaches its goals, and a
+// short policy training on them raises the near-goal success ratio.
 #include <gtest/gtest.h>
+#include <torch/torch.h>
 
 #include <filesystem>
 #include <fstream>
 
 #include "core/config.h"
+#include "infer/models.h"
+#include "infer/synthesizer.h"
+#include "rl/episodes.h"
+#include "rl/policy_latent.h"
+#include "rl/train_policy.h"
 #include "scene/populate.h"
 #include "test_util.h"
 
 namespace gm {
 namespace {
 
+// The default synthetic body (as `gamma body synth` writes it) and the shipped models.
+std::string shippedModelsYaml(const std::string& dir) {
+  std::string out;
+  EXPECT_EQ(
+      test::runCommand(std::string(GAMMA_CLI_PATH) + " body synth --out " + dir + "/body", &out), 0)
+      << out;
+  const std::string m = std::string(GAMMA_SOURCE_DIR) + "/models/default/";
+  return "body: {model_dir: " + dir + "/body}\nmodels: {predictor_1f: " + m +
+         "predictor_1f.pt, predictor_2f: " + m + "predictor_2f.pt, regressor_male: " + m +
+         "regressor_male.pt, regressor_female: " + m + "regressor_female.pt, pose_prior: " + m +
+         "pose_prior.pt}\n";
+}
+
 TEST(Shipped, TwoBodiesReachTheirGoalsOnShortPaths) {
   const std::string src = GAMMA_SOURCE_DIR;
   const std::string d = test::scratchDir("shipped");
-  std::string out;
-  ASSERT_EQ(
-      test::runCommand(std::string(GAMMA_CLI_PATH) + " body synth --out " + d + "/body", &out), 0)
-      << out;
-  const std::string m = src + "/models/default/";
-  std::ofstream(d + "/p.yaml") << "body: {model_dir: " << d << "/body}\n"
-                               << "models: {predictor_1f: " << m
-                               << "predictor_1f.pt, predictor_2f: " << m
-                               << "predictor_2f.pt, regressor_male: " << m
-                               << "regressor_male.pt, regressor_female: " << m
-                               << "regressor_female.pt, pose_prior: " << m << "pose_prior.pt}\n"
-                               << "policy: " << m << "policy.pt\n"
+  std::ofstream(d + "/p.yaml") << shippedModelsYaml(d) << "policy: " << src
+                               << "/models/default/policy.pt\n"
                                << "search: {children: 16, weight_goal: 1.0, weight_facing: 0.5}\n"
                                << "scene: {mesh: " << src << "/configs/scenes/demo_rooms.obj}\n"
                                << "num_bodies: 2\nstarts: [[1.0, 7.0], [10.5, 5.0]]\n"
@@ -43,6 +53,57 @@ TEST(Shipped, TwoBodiesReachTheirGoalsOnShortPaths) {
     EXPECT_GT(b.contact, 0.5);     // Eq. 11 median
     EXPECT_LT(b.feet_below, 0.5);  // not sunk into the floor
   }
+}
+
+// Share of clones that reach the goal within the horizon (the training log's success
+// ratio), sampling the policy with a fixed seed, on episodes the training never saw.
+double nearGoalSuccess(InferenceModels& models, const TrainPolicyConfig& c, GammaPolicy policy) {
+  PolicyEnvConfig env = c.env;
+  env.clones = 8;
+  const Episodes ep = makeEpisodes(models, env, /*seed=*/424242, 0, /*episodes=*/48);
+  policy->eval();
+  Synthesizer synth(models, c.synthesis, SearchConfig{}, false);
+  synth.start(ep.bodies);
+  PolicyLatent latent(policy, 7);
+  RolloutOptions ro;
+  ro.reward = c.reward;
+  ro.goal_thresh = env.goal_thresh;
+  ro.area = env.area;
+  ro.max_depth = env.max_depth;
+  const Rollout r = runEpisodes(synth, latent, ep, ro, &models.posePrior());
+  return (r.reached_step >= 0).to(at::kFloat).mean().item<double>();
+}
+
+// Near goals (1-2 m, random direction), 3 s horizon: the recipe of
+// configs/policy/policy_near.yaml. Many episodes of few clones and a short discount let the
+// steering be learnt in a few epochs. Measured with training seeds 3 / 4 / 5: untrained
+// 0.026 / 0.076 / 0.096, trained 0.281 / 0.247 / 0.255, so a margin of 0.10 leaves room.
+TEST(Shipped, ShortPolicyTrainingRaisesNearGoalSuccess) {
+  const std::string d = test::scratchDir("shipped_policy");
+  std::ofstream(d + "/p.yaml")
+      << shippedModelsYaml(d)
+      << "env: {goal_min: 1.0, goal_max: 2.0, goal_thresh: 0.75, max_depth: 12, clones: 4, "
+         "episodes: 48}\n"
+         "reward: {weight_path: 1.0, weight_ori: 0.5, weight_contact: 0.0, weight_vposer: 0.0, "
+         "weight_goal: 1.0}\n"
+         "model: {h_dim: 64, n_blocks: 1}\n"
+         "ppo: {discount: 0.5, num_epochs: 12, save_every: 12, passes: 4, minibatch: 256, "
+         "kld_weight: 0.1, target_kl: 0.05, learning_rate: 1.0e-3, seed: 3}\n"
+         "output_dir: pol\n";
+  const TrainPolicyConfig c = loadTrainPolicyConfig(d + "/p.yaml");
+  InferenceModels models = InferenceModels::load(c.models, c.body, c.markers, true);
+  // The trainer's starting network: the same seed and construction.
+  torch::manual_seed(c.seed);
+  const double before =
+      nearGoalSuccess(models, c, buildPolicy(c, models.numMarkers(), models.zDim()));
+  TrainFlags f;
+  f.quiet = true;
+  const PolicyTrainResult res = trainPolicy(c, f);
+  ASSERT_EQ(res.epochs_run, 12);
+  const double after = nearGoalSuccess(
+      models, c, loadPolicyCheckpoint(res.checkpoint, models.numMarkers(), models.zDim()));
+  std::printf("near-goal success ratio: untrained %.3f, after 12 epochs %.3f\n", before, after);
+  EXPECT_GE(after, before + 0.1);
 }
 
 }  // namespace
