@@ -35,6 +35,11 @@ rows:
   # After `gamma train policy --config configs/policy/policy_alpha1.yaml`:
   # - name: policy (1)
   #   policy: ../../out/train/policy_alpha1/checkpoints/last.pt
+  # After `gamma train policy --config configs/policy/policy_fast.yaml` (and _alpha1):
+  # - name: policy (10) fast
+  #   policy: ../../out/train/policy_fast/checkpoints/last.pt
+  # - name: policy (1) fast
+  #   policy: ../../out/train/policy_fast_alpha1/checkpoints/last.pt
   - name: policy (10) + top 1
     policy: ../../models/default/policy.pt
     keep: 1
