@@ -19,14 +19,19 @@
 namespace gm {
 namespace {
 
-// The default synthetic body (as `gamma body synth` writes it) and the shipped models.
-std::string shippedModelsYaml(const std::string& dir) {
+// Writes the default synthetic body (as `gamma body synth` does) to dir/body.
+std::string writeDefaultBody(const std::string& dir) {
   std::string out;
   EXPECT_EQ(
       test::runCommand(std::string(GAMMA_CLI_PATH) + " body synth --out " + dir + "/body", &out), 0)
       << out;
+  return dir + "/body";
+}
+
+// That body and the shipped models.
+std::string shippedModelsYaml(const std::string& dir) {
   const std::string m = std::string(GAMMA_SOURCE_DIR) + "/models/default/";
-  return "body: {model_dir: " + dir + "/body}\nmodels: {predictor_1f: " + m +
+  return "body: {model_dir: " + writeDefaultBody(dir) + "}\nmodels: {predictor_1f: " + m +
          "predictor_1f.pt, predictor_2f: " + m + "predictor_2f.pt, regressor_male: " + m +
          "regressor_male.pt, regressor_female: " + m + "regressor_female.pt, pose_prior: " + m +
          "pose_prior.pt}\n";
@@ -74,23 +79,17 @@ double nearGoalSuccess(InferenceModels& models, const TrainPolicyConfig& c, Gamm
   return (r.reached_step >= 0).to(at::kFloat).mean().item<double>();
 }
 
-// Near goals (1-2 m, random direction), 3 s horizon: the recipe of
-// configs/policy/policy_near.yaml. Many episodes of few clones and a short discount let the
-// steering be learnt in a few epochs. Measured with training seeds 3 / 4 / 5: untrained
-// 0.026 / 0.076 / 0.096, trained 0.281 / 0.247 / 0.255, so a margin of 0.10 leaves room.
+// configs/policy/policy_near.yaml as shipped (near goals 1-2 m in any direction, a 3 s
+// horizon, 48 episodes x 4 clones, discount 0.5, 12 epochs) on the default body. Measured
+// with training seeds 3 / 4 / 5: untrained 0.026 / 0.076 / 0.096, trained 0.281 / 0.247 /
+// 0.255, so a margin of 0.10 leaves room.
 TEST(Shipped, ShortPolicyTrainingRaisesNearGoalSuccess) {
   const std::string d = test::scratchDir("shipped_policy");
-  std::ofstream(d + "/p.yaml")
-      << shippedModelsYaml(d)
-      << "env: {goal_min: 1.0, goal_max: 2.0, goal_thresh: 0.75, max_depth: 12, clones: 4, "
-         "episodes: 48}\n"
-         "reward: {weight_path: 1.0, weight_ori: 0.5, weight_contact: 0.0, weight_vposer: 0.0, "
-         "weight_goal: 1.0}\n"
-         "model: {h_dim: 64, n_blocks: 1}\n"
-         "ppo: {discount: 0.5, num_epochs: 12, save_every: 12, passes: 4, minibatch: 256, "
-         "kld_weight: 0.1, target_kl: 0.05, learning_rate: 1.0e-3, seed: 3}\n"
-         "output_dir: pol\n";
-  const TrainPolicyConfig c = loadTrainPolicyConfig(d + "/p.yaml");
+  TrainPolicyConfig c =
+      loadTrainPolicyConfig(std::string(GAMMA_SOURCE_DIR) + "/configs/policy/policy_near.yaml");
+  ASSERT_EQ(c.num_epochs, 12);
+  c.body.model_dir = writeDefaultBody(d);
+  c.output_dir = d + "/pol";
   InferenceModels models = InferenceModels::load(c.models, c.body, c.markers, true);
   // The trainer's starting network: the same seed and construction.
   torch::manual_seed(c.seed);

@@ -1,7 +1,8 @@
 # A quick check that policy training works on a set of models (about 40 s on 2 cores):
 # near goals (1-2 m in any direction), a 3 s horizon (12 primitives), many episodes of
 # few clones and a short discount, so the steering is learnt in 12 epochs. The test
-# Shipped.ShortPolicyTrainingRaisesNearGoalSuccess runs this recipe on the shipped models.
+# Shipped.ShortPolicyTrainingRaisesNearGoalSuccess trains with this file (its body and
+# output folder replaced): change it and that test's measured margin changes too.
 body:
   model_dir: ../../models/synthetic
 models:
