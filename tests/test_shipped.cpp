@@ -89,6 +89,7 @@ TEST(Shipped, ShortPolicyTrainingRaisesNearGoalSuccess) {
       loadTrainPolicyConfig(std::string(GAMMA_SOURCE_DIR) + "/configs/policy/policy_near.yaml");
   ASSERT_EQ(c.num_epochs, 12);
   c.body.model_dir = writeDefaultBody(d);
+  c.markers = c.body.model_dir + "/markers_ssm2_67.json";  // the loader's default, for this body
   c.output_dir = d + "/pol";
   InferenceModels models = InferenceModels::load(c.models, c.body, c.markers, true);
   // The trainer's starting network: the same seed and construction.
