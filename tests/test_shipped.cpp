@@ -70,12 +70,9 @@ double nearGoalSuccess(InferenceModels& models, const TrainPolicyConfig& c, Gamm
   Synthesizer synth(models, c.synthesis, SearchConfig{}, false);
   synth.start(ep.bodies);
   PolicyLatent latent(policy, 7);
-  RolloutOptions ro;
-  ro.reward = c.reward;
-  ro.goal_thresh = env.goal_thresh;
-  ro.area = env.area;
-  ro.max_depth = env.max_depth;
-  const Rollout r = runEpisodes(synth, latent, ep, ro, &models.posePrior());
+  const Rollout r = runEpisodes(synth, latent, ep,
+                                rolloutOptions(env, RolloutOptions::Stop::CloneAtGoal, c.reward),
+                                &models.posePrior());
   return (r.reached_step >= 0).to(at::kFloat).mean().item<double>();
 }
 

@@ -1,4 +1,4 @@
-# A quick check that policy training works on a set of models (about 40 s on 2 cores):
+# A quick check that policy training works on a set of models (about 30 s on 2 cores):
 # near goals (1-2 m in any direction), a 3 s horizon (12 primitives), many episodes of
 # few clones and a short discount, so the steering is learnt in 12 epochs. The test
 # Shipped.ShortPolicyTrainingRaisesNearGoalSuccess trains with this file (its body and

@@ -59,6 +59,17 @@ Episodes makeEpisodes(InferenceModels& models, const PolicyEnvConfig& env, uint6
   return ep;
 }
 
+RolloutOptions rolloutOptions(const PolicyEnvConfig& env, RolloutOptions::Stop stop,
+                              const RewardConfig& reward) {
+  RolloutOptions o;
+  o.reward = reward;
+  o.goal_thresh = env.goal_thresh;
+  o.area = env.area;
+  o.max_depth = env.max_depth;
+  o.stop = stop;
+  return o;
+}
+
 Rollout runEpisodes(Synthesizer& synth, LatentSource& latents, const Episodes& ep,
                     const RolloutOptions& o, PosePrior* prior) {
   torch::NoGradGuard ng;

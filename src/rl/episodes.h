@@ -36,6 +36,10 @@ struct RolloutOptions {
   enum class Stop { Never, CloneAtGoal, EpisodeAtGoal } stop = Stop::CloneAtGoal;
 };
 
+// The rollout settings of an environment config (threshold, area, horizon).
+RolloutOptions rolloutOptions(const PolicyEnvConfig& env, RolloutOptions::Stop stop,
+                              const RewardConfig& reward = {});
+
 struct Rollout {
   // Per step d and node n (the synthesizer's kept nodes): rewards and masks.
   std::vector<at::Tensor> reward;   // [nodes] total incl. goal bonus (filled at the end)

@@ -43,11 +43,7 @@ ControlResult runEvaluateControl(const EvaluateControlConfig& c, bool quiet) {
       search.children = 1;
       search.keep = 1;
     }
-    RolloutOptions ro;
-    ro.goal_thresh = c.env.goal_thresh;
-    ro.area = c.env.area;
-    ro.max_depth = c.env.max_depth;
-    ro.stop = RolloutOptions::Stop::EpisodeAtGoal;
+    const RolloutOptions ro = rolloutOptions(c.env, RolloutOptions::Stop::EpisodeAtGoal);
     double steps_sum = 0, dist_sum = 0, contact_sum = 0;
     int64_t success = 0, nodes = 0, prims = 0;
     Progress prog("control " + row.name, c.env.episodes, "pairs");

@@ -103,12 +103,7 @@ PolicyTrainResult trainPolicy(const TrainPolicyConfig& c, const TrainFlags& f) {
   ps.target_kl = c.target_kl;
   ps.passes = c.passes;
   ps.minibatch = c.minibatch;
-  RolloutOptions ro;
-  ro.reward = c.reward;
-  ro.goal_thresh = c.env.goal_thresh;
-  ro.area = c.env.area;
-  ro.max_depth = c.env.max_depth;
-  ro.stop = RolloutOptions::Stop::CloneAtGoal;
+  const RolloutOptions ro = rolloutOptions(c.env, RolloutOptions::Stop::CloneAtGoal, c.reward);
   PosePrior* prior = &models.posePrior();
   const int end = f.stop_after > 0 ? std::min(c.num_epochs, start + f.stop_after) : c.num_epochs;
   const auto t_run = Clock::now();
