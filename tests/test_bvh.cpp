@@ -532,5 +532,63 @@ TEST(RetargetBandai, ImportThenPrepareAndFitBetas) {
   EXPECT_GT(pr.splits[0].primitives, 40);
 }
 
+// The floor search on the lower-leg and foot vertices finds the full mesh's lowest point
+// in every frame of walking, running and walking back (so the floor shift is the same).
+TEST(RetargetBandai, FloorSearchOnFootVerticesMatchesFullMesh) {
+  REQUIRE_BANDAI();
+  const BodyModel& m = smallNeutral();
+  const std::vector<int64_t> ids = floorVertexIds(m);
+  EXPECT_GT(ids.size(), 20u);
+  EXPECT_LT(ids.size(), static_cast<size_t>(m.numVertices() / 3));
+  for (const char* name : {"dataset-1_walk_normal_001", "dataset-1_run_normal_001",
+                           "dataset-1_walk-back_happy_001", "dataset-1_dash_old_001"}) {
+    SCOPED_TRACE(name);
+    RetargetOptions o;
+    o.align_floor = false;
+    const Retargeted r =
+        retargetBvh(readBvh(kBandai + "/" + name + ".bvh"), skeletonMap("bandai"), m, o);
+    const auto full = lowestVertexHeights(m, r.seq), feet = lowestVertexHeights(m, r.seq, ids);
+    ASSERT_EQ(full.size(), feet.size());
+    for (size_t t = 0; t < full.size(); ++t) ASSERT_NEAR(feet[t], full[t], 1e-6) << "frame " << t;
+  }
+}
+
+// --betas-std: every clip gets its own shape, the same on a rerun; different seeds differ.
+TEST(RetargetBandai, VariedBetasPerClipAreReproducible) {
+  REQUIRE_BANDAI();
+  const std::string dir = test::scratchDir("bvh_betas");
+  ImportBvhOptions o;
+  o.body.model_dir = test::smallBodyDir();
+  o.retarget.gender = Gender::Female;
+  o.betas_std = 1.0;
+  o.seed = 7;
+  o.inputs = {kBandai + "/dataset-1_walk_normal_001.bvh", kBandai + "/dataset-1_walk_sad_002.bvh"};
+  o.output_dir = dir + "/a";
+  const ImportBvhReport a = runImportBvh(o);
+  o.output_dir = dir + "/b";
+  const ImportBvhReport b = runImportBvh(o);
+  o.seed = 8;
+  o.output_dir = dir + "/c";
+  const ImportBvhReport c = runImportBvh(o);
+  ASSERT_EQ(a.clips.size(), 2u);
+  const auto& b0 = a.clips[0].report.betas;
+  EXPECT_EQ(b0, b.clips[0].report.betas);
+  EXPECT_NE(b0, a.clips[1].report.betas);
+  EXPECT_NE(b0, c.clips[0].report.betas);
+  double ss = 0;
+  for (float v : b0) ss += v * v;
+  EXPECT_GT(ss, 0.5);  // 10 draws of N(0, 1): a sum of squares below 0.5 has p < 1e-4
+  // The written sequence carries those betas, and its feet still meet the floor.
+  AmassRead r = readAmass(a.clips[0].output);
+  ASSERT_EQ(r.status, AmassStatus::Ok) << r.message;
+  EXPECT_EQ(r.seq.betas, b0);
+  const BodyModel f = BodyModel::load(test::smallBodyDir() + "/SMPLX_FEMALE.npz");
+  auto low = lowestVertexHeights(f, r.seq);
+  std::nth_element(low.begin(), low.begin() + low.size() / 10, low.end());
+  EXPECT_NEAR(low[low.size() / 10], 0.0, 1e-4);
+  o.retarget.fit_betas = true;
+  EXPECT_THROW(runImportBvh(o), CheckError);
+}
+
 }  // namespace
 }  // namespace gm

@@ -103,6 +103,7 @@ TEST(Config, EveryShippedConfigLoads) {
        std::filesystem::recursive_directory_iterator(std::string(GAMMA_SOURCE_DIR) + "/configs")) {
     if (e.path().extension() != ".yaml") continue;
     const std::string p = e.path().string(), name = e.path().filename().string();
+    if (name[0] == '.') continue;  // scratch copies of scripts (scripts/ablate-ppo.sh)
     const std::string dir = e.path().parent_path().filename().string();
     SCOPED_TRACE(p);
     if (dir == "body")

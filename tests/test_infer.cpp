@@ -15,6 +15,7 @@
 #include "core/error.h"
 #include "core/fs.h"
 #include "data/motion.h"
+#include "infer/evaluate_realism.h"
 #include "infer/export.h"
 #include "infer/generate.h"
 #include "infer/glb.h"
@@ -213,6 +214,13 @@ TEST(Realism, ContactScoreOnHandMadeInputs) {
   // The floor height is subtracted; |z| so that sinking is penalised too.
   EXPECT_NEAR(contactScore(w.narrow(0, 1, 1) + at::tensor({0.f, 0.f, 1.f}), 1.0, o).item<double>(),
               std::exp(-0.1), 1e-5);
+  // Partly sunk (paper: height of the lowest marker): one marker 0.15 m below the floor,
+  // another resting on it. min|z| would be 0 and score 1; |min z| = 0.15 gives exp(-0.1).
+  auto sunk = w.narrow(0, 0, 1).clone();
+  sunk.select(2, 0).select(-1, 2).fill_(-0.15);
+  sunk.select(2, 1).select(-1, 2).fill_(0.0);
+  EXPECT_NEAR(contactScore(sunk, 0.0, o).item<double>(), std::exp(-0.1), 1e-5);
+  EXPECT_LT(contactScore(sunk, 0.0, o).item<double>(), 0.95);
   // Skating: a foot in contact sliding at 0.2 m/s for the whole motion.
   auto feet = at::zeros({20, 6, 3});
   for (int f = 0; f < 20; ++f) feet[f].select(-1, 0).fill_(0.2 * f / 40.0);
@@ -222,10 +230,53 @@ TEST(Realism, ContactScoreOnHandMadeInputs) {
   auto m = at::zeros({12, 1, 3}, at::kDouble);
   for (int f = 0; f < 12; ++f) m[f][0][0] = std::pow(f / 40.0, 3);
   EXPECT_NEAR(meanJerk(m, 40), 6.0, 1e-6);
+  // Pelvis speed per 10-frame window: 1.2 m/s along x then 0.5 m/s along y; the 5 frames
+  // left over do not make a window; vertical motion does not count.
+  auto params = at::zeros({25, 93}, at::kDouble);
+  for (int f = 0; f < 25; ++f) {
+    params[f][0] = f < 10 ? 1.2 * f / 40.0 : 1.2 * 9 / 40.0;
+    params[f][1] = f < 10 ? 0.0 : 0.5 * (f - 10) / 40.0;
+    params[f][2] = 0.3 * f / 40.0;
+  }
+  const auto sp = windowPelvisSpeeds(params, 40);
+  ASSERT_EQ(sp.size(), 2u);
+  EXPECT_NEAR(sp[0], 1.2, 1e-9);
+  EXPECT_NEAR(sp[1], 0.5, 1e-9);
   Quartiles q = quartiles({4, 1, 3, 2, 5});
+  EXPECT_DOUBLE_EQ(q.p10, 1.4);
+  EXPECT_DOUBLE_EQ(q.p90, 4.6);
   EXPECT_DOUBLE_EQ(q.median, 3);
   EXPECT_DOUBLE_EQ(q.q1, 2);
   EXPECT_DOUBLE_EQ(q.q3, 4);
+}
+
+// gamma evaluate realism end to end on the tiny models: every output, and the speed
+// distribution counts one value per 10-frame window of every sequence.
+TEST(Realism, EvaluateWritesContactSkatingAndSpeedRows) {
+  EvaluateRealismConfig c;
+  c.body = test::smallBody();
+  c.markers = c.body.model_dir + "/markers_ssm2_67.json";
+  c.models = test::tinyModels();
+  c.variants = {RealismVariant{"tiny", "", "", SynthesisConfig{}}};
+  c.num_sequences = 3;
+  c.duration = 1.0;
+  c.batch = 3;
+  c.output_dir = test::scratchDir("realism_eval");
+  RealismResult r = runEvaluateRealism(c, true);
+  ASSERT_EQ(r.rows.size(), 1u);
+  const RealismRow& row = r.rows[0];
+  EXPECT_GT(row.contact.count, 0);
+  EXPECT_EQ(row.pelvis_speed.count, row.contact.count);  // the same 10-frame windows
+  EXPECT_GE(row.pelvis_speed.p10, 0);
+  EXPECT_LE(row.pelvis_speed.p10, row.pelvis_speed.median);
+  EXPECT_LE(row.pelvis_speed.median, row.pelvis_speed.p90);
+  for (const char* f : {"/summary.csv", "/summary.json", "/contact_boxplot.png",
+                        "/speed_boxplot.png", "/contact_scores.csv"})
+    EXPECT_TRUE(fs::exists(c.output_dir + f)) << f;
+  std::ifstream in(r.csv);
+  std::string header;
+  std::getline(in, header);
+  EXPECT_NE(header.find("speed_median"), std::string::npos) << header;
 }
 
 TEST(Infer, ExportedNpzReadsBackToTheSameMarkers) {

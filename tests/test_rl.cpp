@@ -13,7 +13,11 @@
 #include "core/config.h"
 #include "core/error.h"
 #include "core/fs.h"
+#include "infer/latent.h"
+#include "infer/models.h"
+#include "infer/synthesizer.h"
 #include "models/gamma_policy.h"
+#include "rl/episodes.h"
 #include "rl/evaluate_control.h"
 #include "rl/policy_latent.h"
 #include "rl/ppo.h"
@@ -80,11 +84,14 @@ TEST(Rewards, TermsOnHandMadeConfigurations) {
   b.markers.select(2, 1).copy_(b.markers.select(2, 0));
   r = stepRewards(b.markers, b.joints, b.pose, ahead, w, nullptr, 40);
   EXPECT_NEAR(r.contact.item<double>(), std::exp(-1.0), 1e-4);
-  // Goal bonus (Eq. 9): (L - d)/L, 1 once within the threshold, 0 beyond L.
-  auto gb = goalBonus(at::tensor({5.0, 0.5, 25.0}), 20, 0.75);
-  EXPECT_NEAR(gb[0].item<double>(), 0.75, 1e-9);
+  // Goal bonus (Eq. 9): (L - d)/L, 1 once within the threshold, 0 beyond L (official
+  // L = goal_disturb_sigma = 10 m, the env default).
+  EXPECT_EQ(PolicyEnvConfig{}.bonus_range, 10);
+  auto gb = goalBonus(at::tensor({5.0, 0.5, 12.0, 2.5}), 10, 0.75);
+  EXPECT_NEAR(gb[0].item<double>(), 0.5, 1e-9);
   EXPECT_NEAR(gb[1].item<double>(), 1.0, 1e-9);
   EXPECT_NEAR(gb[2].item<double>(), 0.0, 1e-9);
+  EXPECT_NEAR(gb[3].item<double>(), 0.75, 1e-9);
 }
 
 TEST(Rewards, PolicyStateHoldsUnitVectorsToTheGoal) {
@@ -117,7 +124,7 @@ TEST(Ppo, MinibatchesKeepStatesActionsAndReturnsAligned) {
   std::vector<at::Tensor> states = {ids.reshape({n, 1, 1}).expand({n, 1, 4}).contiguous()};
   std::vector<at::Tensor> z = {ids.reshape({n, 1}).expand({n, 3}).contiguous()};
   std::vector<at::Tensor> alive = {at::ones({n}, at::kBool)};
-  PpoPool p = makePool(states, z, {ids}, {at::zeros({n})}, {ids}, alive);
+  PpoPool p = makePool(states, z, {ids}, {at::zeros({n})}, {ids}, alive, 1);
   std::mt19937_64 rng(5);
   int64_t seen = 0;
   for (const auto& idx : minibatchIndices(n, 16, rng)) {
@@ -131,6 +138,139 @@ TEST(Ppo, MinibatchesKeepStatesActionsAndReturnsAligned) {
   // Advantages are normalised returns - values here.
   EXPECT_NEAR(p.adv.mean().item<double>(), 0.0, 1e-5);
   EXPECT_NEAR(p.adv.std().item<double>(), 1.0, 1e-4);
+}
+
+// Official calculate_aes: (return - value) normalised per step across the clones of one
+// rollout, not over the whole pool.
+TEST(Ppo, AdvantagesAreNormalisedPerRolloutAndStep) {
+  // Two rollouts of three clones, two steps. Step 0: rollout 0 has a = 1, 2, 3 (mean 2,
+  // std 1), rollout 1 has a = 10, 20, 30 (mean 20, std 10); both give -1, 0, 1.
+  auto R0 = at::tensor({1.0, 2.0, 3.0, 10.0, 20.0, 30.0});
+  auto V0 = at::zeros({6}, at::kDouble);
+  auto all = at::ones({6}, at::kBool);
+  auto a0 = stepAdvantages(R0, V0, all, 2);
+  auto want = at::tensor({-1.0, 0.0, 1.0, -1.0, 0.0, 1.0});
+  EXPECT_TRUE(at::allclose(a0, want, 1e-9, 1e-9)) << a0;
+  // Values are subtracted first; a dead node is left out of its rollout's statistics.
+  auto R1 = at::tensor({5.0, 7.0, 100.0, 4.0, 4.0, 6.0});
+  auto V1 = at::tensor({1.0, 1.0, 0.0, 0.0, 0.0, 0.0});
+  auto alive1 = at::tensor({1, 1, 0, 1, 1, 1}).to(at::kBool);
+  auto a1 = stepAdvantages(R1, V1, alive1, 2);
+  const double s2 = std::sqrt(2.0), s43 = std::sqrt(4.0 / 3.0);  // stds of {4,6}, {4,4,6}
+  auto want1 = at::tensor(
+      {-1 / s2, 1 / s2, 0.0, (4 - 14.0 / 3) / s43, (4 - 14.0 / 3) / s43, (6 - 14.0 / 3) / s43});
+  EXPECT_TRUE(at::allclose(a1, want1, 1e-6, 1e-6)) << a1;
+  // In a pool: each step keeps its own normalisation (pool-wide would mix the steps'
+  // offsets: step 0 here is all below step 1).
+  std::vector<at::Tensor> st = {at::zeros({6, 1, 2}), at::zeros({6, 1, 2})};
+  std::vector<at::Tensor> z = {at::zeros({6, 1}), at::zeros({6, 1})};
+  std::vector<at::Tensor> lp = {at::zeros({6}), at::zeros({6})};
+  std::vector<at::Tensor> v = {at::zeros({6}), at::zeros({6})};
+  std::vector<at::Tensor> ret = {R0.to(at::kFloat), (R0 + 1000).to(at::kFloat)};
+  PpoPool p = makePool(st, z, lp, v, ret, {all, all}, 2);
+  ASSERT_EQ(p.size(), 12);
+  EXPECT_TRUE(at::allclose(p.adv, at::cat({want, want}).to(at::kFloat), 1e-5, 1e-5)) << p.adv;
+  PpoPool q = makePool(st, z, lp, v, ret, {all, all}, 2, AdvantageNorm::Pool);
+  EXPECT_LT(q.adv.narrow(0, 0, 6).max().item<double>(), q.adv.narrow(0, 6, 6).min().item<double>());
+  EXPECT_THROW(stepAdvantages(R0, V0, all, 4), CheckError);
+}
+
+// The KL regulariser reads the unclamped log-variance (official), so a variance outside
+// [min_logvar, max_logvar] is still pulled back, while the clamped one gives the density.
+TEST(Ppo, KlGradientReachesALogVarianceBeyondTheClamp) {
+  PolicyOutput out;
+  out.mu = at::zeros({2, 3});
+  out.logvar_raw = at::full({2, 3}, 4.0).set_requires_grad(true);  // beyond +2.5
+  out.logvar = out.logvar_raw.clamp(-2.5, 2.5);
+  out.value = at::zeros({2});
+  auto z = at::ones({2, 3});
+  PpoSettings s;
+  PpoLoss l = ppoLoss(out, z, gaussianLogProb(z, out.mu, out.logvar).detach(), at::ones({2}),
+                      at::zeros({2}), s);
+  l.total.backward();
+  auto g = out.logvar_raw.grad();
+  ASSERT_TRUE(g.defined());
+  // d/dlv of 10 * robust(0.5 * mean(-1 - lv + exp(lv))) at lv = 4: positive (pulls down).
+  const double k = 0.5 * (-1 - 4 + std::exp(4.0));
+  const double want = 10 * k / std::sqrt(1 + k * k) * 0.5 * (std::exp(4.0) - 1) / 6;
+  EXPECT_NEAR(g[0][0].item<double>(), want, 1e-3 * want);
+  EXPECT_EQ(l.approx_kl.item<double>(), 0.0);  // same policy as at collection
+  // The KL is the one of the raw log-variance.
+  EXPECT_NEAR(l.kld.item<double>(), std::sqrt(1 + k * k) - 1, 1e-3);
+}
+
+// The KL early stop reads the last minibatch of a pass before its update (official): on
+// the first pass that is the collecting policy itself, so the KL is exactly 0.
+TEST(Ppo, KlEarlyStopReadsTheLastMinibatchBeforeItsUpdate) {
+  torch::manual_seed(3);
+  GammaPolicyOptions o;
+  o.state_dim(4).h_dim(16).z_dim(2).n_blocks(1);
+  GammaPolicy pi(o);
+  torch::optim::Adam opt(pi->parameters(), torch::optim::AdamOptions(1e-2));
+  auto states = at::randn({32, 1, 4});
+  at::Tensor zz, logp, v;
+  {
+    torch::NoGradGuard ng;
+    auto out = pi->forward(states);
+    zz = out.mu + at::randn(out.mu.sizes());
+    logp = gaussianLogProb(zz, out.mu, out.logvar);
+    v = out.value;
+  }
+  auto pool =
+      makePool({states}, {zz}, {logp}, {v}, {-zz.pow(2).sum(1)}, {at::ones({32}, at::kBool)}, 4);
+  PpoSettings s;
+  s.minibatch = 32;  // one minibatch per pass
+  s.target_kl = 0;
+  std::mt19937_64 rng(2);
+  PpoStats st = ppoUpdate(pi, opt, pool, s, rng);
+  EXPECT_EQ(st.passes, 1);
+  EXPECT_EQ(st.approx_kl, 0.0);
+  s.target_kl = 10;
+  st = ppoUpdate(pi, opt, pool, s, rng);
+  EXPECT_EQ(st.passes, 3);
+  EXPECT_NE(st.approx_kl, 0.0);  // the policy moved during the first passes
+}
+
+// Training episodes (official use_early_stop false) run every clone for the whole
+// horizon, also after it reached the goal; the Eq. 9 bonus of each clone is the same on
+// every step, from its closest approach and L = env.bonus_range.
+TEST(Episodes, TrainingRunsClonesPastTheGoalWithAConstantBonus) {
+  InferenceModels m = test::loadTiny();
+  PolicyEnvConfig env;
+  env.episodes = 2;
+  env.clones = 3;
+  env.max_depth = 4;
+  env.goal_thresh = 50;  // every clone is at the goal from its first primitive on
+  const Episodes ep = makeEpisodes(m, env, 11, 0, env.episodes);
+  RewardConfig only_bonus{0, 0, 0, 0, 1};
+  auto run = [&](RolloutOptions::Stop stop, const PolicyEnvConfig& e) {
+    Synthesizer synth(m, SynthesisConfig{}, SearchConfig{}, false);
+    synth.start(ep.bodies);
+    GaussianLatent z(5);
+    return runEpisodes(synth, z, ep, rolloutOptions(e, stop, only_bonus), nullptr);
+  };
+  Rollout never = run(RolloutOptions::Stop::Never, env);
+  EXPECT_EQ(never.steps, 4);
+  for (int d = 0; d < 4; ++d) {
+    EXPECT_TRUE(never.alive[d].all().item<bool>()) << "step " << d;
+    EXPECT_TRUE(at::allclose(never.reward[d], at::ones({6}))) << never.reward[d];
+  }
+  EXPECT_TRUE((never.reached_step == 1).all().item<bool>());
+  // The earlier rule ends each clone at the goal: one step only.
+  EXPECT_EQ(run(RolloutOptions::Stop::CloneAtGoal, env).steps, 1);
+  // Goals out of reach: the bonus is ((L - d*) / L)+ of each clone's closest approach,
+  // the same on every step; L comes from the config.
+  for (double L : {10.0, 30.0}) {
+    PolicyEnvConfig far = env;
+    far.goal_thresh = 0.75;
+    far.bonus_range = L;
+    Rollout r = run(RolloutOptions::Stop::Never, far);
+    auto want = ((L - r.min_dist) / L).clamp_min(0);
+    for (int d = 0; d < r.steps; ++d)
+      EXPECT_TRUE(at::allclose(r.reward[d], want, 1e-5, 1e-6)) << "L " << L << " step " << d;
+  }
+  // And the trainer uses that rule unless asked for the old one.
+  EXPECT_FALSE(TrainPolicyConfig{}.stop_at_goal);
 }
 
 TEST(Ppo, ToyProblemImprovesTheObjective) {
@@ -164,8 +304,8 @@ TEST(Ppo, ToyProblemImprovesTheObjective) {
       v = out.value;
     }
     auto r = -(z - target).pow(2).sum(1);
-    ppoUpdate(pi, opt, makePool({states}, {z}, {logp}, {v}, {r}, {at::ones({256}, at::kBool)}), s,
-              rng);
+    ppoUpdate(pi, opt, makePool({states}, {z}, {logp}, {v}, {r}, {at::ones({256}, at::kBool)}, 1),
+              s, rng);
   };
   const double before = mean_reward();
   for (int it = 0; it < 60; ++it) iterate();

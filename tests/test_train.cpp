@@ -272,6 +272,57 @@ TEST(Train, SaveLoadGivesIdenticalForward) {
   EXPECT_THROW(loadCheckpoint(dir + "/none.pt", *ra), IoError);
 }
 
+// data.mix: further files beside `train`, each with round(weight x size) rows an epoch;
+// a batch across files holds exactly the rows asked for, in the asked order.
+TEST(Train, MixedTrainingFilesKeepRowsAndWeights) {
+  const std::string a = smokeData() + "/train.h5", b = smokeData() + "/val.h5";
+  const PrimitiveDataset da(a), db(b);
+  ASSERT_GT(db.size(), 3);
+  PrimitiveSet set({{a, 1.0}, {b, 0.5}});
+  const int64_t nb = std::llround(0.5 * db.size());
+  ASSERT_EQ(set.size(), da.size() + nb);
+  // Rows da.size().. are the evenly spaced half of b: row k -> k * size / n.
+  const std::vector<int64_t> ask = {da.size() + 1, 0, da.size() + nb - 1, 2};
+  PrimitiveBatch got = set.get(ask);
+  const std::vector<std::pair<const PrimitiveDataset*, int64_t>> want = {
+      {&db, 1 * db.size() / nb}, {&da, 0}, {&db, (nb - 1) * db.size() / nb}, {&da, 2}};
+  for (size_t i = 0; i < ask.size(); ++i) {
+    PrimitiveBatch w = want[i].first->get({want[i].second});
+    EXPECT_TRUE(at::equal(got.markers[i], w.markers[0])) << i;
+    EXPECT_TRUE(at::equal(got.params[i], w.params[0])) << i;
+    EXPECT_TRUE(at::equal(got.gender[i], w.gender[0])) << i;
+  }
+  // Weight above 1 repeats rows; a single file is the file itself.
+  EXPECT_EQ(PrimitiveSet({{b, 2.0}}).size(), 2 * db.size());
+  EXPECT_EQ(PrimitiveSet({{a, 1.0}}).size(), da.size());
+  // The config reads the list with paths relative to the config file; bad weights name
+  // the key.
+  const std::string dir = test::scratchDir("train_mix");
+  std::ofstream(dir + "/m.yaml") << "data:\n  train: a.h5\n  val: b.h5\n  mix:\n"
+                                    "    - {file: sub/c.h5, weight: 0.25}\noutput_dir: o\n";
+  TrainPredictorConfig c = loadTrainPredictorConfig(dir + "/m.yaml");
+  ASSERT_EQ(c.data.mix.size(), 1u);
+  EXPECT_EQ(fs::path(c.data.mix[0].file), fs::path(dir) / "sub/c.h5");
+  EXPECT_DOUBLE_EQ(c.data.mix[0].weight, 0.25);
+  EXPECT_NE(toYaml(c).find("weight: 0.25"), std::string::npos);
+  std::ofstream(dir + "/w.yaml") << "data:\n  train: a.h5\n  val: b.h5\n  mix:\n"
+                                    "    - {file: c.h5, weight: 0}\noutput_dir: o\n";
+  try {
+    loadTrainPredictorConfig(dir + "/w.yaml");
+    FAIL();
+  } catch (const ConfigError& e) {
+    EXPECT_NE(std::string(e.what()).find("data.mix[0].weight"), std::string::npos) << e.what();
+  }
+  // A training on the mix runs.
+  TrainPredictorConfig t = smokePredictor(test::scratchDir("train_mix_run"));
+  t.data.mix = {{b, 0.5}};
+  t.optim.num_epochs = 1;
+  t.optim.num_epochs_fix = 0;
+  TrainFlags q;
+  q.quiet = true;
+  EXPECT_EQ(trainPredictor(t, q).epochs_run, 1);
+}
+
 TEST(Train, BadConfigsAndMissingDataAreClearErrors) {
   const std::string dir = test::scratchDir("train_cfg");
   std::ofstream(dir + "/p.yaml") << "data:\n  train: a.h5\n  val: b.h5\noutput_dir: o\n"

@@ -70,6 +70,9 @@ int dataImportBvh(int argc, char** argv) {
       "body", "target body model folder (SMPLX_<GENDER>.npz)", cxxopts::value<std::string>())(
       "gender", "neutral, male or female", cxxopts::value<std::string>()->default_value("neutral"))(
       "fit-betas", "fit the shape coefficients to the source bone lengths")(
+      "betas-std", "varied shapes: per clip betas ~ N(0, s^2), drawn from --seed and the clip",
+      cxxopts::value<double>()->default_value("0"))("seed", "seed of --betas-std",
+                                                    cxxopts::value<uint64_t>()->default_value("0"))(
       "fps", "resample to this rate [Hz]; 0 keeps the source rate (prepare resamples to 40)",
       cxxopts::value<double>()->default_value("0"))(
       "no-floor", "keep the source heights (default: lowest body vertex at z = 0)")(
@@ -93,6 +96,8 @@ int dataImportBvh(int argc, char** argv) {
   opt.body.model_dir = r["body"].as<std::string>();
   opt.retarget.gender = parseGender(r["gender"].as<std::string>());
   opt.retarget.fit_betas = r.count("fit-betas") > 0;
+  opt.betas_std = r["betas-std"].as<double>();
+  opt.seed = r["seed"].as<uint64_t>();
   opt.retarget.fps = r["fps"].as<double>();
   if (opt.retarget.fps < 0 || opt.retarget.fps > 1000)
     throw CheckError("--fps: expected 0 (keep) or a rate in (0, 1000] Hz");

@@ -118,9 +118,22 @@ void readOptim(Section s, OptimConfig& o) {
   if (o.num_epochs_fix > o.num_epochs) s.fail(s.full("num_epochs_fix"), "a value <= num_epochs");
 }
 
-void readTrainData(Section s, TrainDataConfig& d) {
+void readTrainData(Section s, TrainDataConfig& d, const std::string& file) {
   s.path("train", d.train);
   s.path("val", d.val);
+  YAML::Node mix = s.take("mix");
+  if (mix) {
+    if (!mix.IsSequence()) s.fail(s.full("mix"), "a list of {file, weight} mappings");
+    for (size_t i = 0; i < mix.size(); ++i) {
+      Section m(mix[i], file, s.full("mix[" + std::to_string(i) + "]"));
+      TrainDataConfig::Mix x;
+      m.path("file", x.file);
+      m.number("weight", x.weight, 0.001, 100, "draws per row and epoch");
+      m.finish();
+      if (x.file.empty()) m.fail(m.full("file"), "a path to a prepared .h5 file");
+      d.mix.push_back(x);
+    }
+  }
   s.finish();
   if (d.train.empty()) s.fail(s.full("train"), "a path to a prepared .h5 file");
   if (d.val.empty()) s.fail(s.full("val"), "a path to a prepared .h5 file");
@@ -136,7 +149,7 @@ namespace {
 TrainPredictorConfig parseTrainPredictor(const YAML::Node& root, const std::string& path) {
   TrainPredictorConfig c;
   Section s(root, path, "");
-  readTrainData(s.sub("data"), c.data);
+  readTrainData(s.sub("data"), c.data, path);
   s.path("output_dir", c.output_dir);
   Section m = s.sub("model");
   m.number("t_his", c.t_his, 1, 2, "seed frames");
@@ -180,7 +193,7 @@ namespace {
 TrainRegressorConfig parseTrainRegressor(const YAML::Node& root, const std::string& path) {
   TrainRegressorConfig c;
   Section s(root, path, "");
-  readTrainData(s.sub("data"), c.data);
+  readTrainData(s.sub("data"), c.data, path);
   readBodyModel(s.sub("body"), c.body);
   s.choice("gender", c.gender, {"male", "female", "neutral"});
   s.path("output_dir", c.output_dir);
@@ -213,7 +226,7 @@ namespace {
 TrainPosePriorConfig parseTrainPosePrior(const YAML::Node& root, const std::string& path) {
   TrainPosePriorConfig c;
   Section s(root, path, "");
-  readTrainData(s.sub("data"), c.data);
+  readTrainData(s.sub("data"), c.data, path);
   s.path("output_dir", c.output_dir);
   Section m = s.sub("model");
   m.number("h_dim", c.h_dim, 8, 4096, "");
@@ -362,6 +375,13 @@ void emitData(YAML::Emitter& e, const TrainDataConfig& d) {
   e << YAML::Key << "data" << YAML::Value << YAML::BeginMap;
   e << YAML::Key << "train" << YAML::Value << d.train;
   e << YAML::Key << "val" << YAML::Value << d.val;
+  if (!d.mix.empty()) {
+    e << YAML::Key << "mix" << YAML::Value << YAML::BeginSeq;
+    for (const auto& m : d.mix)
+      e << YAML::Flow << YAML::BeginMap << YAML::Key << "file" << YAML::Value << m.file << YAML::Key
+        << "weight" << YAML::Value << m.weight << YAML::EndMap;
+    e << YAML::EndSeq;
+  }
   e << YAML::EndMap;
 }
 }  // namespace

@@ -91,6 +91,14 @@ struct OptimConfig {
 struct TrainDataConfig {
   std::string train;  // path: <split>.h5 from `gamma data prepare`
   std::string val;    // path: validation split
+  // Further training files mixed in (`mix: [{file: F, weight: W}]`): each epoch draws
+  // round(W x size) rows of F beside every row of `train` once (W < 1: an evenly spaced
+  // subset, W > 1: rows repeated). Empty: `train` alone.
+  struct Mix {
+    std::string file;   // path: a prepared .h5 with the same markers
+    double weight = 1;  // [-] 0.001..100
+  };
+  std::vector<Mix> mix;
 };
 
 // `gamma train predictor`: the marker-predictor CVAE (paper Eq. 1).
@@ -249,6 +257,8 @@ struct PolicyEnvConfig {
   int clones = 32;            // [count] 1..1024 copies of each start body
   int episodes = 8;           // [count] 1..100000 per epoch (training) or in all (evaluation)
   double betas_std = 1.0;     // [std-devs] 0..3
+  // [m] 1..1000, L of the Eq. 9 goal bonus ((L - d*) / L)+ (official goal_disturb_sigma 10)
+  double bonus_range = 10;
 };
 
 // `gamma train policy --config`: PPO in the CVAE latent space (Eq. 10).
@@ -259,19 +269,23 @@ struct TrainPolicyConfig {
   SynthesisConfig synthesis;
   PolicyEnvConfig env;
   RewardConfig reward;
-  int h_dim = 512;              // [-] 8..4096
-  int n_blocks = 2;             // [count] 1..20
-  double min_logvar = -2.5;     // [-] -20..0
-  double max_logvar = 2.5;      // [-] 0..20
-  double discount = 0.99;       // [-] 0..1
-  double clip = 0.2;            // [-] 0..1, PPO ratio clip
-  double kld_weight = 10.0;     // [-] 0..1e4, alpha of Eq. 10
-  double target_kl = 0.02;      // [-] 0..10, stop the passes of an epoch beyond this approx. KL
-  int passes = 3;               // [count] 1..100 over each pool per epoch
-  int minibatch = 1024;         // [samples] 1..1e6
-  double learning_rate = 3e-4;  // [-] 1e-7..1
-  int num_epochs = 500;         // [epochs] 1..1e6
-  int save_every = 25;          // [epochs] 1..1e6
+  int h_dim = 512;           // [-] 8..4096
+  int n_blocks = 2;          // [count] 1..20
+  double min_logvar = -2.5;  // [-] -20..0
+  double max_logvar = 2.5;   // [-] 0..20
+  double discount = 0.99;    // [-] 0..1
+  double clip = 0.2;         // [-] 0..1, PPO ratio clip
+  double kld_weight = 10.0;  // [-] 0..1e4, alpha of Eq. 10
+  double target_kl = 0.02;   // [-] 0..10, stop the passes of an epoch beyond this approx. KL
+  // Training episodes run every clone for max_depth primitives (official use_early_stop
+  // false); true ends a clone at the goal (this project's earlier rule, for ablations).
+  bool stop_at_goal = false;
+  std::string advantage_norm = "per_step";  // per_step (official, per rollout) | pool
+  int passes = 3;                           // [count] 1..100 over each pool per epoch
+  int minibatch = 1024;                     // [samples] 1..1e6
+  double learning_rate = 3e-4;              // [-] 1e-7..1
+  int num_epochs = 500;                     // [epochs] 1..1e6
+  int save_every = 25;                      // [epochs] 1..1e6
   uint64_t seed = 0;
   std::string output_dir;
 };

@@ -64,6 +64,7 @@ void readEnv(Section s, PolicyEnvConfig& c) {
   s.number("clones", c.clones, 1, 1024, "count");
   s.number("episodes", c.episodes, 1, 100000, "count");
   s.number("betas_std", c.betas_std, 0, 3, "std-devs");
+  s.number("bonus_range", c.bonus_range, 1, 1000, "m");
   s.finish();
   if (c.goal_max > 0 && c.goal_max < c.goal_min)
     s.fail(s.full("goal_max"), "a value >= goal_min (or 0)");
@@ -100,6 +101,8 @@ TrainPolicyConfig parsePolicy(const YAML::Node& root, const std::string& path) {
   p.number("clip", c.clip, 0, 1, "");
   p.number("kld_weight", c.kld_weight, 0, 1e4, "alpha of Eq. 10");
   p.number("target_kl", c.target_kl, 0, 10, "");
+  p.boolean("stop_at_goal", c.stop_at_goal);
+  p.choice("advantage_norm", c.advantage_norm, {"per_step", "pool"});
   p.number("passes", c.passes, 1, 100, "count");
   p.number("minibatch", c.minibatch, 1, 1e6, "samples");
   p.number("learning_rate", c.learning_rate, 1e-7, 1, "");
@@ -330,6 +333,7 @@ void emitEnv(YAML::Emitter& e, const PolicyEnvConfig& c) {
   kv(e, "clones", c.clones);
   kv(e, "episodes", c.episodes);
   kv(e, "betas_std", c.betas_std);
+  kv(e, "bonus_range", c.bonus_range);
   e << YAML::EndMap;
 }
 }  // namespace
@@ -362,6 +366,8 @@ std::string toYaml(const TrainPolicyConfig& c) {
   kv(e, "clip", c.clip);
   kv(e, "kld_weight", c.kld_weight);
   kv(e, "target_kl", c.target_kl);
+  kv(e, "stop_at_goal", c.stop_at_goal);
+  kv(e, "advantage_norm", c.advantage_norm);
   kv(e, "passes", c.passes);
   kv(e, "minibatch", c.minibatch);
   kv(e, "learning_rate", c.learning_rate);

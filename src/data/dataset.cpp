@@ -3,6 +3,7 @@
 #include <ATen/ATen.h>
 
 #include <algorithm>
+#include <cmath>
 #include <numeric>
 
 #include "core/error.h"
@@ -85,6 +86,71 @@ PrimitiveBatch PrimitiveDataset::get(const std::vector<int64_t>& idx) const {
     }
   }
   return b;
+}
+
+PrimitiveSet::PrimitiveSet(const std::vector<Part>& parts, const PrimitiveDatasetOptions& o) {
+  for (size_t p = 0; p < parts.size(); ++p) {
+    parts_.push_back(std::make_unique<PrimitiveDataset>(parts[p].path, o));
+    const PrimitiveDataset& d = *parts_.back();
+    if (d.numMarkers() != parts_[0]->numMarkers() || d.frames() != parts_[0]->frames())
+      throw IoError(parts[p].path + ": " + std::to_string(d.numMarkers()) + " markers x " +
+                    std::to_string(d.frames()) + " frames, but " + parts[0].path + " has " +
+                    std::to_string(parts_[0]->numMarkers()) + " x " +
+                    std::to_string(parts_[0]->frames()) + ": files mixed for training must match");
+    if (d.size() == 0) continue;
+    const int64_t n = std::max<int64_t>(1, std::llround(parts[p].weight * d.size()));
+    for (int64_t k = 0; k < n; ++k) map_.emplace_back(static_cast<int>(p), k * d.size() / n);
+  }
+}
+
+PrimitiveSet::~PrimitiveSet() = default;
+
+int64_t PrimitiveSet::numMarkers() const {
+  return parts_.empty() ? 0 : parts_[0]->numMarkers();
+}
+
+PrimitiveBatch PrimitiveSet::get(const std::vector<int64_t>& idx) const {
+  if (parts_.size() == 1) {
+    std::vector<int64_t> rows(idx.size());
+    for (size_t i = 0; i < idx.size(); ++i) {
+      GAMMA_CHECK(idx[i] >= 0 && idx[i] < size(), "dataset: index ", idx[i], " outside [0, ",
+                  size(), ")");
+      rows[i] = map_[idx[i]].second;
+    }
+    return parts_[0]->get(rows);
+  }
+  // Gather per part, then restore the requested order.
+  std::vector<std::vector<int64_t>> rows(parts_.size()), pos(parts_.size());
+  for (size_t i = 0; i < idx.size(); ++i) {
+    GAMMA_CHECK(idx[i] >= 0 && idx[i] < size(), "dataset: index ", idx[i], " outside [0, ", size(),
+                ")");
+    const auto [p, r] = map_[idx[i]];
+    rows[p].push_back(r);
+    pos[p].push_back(static_cast<int64_t>(i));
+  }
+  std::vector<PrimitiveBatch> bs;
+  std::vector<int64_t> order;
+  for (size_t p = 0; p < parts_.size(); ++p) {
+    if (rows[p].empty()) continue;
+    bs.push_back(parts_[p]->get(rows[p]));
+    order.insert(order.end(), pos[p].begin(), pos[p].end());
+  }
+  if (bs.size() == 1) return bs[0];
+  // inverse[i] = where requested row i sits in the concatenation.
+  std::vector<int64_t> inverse(order.size());
+  for (size_t k = 0; k < order.size(); ++k) inverse[order[k]] = static_cast<int64_t>(k);
+  const at::Tensor inv = at::tensor(inverse, at::kLong);
+  auto cat = [&](at::Tensor PrimitiveBatch::*f) {
+    std::vector<at::Tensor> v;
+    for (const auto& b : bs) v.push_back(b.*f);
+    return at::cat(v).index_select(0, inv);
+  };
+  PrimitiveBatch out;
+  for (auto f : {&PrimitiveBatch::markers, &PrimitiveBatch::joints, &PrimitiveBatch::params,
+                 &PrimitiveBatch::betas, &PrimitiveBatch::gender, &PrimitiveBatch::transf_rotmat,
+                 &PrimitiveBatch::transf_transl})
+    out.*f = cat(f);
+  return out;
 }
 
 BatchSampler::BatchSampler(int64_t n, int64_t batch, uint64_t seed, bool drop_last)

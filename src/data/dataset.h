@@ -56,6 +56,29 @@ class PrimitiveDataset {
   std::vector<int32_t> g_;
 };
 
+// The rows a trainer draws from: one prepared file, or several mixed with weights
+// (TrainDataConfig::mix). Part p contributes round(weight_p x size_p) rows (at least one):
+// weight 1 every row once, below 1 an evenly spaced subset, above 1 rows repeated.
+class PrimitiveSet {
+ public:
+  struct Part {
+    std::string path;
+    double weight = 1;
+  };
+  PrimitiveSet(const std::vector<Part>& parts, const PrimitiveDatasetOptions& opts = {});
+  ~PrimitiveSet();
+  int64_t size() const { return static_cast<int64_t>(map_.size()); }
+  int64_t numMarkers() const;
+  const PrimitiveDataset& part(size_t i) const { return *parts_[i]; }
+  size_t numParts() const { return parts_.size(); }
+  // Rows `indices` in the given order, gathered from their parts.
+  PrimitiveBatch get(const std::vector<int64_t>& indices) const;
+
+ private:
+  std::vector<std::unique_ptr<PrimitiveDataset>> parts_;
+  std::vector<std::pair<int, int64_t>> map_;  // row -> (part, row in part)
+};
+
 // Shuffled mini-batches over n items; the same seed gives the same order every run.
 class BatchSampler {
  public:

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <filesystem>
 #include <nlohmann/json.hpp>
+#include <random>
 
 #include "body/body_loading.h"
 #include "core/error.h"
@@ -43,11 +44,30 @@ std::vector<std::pair<std::string, std::string>> listInputs(const std::vector<st
   return out;
 }
 
+// FNV-1a: a hash that, unlike std::hash, is the same on every platform and run.
+uint64_t stableHash(const std::string& s) {
+  uint64_t h = 1469598103934665603ull;
+  for (unsigned char c : s) h = (h ^ c) * 1099511628211ull;
+  return h;
+}
+
+std::vector<float> clipBetas(const std::string& rel, uint64_t seed, double sd, int n) {
+  std::mt19937_64 rng(stableHash(rel) ^ (seed * 0x9E3779B97F4A7C15ull));
+  std::normal_distribution<double> N(0.0, sd);
+  std::vector<float> b(n);
+  for (auto& v : b) v = static_cast<float>(std::clamp(N(rng), -3.0, 3.0));
+  return b;
+}
+
 }  // namespace
 
 ImportBvhReport runImportBvh(const ImportBvhOptions& o) {
   if (o.output_dir.empty()) throw CheckError("--out DIR is required");
   if (o.inputs.empty()) throw CheckError("at least one BVH file or folder is required");
+  if (!(o.betas_std >= 0 && o.betas_std <= 3))
+    throw CheckError("--betas-std: expected a standard deviation in [0, 3]");
+  if (o.betas_std > 0 && o.retarget.fit_betas)
+    throw CheckError("--betas-std and --fit-betas both set the shape: choose one");
   const SkeletonMapConfig map = skeletonMap(o.skeleton);
   const auto files = listInputs(o.inputs);
   const BodyModel model = loadBodyModel(o.body, o.retarget.gender);
@@ -61,7 +81,9 @@ ImportBvhReport runImportBvh(const ImportBvhOptions& o) {
   nlohmann::json clips = nlohmann::json::array();
   for (size_t i = 0; i < files.size(); ++i) {
     const auto& [in, rel] = files[i];
-    Retargeted r = retargetBvh(readBvh(in), map, model, o.retarget);
+    RetargetOptions ro = o.retarget;
+    if (o.betas_std > 0) ro.betas = clipBetas(rel, o.seed, o.betas_std, model.options().num_betas);
+    Retargeted r = retargetBvh(readBvh(in), map, model, ro);
     const std::string outp = (fs::path(o.output_dir) / rel).string();
     ensureDirectory(fs::path(outp).parent_path().string());
     r.seq.source = in;
@@ -92,6 +114,8 @@ ImportBvhReport runImportBvh(const ImportBvhOptions& o) {
                       {"body_model_dir", o.body.model_dir},
                       {"gender", genderName(o.retarget.gender)},
                       {"fit_betas", o.retarget.fit_betas},
+                      {"betas_std", o.betas_std},
+                      {"seed", o.seed},
                       {"fps", o.retarget.fps},
                       {"align_floor", o.retarget.align_floor},
                       {"seconds", rep.seconds},

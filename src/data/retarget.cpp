@@ -233,14 +233,27 @@ double percentile(std::vector<double> v, double q) {
   return i + 1 < v.size() ? v[i] * (1 - f) + v[i + 1] * f : v[i];
 }
 
-// Per-frame lowest vertex height of the retargeted body (full mesh, chunked).
-std::vector<double> lowestVertex(const BodyModel& model, const MotionSequence& s) {
+}  // namespace
+
+std::vector<int64_t> floorVertexIds(const BodyModel& model) {
+  // SMPL-X joints: 4/5 knees, 7/8 ankles, 10/11 feet.
+  const at::Tensor w = model.skinningWeights().to(at::kDouble);
+  at::Tensor low = w.index_select(1, at::tensor(std::vector<int64_t>{4, 5, 7, 8, 10, 11})).sum(1);
+  at::Tensor ids = (low >= 0.5).nonzero().squeeze(1).contiguous();
+  return {ids.data_ptr<int64_t>(), ids.data_ptr<int64_t>() + ids.numel()};
+}
+
+std::vector<double> lowestVertexHeights(const BodyModel& model, const MotionSequence& s,
+                                        const std::vector<int64_t>& ids) {
   const int64_t T = s.frames, chunk = 128;
   const auto dt = model.options().dtype;
   at::Tensor betas = at::tensor(s.betas, at::kFloat).to(dt).view({1, -1});
   at::Tensor tr = at::tensor(s.transl, at::kFloat).to(dt).view({T, 3});
   at::Tensor ro = at::tensor(s.root_orient, at::kFloat).to(dt).view({T, 3});
   at::Tensor pb = at::tensor(s.pose_body, at::kFloat).to(dt).view({T, 63});
+  const BodyShape shape{betas, {}};
+  ShapeCache cache;
+  if (!ids.empty()) cache = model.prepare(shape, ids);
   std::vector<double> out;
   for (int64_t t0 = 0; t0 < T; t0 += chunk) {
     const int64_t n = std::min(chunk, T - t0);
@@ -248,14 +261,12 @@ std::vector<double> lowestVertex(const BodyModel& model, const MotionSequence& s
     p.transl = tr.narrow(0, t0, n);
     p.global_orient = ro.narrow(0, t0, n);
     p.body_pose = pb.narrow(0, t0, n);
-    at::Tensor z = model.forward(BodyShape{betas, {}}, p).vertices.select(2, 2);
-    at::Tensor m = std::get<0>(z.min(1)).to(at::kDouble).contiguous();
+    const BodyOutput o = ids.empty() ? model.forward(shape, p) : model.forwardSelected(cache, p);
+    at::Tensor m = std::get<0>(o.vertices.select(2, 2).min(1)).to(at::kDouble).contiguous();
     out.insert(out.end(), m.data_ptr<double>(), m.data_ptr<double>() + n);
   }
   return out;
 }
-
-}  // namespace
 
 const std::vector<std::string>& smplxBodyJointNames() {
   static const std::vector<std::string> n = {
@@ -334,8 +345,15 @@ Retargeted retargetBvh(const BvhClip& clip, const SkeletonMapConfig& map, const 
   rep.source_frames = T;
   rep.source_fps = clip.fps();
 
-  // Target shape: zero betas, or fitted to the source bone lengths.
+  // Target shape: zero betas, the given ones, or fitted to the source bone lengths.
   std::vector<float> betas(model.options().num_betas, 0.f);
+  if (!opts.betas.empty()) {
+    if (static_cast<int>(opts.betas.size()) > model.options().num_betas)
+      throw CheckError("retarget: " + std::to_string(opts.betas.size()) +
+                       " betas given, the body model uses " +
+                       std::to_string(model.options().num_betas));
+    std::copy(opts.betas.begin(), opts.betas.end(), betas.begin());
+  }
   std::vector<LengthPair> pairs;
   for (int j = 0; j < kJ; ++j)
     if (child[j] >= 0)
@@ -467,7 +485,9 @@ Retargeted retargetBvh(const BvhClip& clip, const SkeletonMapConfig& map, const 
   if (opts.align_floor) {
     // The 10th percentile of the per-frame lowest vertex: stance frames dominate walking
     // and running, and a few frames of toe penetration or flight do not move the floor.
-    rep.floor_shift = -percentile(lowestVertex(model, seq), 0.10);
+    // Only the lower-leg and foot vertices are searched: the full mesh gives the same
+    // floor for locomotion (checked in test_bvh) at a fraction of the cost.
+    rep.floor_shift = -percentile(lowestVertexHeights(model, seq, floorVertexIds(model)), 0.10);
     for (int64_t t = 0; t < T; ++t) seq.transl[t * 3 + 2] += static_cast<float>(rep.floor_shift);
   }
   if (opts.fps > 0 && std::abs(opts.fps - seq.fps) > 1e-9) seq = resampleMotion(seq, opts.fps);

@@ -36,6 +36,7 @@ SkeletonMapConfig skeletonMap(const std::string& name_or_file);
 struct RetargetOptions {
   Gender gender = Gender::Neutral;  // written into the npz; `model` must be this body
   bool fit_betas = false;           // fit the shape coefficients to the source bone lengths
+  std::vector<float> betas;         // the target shape when not fitted (empty = mean shape)
   double fps = 0;                   // [Hz] resample to this rate; 0 keeps the source rate
   bool align_floor = true;          // shift so the body's lowest vertex is at z = 0 (robustly)
 };
@@ -61,6 +62,14 @@ struct Retargeted {
 // naming the clip and joint when the map does not fit the file.
 Retargeted retargetBvh(const BvhClip& clip, const SkeletonMapConfig& map, const BodyModel& model,
                        const RetargetOptions& opts);
+
+// The vertices that can be a locomotion body's lowest point: those skinned mostly (weight
+// >= 0.5) to the knees, ankles and feet. The floor search runs on them only.
+std::vector<int64_t> floorVertexIds(const BodyModel& model);
+
+// Per-frame lowest height of the body over `ids` (all vertices when empty), [frames].
+std::vector<double> lowestVertexHeights(const BodyModel& model, const MotionSequence& s,
+                                        const std::vector<int64_t>& ids = {});
 
 // A compared bone: target joint -> target child, and the source joints driving them.
 struct MappedBone {

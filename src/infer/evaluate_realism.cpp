@@ -24,13 +24,13 @@ std::vector<double> toDoubles(const at::Tensor& t) {
 }
 
 struct Scored {
-  std::vector<double> contact;
+  std::vector<double> contact, speed;
   double skating_sum = 0, jerk_sum = 0, prior_sum = 0;
   int64_t n = 0, prior_n = 0;
 };
 
-// Scores one motion: markers [T,K,3] of the body mesh (world), body pose [T,63].
-void score(Scored& s, const at::Tensor& markers, const at::Tensor& pose,
+// Scores one motion: markers [T,K,3] of the body mesh (world), params [T,93] (world).
+void score(Scored& s, const at::Tensor& markers, const at::Tensor& params,
            const std::vector<int64_t>& contact_idx, const std::vector<int64_t>& feet,
            InferenceModels& models) {
   ContactOptions co;
@@ -40,6 +40,9 @@ void score(Scored& s, const at::Tensor& markers, const at::Tensor& pose,
   s.contact.insert(s.contact.end(), v.begin(), v.end());
   s.skating_sum += footSkatingRatio(markers.index_select(1, at::tensor(feet, at::kLong)), 0.0, co);
   s.jerk_sum += meanJerk(markers, co.fps);
+  const auto sp = windowPelvisSpeeds(params, co.fps);
+  s.speed.insert(s.speed.end(), sp.begin(), sp.end());
+  const at::Tensor pose = params.narrow(1, 6, 63);
   if (models.hasPosePrior()) {
     s.prior_sum += models.posePrior()->encodeMean(pose).norm(2, 1).mean().item<double>();
     ++s.prior_n;
@@ -51,6 +54,7 @@ RealismRow rowOf(const std::string& name, const Scored& s) {
   RealismRow r;
   r.name = name;
   r.contact = quartiles(s.contact);
+  r.pelvis_speed = quartiles(s.speed);
   r.skating = s.n ? s.skating_sum / s.n : 0;
   r.jerk = s.n ? s.jerk_sum / s.n : 0;
   r.prior_norm = s.prior_n ? s.prior_sum / s.prior_n : -1;
@@ -80,7 +84,7 @@ RealismResult runEvaluateRealism(const EvaluateRealismConfig& c, bool quiet) {
     for (int64_t k = 0; k < models.numMarkers(); ++k) contact_idx.push_back(k);
   }
   RealismResult res;
-  std::vector<BoxGroup> boxes;
+  std::vector<BoxGroup> boxes, speed_boxes;
   std::ostringstream csv;
   csv << "variant,sequence,primitive,contact\n";
 
@@ -102,12 +106,13 @@ RealismResult runEvaluateRealism(const EvaluateRealismConfig& c, bool quiet) {
       auto p = reexpressParams(b.params, to_world.inverse(), off)[0];
       auto m = meshMarkers(models, g, b.betas[0], p);
       const size_t before = s.contact.size();
-      score(s, m, p.narrow(1, 6, 63), contact_idx, feet, models);
+      score(s, m, p, contact_idx, feet, models);
       for (size_t k = before; k < s.contact.size(); ++k)
         csv << "real," << i << ",0," << s.contact[k] << "\n";
     }
     res.rows.push_back(rowOf("real", s));
     boxes.push_back({"REAL", s.contact});
+    speed_boxes.push_back({"REAL", s.speed});
   }
 
   for (const auto& v : c.variants) {
@@ -130,7 +135,7 @@ RealismResult runEvaluateRealism(const EvaluateRealismConfig& c, bool quiet) {
       const auto& q = run.sequences[i];
       auto m = meshMarkers(models, q.gender, q.betas, q.params);
       const size_t before = s.contact.size();
-      score(s, m, q.params.narrow(1, 6, 63), contact_idx, feet, models);
+      score(s, m, q.params, contact_idx, feet, models);
       for (size_t k = before; k < s.contact.size(); ++k)
         csv << v.name << "," << i << "," << (k - before) << "," << s.contact[k] << "\n";
     }
@@ -138,12 +143,14 @@ RealismResult runEvaluateRealism(const EvaluateRealismConfig& c, bool quiet) {
     row.body_seconds_per_second = run.seconds > 0 ? run.body_seconds / run.seconds : 0;
     res.rows.push_back(row);
     boxes.push_back({v.name, s.contact});
+    speed_boxes.push_back({v.name, s.speed});
   }
 
   nlohmann::json j = nlohmann::json::array();
   std::ostringstream sum;
   sum << "variant,primitives,contact_q1,contact_median,contact_q3,contact_mean,skating_ratio,"
-         "mean_jerk,prior_norm,body_seconds_per_second\n";
+         "mean_jerk,prior_norm,body_seconds_per_second,speed_p10,speed_q1,speed_median,speed_q3,"
+         "speed_p90\n";
   for (const auto& r : res.rows) {
     j.push_back({{"variant", r.name},
                  {"primitives", r.contact.count},
@@ -152,13 +159,22 @@ RealismResult runEvaluateRealism(const EvaluateRealismConfig& c, bool quiet) {
                    {"median", r.contact.median},
                    {"q3", r.contact.q3},
                    {"mean", r.contact.mean}}},
+                 {"pelvis_speed",
+                  {{"p10", r.pelvis_speed.p10},
+                   {"q1", r.pelvis_speed.q1},
+                   {"median", r.pelvis_speed.median},
+                   {"q3", r.pelvis_speed.q3},
+                   {"p90", r.pelvis_speed.p90},
+                   {"mean", r.pelvis_speed.mean}}},
                  {"skating_ratio", r.skating},
                  {"mean_jerk", r.jerk},
                  {"prior_norm", r.prior_norm},
                  {"body_seconds_per_second", r.body_seconds_per_second}});
     sum << r.name << "," << r.contact.count << "," << r.contact.q1 << "," << r.contact.median << ","
         << r.contact.q3 << "," << r.contact.mean << "," << r.skating << "," << r.jerk << ","
-        << r.prior_norm << "," << r.body_seconds_per_second << "\n";
+        << r.prior_norm << "," << r.body_seconds_per_second << "," << r.pelvis_speed.p10 << ","
+        << r.pelvis_speed.q1 << "," << r.pelvis_speed.median << "," << r.pelvis_speed.q3 << ","
+        << r.pelvis_speed.p90 << "\n";
   }
   res.csv = c.output_dir + "/summary.csv";
   res.json = c.output_dir + "/summary.json";
@@ -171,6 +187,8 @@ RealismResult runEvaluateRealism(const EvaluateRealismConfig& c, bool quiet) {
   po.xlabel = "";
   po.width = std::max(600, 140 * static_cast<int>(boxes.size()) + 120);
   writeBoxPlot(res.png, boxes, po);
+  po.title = "HORIZONTAL PELVIS SPEED PER 10-FRAME WINDOW [M/S]";
+  writeBoxPlot(c.output_dir + "/speed_boxplot.png", speed_boxes, po);
   return res;
 }
 

@@ -1,7 +1,8 @@
 #pragma once
 // `gamma evaluate realism`: per-primitive contact scores (Eq. 11) of generated motion
 // for each configured variant and of held-out real data, through the same code; plus
-// foot skating, jitter and pose-prior plausibility. CSV, JSON and a box plot (Fig. 3).
+// foot skating, jitter, pose-prior plausibility and the pelvis-speed distribution. CSV,
+// JSON and box plots of contact (Fig. 3) and speed.
 #include <string>
 #include <vector>
 
@@ -13,9 +14,10 @@ namespace gm {
 struct RealismRow {
   std::string name;
   Quartiles contact;
-  double skating = 0;     // share of contact frames that skate
-  double jerk = 0;        // m/s^3
-  double prior_norm = 0;  // mean |pose-prior encoder mean| (lower = more typical); -1 n/a
+  Quartiles pelvis_speed;  // [m/s] horizontal, per 10-frame window (windowPelvisSpeeds)
+  double skating = 0;      // share of contact frames that skate
+  double jerk = 0;         // m/s^3
+  double prior_norm = 0;   // mean |pose-prior encoder mean| (lower = more typical); -1 n/a
   double body_seconds_per_second = 0;  // generation rate (0 for real data)
 };
 

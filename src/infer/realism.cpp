@@ -12,7 +12,9 @@ at::Tensor contactScore(const at::Tensor& w, double floor, const ContactOptions&
   GAMMA_CHECK(w.dim() == 4 && w.size(1) >= 3 && w.size(3) == 3,
               "contactScore: expected windows [P,F>=3,K,3], got ", w.sizes());
   const int64_t P = w.size(0), F = w.size(1);
-  auto h = (w.select(-1, 2) - floor).abs().reshape({P, -1}).amin(1);
+  // The height of the lowest marker (paper Eq. 11; the search cost and the official
+  // contact terms use the same |min z|): a body sunk into the floor scores below 1.
+  auto h = (w.select(-1, 2).reshape({P, -1}).amin(1) - floor).abs();
   auto v = (w.narrow(1, 2, F - 2) - w.narrow(1, 0, F - 2)).norm(2, -1) * (o.fps / 2);
   auto vmin = v.reshape({P, -1}).amin(1);
   return at::exp(-(h - o.height).clamp_min(0)) * at::exp(-(vmin - o.speed).clamp_min(0));
@@ -45,6 +47,16 @@ double meanJerk(const at::Tensor& m, double fps) {
   return (j.norm(2, -1) * (fps * fps * fps)).mean().item<double>();
 }
 
+std::vector<double> windowPelvisSpeeds(const at::Tensor& params, double fps, int64_t frames) {
+  const int64_t P = params.size(0) / frames;
+  std::vector<double> out;
+  if (P == 0 || frames < 2) return out;
+  auto xy = params.narrow(0, 0, P * frames).narrow(1, 0, 2).reshape({P, frames, 2});
+  auto d = (xy.select(1, frames - 1) - xy.select(1, 0)).norm(2, 1) * (fps / (frames - 1));
+  auto c = d.to(at::kDouble).contiguous();
+  return std::vector<double>(c.data_ptr<double>(), c.data_ptr<double>() + P);
+}
+
 Quartiles quartiles(std::vector<double> v) {
   Quartiles q;
   q.count = static_cast<int64_t>(v.size());
@@ -55,6 +67,8 @@ Quartiles quartiles(std::vector<double> v) {
     const size_t a = static_cast<size_t>(i), b = std::min(a + 1, v.size() - 1);
     return v[a] + (i - a) * (v[b] - v[a]);
   };
+  q.p10 = at(0.10);
+  q.p90 = at(0.90);
   q.q1 = at(0.25);
   q.median = at(0.5);
   q.q3 = at(0.75);

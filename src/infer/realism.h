@@ -14,8 +14,9 @@ struct ContactOptions {
   double fps = 40;       // [Hz]
 };
 
-// Eq. 11 on windows [P,F,K,3] (F >= 3): s = exp(-(min|z - floor| - h)+) *
-// exp(-(min|v| - v0)+), minima over the markers and frames of each window, speeds by
+// Eq. 11 on windows [P,F,K,3] (F >= 3): s = exp(-(|min z - floor| - h)+) *
+// exp(-(min|v| - v0)+), minima over the markers and frames of each window (the height of
+// the lowest marker, so a body sunk into the floor scores below 1), speeds by
 // central differences. Returns [P].
 at::Tensor contactScore(const at::Tensor& windows, double floor, const ContactOptions& o);
 
@@ -33,8 +34,14 @@ double meanJerk(const at::Tensor& markers, double fps);
 // Median, quartiles and mean of a score list.
 struct Quartiles {
   double q1 = 0, median = 0, q3 = 0, mean = 0;
+  double p10 = 0, p90 = 0;  // 10th and 90th percentiles
   int64_t count = 0;
 };
 Quartiles quartiles(std::vector<double> v);
+
+// Horizontal pelvis speed [m/s] of each consecutive `frames`-frame window of stitched
+// parameters [T,93] (translation = pelvis up to a constant offset): |xy(last) - xy(first)|
+// / ((frames - 1) / fps). Real primitives and generated motion are cut the same way.
+std::vector<double> windowPelvisSpeeds(const at::Tensor& params, double fps, int64_t frames = 10);
 
 }  // namespace gm

@@ -39,7 +39,8 @@ PolicyOutput GammaPolicyImpl::forward(const torch::Tensor& states) {
   auto a = actor_out_->forward(mlp(actor_, h));
   const int64_t Z = options.z_dim();
   out.mu = a.narrow(1, 0, Z);
-  out.logvar = a.narrow(1, Z, Z).clamp(options.min_logvar(), options.max_logvar());
+  out.logvar_raw = a.narrow(1, Z, Z);
+  out.logvar = out.logvar_raw.clamp(options.min_logvar(), options.max_logvar());
   out.value = critic_out_->forward(mlp(critic_, h)).squeeze(1);
   return out;
 }

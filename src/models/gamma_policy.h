@@ -21,8 +21,11 @@ struct GammaPolicyOptions {
 };
 
 struct PolicyOutput {
-  torch::Tensor mu, logvar;  // [N,z_dim], logvar clamped
-  torch::Tensor value;       // [N]
+  torch::Tensor mu, logvar;  // [N,z_dim], logvar clamped to [min_logvar, max_logvar]
+  // [N,z_dim] before the clamp: the KL regulariser reads it (official calc_loss_policy_val),
+  // so a log-variance outside the range is still pulled back; sampling uses `logvar`.
+  torch::Tensor logvar_raw;
+  torch::Tensor value;  // [N]
 };
 
 class GammaPolicyImpl : public torch::nn::Module {

@@ -65,6 +65,7 @@ RolloutOptions rolloutOptions(const PolicyEnvConfig& env, RolloutOptions::Stop s
   o.reward = reward;
   o.goal_thresh = env.goal_thresh;
   o.area = env.area;
+  o.bonus_range = env.bonus_range;
   o.max_depth = env.max_depth;
   o.stop = stop;
   return o;
@@ -120,7 +121,7 @@ Rollout runEpisodes(Synthesizer& synth, LatentSource& latents, const Episodes& e
   const bool stable = synth.nodesPerBody() == 1;
   for (int64_t d = 0; d < r.steps; ++d) {
     auto md = stable ? min_dist : bonus_dist[d];
-    r.reward[d] = r.reward[d] + o.reward.weight_goal * goalBonus(md, o.area, o.goal_thresh);
+    r.reward[d] = r.reward[d] + o.reward.weight_goal * goalBonus(md, o.bonus_range, o.goal_thresh);
   }
   return r;
 }

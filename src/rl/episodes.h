@@ -30,13 +30,14 @@ struct RolloutOptions {
   RewardConfig reward;
   double goal_thresh = 0.75;
   double area = 20;
+  double bonus_range = 10;  // [m] L of the Eq. 9 bonus
   int max_depth = 60;
   // Stop a clone once it reached the goal (training), or the whole episode once any
   // clone did (Table-1 protocol); otherwise run max_depth primitives.
   enum class Stop { Never, CloneAtGoal, EpisodeAtGoal } stop = Stop::CloneAtGoal;
 };
 
-// The rollout settings of an environment config (threshold, area, horizon).
+// The rollout settings of an environment config (threshold, area, bonus range, horizon).
 RolloutOptions rolloutOptions(const PolicyEnvConfig& env, RolloutOptions::Stop stop,
                               const RewardConfig& reward = {});
 

@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <numeric>
 
+#include "core/error.h"
 #include "train/losses.h"
 
 namespace gm {
@@ -23,17 +24,36 @@ std::vector<at::Tensor> discountedReturns(const std::vector<at::Tensor>& r,
   return out;
 }
 
+at::Tensor stepAdvantages(const at::Tensor& returns, const at::Tensor& values,
+                          const at::Tensor& alive, int64_t groups) {
+  const int64_t n = returns.size(0);
+  GAMMA_CHECK(groups >= 1 && n % groups == 0, "stepAdvantages: ", n, " nodes do not split into ",
+              groups, " rollouts");
+  auto m = alive.to(returns.scalar_type()).reshape({groups, -1});
+  auto a = (returns - values).reshape({groups, -1}) * m;
+  auto cnt = m.sum(1, true);
+  auto mean = a.sum(1, true) / cnt.clamp_min(1);
+  auto var = ((a - mean).pow(2) * m).sum(1, true) / (cnt - 1).clamp_min(1);
+  // Official: (ae - ae.mean()) / (ae.std() + 1e-10), std unbiased.
+  auto adv = (a - mean) / (var.sqrt() + 1e-10) * m;
+  return at::where(cnt >= 2, adv, at::zeros_like(adv)).reshape({n});
+}
+
 PpoPool makePool(const std::vector<at::Tensor>& states, const std::vector<at::Tensor>& z,
                  const std::vector<at::Tensor>& logp, const std::vector<at::Tensor>& values,
-                 const std::vector<at::Tensor>& returns, const std::vector<at::Tensor>& alive) {
-  std::vector<at::Tensor> s, zz, lp, v, R;
+                 const std::vector<at::Tensor>& returns, const std::vector<at::Tensor>& alive,
+                 int64_t groups, AdvantageNorm norm) {
+  std::vector<at::Tensor> s, zz, lp, A, R;
   for (size_t d = 0; d < states.size(); ++d) {
     auto idx = alive[d].nonzero().squeeze(1);
     if (idx.numel() == 0) continue;
+    const at::Tensor adv = norm == AdvantageNorm::PerStep
+                               ? stepAdvantages(returns[d], values[d], alive[d], groups)
+                               : returns[d] - values[d];
     s.push_back(states[d].index_select(0, idx));
     zz.push_back(z[d].index_select(0, idx));
     lp.push_back(logp[d].index_select(0, idx));
-    v.push_back(values[d].index_select(0, idx));
+    A.push_back(adv.index_select(0, idx));
     R.push_back(returns[d].index_select(0, idx));
   }
   PpoPool p;
@@ -42,8 +62,9 @@ PpoPool makePool(const std::vector<at::Tensor>& states, const std::vector<at::Te
   p.z = at::cat(zz);
   p.logp = at::cat(lp);
   p.returns = at::cat(R);
-  auto a = p.returns - at::cat(v);
-  p.adv = p.size() > 1 ? (a - a.mean()) / (a.std() + 1e-8) : a * 0;
+  p.adv = at::cat(A);
+  if (norm == AdvantageNorm::Pool)
+    p.adv = p.size() > 1 ? (p.adv - p.adv.mean()) / (p.adv.std() + 1e-8) : p.adv * 0;
   return p;
 }
 
@@ -59,6 +80,21 @@ std::vector<at::Tensor> minibatchIndices(int64_t n, int64_t size, std::mt19937_6
   return out;
 }
 
+PpoLoss ppoLoss(const PolicyOutput& out, const at::Tensor& z, const at::Tensor& logp_old,
+                const at::Tensor& adv, const at::Tensor& returns, const PpoSettings& s) {
+  PpoLoss l;
+  // The density uses the clamped log-variance (the official act_distrib), the KL the raw one.
+  auto logp = gaussianLogProb(z, out.mu, out.logvar);
+  auto ratio = at::exp(logp - logp_old);
+  l.policy = -at::min(ratio * adv, ratio.clamp(1 - s.clip, 1 + s.clip) * adv).mean();
+  l.value = (out.value - returns).pow(2).mean();
+  const at::Tensor& lv = out.logvar_raw.defined() ? out.logvar_raw : out.logvar;
+  l.kld = robustKld(gaussianKld(out.mu, lv));
+  l.total = l.policy + l.value + s.kld_weight * l.kld;
+  l.approx_kl = (logp_old - logp).mean().detach();
+  return l;
+}
+
 PpoStats ppoUpdate(GammaPolicy& policy, torch::optim::Optimizer& opt, const PpoPool& pool,
                    const PpoSettings& s, std::mt19937_64& rng) {
   PpoStats st;
@@ -69,30 +105,23 @@ PpoStats ppoUpdate(GammaPolicy& policy, torch::optim::Optimizer& opt, const PpoP
     double pl = 0, vl = 0, kl = 0;
     for (const auto& idx : minibatchIndices(n, s.minibatch, rng)) {
       auto out = policy->forward(pool.states.index_select(0, idx));
-      auto logp = gaussianLogProb(pool.z.index_select(0, idx), out.mu, out.logvar);
-      auto ratio = at::exp(logp - pool.logp.index_select(0, idx));
-      auto A = pool.adv.index_select(0, idx);
-      auto surr = at::min(ratio * A, ratio.clamp(1 - s.clip, 1 + s.clip) * A);
-      auto policy_loss = -surr.mean();
-      auto value_loss = (out.value - pool.returns.index_select(0, idx)).pow(2).mean();
-      auto kld = robustKld(gaussianKld(out.mu, out.logvar));
-      auto loss = policy_loss + value_loss + s.kld_weight * kld;
+      PpoLoss l = ppoLoss(out, pool.z.index_select(0, idx), pool.logp.index_select(0, idx),
+                          pool.adv.index_select(0, idx), pool.returns.index_select(0, idx), s);
       opt.zero_grad();
-      loss.backward();
+      l.total.backward();
       opt.step();
       const double w = static_cast<double>(idx.numel()) / n;
-      pl += w * policy_loss.item<double>();
-      vl += w * value_loss.item<double>();
-      kl += w * kld.item<double>();
+      pl += w * l.policy.item<double>();
+      vl += w * l.value.item<double>();
+      kl += w * l.kld.item<double>();
+      // Official: the KL check reads the last minibatch of the pass, measured before its
+      // update (kld_thresh of calc_loss_policy_val).
+      st.approx_kl = l.approx_kl.item<double>();
     }
     st.policy_loss = pl;
     st.value_loss = vl;
     st.kld = kl;
     st.passes = pass + 1;
-    // Approximate KL of the updated policy to the collecting one, over the whole pool.
-    torch::NoGradGuard ng;
-    auto out = policy->forward(pool.states);
-    st.approx_kl = (pool.logp - gaussianLogProb(pool.z, out.mu, out.logvar)).mean().item<double>();
     if (st.approx_kl >= s.target_kl) break;
   }
   return st;

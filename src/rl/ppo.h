@@ -1,10 +1,13 @@
 #pragma once
-// PPO for the latent policy (Eq. 10): clipped surrogate + value loss + alpha x robust KL of
-// the policy to N(0, I); discounted returns; plain normalised advantages (as the official
-// code); separate pools for 1-frame and 2-frame steps; passes of shuffled minibatches with
-// an early stop on the approximate KL. One permutation indexes every tensor of a pool, so
-// states, actions, log-probs, returns and advantages stay aligned (the official code
-// shuffles all but the returns).
+// PPO for the latent policy (Eq. 10), as the official train_GAMMAPolicy.py does it:
+// clipped surrogate + value loss + alpha x robust KL of the policy to N(0, I) (on the
+// unclamped log-variance); discounted returns; plain advantages (return - value, no GAE)
+// normalised per rollout and step across the clones (`calculate_aes`); separate pools for
+// 1-frame and 2-frame steps; up to `passes` passes of shuffled minibatches, stopping after a
+// pass whose last minibatch measured an approximate KL >= target_kl before its update.
+// Where we differ on purpose: one permutation indexes every tensor of a pool, so states,
+// actions, log-probs, returns and advantages stay aligned (the official code shuffles all
+// but the returns, so its critic targets belong to other samples).
 #include <ATen/core/Tensor.h>
 
 #include <random>
@@ -27,6 +30,10 @@ struct PpoPool {
   int64_t size() const { return states.defined() ? states.size(0) : 0; }
 };
 
+// How advantages are normalised: per (rollout, step) across its clones (official), or
+// once over the whole pool (this project's earlier rule, kept for the ablation).
+enum class AdvantageNorm { PerStep, Pool };
+
 struct PpoSettings {
   double clip = 0.2, kld_weight = 10.0, target_kl = 0.02;
   int passes = 3;
@@ -44,14 +51,29 @@ struct PpoStats {
 std::vector<at::Tensor> discountedReturns(const std::vector<at::Tensor>& rewards,
                                           const std::vector<at::Tensor>& alive, double discount);
 
-// Rows of every step with t_his == t whose mask is set, as one pool; values at collection
-// give the advantages.
+// (return - value) of one step [nodes], normalised (mean, unbiased std) within each of
+// `groups` equal, contiguous blocks of nodes (the rollouts), over the alive nodes only;
+// a block with fewer than two alive nodes gets zeros. Dead nodes get zeros.
+at::Tensor stepAdvantages(const at::Tensor& returns, const at::Tensor& values,
+                          const at::Tensor& alive, int64_t groups);
+
+// Rows of every step whose mask is set, as one pool. Steps hold `groups` rollouts each
+// (episode-major nodes); values at collection give the advantages.
 PpoPool makePool(const std::vector<at::Tensor>& states, const std::vector<at::Tensor>& z,
                  const std::vector<at::Tensor>& logp, const std::vector<at::Tensor>& values,
-                 const std::vector<at::Tensor>& returns, const std::vector<at::Tensor>& alive);
+                 const std::vector<at::Tensor>& returns, const std::vector<at::Tensor>& alive,
+                 int64_t groups, AdvantageNorm norm = AdvantageNorm::PerStep);
 
 // Index sets of one pass: a random permutation cut into minibatches.
 std::vector<at::Tensor> minibatchIndices(int64_t n, int64_t size, std::mt19937_64& rng);
+
+// The loss of one minibatch (official calc_loss_policy_val), as named terms.
+struct PpoLoss {
+  at::Tensor total, policy, value, kld;  // scalars; kld is alpha-free (robust KL)
+  at::Tensor approx_kl;                  // mean(old logp - new logp), detached
+};
+PpoLoss ppoLoss(const PolicyOutput& out, const at::Tensor& z, const at::Tensor& logp_old,
+                const at::Tensor& adv, const at::Tensor& returns, const PpoSettings& s);
 
 PpoStats ppoUpdate(GammaPolicy& policy, torch::optim::Optimizer& opt, const PpoPool& pool,
                    const PpoSettings& s, std::mt19937_64& rng);

@@ -43,8 +43,8 @@ StepRewards stepRewards(const PrimitiveLevel& lv, const at::Tensor& goal, const 
   return stepRewards(lv.blended, lv.joints, lv.params.narrow(2, 6, 63), goal, w, prior, fps);
 }
 
-at::Tensor goalBonus(const at::Tensor& d, double area, double thresh) {
-  return at::where(d <= thresh, at::ones_like(d), ((area - d) / area).clamp_min(0));
+at::Tensor goalBonus(const at::Tensor& d, double range, double thresh) {
+  return at::where(d <= thresh, at::ones_like(d), ((range - d) / range).clamp_min(0));
 }
 
 }  // namespace gm

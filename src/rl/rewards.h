@@ -24,8 +24,8 @@ StepRewards stepRewards(const at::Tensor& markers, const at::Tensor& joints,
 StepRewards stepRewards(const PrimitiveLevel& level, const at::Tensor& goal, const RewardConfig& w,
                         PosePrior* prior, double fps);
 
-// Eq. 9 from the smallest distance d* of an episode: ((area - d*) / area)+, or 1 once
-// d* <= thresh. [N].
-at::Tensor goalBonus(const at::Tensor& min_dist, double area, double thresh);
+// Eq. 9 from the smallest distance d* of an episode: ((L - d*) / L)+, or 1 once
+// d* <= thresh (official: d* set to 0 there). L = env.bonus_range (official 10 m). [N].
+at::Tensor goalBonus(const at::Tensor& min_dist, double range, double thresh);
 
 }  // namespace gm

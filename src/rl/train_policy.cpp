@@ -103,7 +103,12 @@ PolicyTrainResult trainPolicy(const TrainPolicyConfig& c, const TrainFlags& f) {
   ps.target_kl = c.target_kl;
   ps.passes = c.passes;
   ps.minibatch = c.minibatch;
-  const RolloutOptions ro = rolloutOptions(c.env, RolloutOptions::Stop::CloneAtGoal, c.reward);
+  // Official: every clone runs the whole horizon; reaching pays through the bonus.
+  const RolloutOptions ro = rolloutOptions(
+      c.env, c.stop_at_goal ? RolloutOptions::Stop::CloneAtGoal : RolloutOptions::Stop::Never,
+      c.reward);
+  const AdvantageNorm norm =
+      c.advantage_norm == "pool" ? AdvantageNorm::Pool : AdvantageNorm::PerStep;
   PosePrior* prior = &models.posePrior();
   const int end = f.stop_after > 0 ? std::min(c.num_epochs, start + f.stop_after) : c.num_epochs;
   const auto t_run = Clock::now();
@@ -153,7 +158,8 @@ PolicyTrainResult trainPolicy(const TrainPolicyConfig& c, const TrainFlags& f) {
         R.push_back(returns[d]);
         al.push_back(ro_out.alive[d]);
       }
-      PpoStats st = ppoUpdate(policy, opt, makePool(s, z, lp, v, R, al), ps, rng);
+      PpoStats st =
+          ppoUpdate(policy, opt, makePool(s, z, lp, v, R, al, ep.episodes, norm), ps, rng);
       if (t == 2 || st.samples > 0) {
         l.policy_loss = st.policy_loss;
         l.value_loss = st.value_loss;

@@ -1,6 +1,7 @@
 #pragma once
-// A Trainer over a pair of prepared datasets: draws training batches from `train_` and
-// validates on all of `val_` with the same loss, so each trainer only writes loss().
+// A Trainer over prepared datasets: draws training batches from `train_` (the `train`
+// file and any `mix` files) and validates on all of `val_` with the same loss, so each
+// trainer only writes loss().
 #include <memory>
 
 #include "core/error.h"
@@ -22,17 +23,19 @@ class DatasetTrainer : public Trainer {
   // Opens both splits; `what` names the data in errors about an empty split.
   void openData(const TrainDataConfig& d, const PrimitiveDatasetOptions& o, int64_t val_batch,
                 const std::string& what) {
-    train_ = std::make_unique<PrimitiveDataset>(d.train, o);
-    val_ = std::make_unique<PrimitiveDataset>(d.val, o);
+    std::vector<PrimitiveSet::Part> parts = {{d.train, 1.0}};
+    for (const auto& m : d.mix) parts.push_back({m.file, m.weight});
+    train_ = std::make_unique<PrimitiveSet>(parts, o);
+    val_ = std::make_unique<PrimitiveSet>(std::vector<PrimitiveSet::Part>{{d.val, 1.0}}, o);
     if (train_->size() == 0) throw IoError(d.train + ": no " + what + " to train on");
     if (val_->size() == 0) throw IoError(d.val + ": no " + what + " to validate on");
     if (val_->numMarkers() != train_->numMarkers())
       throw IoError(d.val + ": marker count differs from " + d.train);
     val_batch_ = val_batch;
   }
-  virtual StepLoss loss(const PrimitiveDataset& ds, const std::vector<int64_t>& idx) = 0;
+  virtual StepLoss loss(const PrimitiveSet& ds, const std::vector<int64_t>& idx) = 0;
 
-  std::unique_ptr<PrimitiveDataset> train_, val_;
+  std::unique_ptr<PrimitiveSet> train_, val_;
   int64_t val_batch_ = 64;
 };
 

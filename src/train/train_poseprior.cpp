@@ -48,7 +48,7 @@ class PosePriorTrainer : public DatasetTrainer {
   torch::nn::Module& module() override { return *model_; }
 
  private:
-  StepLoss loss(const PrimitiveDataset& ds, const std::vector<int64_t>& idx) override {
+  StepLoss loss(const PrimitiveSet& ds, const std::vector<int64_t>& idx) override {
     auto p = poses(ds.get(idx));
     auto out = model_->forward(p);
     auto rec = (out.pose - p).abs().mean();

@@ -42,7 +42,7 @@ class PredictorTrainer : public DatasetTrainer {
   torch::nn::Module& module() override { return *model_; }
 
  private:
-  StepLoss loss(const PrimitiveDataset& ds, const std::vector<int64_t>& idx) override {
+  StepLoss loss(const PrimitiveSet& ds, const std::vector<int64_t>& idx) override {
     PrimitiveBatch b = ds.get(idx);
     const int th = c_.t_his;
     if (!c_.rollout) {

@@ -42,7 +42,7 @@ class RegressorTrainer : public DatasetTrainer {
   torch::nn::Module& module() override { return *model_; }
 
  private:
-  StepLoss loss(const PrimitiveDataset& ds, const std::vector<int64_t>& idx) override {
+  StepLoss loss(const PrimitiveSet& ds, const std::vector<int64_t>& idx) override {
     PrimitiveBatch b = ds.get(idx);
     const int64_t B = b.markers.size(0), F = b.markers.size(1), K = b.markers.size(2);
     auto markers = b.markers.reshape({B * F, K * 3});

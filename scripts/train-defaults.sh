@@ -1,0 +1,83 @@
+#!/bin/sh
+# The training campaign of the shipped default models on real mocap (issue 15): every
+# stage in order, two side by side (one core each), then the half-precision pack into
+# models/default/. Safe to kill at any moment and to start again: a finished stage (its
+# marker in out/campaign/done/) is skipped, an interrupted one resumes from its last
+# checkpoint (checkpoints are written atomically, so at most the running epoch is lost).
+#
+#   scripts/prepare-real.sh          # once: import + prepare (out/data/prepared_real)
+#   scripts/train-defaults.sh        # the campaign; log in out/campaign/campaign.log
+#
+# Stage pairs (each pair runs side by side; the next pair starts when both are done):
+#   1. predictor_1f        | predictor_2f         (the motion itself matters most: first)
+#   2. regressor_male      | regressor_female
+#   3. predictor_1f_rollout | predictor_2f_rollout (from stage 1's weights)
+#   4. poseprior
+#   5. policy              (PPO on the frozen models of 1-4)
+# STOP_AFTER=N trains at most N epochs per stage in this run (then exits; run again to
+# continue). NO_PACK=1 skips the final pack. Needs build/gamma.
+set -eu
+cd "$(dirname "$0")/.."
+G=build/gamma
+C=out/campaign
+R=out/train/real
+mkdir -p "$C/done"
+# One campaign at a time: the lock is held while this script or any trainer it started lives
+# (they inherit the descriptor), so a restart after killing only the parent waits its turn.
+exec 9> "$C/lock"
+flock -n 9 || { echo "train-defaults: another campaign still runs (lock $C/lock)" >&2; exit 1; }
+LOG=$C/campaign.log
+say() { echo "$(date '+%F %T') $*" | tee -a "$LOG"; }
+[ -x $G ] || { echo "train-defaults: build/gamma not found (build first)" >&2; exit 1; }
+[ -f out/data/prepared_real/train.h5 ] ||
+  { echo "train-defaults: out/data/prepared_real/train.h5 missing (run scripts/prepare-real.sh)" >&2; exit 1; }
+
+# stage NAME KIND CONFIG OUTDIR [INIT_FROM]: runs one stage to its end (or STOP_AFTER).
+stage() {
+  name=$1 kind=$2 cfg=$3 dir=$4 init=${5:-}
+  if [ -f "$C/done/$name" ]; then say "$name: finished earlier, skipped"; return 0; fi
+  set -- train "$kind" --config "$cfg" --threads 1
+  if [ -f "$dir/checkpoints/last.pt" ]; then
+    set -- "$@" --resume
+    say "$name: resuming from $dir/checkpoints/last.pt"
+  elif [ -n "$init" ]; then
+    set -- "$@" --init-from "$init"
+    say "$name: starting from $init"
+  else
+    say "$name: starting"
+  fi
+  [ -n "${STOP_AFTER:-}" ] && set -- "$@" --stop-after "$STOP_AFTER"
+  if $G "$@" >> "$C/$name.log" 2>&1; then
+    if [ -z "${STOP_AFTER:-}" ]; then touch "$C/done/$name"; say "$name: finished"; else
+      say "$name: stopped after ${STOP_AFTER} epochs (run again to continue)"; fi
+  else
+    say "$name: FAILED (see $C/$name.log)"
+    return 1
+  fi
+}
+pair() {  # runs two stage commands (strings of arguments to `stage`) side by side
+  # shellcheck disable=SC2086
+  (stage $1) & a=$!
+  # shellcheck disable=SC2086
+  (stage $2) & b=$!
+  st=0
+  wait $a || st=1
+  wait $b || st=1
+  return $st
+}
+
+say "campaign: start (STOP_AFTER=${STOP_AFTER:-none})"
+pair "predictor_1f predictor configs/train/predictor_1f_real.yaml $R/predictor_1f" \
+     "predictor_2f predictor configs/train/predictor_2f_real.yaml $R/predictor_2f"
+pair "regressor_male regressor configs/train/regressor_male_real.yaml $R/regressor_male" \
+     "regressor_female regressor configs/train/regressor_female_real.yaml $R/regressor_female"
+pair "predictor_1f_rollout predictor configs/train/predictor_1f_rollout_real.yaml $R/predictor_1f_rollout $R/predictor_1f/checkpoints/last.pt" \
+     "predictor_2f_rollout predictor configs/train/predictor_2f_rollout_real.yaml $R/predictor_2f_rollout $R/predictor_2f/checkpoints/last.pt"
+stage poseprior poseprior configs/train/poseprior_real.yaml $R/poseprior
+stage policy policy configs/policy/policy_real.yaml $R/policy
+if [ -n "${STOP_AFTER:-}" ] || [ -n "${NO_PACK:-}" ]; then
+  say "campaign: not packing (STOP_AFTER or NO_PACK set)"
+  exit 0
+fi
+TRAIN_DIR=$R scripts/pack-default-models.sh >> "$LOG" 2>&1
+say "campaign: packed models/default from $R"
