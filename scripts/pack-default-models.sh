@@ -8,11 +8,12 @@ set -euo pipefail
 cd "$(dirname "$0")/.."
 G=build/gamma
 T=${TRAIN_DIR:-out/train}
-mkdir -p models/default
-$G models half --in $T/predictor_1f_rollout/checkpoints/last.pt --out models/default/predictor_1f.pt
-$G models half --in $T/predictor_2f_rollout/checkpoints/last.pt --out models/default/predictor_2f.pt
-$G models half --in $T/regressor_male/checkpoints/last.pt --out models/default/regressor_male.pt
-$G models half --in $T/regressor_female/checkpoints/last.pt --out models/default/regressor_female.pt
-$G models half --in $T/poseprior/checkpoints/last.pt --out models/default/pose_prior.pt
-$G models half --in $T/policy/checkpoints/last.pt --out models/default/policy.pt
-du -ch models/default/*.pt | tail -1
+D=${DEST:-models/default}  # another folder to stage a pack for evaluation first
+mkdir -p "$D"
+$G models half --in $T/predictor_1f_rollout/checkpoints/last.pt --out "$D"/predictor_1f.pt
+$G models half --in $T/predictor_2f_rollout/checkpoints/last.pt --out "$D"/predictor_2f.pt
+$G models half --in $T/regressor_male/checkpoints/last.pt --out "$D"/regressor_male.pt
+$G models half --in $T/regressor_female/checkpoints/last.pt --out "$D"/regressor_female.pt
+$G models half --in $T/poseprior/checkpoints/last.pt --out "$D"/pose_prior.pt
+$G models half --in $T/policy/checkpoints/last.pt --out "$D"/policy.pt
+du -ch "$D"/*.pt | tail -1

@@ -19,6 +19,10 @@
 set -eu
 cd "$(dirname "$0")/.."
 G=build/gamma
+# One BLAS thread per trainer: two trainers side by side, each with OpenBLAS's own pool of
+# two threads, spent two thirds of the CPU in the kernel (measured: 90-117 s per predictor
+# epoch instead of the 67 s of a trainer with a core to itself).
+export OPENBLAS_NUM_THREADS=1 OMP_NUM_THREADS=1
 C=out/campaign
 R=out/train/real
 mkdir -p "$C/done"

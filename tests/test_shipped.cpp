@@ -77,9 +77,9 @@ double nearGoalSuccess(InferenceModels& models, const TrainPolicyConfig& c, Gamm
 }
 
 // configs/policy/policy_near.yaml as shipped (near goals 1-2 m in any direction, a 3 s
-// horizon, 48 episodes x 4 clones, discount 0.5, 12 epochs) on the default body. Measured
-// with training seeds 3 / 4 / 5: untrained 0.026 / 0.076 / 0.096, trained 0.281 / 0.247 /
-// 0.255, so a margin of 0.10 leaves room.
+// horizon, 48 episodes x 4 clones, discount 0.5, 12 epochs) on the default body. Measured,
+// seed 3: real-mocap defaults untrained 0.190, trained 0.474; the earlier procedural
+// models 0.026 -> 0.339 (0.281 with the earlier PPO rule). A margin of 0.10 leaves room.
 TEST(Shipped, ShortPolicyTrainingRaisesNearGoalSuccess) {
   const std::string d = test::scratchDir("shipped_policy");
   TrainPolicyConfig c =

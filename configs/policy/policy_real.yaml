@@ -1,5 +1,7 @@
-# Goal-reaching latent policy with PPO (official MPVAEPolicy_v0): 20 x 20 m area,
-# 8 episodes x 32 clones per epoch, at most 60 primitives, alpha = 10.
+# Goal-reaching latent policy with PPO as the official trainer (MPVAEPolicy_v0 network,
+# rewards, 20 x 20 m area, 60 primitives, alpha = 10), in the faster layout of
+# policy_fast.yaml: 48 episodes x 4 clones per epoch and discount 0.5 (official 8 x 32 and
+# 0.99; near-goal ablation in docs/benchmarks.md: 0.5 trains much faster).
 # On the real-mocap models of scripts/train-defaults.sh (out/train/real; CC BY-NC 4.0 data).
 body:
   model_dir: ../../models/synthetic
@@ -14,8 +16,8 @@ env:
   area: 20            # [m] side of the square; bodies start at its centre
   goal_thresh: 0.75   # [m]
   max_depth: 60       # [primitives]
-  clones: 32
-  episodes: 8         # per epoch
+  clones: 4           # per episode (official 32)
+  episodes: 48        # per epoch (official 8)
   betas_std: 1.0
   bonus_range: 10     # [m] L of the Eq. 9 bonus (official goal_disturb_sigma)
 reward:               # Eq. 4: r = path + 0.5 ori + contact + vposer + goal
@@ -26,7 +28,7 @@ reward:               # Eq. 4: r = path + 0.5 ori + contact + vposer + goal
   weight_goal: 1.0
 model: {h_dim: 512, n_blocks: 2, min_logvar: -2.5, max_logvar: 2.5}
 ppo:
-  discount: 0.99
+  discount: 0.5       # official 0.99
   clip: 0.2
   kld_weight: 10.0    # alpha of Eq. 10
   target_kl: 0.02
@@ -36,6 +38,6 @@ ppo:
   minibatch: 1024
   learning_rate: 3.0e-4
   num_epochs: 500
-  save_every: 25
+  save_every: 5
   seed: 0
 output_dir: ../../out/train/real/policy

@@ -23,9 +23,10 @@ rollout:
 optim:
   learning_rate: 5.0e-4
   batch_size: 128      # [clips]
-  # Official 200 (100 constant); each epoch chains 8 windows over ~2,300 clips.
-  num_epochs: 20
-  num_epochs_fix: 5
+  # Official 200 (100 constant); each epoch chains 8 windows over 1,786 clips (14 batches).
+  # 30 epochs of about 15 s each (docs/training.md).
+  num_epochs: 30
+  num_epochs_fix: 10
   grad_clip: 0
-  save_every: 2
+  save_every: 1
   seed: 0

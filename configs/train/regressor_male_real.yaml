@@ -17,10 +17,10 @@ loss:
 optim:
   learning_rate: 3.0e-4
   batch_size: 16       # [primitives of 10 frames]
-  # Official 100 (20 constant); about 11,500 primitives of this gender per epoch, so 30
-  # epochs are about 3 times the updates of the shipped procedural regressor's 100.
-  num_epochs: 30
-  num_epochs_fix: 10
+  # Official 100 (20 constant); about 12,000 primitives of this gender per epoch, so 20
+  # epochs are about twice the updates of the shipped procedural regressor's 100.
+  num_epochs: 20
+  num_epochs_fix: 5
   grad_clip: 0
   save_every: 2
   seed: 0
