@@ -2,7 +2,7 @@
 # Copies the trained checkpoints (docs/training.md) into models/default/ in half
 # precision, without optimizer state: the models the README's main job ships with.
 # TRAIN_DIR picks the training folder (default out/train; the real-mocap campaign of
-# scripts/train-defaults.sh uses $T/real). Each file is written to a temporary name
+# scripts/train-defaults.sh uses out/train/real). Each file is written to a temporary name
 # and renamed, so an interrupted pack leaves whole files.
 set -euo pipefail
 cd "$(dirname "$0")/.."

@@ -20,8 +20,8 @@ set -eu
 cd "$(dirname "$0")/.."
 G=build/gamma
 # One BLAS thread per trainer: two trainers side by side, each with OpenBLAS's own pool of
-# two threads, spent two thirds of the CPU in the kernel (measured: 90-117 s per predictor
-# epoch instead of the 67 s of a trainer with a core to itself).
+# two threads, spent two thirds of the CPU in the kernel (measured: 96-118 s per predictor
+# epoch, against 53-62 s with one BLAS thread each).
 export OPENBLAS_NUM_THREADS=1 OMP_NUM_THREADS=1
 C=out/campaign
 R=out/train/real

@@ -69,8 +69,6 @@ class PrimitiveSet {
   ~PrimitiveSet();
   int64_t size() const { return static_cast<int64_t>(map_.size()); }
   int64_t numMarkers() const;
-  const PrimitiveDataset& part(size_t i) const { return *parts_[i]; }
-  size_t numParts() const { return parts_.size(); }
   // Rows `indices` in the given order, gathered from their parts.
   PrimitiveBatch get(const std::vector<int64_t>& indices) const;
 
