@@ -34,6 +34,10 @@ find_package(TinyGLTF REQUIRED)
 find_package(tinyobjloader REQUIRED)
 find_library(RECAST_LIBRARY Recast REQUIRED)
 find_library(DETOUR_LIBRARY Detour REQUIRED)
+# Data-parallel training: c10d's ProcessGroupGloo ships in libtorch; its Gloo headers and
+# library come with Debian's libgloo-dev (scripts/install-deps.sh).
+find_library(GLOO_LIBRARY gloo REQUIRED)
+find_path(GLOO_INCLUDE_DIR gloo/config.h REQUIRED)
 find_path(RECAST_INCLUDE_DIR Recast.h PATH_SUFFIXES recastnavigation REQUIRED)
 
 # ---- the library everything links ------------------------------------------
@@ -51,7 +55,7 @@ target_include_directories(gamma_lib PUBLIC ${CMAKE_SOURCE_DIR}/src PRIVATE ${RE
 target_compile_options(gamma_lib PRIVATE -Wall -Wextra -Wno-unused-parameter)
 target_link_libraries(gamma_lib PUBLIC torch Eigen3::Eigen yaml-cpp nlohmann_json::nlohmann_json
   PRIVATE HDF5::HDF5 PNG::PNG ${MINIZIP_LIBRARY} ZLIB::ZLIB TinyGLTF::TinyGLTF
-  tinyobjloader::tinyobjloader ${RECAST_LIBRARY} ${DETOUR_LIBRARY})
+  tinyobjloader::tinyobjloader ${RECAST_LIBRARY} ${DETOUR_LIBRARY} ${GLOO_LIBRARY})
 
 # ---- thin command-line front end -------------------------------------------
 file(GLOB GAMMA_CLI_SOURCES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/src/cli/*.cpp)

@@ -9,6 +9,7 @@ PACKAGES=(
   libeigen3-dev libhdf5-dev libcxxopts-dev libyaml-cpp-dev nlohmann-json3-dev
   libgtest-dev libgmock-dev libbenchmark-dev zlib1g-dev libminizip-dev libpng-dev
   libtinygltf-dev librecast-dev libtinyobjloader-dev  # GLB export, navmeshes, scene OBJs
+  libgloo-dev                         # c10d Gloo headers: data-parallel training (--nproc)
   python3-numpy python3-h5py          # tests check that numpy and h5py read what we write
 )
 

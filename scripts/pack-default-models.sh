@@ -12,8 +12,14 @@ D=${DEST:-models/default}  # another folder to stage a pack for evaluation first
 mkdir -p "$D"
 $G models half --in $T/predictor_1f_rollout/checkpoints/last.pt --out "$D"/predictor_1f.pt
 $G models half --in $T/predictor_2f_rollout/checkpoints/last.pt --out "$D"/predictor_2f.pt
-$G models half --in $T/regressor_male/checkpoints/last.pt --out "$D"/regressor_male.pt
-$G models half --in $T/regressor_female/checkpoints/last.pt --out "$D"/regressor_female.pt
+# Regressors: the fine-tuned second stage when the campaign ran it (real mocap), else the
+# first (the procedural recipe has one stage).
+for g in male female; do
+  r=$T/regressor_$g
+  [ -f "${r}_ft/checkpoints/last.pt" ] && r=${r}_ft
+  echo "pack: regressor_$g from $r"
+  $G models half --in "$r"/checkpoints/last.pt --out "$D"/regressor_$g.pt
+done
 $G models half --in $T/poseprior/checkpoints/last.pt --out "$D"/pose_prior.pt
 $G models half --in $T/policy/checkpoints/last.pt --out "$D"/policy.pt
 du -ch "$D"/*.pt | tail -1

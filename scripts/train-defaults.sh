@@ -11,6 +11,7 @@
 # Stage pairs (each pair runs side by side; the next pair starts when both are done):
 #   1. predictor_1f        | predictor_2f         (the motion itself matters most: first)
 #   2. regressor_male      | regressor_female
+#   2b. regressor_male_ft  | regressor_female_ft  (40 more epochs at half the rate, from 2)
 #   3. predictor_1f_rollout | predictor_2f_rollout (from stage 1's weights)
 #   4. poseprior
 #   5. policy              (PPO on the frozen models of 1-4)
@@ -75,6 +76,8 @@ pair "predictor_1f predictor configs/train/predictor_1f_real.yaml $R/predictor_1
      "predictor_2f predictor configs/train/predictor_2f_real.yaml $R/predictor_2f"
 pair "regressor_male regressor configs/train/regressor_male_real.yaml $R/regressor_male" \
      "regressor_female regressor configs/train/regressor_female_real.yaml $R/regressor_female"
+pair "regressor_male_ft regressor configs/train/regressor_male_ft_real.yaml $R/regressor_male_ft $R/regressor_male/checkpoints/last.pt" \
+     "regressor_female_ft regressor configs/train/regressor_female_ft_real.yaml $R/regressor_female_ft $R/regressor_female/checkpoints/last.pt"
 pair "predictor_1f_rollout predictor configs/train/predictor_1f_rollout_real.yaml $R/predictor_1f_rollout $R/predictor_1f/checkpoints/last.pt" \
      "predictor_2f_rollout predictor configs/train/predictor_2f_rollout_real.yaml $R/predictor_2f_rollout $R/predictor_2f/checkpoints/last.pt"
 stage poseprior poseprior configs/train/poseprior_real.yaml $R/poseprior

@@ -60,7 +60,9 @@ TEST(Infer, SameSeedGivesTheSameMotion) {
 
 TEST(Infer, SeedFramesCarryOverExactlyAndBlendingSmoothsTheJump) {
   InferenceModels m = test::loadTiny();
-  auto s = run(m, 2, 4, 5)[0];
+  SynthesisConfig blend;
+  blend.blend_params = true;  // the official smoothing (off by default)
+  auto s = run(m, 2, 4, 5, {}, blend)[0];
   const int64_t P = s.prim_params.size(0);
   for (int64_t p = 1; p < P; ++p) {
     // The seed of primitive p is the last two frames of primitive p-1, unchanged.
@@ -197,6 +199,33 @@ TEST(Infer, SearchCostTermsOnHandMadeMarkers) {
   EXPECT_NEAR(t.facing[0].item<double>(), 0.0, 1e-6);  // facing the goal
   EXPECT_NEAR(t.facing[1].item<double>(), 1.0, 1e-6);  // perpendicular
   EXPECT_NEAR(t.total[1].item<double>(), 0.2 + 0.425 + 0.05 * 2 + 0.1 * 1, 1e-5);
+}
+
+TEST(Infer, FootSkateCostCountsFramesWithAFootOnTheFloor) {
+  // contact_markers: feet (markers given are the foot markers). Three candidates of 10
+  // frames, 2 markers, all moving in x unless said otherwise. A: marker 0 planted, marker 1
+  // sliding at 0.5 m/s, both 0.02 m up -> 0 (a planted foot). B: both 0.02 m up, sliding
+  // at 0.3 m/s -> 0.3 - 0.075 in every frame. C: both 0.3 m up (no foot within the 0.05 m
+  // slack), moving at 0.3 m/s -> 0, where the official term charges 0.225.
+  auto mk = at::zeros({3, 10, 2, 3});
+  mk.select(-1, 2).fill_(0.02);
+  mk[2].select(-1, 2).fill_(0.3);
+  for (int f = 0; f < 10; ++f) {
+    mk[0][f][1][0] = 0.5 * f / 40.0;
+    mk[1][f].select(-1, 0).fill_(0.3 * f / 40.0);
+    mk[2][f].select(-1, 0).fill_(0.3 * f / 40.0);
+  }
+  SearchConfig c;
+  c.contact_markers = "feet";
+  auto pelvis = at::zeros({3, 3}), facing = at::zeros({3, 3});
+  auto t = searchCost(mk, at::zeros({3}), pelvis, facing, at::Tensor(), c, 40);
+  EXPECT_NEAR(t.skate[0].item<double>(), 0.0, 1e-6);
+  EXPECT_NEAR(t.skate[1].item<double>(), 0.3 - 0.075, 1e-5);
+  EXPECT_NEAR(t.skate[2].item<double>(), 0.0, 1e-6);
+  c.contact_markers = "all";
+  auto o = searchCost(mk, at::zeros({3}), pelvis, facing, at::Tensor(), c, 40);
+  EXPECT_NEAR(o.skate[2].item<double>(), 0.3 - 0.075, 1e-5);
+  EXPECT_NEAR(o.skate[1].item<double>(), 0.3 - 0.075, 1e-5);
 }
 
 TEST(Realism, ContactScoreOnHandMadeInputs) {

@@ -386,6 +386,42 @@ TEST(Policy, TrainingRunsResumesAndFeedsTheControlTable) {
   EXPECT_TRUE(std::filesystem::exists(dir + "/eval/table1.csv"));
 }
 
+TEST(Policy, DataParallelPpoSplitsEpisodesAndIsDeterministic) {
+  // Two local ranks, each collecting 2 of the 4 episodes (pool-normalised advantages, so
+  // the mean and std are reduced across ranks too): the job completes, rank 0 writes one
+  // log row per epoch, and the same seed and rank count give the same weights.
+  const std::string dir = test::scratchDir("rl_dp");
+  for (const char* run : {"a", "b"}) {
+    std::ofstream(dir + "/" + run + ".yaml")
+        << modelsYaml()
+        << "env: {episodes: 4, clones: 4, max_depth: 4}\n"
+           "model: {h_dim: 32, n_blocks: 1}\n"
+           "ppo: {num_epochs: 2, save_every: 1, minibatch: 8, advantage_norm: pool}\n"
+           "output_dir: "
+        << run << "\n";
+    std::string out;
+    ASSERT_EQ(test::runCommand("OPENBLAS_NUM_THREADS=1 " + std::string(GAMMA_CLI_PATH) +
+                                   " train policy --quiet --nproc 2 --config " + dir + "/" + run +
+                                   ".yaml",
+                               &out),
+              0)
+        << out;
+    EXPECT_NE(out.find("data parallel: 2 ranks"), std::string::npos) << out;
+  }
+  std::ifstream in(dir + "/a/log.csv");
+  int lines = 0;
+  for (std::string l; std::getline(in, l);) ++lines;
+  EXPECT_EQ(lines, 3);
+  InferenceModels models = test::loadTiny();
+  GammaPolicy a =
+      loadPolicyCheckpoint(dir + "/a/checkpoints/last.pt", models.numMarkers(), models.zDim());
+  GammaPolicy b =
+      loadPolicyCheckpoint(dir + "/b/checkpoints/last.pt", models.numMarkers(), models.zDim());
+  auto pa = a->parameters(), pb = b->parameters();
+  ASSERT_EQ(pa.size(), pb.size());
+  for (size_t i = 0; i < pa.size(); ++i) EXPECT_TRUE(at::equal(pa[i], pb[i])) << i;
+}
+
 TEST(Policy, ConfigErrorsNameTheKey) {
   const std::string dir = test::scratchDir("rl_cfg");
   std::ofstream(dir + "/e.yaml") << modelsYaml() << "rows:\n  - {name: x}\noutput_dir: o\n";

@@ -2,12 +2,14 @@
 #include <gtest/gtest.h>
 #include <torch/serialize/archive.h>
 
+#include <chrono>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <numeric>
 
 #include "core/config.h"
+#include "core/dist.h"
 #include "core/error.h"
 #include "core/fs.h"
 #include "data/dataset.h"
@@ -344,6 +346,160 @@ TEST(Train, BadConfigsAndMissingDataAreClearErrors) {
   std::ofstream(dir + "/r.yaml") << "data:\n  train: a.h5\n  val: b.h5\noutput_dir: o\n"
                                     "model:\n  t_his: 3\n";
   EXPECT_THROW(loadTrainPredictorConfig(dir + "/r.yaml"), ConfigError);
+}
+
+// ---- data-parallel training (issue 16; loopback, bounded time) ----------------------
+
+namespace dp {
+
+const std::string kCli = GAMMA_CLI_PATH;
+
+// A predictor smoke config written to `dir`/cfg.yaml: 2 epochs of batch 16 (about 12
+// steps each), rollout off, seeded.
+std::string writeConfig(const std::string& dir, int epochs = 2) {
+  TrainPredictorConfig c = smokePredictor(dir + "/out", 2);
+  c.optim.num_epochs = epochs;
+  // Adam turns gradients near zero into steps of up to the learning rate, so float noise
+  // from another summation order grows with it: a small rate keeps the comparison sharp.
+  c.optim.batch_size = 48;  // 4 steps per epoch
+  c.optim.learning_rate = 1e-4;
+  c.optim.num_epochs_fix = 1;
+  c.optim.save_every = 1;
+  std::ofstream(dir + "/cfg.yaml") << toYaml(c);
+  return dir + "/cfg.yaml";
+}
+
+std::vector<at::Tensor> weights(const std::string& checkpoint) {
+  TrainPredictorConfig c = smokePredictor("unused", 2);
+  auto m = buildPredictor(c, 67, 10);
+  loadCheckpoint(checkpoint, *m, nullptr, "predictor");
+  std::vector<at::Tensor> w;
+  for (auto& p : m->parameters()) w.push_back(p.detach().clone());
+  return w;
+}
+
+// Largest |a - b| over all weights.
+double maxDiff(const std::vector<at::Tensor>& a, const std::vector<at::Tensor>& b) {
+  EXPECT_EQ(a.size(), b.size());
+  double d = 0;
+  for (size_t i = 0; i < a.size() && i < b.size(); ++i)
+    d = std::max(d, (a[i] - b[i]).abs().max().item<double>());
+  return d;
+}
+
+std::string env(int world, int rank, int port) {
+  return "OPENBLAS_NUM_THREADS=1 WORLD_SIZE=" + std::to_string(world) +
+         " RANK=" + std::to_string(rank) +
+         " MASTER_ADDR=127.0.0.1 MASTER_PORT=" + std::to_string(port) + " ";
+}
+
+}  // namespace dp
+
+TEST(DataParallel, ShardsSplitTheGlobalBatchContiguously) {
+  // One process is rank 0 of 1: the whole batch.
+  auto s = dist::shardOf(17);
+  EXPECT_EQ(s.begin, 0);
+  EXPECT_EQ(s.size, 17);
+  EXPECT_EQ(s.total, 17);
+  // Outside a group, shardMean is the identity and the noise is plain randn.
+  auto m = at::tensor({0.25});
+  {
+    dist::ShardScope scope(s);
+    EXPECT_TRUE(at::equal(dist::shardMean(m), m));
+    at::manual_seed(4);
+    auto a = dist::shardRandn({17, 3});
+    at::manual_seed(4);
+    EXPECT_TRUE(at::equal(a, at::randn({17, 3})));
+  }
+}
+
+TEST(DataParallel, TwoRanksTrainTheWeightsOfOneAndResumeOnOne) {
+  const std::string one = test::scratchDir("dp_one"), two = test::scratchDir("dp_two");
+  const std::string envr = test::scratchDir("dp_env"), res = test::scratchDir("dp_resume");
+  std::string out;
+  // One rank, the reference.
+  ASSERT_EQ(test::runCommand("OPENBLAS_NUM_THREADS=1 " + dp::kCli +
+                                 " train predictor --quiet --config " + dp::writeConfig(one),
+                             &out),
+            0)
+      << out;
+  // The same global batch on two local ranks.
+  ASSERT_EQ(
+      test::runCommand("OPENBLAS_NUM_THREADS=1 " + dp::kCli +
+                           " train predictor --quiet --nproc 2 --config " + dp::writeConfig(two),
+                       &out),
+      0)
+      << out;
+  EXPECT_NE(out.find("data parallel: 2 ranks"), std::string::npos) << out;
+  EXPECT_TRUE(fs::exists(two + "/out/rank-1.log"));
+  const auto w1 = dp::weights(one + "/out/checkpoints/last.pt");
+  const auto w2 = dp::weights(two + "/out/checkpoints/last.pt");
+  // Stated tolerance: float sums in another order over 8 Adam steps (measured 1.2e-6).
+  EXPECT_LT(dp::maxDiff(w1, w2), 1e-5);
+  EXPECT_GT(dp::maxDiff(w1, dp::weights(two + "/out/checkpoints/epoch-0001.pt")), 1e-4);
+  // Two ranks started by hand under torchrun's variables: the same job, bit for bit.
+  const int port = test::freePort();
+  const std::string cfg = dp::writeConfig(envr);
+  ASSERT_EQ(test::runCommand(
+                "(" + dp::env(2, 1, port) + dp::kCli + " train predictor --quiet --config " + cfg +
+                    " & " + dp::env(2, 0, port) + dp::kCli + " train predictor --quiet --config " +
+                    cfg + "; r=$?; wait; " + "exit $r)",
+                &out),
+            0)
+      << out;
+  EXPECT_EQ(dp::maxDiff(w2, dp::weights(envr + "/out/checkpoints/last.pt")), 0.0);
+  // Killed after epoch 1 of 2 on two ranks, resumed on one: the two-rank result again.
+  const std::string rcfg = dp::writeConfig(res);
+  ASSERT_EQ(
+      test::runCommand("OPENBLAS_NUM_THREADS=1 " + dp::kCli +
+                           " train predictor --quiet --nproc 2 --stop-after 1 --config " + rcfg,
+                       &out),
+      0)
+      << out;
+  ASSERT_EQ(test::runCommand("OPENBLAS_NUM_THREADS=1 " + dp::kCli +
+                                 " train predictor --quiet --resume --config " + rcfg,
+                             &out),
+            0)
+      << out;
+  EXPECT_LT(dp::maxDiff(w2, dp::weights(res + "/out/checkpoints/last.pt")), 1e-5);
+  EXPECT_EQ(valColumn(res + "/out/log.csv", "val_loss").size(), 2u);
+}
+
+TEST(DataParallel, AMissingOrDeadRankEndsTheJobWithAnError) {
+  const std::string dir = test::scratchDir("dp_dead");
+  const std::string cfg = dp::writeConfig(dir, 400);
+  std::string out;
+  // Rank 1 never comes: rank 0 gives up after the timeout with a message, no hang.
+  const int port = test::freePort();
+  EXPECT_NE(test::runCommand(dp::env(2, 0, port) + "GAMMA_DIST_TIMEOUT=3 timeout 60 " + dp::kCli +
+                                 " train predictor --quiet --config " + cfg,
+                             &out),
+            0);
+  EXPECT_NE(out.find("rank 0 of 2"), std::string::npos) << out;
+  EXPECT_NE(out.find("3 s"), std::string::npos) << out;
+  // Rank 1 killed mid-run: rank 0 stops with an error well inside its timeout.
+  const int port2 = test::freePort();
+  const std::string script =
+      "(" + dp::env(2, 1, port2) + "GAMMA_DIST_TIMEOUT=60 " + dp::kCli +
+      " train predictor --quiet --config " + cfg + " > " + dir + "/r1.log 2>&1 & p1=$!; " +
+      dp::env(2, 0, port2) + "GAMMA_DIST_TIMEOUT=60 timeout 120 " + dp::kCli +
+      " train predictor --config " + cfg + " > " + dir + "/r0.log 2>&1 & p0=$!; " +
+      "for i in $(seq 1 600); do grep -q 'epoch 1/' " + dir +
+      "/r0.log 2>/dev/null && break; sleep 0.1; done; kill -9 $p1; wait $p0; r=$?; cat " + dir +
+      "/r0.log; exit $r)";
+  const auto t0 = std::chrono::steady_clock::now();
+  EXPECT_NE(test::runCommand(script, &out), 0);
+  EXPECT_LT(std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count(), 100);
+  EXPECT_NE(out.find("failed on rank 0 of 2"), std::string::npos) << out;
+  // --nproc: a rank that fails takes the job down, the launcher names it.
+  std::ofstream(dir + "/bad.yaml")
+      << "data:\n  train: " << dir << "/missing.h5\n  val: x.h5\noutput_dir: " << dir << "/o\n";
+  EXPECT_EQ(
+      test::runCommand(
+          dp::kCli + " train predictor --quiet --nproc 2 --config " + dir + "/bad.yaml", &out),
+      1);
+  EXPECT_NE(out.find("failed"), std::string::npos) << out;
+  EXPECT_NE(out.find("missing.h5"), std::string::npos) << out;
 }
 
 }  // namespace

@@ -13,5 +13,7 @@ const std::string& smallBodyDir();
 int runCommand(const std::string& cmd, std::string* output = nullptr);
 // Path of Debian's python3 with numpy, or "" when it is not installed.
 std::string numpyPython();
+// A TCP port on 127.0.0.1 that is free now (for data-parallel tests started by hand).
+int freePort();
 
 }  // namespace gm::test

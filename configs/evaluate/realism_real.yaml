@@ -25,4 +25,8 @@ real_primitives: 6090   # all of the test split
 contact_markers: feet   # Eq. 11 on the six foot markers (all 67 saturates, docs/benchmarks.md)
 output_dir: ../../out/evaluate/realism_real
 variants:
-  - name: default-2f        # 1-frame model for the first primitive, then 2-frame
+  - name: default-2f        # 1-frame model for the first primitive, then 2-frame; no search
+  - name: default-2f-blend  # with the official first-frame parameter smoothing
+    blend_params: true
+  - name: default-2f-feet16 # greedy search, 16 candidates per primitive, foot-marker cost
+    search: {children: 16, contact_markers: feet}

@@ -10,7 +10,7 @@ models:
   pose_prior: ../../out/train/poseprior/checkpoints/last.pt
 synthesis:
   reproj_factor: 0.5    # [-] weight of reprojected markers in the next seed
-  blend_params: true
+  blend_params: false   # the official first-frame smoothing adds skating here (docs/inference.md)
   use_2frame: true
   floor_anchor: true    # not in the paper: no vertical drift over minutes (docs/inference.md)
 search:

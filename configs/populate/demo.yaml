@@ -10,7 +10,7 @@ models:
   regressor_female: ../../models/default/regressor_female.pt
   pose_prior: ../../models/default/pose_prior.pt
 policy: ../../models/default/policy.pt
-synthesis: {reproj_factor: 0.5, blend_params: true, use_2frame: true, floor_anchor: true}
+synthesis: {reproj_factor: 0.5, blend_params: false, use_2frame: true, floor_anchor: true}
 search:                 # greedy tree search: 16 children per primitive, keep the best
   children: 16
   keep: 1
@@ -18,6 +18,7 @@ search:                 # greedy tree search: 16 children per primitive, keep th
   weight_skate: 1.0     # [s/m] slowest marker moving (0.075 m/s slack)
   weight_goal: 1.0      # [1/m] distance to the current waypoint
   weight_facing: 0.5    # facing away from the waypoint
+  contact_markers: feet # floor and skate terms on the foot markers, per frame (docs/inference.md)
 scene:
   mesh: ../scenes/demo_rooms.obj   # written by `gamma scene demo`
   navmesh: ../../out/populate/demo_rooms.navmesh   # baked once, then loaded

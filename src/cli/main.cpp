@@ -2,6 +2,7 @@
 // objects and reports. User errors print one line on stderr and exit non-zero.
 #include <ATen/Parallel.h>
 
+#include <cstdlib>
 #include <cxxopts.hpp>
 #include <iostream>
 #include <map>
@@ -9,6 +10,7 @@
 #include <vector>
 
 #include "cli/commands.h"
+#include "cli/launch.h"
 #include "core/error.h"
 
 namespace {
@@ -70,6 +72,7 @@ void usage(std::ostream& os) {
 
 int main(int argc, char** argv) {
   std::vector<char*> args(argv, argv + argc);
+  gm::cli::setOriginalArgs(argc, argv);
   if (args.size() < 2 || std::string(args[1]) == "--help" || std::string(args[1]) == "-h") {
     usage(std::cout);
     return args.size() < 2 ? 2 : 0;
@@ -91,6 +94,14 @@ int main(int argc, char** argv) {
   }
   std::vector<char*> sub = {args[0]};
   sub.insert(sub.end(), args.begin() + consumed, args.end());
+  // Only the trainers split their work across data-parallel ranks so far; any other
+  // command would repeat the whole job on every rank.
+  const char* ws = std::getenv("WORLD_SIZE");
+  if (ws && std::string(ws) != "1" && std::string(ws) != "" && name.rfind("train ", 0) != 0) {
+    std::cerr << "gamma " << name << ": WORLD_SIZE=" << ws
+              << " is set, but only the train commands run data parallel (docs/training.md)\n";
+    return 1;
+  }
   try {
     at::set_num_threads(1);  // fastest with OpenBLAS pthreads on 2 cores (README)
     return it->second.run(static_cast<int>(sub.size()), sub.data());

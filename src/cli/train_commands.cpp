@@ -1,8 +1,10 @@
 #include <cstdio>
+#include <cstdlib>
 #include <cxxopts.hpp>
 #include <iostream>
 
 #include "cli/commands.h"
+#include "cli/launch.h"
 #include "core/config.h"
 #include "core/error.h"
 #include "rl/train_policy.h"
@@ -15,6 +17,7 @@ struct Parsed {
   std::string config;
   TrainFlags flags;
   bool help = false;
+  int nproc = 1;
 };
 
 Parsed parseTrain(int argc, char** argv, const char* name, const char* help) {
@@ -25,8 +28,13 @@ Parsed parseTrain(int argc, char** argv, const char* name, const char* help) {
       cxxopts::value<std::string>())(
       "stop-after", "run at most N epochs now (checkpointed; continue later with --resume)",
       cxxopts::value<int>())("quiet", "no progress lines")(
-      "threads", "intra-op threads", cxxopts::value<int>()->default_value("1"))("h,help",
-                                                                                "show help");
+      "threads", "intra-op threads", cxxopts::value<int>()->default_value("1"))(
+      "nproc", "data-parallel: run N local ranks (the config's batch is the global batch)",
+      cxxopts::value<int>()->default_value("1"))(
+      "dist-timeout",
+      "data-parallel: seconds a rank waits for the others before the job ends with an error "
+      "(default 300; or GAMMA_DIST_TIMEOUT)",
+      cxxopts::value<int>())("h,help", "show help");
   auto r = o.parse(argc, argv);
   Parsed p;
   if (r.count("help")) {
@@ -37,6 +45,12 @@ Parsed parseTrain(int argc, char** argv, const char* name, const char* help) {
   if (!r.count("config")) throw CheckError("--config FILE is required");
   applyThreads(r["threads"].as<int>());
   p.config = r["config"].as<std::string>();
+  p.nproc = r["nproc"].as<int>();
+  if (r.count("dist-timeout")) {
+    const int t = r["dist-timeout"].as<int>();
+    if (t < 1 || t > 86400) throw CheckError("--dist-timeout must be in [1, 86400] seconds");
+    ::setenv("GAMMA_DIST_TIMEOUT", std::to_string(t).c_str(), 1);
+  }
   p.flags.resume = r.count("resume") > 0;
   p.flags.quiet = r.count("quiet") > 0;
   if (r.count("init-from")) p.flags.init_from = r["init-from"].as<std::string>();
@@ -54,6 +68,9 @@ void report(const TrainResult& r) {
   for (const auto& [k, v] : r.last_val) std::printf(" %s %.5f", k.c_str(), v);
   std::printf("\ncheckpoint %s, log %s, plot %s\n", r.checkpoint.c_str(), r.log_csv.c_str(),
               r.plot_png.c_str());
+  if (r.ranks > 1 && r.steps > 0)
+    std::printf("data parallel: %d ranks; collectives %.2f ms and %.2f MB per step\n", r.ranks,
+                1e3 * r.collective_seconds / r.steps, r.collective_bytes / 1e6 / r.steps);
 }
 
 }  // namespace
@@ -62,7 +79,10 @@ int trainPredictorCmd(int argc, char** argv) {
   Parsed p = parseTrain(argc, argv, "gamma train predictor",
                         "Train the marker-predictor CVAE (1- or 2-frame; optional rollout).");
   if (p.help) return 0;
-  report(trainPredictor(loadTrainPredictorConfig(p.config), p.flags));
+  if (p.nproc > 1) return launchRanks(p.nproc, "train predictor");
+  const auto c = loadTrainPredictorConfig(p.config);
+  joinGroup(c.output_dir);
+  report(trainPredictor(c, p.flags));
   return 0;
 }
 
@@ -70,7 +90,10 @@ int trainRegressorCmd(int argc, char** argv) {
   Parsed p = parseTrain(argc, argv, "gamma train regressor",
                         "Train the body regressor of one gender with the FK marker loss.");
   if (p.help) return 0;
-  report(trainRegressor(loadTrainRegressorConfig(p.config), p.flags));
+  if (p.nproc > 1) return launchRanks(p.nproc, "train regressor");
+  const auto c = loadTrainRegressorConfig(p.config);
+  joinGroup(c.output_dir);
+  report(trainRegressor(c, p.flags));
   return 0;
 }
 
@@ -78,7 +101,10 @@ int trainPosePriorCmd(int argc, char** argv) {
   Parsed p = parseTrain(argc, argv, "gamma train poseprior",
                         "Train the pose prior (a VAE over body poses).");
   if (p.help) return 0;
-  report(trainPosePrior(loadTrainPosePriorConfig(p.config), p.flags));
+  if (p.nproc > 1) return launchRanks(p.nproc, "train poseprior");
+  const auto c = loadTrainPosePriorConfig(p.config);
+  joinGroup(c.output_dir);
+  report(trainPosePrior(c, p.flags));
   return 0;
 }
 
@@ -86,7 +112,10 @@ int trainPolicyCmd(int argc, char** argv) {
   Parsed p = parseTrain(argc, argv, "gamma train policy",
                         "PPO of the latent policy in the simulated 20 x 20 m world (Eq. 10).");
   if (p.help) return 0;
-  PolicyTrainResult res = trainPolicy(loadTrainPolicyConfig(p.config), p.flags);
+  if (p.nproc > 1) return launchRanks(p.nproc, "train policy");
+  const auto c = loadTrainPolicyConfig(p.config);
+  joinGroup(c.output_dir);
+  PolicyTrainResult res = trainPolicy(c, p.flags);
   if (!res.log.empty()) {
     const auto& l = res.log.back();
     std::printf("done: %d epochs; last success %.3f, mean reward %.3f, mean dist %.2f m\n",
@@ -94,6 +123,10 @@ int trainPolicyCmd(int argc, char** argv) {
   }
   std::printf("checkpoint %s, log %s, plot %s\n", res.checkpoint.c_str(), res.log_csv.c_str(),
               res.plot_png.c_str());
+  if (res.ranks > 1 && res.epochs_run > 0)
+    std::printf("data parallel: %d ranks; collectives %.1f ms and %.2f MB per epoch\n", res.ranks,
+                1e3 * res.collective_seconds / res.epochs_run,
+                res.collective_bytes / 1e6 / res.epochs_run);
   return 0;
 }
 

@@ -165,8 +165,12 @@ struct ModelsConfig {
 // How primitives are chained (section `synthesis:`; paper 3.3, official GenOP).
 struct SynthesisConfig {
   double reproj_factor = 0.5;  // [-] 0..1, weight of the reprojected markers in the next seed
-  bool blend_params = true;    // smooth the first-frame parameter jump
-  bool use_2frame = true;      // 2-frame model after the first primitive (false: 1-frame only)
+  // The official `_blend_params` (pose of the first two new frames averaged with their
+  // neighbours). Off by default, unlike the official code: on both our model families it
+  // adds foot skating and jerk (real-mocap defaults: skating 0.504 -> 0.588, jerk 230 ->
+  // 299 m/s^3; docs/benchmarks.md).
+  bool blend_params = false;
+  bool use_2frame = true;  // 2-frame model after the first primitive (false: 1-frame only)
   // Not in the paper: keep each new primitive's lowest marker at the start pose's height
   // above the floor. The regressed translation has a small vertical bias (~1-2 mm per
   // primitive here) that adds up to metres over minutes; false = the official behaviour.
@@ -183,6 +187,12 @@ struct SearchConfig {
   double weight_skate = 1.0;   // [s/m] 0..1e3
   double weight_goal = 0.05;   // [1/m] 0..1e3, xy distance of the last pelvis to the goal
   double weight_facing = 0.1;  // [-] 0..1e3, times (1 - cos) of facing vs goal direction
+  // Not in the paper: which markers the floor and skate terms read. all = the official
+  // cost (lowest marker; slowest marker over all markers and frames, which some marker
+  // almost always satisfies); feet = the six foot markers, skate per frame as the skating
+  // ratio counts it: mean over frames with a foot marker within floor_slack of the floor
+  // of (slowest such marker's speed - speed_slack)+ (docs/inference.md).
+  std::string contact_markers = "all";  // all | feet
 };
 
 // Start bodies (section `start:`).
@@ -217,6 +227,7 @@ struct RealismVariant {
   std::string name;
   std::string predictor_1f, predictor_2f;  // path: empty = the `models:` ones
   SynthesisConfig synthesis;
+  SearchConfig search;  // section `search:`; default children 1 = no search
 };
 
 // `gamma evaluate realism --config`: contact score (Eq. 11) and friends (paper Fig. 3).

@@ -36,6 +36,7 @@ void readSearch(Section s, SearchConfig& c) {
   s.number("weight_skate", c.weight_skate, 0, 1e3, "s/m");
   s.number("weight_goal", c.weight_goal, 0, 1e3, "1/m");
   s.number("weight_facing", c.weight_facing, 0, 1e3, "");
+  s.choice("contact_markers", c.contact_markers, {"all", "feet"});
   s.finish();
 }
 
@@ -170,6 +171,7 @@ EvaluateRealismConfig loadEvaluateRealismConfig(const std::string& path) {
       v.path("predictor_1f", r.predictor_1f);
       v.path("predictor_2f", r.predictor_2f);
       readSynthesisKeys(v, r.synthesis);
+      readSearch(v.sub("search"), r.search);
       v.finish();
       c.variants.push_back(r);
     }
@@ -240,6 +242,7 @@ void emitSearch(YAML::Emitter& e, const SearchConfig& q) {
   kv(e, "weight_skate", q.weight_skate);
   kv(e, "weight_goal", q.weight_goal);
   kv(e, "weight_facing", q.weight_facing);
+  kv(e, "contact_markers", q.contact_markers);
   e << YAML::EndMap;
 }
 
@@ -316,6 +319,7 @@ std::string toYaml(const EvaluateRealismConfig& c) {
     kv(e, "predictor_1f", v.predictor_1f);
     kv(e, "predictor_2f", v.predictor_2f);
     emitSynthesisKeys(e, v.synthesis);
+    emitSearch(e, v.search);
     e << YAML::EndMap;
   }
   e << YAML::EndSeq << YAML::EndMap;

@@ -24,7 +24,7 @@ std::vector<double> toDoubles(const at::Tensor& t) {
 }
 
 struct Scored {
-  std::vector<double> contact, speed;
+  std::vector<double> contact, speed, foot_height;
   double skating_sum = 0, jerk_sum = 0, prior_sum = 0;
   int64_t n = 0, prior_n = 0;
 };
@@ -38,7 +38,10 @@ void score(Scored& s, const at::Tensor& markers, const at::Tensor& params,
   auto c = contactScore(primitiveWindows(sel), 0.0, co);
   auto v = toDoubles(c);
   s.contact.insert(s.contact.end(), v.begin(), v.end());
-  s.skating_sum += footSkatingRatio(markers.index_select(1, at::tensor(feet, at::kLong)), 0.0, co);
+  const auto fm = markers.index_select(1, at::tensor(feet, at::kLong));
+  s.skating_sum += footSkatingRatio(fm, 0.0, co);
+  const auto fh = toDoubles(fm.select(-1, 2).amin(1));
+  s.foot_height.insert(s.foot_height.end(), fh.begin(), fh.end());
   s.jerk_sum += meanJerk(markers, co.fps);
   const auto sp = windowPelvisSpeeds(params, co.fps);
   s.speed.insert(s.speed.end(), sp.begin(), sp.end());
@@ -55,6 +58,7 @@ RealismRow rowOf(const std::string& name, const Scored& s) {
   r.name = name;
   r.contact = quartiles(s.contact);
   r.pelvis_speed = quartiles(s.speed);
+  r.foot_height = quartiles(s.foot_height);
   r.skating = s.n ? s.skating_sum / s.n : 0;
   r.jerk = s.n ? s.jerk_sum / s.n : 0;
   r.prior_norm = s.prior_n ? s.prior_sum / s.prior_n : -1;
@@ -127,7 +131,7 @@ RealismResult runEvaluateRealism(const EvaluateRealismConfig& c, bool quiet) {
     Progress prog("realism " + v.name,
                   primitivesFor(c.duration, v.synthesis.use_2frame) * c.num_sequences, "body-s");
     SynthesisRun run =
-        synthesizeRandom(models, v.synthesis, SearchConfig{}, c.start, c.num_sequences, c.duration,
+        synthesizeRandom(models, v.synthesis, v.search, c.start, c.num_sequences, c.duration,
                          c.batch, c.seed, false, quiet ? nullptr : &prog);
     if (!quiet) prog.finish();
     Scored s;
@@ -150,31 +154,35 @@ RealismResult runEvaluateRealism(const EvaluateRealismConfig& c, bool quiet) {
   std::ostringstream sum;
   sum << "variant,primitives,contact_q1,contact_median,contact_q3,contact_mean,skating_ratio,"
          "mean_jerk,prior_norm,body_seconds_per_second,speed_p10,speed_q1,speed_median,speed_q3,"
-         "speed_p90\n";
+         "speed_p90,foot_height_q1,foot_height_median,foot_height_q3\n";
   for (const auto& r : res.rows) {
-    j.push_back({{"variant", r.name},
-                 {"primitives", r.contact.count},
-                 {"contact",
-                  {{"q1", r.contact.q1},
-                   {"median", r.contact.median},
-                   {"q3", r.contact.q3},
-                   {"mean", r.contact.mean}}},
-                 {"pelvis_speed",
-                  {{"p10", r.pelvis_speed.p10},
-                   {"q1", r.pelvis_speed.q1},
-                   {"median", r.pelvis_speed.median},
-                   {"q3", r.pelvis_speed.q3},
-                   {"p90", r.pelvis_speed.p90},
-                   {"mean", r.pelvis_speed.mean}}},
-                 {"skating_ratio", r.skating},
-                 {"mean_jerk", r.jerk},
-                 {"prior_norm", r.prior_norm},
-                 {"body_seconds_per_second", r.body_seconds_per_second}});
+    j.push_back(
+        {{"variant", r.name},
+         {"primitives", r.contact.count},
+         {"contact",
+          {{"q1", r.contact.q1},
+           {"median", r.contact.median},
+           {"q3", r.contact.q3},
+           {"mean", r.contact.mean}}},
+         {"pelvis_speed",
+          {{"p10", r.pelvis_speed.p10},
+           {"q1", r.pelvis_speed.q1},
+           {"median", r.pelvis_speed.median},
+           {"q3", r.pelvis_speed.q3},
+           {"p90", r.pelvis_speed.p90},
+           {"mean", r.pelvis_speed.mean}}},
+         {"foot_height",
+          {{"q1", r.foot_height.q1}, {"median", r.foot_height.median}, {"q3", r.foot_height.q3}}},
+         {"skating_ratio", r.skating},
+         {"mean_jerk", r.jerk},
+         {"prior_norm", r.prior_norm},
+         {"body_seconds_per_second", r.body_seconds_per_second}});
     sum << r.name << "," << r.contact.count << "," << r.contact.q1 << "," << r.contact.median << ","
         << r.contact.q3 << "," << r.contact.mean << "," << r.skating << "," << r.jerk << ","
         << r.prior_norm << "," << r.body_seconds_per_second << "," << r.pelvis_speed.p10 << ","
         << r.pelvis_speed.q1 << "," << r.pelvis_speed.median << "," << r.pelvis_speed.q3 << ","
-        << r.pelvis_speed.p90 << "\n";
+        << r.pelvis_speed.p90 << "," << r.foot_height.q1 << "," << r.foot_height.median << ","
+        << r.foot_height.q3 << "\n";
   }
   res.csv = c.output_dir + "/summary.csv";
   res.json = c.output_dir + "/summary.json";

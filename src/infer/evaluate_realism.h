@@ -15,6 +15,8 @@ struct RealismRow {
   std::string name;
   Quartiles contact;
   Quartiles pelvis_speed;  // [m/s] horizontal, per 10-frame window (windowPelvisSpeeds)
+  Quartiles foot_height;   // [m] per frame, lowest foot marker above the floor (floating or
+                           // sinking shows here: Eq. 11 and the skating ratio accept 5 cm)
   double skating = 0;      // share of contact frames that skate
   double jerk = 0;         // m/s^3
   double prior_norm = 0;   // mean |pose-prior encoder mean| (lower = more typical); -1 n/a

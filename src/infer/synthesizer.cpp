@@ -33,7 +33,17 @@ SearchCostTerms searchCost(const at::Tensor& markers, const at::Tensor& floor,
   t.floor = (z.amin(1).abs() - c.floor_slack).clamp_min(0);
   // Central differences, h = 1/fps: speed of frame f from f-1 and f+1.
   auto v = (markers.narrow(1, 2, L - 2) - markers.narrow(1, 0, L - 2)).norm(2, -1) * (fps / 2);
-  t.skate = (v.reshape({N, -1}).amin(1) - c.speed_slack).clamp_min(0);
+  if (c.contact_markers == "feet") {
+    // Per frame: the slowest foot marker within floor_slack of the floor, as the skating
+    // ratio counts (a frame with no such marker costs nothing).
+    auto near = z.reshape({N, L, -1}).narrow(1, 1, L - 2).abs() < c.floor_slack;  // [N,L-2,K]
+    auto vmin = v.masked_fill(~near, 1e9).amin(2);                                // [N,L-2]
+    auto any = near.any(2);
+    auto excess = (vmin - c.speed_slack).clamp_min(0).masked_fill(~any, 0);
+    t.skate = excess.sum(1) / any.sum(1).clamp_min(1);
+  } else {
+    t.skate = (v.reshape({N, -1}).amin(1) - c.speed_slack).clamp_min(0);
+  }
   t.total = c.weight_floor * t.floor + c.weight_skate * t.skate;
   if (goal.defined()) {
     auto d = (goal - pelvis_last).narrow(1, 0, 2);
@@ -61,6 +71,7 @@ Synthesizer::Synthesizer(InferenceModels& models, const SynthesisConfig& synthes
                          const SearchConfig& search, bool record_markers)
     : models_(models), syn_(synthesis), search_(search), record_markers_(record_markers) {
   marker_ids_ = models_.markers().vertex_ids;
+  feet_idx_ = at::tensor(models_.markers().footIndices(), at::kLong);
 }
 
 void Synthesizer::start(const StartBodies& s) {
@@ -218,7 +229,9 @@ const PrimitiveLevel& Synthesizer::step(LatentSource& latents, const at::Tensor&
                   ? floor.to(at::kFloat).index_select(0, node_body).repeat_interleave(C, 0)
                   : at::zeros({N});
     auto jl = joints_w.select(1, L - 1);
-    cost = searchCost(blended_w, fl, jl.select(1, 0), facingOf(jl), goal_c, search_, kFps).total;
+    const auto& cm =
+        search_.contact_markers == "feet" ? blended_w.index_select(2, feet_idx_) : blended_w;
+    cost = searchCost(cm, fl, jl.select(1, 0), facingOf(jl), goal_c, search_, kFps).total;
     if (extra_cost) cost = cost + extra_cost(blended_w, joints_w);
   } else {
     cost = at::zeros({N});

@@ -59,8 +59,10 @@ struct SearchCostTerms {
 };
 
 // Search cost of candidates (official searchop / parallel demo): markers [N,L,K,3]
-// world, floor [N] world height, pelvis_last [N,3], facing_last [N,3] (hip-frame y
-// axis), goal [N,3] or undefined (no goal terms). fps for the marker speeds.
+// world (all markers, or only the foot markers when c.contact_markers is feet: then the
+// skate term is the per-frame one of SearchConfig::contact_markers), floor [N] world height,
+// pelvis_last [N,3], facing_last [N,3] (hip-frame y axis), goal [N,3] or undefined (no goal terms).
+// fps for the marker speeds.
 SearchCostTerms searchCost(const at::Tensor& markers, const at::Tensor& floor,
                            const at::Tensor& pelvis_last, const at::Tensor& facing_last,
                            const at::Tensor& goal, const SearchConfig& c, double fps);
@@ -130,6 +132,7 @@ class Synthesizer {
   at::Tensor start_floor_;            // [B] floor under the bodies at the first step
   std::vector<GenderGroup> groups_;
   std::vector<int64_t> marker_ids_;
+  at::Tensor feet_idx_;  // [6] the foot markers (search.contact_markers: feet)
   int64_t nodes_per_body_ = 1;
   int t_his_ = 1;
   at::Tensor seed_markers_, seed_params_, seed_joints_;  // world

@@ -2,6 +2,7 @@
 
 #include <torch/nn/modules/activation.h>
 
+#include "core/dist.h"
 #include "core/error.h"
 
 namespace gm {
@@ -57,7 +58,8 @@ PredictorOutput MarkerPredictorImpl::forward(const torch::Tensor& x, const torch
   auto hy = std::get<1>(e_rnn_->forward(y)).squeeze(0);
   auto h = e_mlp_->forward(torch::cat({hx, hy}, -1));
   auto mu = e_mu_->forward(h), logvar = e_logvar_->forward(h);
-  auto z = mu + torch::randn_like(mu) * torch::exp(0.5 * logvar);
+  // This rank's rows of the whole batch's noise under data-parallel training.
+  auto z = mu + dist::shardRandn(mu.sizes().vec()) * torch::exp(0.5 * logvar);
   PredictorOutput out;
   out.mu = mu;
   out.logvar = logvar;

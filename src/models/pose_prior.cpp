@@ -2,6 +2,8 @@
 
 #include <torch/nn/modules/activation.h>
 
+#include "core/dist.h"
+
 namespace gm {
 
 PosePriorImpl::PosePriorImpl(const PosePriorOptions& o) : options(o) {
@@ -38,7 +40,7 @@ PosePriorOutput PosePriorImpl::forward(const torch::Tensor& pose) {
   PosePriorOutput out;
   out.mu = mu_->forward(h);
   out.logvar = logvar_->forward(h);
-  auto z = out.mu + torch::randn_like(out.mu) * torch::exp(0.5 * out.logvar);
+  auto z = out.mu + dist::shardRandn(out.mu.sizes().vec()) * torch::exp(0.5 * out.logvar);
   out.pose = decode(z);
   return out;
 }

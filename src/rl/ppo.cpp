@@ -6,8 +6,10 @@
 #include <algorithm>
 #include <numeric>
 
+#include "core/dist.h"
 #include "core/error.h"
 #include "train/losses.h"
+#include "train/trainer.h"
 
 namespace gm {
 
@@ -57,14 +59,29 @@ PpoPool makePool(const std::vector<at::Tensor>& states, const std::vector<at::Te
     R.push_back(returns[d].index_select(0, idx));
   }
   PpoPool p;
-  if (s.empty()) return p;
-  p.states = at::cat(s);
-  p.z = at::cat(zz);
-  p.logp = at::cat(lp);
-  p.returns = at::cat(R);
-  p.adv = at::cat(A);
-  if (norm == AdvantageNorm::Pool)
-    p.adv = p.size() > 1 ? (p.adv - p.adv.mean()) / (p.adv.std() + 1e-8) : p.adv * 0;
+  if (!s.empty()) {
+    p.states = at::cat(s);
+    p.z = at::cat(zz);
+    p.logp = at::cat(lp);
+    p.returns = at::cat(R);
+    p.adv = at::cat(A);
+  }
+  if (norm == AdvantageNorm::Pool) {
+    // Mean and unbiased std over the pools of all ranks (every rank takes part, even with
+    // an empty pool; one rank: the pool's own).
+    auto m = at::zeros({3}, at::kDouble);
+    if (p.size() > 0) {
+      auto a = p.adv.to(at::kDouble);
+      m[0] = a.sum();
+      m[1] = (a * a).sum();
+      m[2] = static_cast<double>(p.size());
+    }
+    dist::allreduceSum(m);
+    const double n = m[2].item<double>(), mean = n > 0 ? m[0].item<double>() / n : 0;
+    const double var = n > 1 ? (m[1].item<double>() - n * mean * mean) / (n - 1) : 0;
+    if (p.size() > 0)
+      p.adv = n > 1 ? (p.adv - mean) / (std::sqrt(std::max(var, 0.0)) + 1e-8) : p.adv * 0;
+  }
   return p;
 }
 
@@ -86,12 +103,16 @@ PpoLoss ppoLoss(const PolicyOutput& out, const at::Tensor& z, const at::Tensor& 
   // The density uses the clamped log-variance (the official act_distrib), the KL the raw one.
   auto logp = gaussianLogProb(z, out.mu, out.logvar);
   auto ratio = at::exp(logp - logp_old);
-  l.policy = -at::min(ratio * adv, ratio.clamp(1 - s.clip, 1 + s.clip) * adv).mean();
-  l.value = (out.value - returns).pow(2).mean();
+  // Batch means through dist::shardMean: under data-parallel training every rank's terms
+  // are those of the whole minibatch (the KLD before its nonlinear robust transform, the
+  // approximate KL that decides the early stop). An empty part contributes 0.
+  auto mean = [](const at::Tensor& x) { return dist::shardMean(x.numel() ? x.mean() : x.sum()); };
+  l.policy = -mean(at::min(ratio * adv, ratio.clamp(1 - s.clip, 1 + s.clip) * adv));
+  l.value = mean((out.value - returns).pow(2));
   const at::Tensor& lv = out.logvar_raw.defined() ? out.logvar_raw : out.logvar;
-  l.kld = robustKld(gaussianKld(out.mu, lv));
+  l.kld = robustKld(dist::shardMean(gaussianKld(out.mu, lv)));
   l.total = l.policy + l.value + s.kld_weight * l.kld;
-  l.approx_kl = (logp_old - logp).mean().detach();
+  l.approx_kl = mean(logp_old - logp).detach();
   return l;
 }
 
@@ -99,18 +120,62 @@ PpoStats ppoUpdate(GammaPolicy& policy, torch::optim::Optimizer& opt, const PpoP
                    const PpoSettings& s, std::mt19937_64& rng) {
   PpoStats st;
   const int64_t n = pool.size();
-  if (n == 0) return st;
-  st.samples = n;
+  // Data parallel: every rank cuts its own pool into the number of minibatches one process
+  // would cut the pools of all ranks into, so all ranks step together; each minibatch's
+  // terms and gradients are those of the union of the ranks' parts.
+  int64_t N = n;
+  if (dist::world() > 1) {
+    auto t = at::full({1}, static_cast<double>(n), at::kDouble);
+    dist::allreduceSum(t);
+    N = static_cast<int64_t>(t.item<double>());
+  }
+  if (N == 0) return st;
+  st.samples = N;
+  std::vector<at::Tensor> grads;
   for (int pass = 0; pass < s.passes; ++pass) {
     double pl = 0, vl = 0, kl = 0;
-    for (const auto& idx : minibatchIndices(n, s.minibatch, rng)) {
-      auto out = policy->forward(pool.states.index_select(0, idx));
-      PpoLoss l = ppoLoss(out, pool.z.index_select(0, idx), pool.logp.index_select(0, idx),
-                          pool.adv.index_select(0, idx), pool.returns.index_select(0, idx), s);
+    std::vector<at::Tensor> parts;
+    at::Tensor totals;  // [M] rows of each minibatch over all ranks
+    if (dist::world() == 1) {
+      parts = minibatchIndices(n, s.minibatch, rng);
+    } else {
+      const int64_t M = (N + s.minibatch - 1) / s.minibatch;
+      auto perm = at::tensor(
+          [&] {
+            std::vector<int64_t> v(n);
+            std::iota(v.begin(), v.end(), 0);
+            std::shuffle(v.begin(), v.end(), rng);
+            return v;
+          }(),
+          at::kLong);
+      totals = at::zeros({M}, at::kDouble);
+      for (int64_t k = 0, at_ = 0; k < M; ++k) {
+        const int64_t size = n / M + (k < n % M ? 1 : 0);
+        parts.push_back(perm.narrow(0, at_, size));
+        totals[k] = static_cast<double>(size);
+        at_ += size;
+      }
+      dist::allreduceSum(totals);
+    }
+    for (size_t k = 0; k < parts.size(); ++k) {
+      const at::Tensor& idx = parts[k];
+      const int64_t total =
+          totals.defined() ? static_cast<int64_t>(totals[k].item<double>()) : idx.numel();
+      dist::ShardScope scope(dist::Shard{0, idx.numel(), std::max<int64_t>(1, total)});
+      // A rank whose pool is empty still takes part, with zero rows.
+      const auto& o = policy->options;
+      const bool none = pool.size() == 0;
+      auto out = policy->forward(none ? at::zeros({0, 1, o.state_dim()})
+                                      : pool.states.index_select(0, idx));
+      PpoLoss l = ppoLoss(out, none ? at::zeros({0, o.z_dim()}) : pool.z.index_select(0, idx),
+                          none ? at::zeros({0}) : pool.logp.index_select(0, idx),
+                          none ? at::zeros({0}) : pool.adv.index_select(0, idx),
+                          none ? at::zeros({0}) : pool.returns.index_select(0, idx), s);
       opt.zero_grad();
       l.total.backward();
+      sumGradientsOverRanks(*policy, grads);
       opt.step();
-      const double w = static_cast<double>(idx.numel()) / n;
+      const double w = static_cast<double>(total) / N;
       pl += w * l.policy.item<double>();
       vl += w * l.value.item<double>();
       kl += w * l.kld.item<double>();

@@ -10,6 +10,7 @@
 #include <random>
 #include <sstream>
 
+#include "core/dist.h"
 #include "core/error.h"
 #include "core/fs.h"
 #include "core/plot.h"
@@ -17,6 +18,7 @@
 #include "rl/episodes.h"
 #include "rl/policy_latent.h"
 #include "rl/ppo.h"
+#include "train/trainer.h"
 
 namespace gm {
 
@@ -77,7 +79,10 @@ PolicyTrainResult trainPolicy(const TrainPolicyConfig& c, const TrainFlags& f) {
   const std::string ck = c.output_dir + "/checkpoints";
   ensureDirectory(ck);
   const std::string yaml = toYaml(c);
-  writeFileAtomic(c.output_dir + "/config.yaml", yaml);
+  // Data parallel: rank 0 writes and prints; every rank collects its share of the episodes.
+  const bool lead = dist::rank() == 0;
+  const bool quiet = f.quiet || !lead;
+  if (lead) writeFileAtomic(c.output_dir + "/config.yaml", yaml);
   PolicyTrainResult res;
   res.log_csv = c.output_dir + "/log.csv";
   res.plot_png = c.output_dir + "/training.png";
@@ -97,6 +102,15 @@ PolicyTrainResult trainPolicy(const TrainPolicyConfig& c, const TrainFlags& f) {
   } else if (!f.init_from.empty()) {
     loadCheckpoint(f.init_from, *policy, nullptr, "policy");
   }
+  broadcastModule(*policy);
+  if (c.env.episodes < dist::world())
+    throw ConfigError("env.episodes " + std::to_string(c.env.episodes) +
+                      " are split across ranks: at least the number of ranks (" +
+                      std::to_string(dist::world()) + ")");
+  const dist::Shard share = dist::shardOf(c.env.episodes);
+  // Rank 0 draws what one process draws; the others their own streams.
+  const uint64_t rank_seed = 7919ull * static_cast<uint64_t>(dist::rank());
+  dist::resetStats();
   PpoSettings ps;
   ps.clip = c.clip;
   ps.kld_weight = c.kld_weight;
@@ -116,11 +130,11 @@ PolicyTrainResult trainPolicy(const TrainPolicyConfig& c, const TrainFlags& f) {
     // Collect.
     auto t0 = Clock::now();
     const uint64_t es = c.seed * 1000003ull + static_cast<uint64_t>(epoch);
-    Episodes ep = makeEpisodes(models, c.env, es, 0, c.env.episodes);
+    Episodes ep = makeEpisodes(models, c.env, es, share.begin, share.size);
     policy->eval();
     Synthesizer synth(models, c.synthesis, SearchConfig{}, false);
     synth.start(ep.bodies);
-    PolicyLatent latent(policy, es + 17, false, true);
+    PolicyLatent latent(policy, es + 17 + rank_seed, false, true);
     Rollout ro_out = runEpisodes(synth, latent, ep, ro, prior);
     auto returns = discountedReturns(ro_out.reward, ro_out.alive, c.discount);
     PolicyEpochLog l;
@@ -136,17 +150,30 @@ PolicyTrainResult trainPolicy(const TrainPolicyConfig& c, const TrainFlags& f) {
         steps += a.sum().item<double>();
       }
       auto per_clone = rsum / rcnt.clamp_min(1);
-      l.mean_reward = per_clone.mean().item<double>();
-      l.worst_reward = per_clone.min().item<double>();
-      l.success = (ro_out.reached_step >= 0).to(at::kFloat).mean().item<double>();
-      l.mean_dist = ro_out.final_dist.mean().item<double>();
-      l.worst_dist = ro_out.final_dist.max().item<double>();
-      l.env_steps_per_s = steps / std::max(1e-9, l.collect_s);
+      // Over the clones of all ranks: sums and extremes reduced, then divided.
+      auto sums = at::zeros({5}, at::kDouble);
+      sums[0] = per_clone.sum().item<double>();
+      sums[1] = (ro_out.reached_step >= 0).sum().item<double>();
+      sums[2] = ro_out.final_dist.sum().item<double>();
+      sums[3] = steps;
+      sums[4] = static_cast<double>(per_clone.numel());
+      auto ext = at::zeros({2}, at::kDouble);  // max of -reward (worst reward), max dist
+      ext[0] = -per_clone.min().item<double>();
+      ext[1] = ro_out.final_dist.max().item<double>();
+      dist::allreduceSum(sums);
+      dist::allreduceMax(ext);
+      const double clones = sums[4].item<double>();
+      l.mean_reward = sums[0].item<double>() / clones;
+      l.worst_reward = -ext[0].item<double>();
+      l.success = sums[1].item<double>() / clones;
+      l.mean_dist = sums[2].item<double>() / clones;
+      l.worst_dist = ext[1].item<double>();
+      l.env_steps_per_s = sums[3].item<double>() / std::max(1e-9, l.collect_s);
     }
     // Update: the 1-frame pool (first primitives), then the 2-frame pool.
     t0 = Clock::now();
     policy->train();
-    std::mt19937_64 rng(es + 99);
+    std::mt19937_64 rng(es + 99 + rank_seed);
     for (int t : {1, 2}) {
       std::vector<at::Tensor> s, z, lp, v, R, al;
       for (size_t d = 0; d < latent.steps.size(); ++d) {
@@ -172,8 +199,8 @@ PolicyTrainResult trainPolicy(const TrainPolicyConfig& c, const TrainFlags& f) {
                        ": non-finite loss; nothing was checkpointed for this epoch");
     history.push_back(l);
     csv += csvRow(l);
-    writeFileAtomic(res.log_csv, csv);
-    if (!f.quiet) {
+    if (lead) writeFileAtomic(res.log_csv, csv);
+    if (!quiet) {
       const double el = std::chrono::duration<double>(Clock::now() - t_run).count();
       const double eta = el / (epoch + 1 - start) * (end - epoch - 1);
       std::fprintf(stderr,
@@ -186,8 +213,10 @@ PolicyTrainResult trainPolicy(const TrainPolicyConfig& c, const TrainFlags& f) {
     if ((epoch + 1) % c.save_every == 0 || last || epoch + 1 == c.num_epochs) {
       char name[64];
       std::snprintf(name, sizeof(name), "/epoch-%04d.pt", epoch + 1);
-      saveCheckpoint(ck + name, "policy", *policy, &opt, epoch + 1, c.seed, yaml);
-      saveCheckpoint(ck + "/last.pt", "policy", *policy, &opt, epoch + 1, c.seed, yaml);
+      if (lead) {
+        saveCheckpoint(ck + name, "policy", *policy, &opt, epoch + 1, c.seed, yaml);
+        saveCheckpoint(ck + "/last.pt", "policy", *policy, &opt, epoch + 1, c.seed, yaml);
+      }
       res.checkpoint = ck + "/last.pt";
     }
   }
@@ -204,8 +233,12 @@ PolicyTrainResult trainPolicy(const TrainPolicyConfig& c, const TrainFlags& f) {
       all.push_back(l);
     }
   }
-  plotCurves(res.plot_png, all);
+  if (lead) plotCurves(res.plot_png, all);
+  dist::barrier();  // rank 0's last checkpoint is on disk before any rank leaves
   res.epochs_run = end - start;
+  res.ranks = dist::world();
+  res.collective_seconds = dist::stats().seconds;
+  res.collective_bytes = dist::stats().bytes;
   res.log = history;
   return res;
 }

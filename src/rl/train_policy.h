@@ -29,6 +29,9 @@ struct PolicyTrainResult {
   int epochs_run = 0;
   std::vector<PolicyEpochLog> log;  // epochs of this call
   std::string checkpoint, log_csv, plot_png;
+  int ranks = 1;                  // data-parallel group size
+  double collective_seconds = 0;  // all-reduces and broadcasts of this call (0 for one rank)
+  int64_t collective_bytes = 0;
 };
 
 PolicyTrainResult trainPolicy(const TrainPolicyConfig& c, const TrainFlags& f = {});

@@ -4,10 +4,14 @@
 
 #include <algorithm>
 
+#include "core/dist.h"
+
 namespace gm {
 
 at::Tensor gaussianKld(const at::Tensor& mu, const at::Tensor& logvar) {
-  return 0.5 * (-1.0 - logvar + mu * mu + logvar.exp()).mean();
+  auto t = -1.0 - logvar + mu * mu + logvar.exp();
+  // An empty batch (a data-parallel rank without rows) contributes 0, not NaN.
+  return 0.5 * (t.numel() ? t.mean() : t.sum());
 }
 
 at::Tensor robustKld(const at::Tensor& kld) {
@@ -17,17 +21,20 @@ at::Tensor robustKld(const at::Tensor& kld) {
 PredictorLoss predictorLoss(const at::Tensor& y, const at::Tensor& y_rec, const at::Tensor& mu,
                             const at::Tensor& logvar, const PredictorLossWeights& w) {
   PredictorLoss l;
-  l.rec = (y - y_rec).abs().mean();
+  // Under data-parallel training every term is this rank's share of the global batch's
+  // (summed over ranks by the trainer); the KLD takes its global mean first, as the robust
+  // transform is nonlinear in it.
+  l.rec = dist::shardShare((y - y_rec).abs().mean());
   const int64_t T = y.size(1);
   if (T > 1) {
     auto dy = y.narrow(1, 1, T - 1) - y.narrow(1, 0, T - 1);
     auto dr = y_rec.narrow(1, 1, T - 1) - y_rec.narrow(1, 0, T - 1);
-    l.td = (dy - dr).abs().mean();
+    l.td = dist::shardShare((dy - dr).abs().mean());
   } else {
     l.td = at::zeros({}, y.options());
   }
   auto kld = gaussianKld(mu, logvar);
-  l.kld = w.robust ? robustKld(kld) : kld;
+  l.kld = w.robust ? dist::asShare(robustKld(dist::shardMean(kld))) : dist::shardShare(kld);
   l.total = w.rec * l.rec + w.td * l.td + w.kld * l.kld;
   return l;
 }

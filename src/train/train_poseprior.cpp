@@ -4,6 +4,7 @@
 
 #include <memory>
 
+#include "core/dist.h"
 #include "core/error.h"
 #include "data/dataset.h"
 #include "train/dataset_trainer.h"
@@ -51,8 +52,8 @@ class PosePriorTrainer : public DatasetTrainer {
   StepLoss loss(const PrimitiveSet& ds, const std::vector<int64_t>& idx) override {
     auto p = poses(ds.get(idx));
     auto out = model_->forward(p);
-    auto rec = (out.pose - p).abs().mean();
-    auto kld = gaussianKld(out.mu, out.logvar);
+    auto rec = dist::shardShare((out.pose - p).abs().mean());  // shares: dist.h
+    auto kld = dist::shardShare(gaussianKld(out.mu, out.logvar));
     StepLoss s;
     s.total = rec + c_.weight_kld * kld;
     s.terms = {

@@ -6,6 +6,7 @@
 #include <memory>
 
 #include "core/canonical.h"
+#include "core/dist.h"
 #include "core/error.h"
 #include "data/dataset.h"
 #include "data/h5.h"
@@ -103,9 +104,9 @@ class PredictorTrainer : public DatasetTrainer {
     auto p1 = toWorld(b.joints.select(1, F - 1).select(1, 0));
     auto d = (p1 - p0).narrow(1, 0, 2);
     auto len = d.norm(2, 1, true);
-    auto dist = len + torch::rand({B, 1}) * (c_.goal_max_distance - len).clamp_min(0);
+    auto reach = len + dist::shardRand({B, 1}) * (c_.goal_max_distance - len).clamp_min(0);
     auto moving = len > 0.05;
-    auto gxy = torch::where(moving, p0.narrow(1, 0, 2) + d / len.clamp_min(1e-6) * dist,
+    auto gxy = torch::where(moving, p0.narrow(1, 0, 2) + d / len.clamp_min(1e-6) * reach,
                             p1.narrow(1, 0, 2));
     auto gw = torch::cat({gxy, torch::zeros({B, 1})}, 1);
     return torch::matmul(R.transpose(1, 2), (gw - t).unsqueeze(-1)).squeeze(-1);

@@ -7,6 +7,7 @@
 
 #include "body/body_loading.h"
 #include "body/body_model.h"
+#include "core/dist.h"
 #include "core/error.h"
 #include "data/dataset.h"
 #include "data/h5.h"
@@ -51,14 +52,16 @@ class RegressorTrainer : public DatasetTrainer {
     ShapeCache cache = body_->prepare({b.betas, {}}, ids_);  // poses are body-major
     auto fk = body_->forwardSelected(cache, BodyPose::fromParams93(params)).vertices;
     auto gt = markers.reshape({B * F, K, 3});
-    auto rec = (fk - gt).abs().mean();
-    auto hand = params.narrow(1, 69, 24).pow(2).mean();
+    // This rank's shares of the batch means under data-parallel training (dist.h).
+    auto rec = dist::shardShare((fk - gt).abs().mean());
+    auto hand = dist::shardShare(params.narrow(1, 69, 24).pow(2).mean());
     StepLoss s;
     s.total = c_.weight_rec * rec + c_.weight_hand * hand;
     s.terms = {{"loss", s.total.item<double>()},
                {"rec", rec.item<double>()},
                {"hand", hand.item<double>()},
-               {"marker_mm", 1000.0 * (fk - gt).norm(2, -1).mean().item<double>()}};
+               {"marker_mm",
+                1000.0 * dist::shardShare((fk - gt).detach().norm(2, -1).mean()).item<double>()}};
     s.samples = B;
     return s;
   }

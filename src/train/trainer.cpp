@@ -12,6 +12,7 @@
 #include <fstream>
 #include <sstream>
 
+#include "core/dist.h"
 #include "core/error.h"
 #include "core/fs.h"
 #include "core/plot.h"
@@ -231,15 +232,62 @@ std::vector<std::pair<std::string, double>> averageTerms(
   for (int64_t s = 0; s < n; s += batch) {
     std::vector<int64_t> idx;
     for (int64_t i = s; i < std::min(n, s + batch); ++i) idx.push_back(i);
-    StepLoss l = loss(idx);
     const double w = static_cast<double>(idx.size());
+    // Data parallel: every rank scores its shard of the batch, its terms are shares of the
+    // batch's (summed over ranks once, below); a batch smaller than the group is scored
+    // whole by every rank, each counting 1/world of it.
+    StepLoss l;
+    double share = 1;
+    if (dist::world() > 1 && static_cast<int64_t>(idx.size()) >= dist::world()) {
+      const dist::Shard sh = dist::shardOf(static_cast<int64_t>(idx.size()));
+      dist::ShardScope scope(sh);
+      l = loss(std::vector<int64_t>(idx.begin() + sh.begin, idx.begin() + sh.begin + sh.size));
+    } else {
+      l = loss(idx);
+      share = 1.0 / dist::world();
+    }
     if (acc.empty())
       for (auto& t : l.terms) acc.emplace_back(t.first, 0.0);
-    for (size_t k = 0; k < acc.size(); ++k) acc[k].second += w * l.terms[k].second;
+    for (size_t k = 0; k < acc.size(); ++k) acc[k].second += w * share * l.terms[k].second;
     count += static_cast<int64_t>(idx.size());
+  }
+  if (dist::active() && !acc.empty()) {
+    auto t = torch::zeros({static_cast<int64_t>(acc.size())}, torch::kDouble);
+    for (size_t k = 0; k < acc.size(); ++k) t[k] = acc[k].second;
+    dist::allreduceSum(t);
+    for (size_t k = 0; k < acc.size(); ++k) acc[k].second = t[k].item<double>();
   }
   for (auto& a : acc) a.second /= std::max<int64_t>(1, count);
   return acc;
+}
+
+void broadcastModule(torch::nn::Module& m) {
+  if (!dist::active()) return;
+  torch::NoGradGuard ng;
+  std::vector<torch::Tensor> state;
+  for (auto& p : m.parameters()) state.push_back(p.data());
+  for (auto& b : m.buffers()) state.push_back(b.data());
+  dist::broadcast(state);
+}
+
+void sumGradientsOverRanks(torch::nn::Module& m, std::vector<torch::Tensor>& grads,
+                           std::vector<std::pair<std::string, double>>* values) {
+  if (!dist::active()) return;
+  grads.clear();
+  for (auto& p : m.parameters()) {
+    if (!p.grad().defined()) p.mutable_grad() = torch::zeros_like(p);
+    grads.push_back(p.grad());
+  }
+  at::Tensor v;
+  if (values && !values->empty()) {
+    // Same dtype as the gradients, so that they travel in the same buffer.
+    v = torch::zeros({static_cast<int64_t>(values->size())}, grads.front().options());
+    for (size_t k = 0; k < values->size(); ++k) v[k] = (*values)[k].second;
+    grads.push_back(v);
+  }
+  dist::allreduceSum(grads);
+  if (v.defined())
+    for (size_t k = 0; k < values->size(); ++k) (*values)[k].second = v[k].item<double>();
 }
 
 TrainResult runTraining(Trainer& tr, const TrainOptions& opt) {
@@ -249,7 +297,10 @@ TrainResult runTraining(Trainer& tr, const TrainOptions& opt) {
   TrainResult res;
   res.log_csv = (fs::path(opt.output_dir) / "log.csv").string();
   res.plot_png = (fs::path(opt.output_dir) / "losses.png").string();
-  writeFileAtomic((fs::path(opt.output_dir) / "config.yaml").string(), opt.config_yaml);
+  // Data parallel: only rank 0 writes (config, log, plot, checkpoints) and prints.
+  const bool lead = dist::rank() == 0;
+  const bool quiet = opt.flags.quiet || !lead;
+  if (lead) writeFileAtomic((fs::path(opt.output_dir) / "config.yaml").string(), opt.config_yaml);
 
   torch::optim::Adam adam(tr.module().parameters(), torch::optim::AdamOptions(oc.learning_rate));
   int start = 0;
@@ -269,6 +320,16 @@ TrainResult runTraining(Trainer& tr, const TrainOptions& opt) {
   if (n < oc.batch_size)
     throw ConfigError("optim.batch_size " + std::to_string(oc.batch_size) + " exceeds the " +
                       std::to_string(n) + " training items");
+  if (oc.batch_size < dist::world())
+    throw ConfigError("optim.batch_size " + std::to_string(oc.batch_size) +
+                      " is the global batch: it must be at least the number of ranks (" +
+                      std::to_string(dist::world()) + ")");
+  // Every rank starts from rank 0's weights (fresh, resumed or fine-tuned alike); the
+  // identical summed gradients and Adam steps keep them equal afterwards.
+  std::vector<torch::Tensor> grads;
+  broadcastModule(tr.module());
+  dist::resetStats();
+  int64_t steps = 0;
   auto t_all = std::chrono::steady_clock::now();
   double sps_sum = 0;
   for (int epoch = start; epoch < oc.num_epochs; ++epoch) {
@@ -283,13 +344,23 @@ TrainResult runTraining(Trainer& tr, const TrainOptions& opt) {
     int64_t samples = 0, batches = 0;
     for (const auto& b : sampler.epoch()) {
       adam.zero_grad();
-      StepLoss l = tr.step(b);
+      // This rank's contiguous shard of the global batch; the loss terms come back global.
+      const dist::Shard sh = dist::shardOf(static_cast<int64_t>(b.size()));
+      dist::ShardScope scope(sh);
+      StepLoss l =
+          sh.size == sh.total
+              ? tr.step(b)
+              : tr.step(std::vector<int64_t>(b.begin() + sh.begin, b.begin() + sh.begin + sh.size));
+      l.total.backward();
+      // The per-rank losses are their shares of the global batch's: the sums over ranks of
+      // the gradients and of the terms are the global batch's (one collective).
+      sumGradientsOverRanks(tr.module(), grads, &l.terms);
       // Stop rather than train on (and checkpoint) garbage; earlier checkpoints stay.
       if (!std::isfinite(l.terms.at(0).second))
         throw CheckError(tr.kind() + ": non-finite loss in epoch " + std::to_string(epoch + 1) +
                          " (batch " + std::to_string(batches + 1) +
                          "); the last good checkpoint is " + last);
-      l.total.backward();
+      ++steps;
       if (oc.grad_clip > 0)
         torch::nn::utils::clip_grad_norm_(tr.module().parameters(), oc.grad_clip);
       adam.step();
@@ -297,7 +368,7 @@ TrainResult runTraining(Trainer& tr, const TrainOptions& opt) {
         sums = l.terms;
       else
         for (size_t k = 0; k < sums.size(); ++k) sums[k].second += l.terms[k].second;
-      samples += l.samples;
+      samples += l.samples * sh.total / sh.size;  // the global batch's
       ++batches;
     }
     for (auto& s : sums) s.second /= std::max<int64_t>(1, batches);
@@ -316,7 +387,7 @@ TrainResult runTraining(Trainer& tr, const TrainOptions& opt) {
     rows.push_back(row);
     sps_sum += row.samples_per_s;
     res.epochs_run++;
-    if (!opt.flags.quiet) {
+    if (!quiet) {
       const double elapsed =
           std::chrono::duration<double>(std::chrono::steady_clock::now() - t_all).count();
       std::printf("%s epoch %d/%d  lr %.2e ", tr.kind().c_str(), epoch + 1, oc.num_epochs, lr);
@@ -327,23 +398,32 @@ TrainResult runTraining(Trainer& tr, const TrainOptions& opt) {
                   hms(elapsed / res.epochs_run * (oc.num_epochs - epoch - 1)).c_str());
       std::fflush(stdout);
     }
-    writeLog(res.log_csv, rows);
+    if (lead) writeLog(res.log_csv, rows);
     const bool stopping = opt.flags.stop_after > 0 && res.epochs_run >= opt.flags.stop_after;
     const bool final = epoch + 1 == oc.num_epochs || stopping;
     if ((epoch + 1) % oc.save_every == 0 || final) {
       char name[32];
       std::snprintf(name, sizeof(name), "epoch-%04d.pt", epoch + 1);
       res.checkpoint = (fs::path(ckdir) / name).string();
-      saveCheckpoint(res.checkpoint, tr.kind(), tr.module(), &adam, epoch + 1, oc.seed,
-                     opt.config_yaml);
-      saveCheckpoint(last, tr.kind(), tr.module(), &adam, epoch + 1, oc.seed, opt.config_yaml);
+      if (lead) {
+        saveCheckpoint(res.checkpoint, tr.kind(), tr.module(), &adam, epoch + 1, oc.seed,
+                       opt.config_yaml);
+        saveCheckpoint(last, tr.kind(), tr.module(), &adam, epoch + 1, oc.seed, opt.config_yaml);
+      }
     }
     res.last_train = sums;
     res.last_val = val;
     if (stopping) break;
   }
   res.samples_per_s = res.epochs_run ? sps_sum / res.epochs_run : 0;
-  plotLog(res.plot_png, tr.kind(), rows);
+  const dist::Stats ds = dist::stats();
+  res.ranks = dist::world();
+  res.collective_seconds = ds.seconds;
+  res.collective_bytes = ds.bytes;
+  res.steps = steps;
+  if (lead) plotLog(res.plot_png, tr.kind(), rows);
+  // No rank leaves before rank 0's last checkpoint is on disk (a relaunch may resume it).
+  dist::barrier();
   return res;
 }
 

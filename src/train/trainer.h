@@ -20,8 +20,10 @@ class Optimizer;
 namespace gm {
 
 struct StepLoss {
-  torch::Tensor total;                                // with gradient
-  std::vector<std::pair<std::string, double>> terms;  // for the log
+  torch::Tensor total;  // with gradient
+  // For the log. Under data-parallel training each rank's share (dist::shardShare): the
+  // training loop sums them over ranks; with one rank they are the batch's values.
+  std::vector<std::pair<std::string, double>> terms;
   int64_t samples = 0;
 };
 
@@ -58,11 +60,25 @@ std::vector<std::pair<std::string, double>> averageTerms(
 struct TrainResult {
   int epochs_run = 0;  // in this call
   std::vector<std::pair<std::string, double>> last_train, last_val;
-  double samples_per_s = 0;
+  double samples_per_s = 0;  // of the whole group under data-parallel training
   std::string checkpoint, log_csv, plot_png;
+  // Data-parallel traffic of this call (zeros for one rank): collectives of the gradient
+  // sums, loss terms and the start broadcast.
+  int ranks = 1;
+  int64_t steps = 0;
+  double collective_seconds = 0;
+  int64_t collective_bytes = 0;
 };
 
 TrainResult runTraining(Trainer& trainer, const TrainOptions& options);
+
+// Data parallel (core/dist.h; no-ops for one rank): rank 0's parameters and buffers to
+// every rank; the sum over ranks of every parameter's gradient (undefined ones as zeros),
+// in one flat buffer. `scratch` keeps the list between steps.
+void broadcastModule(torch::nn::Module& module);
+// `values` (e.g. loss-term shares) are summed in the same collective when given.
+void sumGradientsOverRanks(torch::nn::Module& module, std::vector<torch::Tensor>& scratch,
+                           std::vector<std::pair<std::string, double>>* values = nullptr);
 
 struct CheckpointInfo {
   std::string kind, config_yaml;
