@@ -9,6 +9,7 @@
 #include <filesystem>
 #include <fstream>
 #include <random>
+#include <sstream>
 
 #include "core/config.h"
 #include "core/error.h"
@@ -420,6 +421,63 @@ TEST(Policy, DataParallelPpoSplitsEpisodesAndIsDeterministic) {
   auto pa = a->parameters(), pb = b->parameters();
   ASSERT_EQ(pa.size(), pb.size());
   for (size_t i = 0; i < pa.size(); ++i) EXPECT_TRUE(at::equal(pa[i], pb[i])) << i;
+}
+
+TEST(Policy, DataParallelEvaluationAndGenerationEqualOneProcess) {
+  // evaluate control and generate on two local ranks: each rank takes every other batch
+  // (the same pairs, bodies and latents one process uses), rank 0 writes the results, and
+  // they are those of one process.
+  const std::string dir = test::scratchDir("rl_dp_infer");
+  const std::string cli = "OPENBLAS_NUM_THREADS=1 " + std::string(GAMMA_CLI_PATH);
+  for (const char* run : {"one", "two"}) {
+    std::ofstream(dir + "/c_" + run + ".yaml")
+        << modelsYaml()
+        << "env: {episodes: 5, clones: 3, max_depth: 4}\n"
+           "rows:\n  - {name: random, latent: gaussian}\n  - {name: top, latent: gaussian, "
+           "keep: 2}\nbatch_episodes: 2\noutput_dir: c_"
+        << run << "\n";
+    std::ofstream(dir + "/g_" + run + ".yaml")
+        << modelsYaml()
+        << "num_sequences: 5\nbatch: 2\nduration: 1\nwrite: {npz: true, details: false, "
+           "glb: false}\noutput_dir: g_"
+        << run << "\n";
+  }
+  std::string out;
+  ASSERT_EQ(
+      test::runCommand(cli + " evaluate control --quiet --config " + dir + "/c_one.yaml", &out), 0)
+      << out;
+  ASSERT_EQ(test::runCommand(
+                cli + " evaluate control --quiet --nproc 2 --config " + dir + "/c_two.yaml", &out),
+            0)
+      << out;
+  ASSERT_EQ(test::runCommand(cli + " generate --quiet --config " + dir + "/g_one.yaml", &out), 0)
+      << out;
+  ASSERT_EQ(
+      test::runCommand(cli + " generate --quiet --nproc 2 --config " + dir + "/g_two.yaml", &out),
+      0)
+      << out;
+  auto table = [](const std::string& f) {  // the CSV without its seconds column
+    std::ifstream in(f);
+    std::string all, l;
+    while (std::getline(in, l)) all += l.substr(0, l.rfind(',')) + "\n";
+    return all;
+  };
+  const std::string t1 = table(dir + "/c_one/table1.csv");
+  EXPECT_EQ(std::count(t1.begin(), t1.end(), '\n'), 3) << t1;
+  EXPECT_EQ(t1, table(dir + "/c_two/table1.csv"));
+  auto seqs = [](const std::string& f) {
+    std::ifstream in(f);
+    std::stringstream ss;
+    ss << in.rdbuf();
+    const std::string s = ss.str();
+    const size_t a = s.find("\"sequences\""), b = s.find("\"stage_seconds\"");
+    return a == std::string::npos ? std::string() : s.substr(a, b - a);
+  };
+  const std::string s1 = seqs(dir + "/g_one/summary.json");
+  EXPECT_NE(s1.find("seq_0004"), std::string::npos) << s1;
+  EXPECT_EQ(s1, seqs(dir + "/g_two/summary.json"));
+  for (int i = 0; i < 5; ++i)
+    EXPECT_TRUE(std::filesystem::exists(dir + "/g_two/seq_000" + std::to_string(i) + ".npz")) << i;
 }
 
 TEST(Policy, ConfigErrorsNameTheKey) {

@@ -21,9 +21,11 @@ int sceneDemoCmd(int argc, char** argv);
 int populateCmd(int argc, char** argv);
 int modelsHalfCmd(int argc, char** argv);
 
-// Parses `--config FILE [--threads N] [--quiet] [--help]`; returns "" after printing help.
-// `quiet` null: the command has no --quiet option.
-std::string parseConfigOnly(int argc, char** argv, const char* name, const char* help, bool* quiet);
+// Parses `--config FILE [--threads N] [--quiet] [--nproc N] [--help]`; returns "" after
+// printing help. `quiet` null: the command has no --quiet option; `nproc` null: no --nproc
+// (data-parallel ranks, cli/launch.h).
+std::string parseConfigOnly(int argc, char** argv, const char* name, const char* help, bool* quiet,
+                            int* nproc = nullptr);
 
 // Applies the common --threads option (call after parsing).
 void applyThreads(int threads);

@@ -3,6 +3,7 @@
 #include <iostream>
 
 #include "cli/commands.h"
+#include "cli/launch.h"
 #include "core/config.h"
 #include "core/error.h"
 #include "infer/evaluate_realism.h"
@@ -11,13 +12,16 @@
 
 namespace gm::cli {
 // --config FILE [--threads N] [--quiet]; returns "" after printing help.
-std::string parseConfigOnly(int argc, char** argv, const char* name, const char* help,
-                            bool* quiet) {
+std::string parseConfigOnly(int argc, char** argv, const char* name, const char* help, bool* quiet,
+                            int* nproc) {
   cxxopts::Options o(name, help);
   o.add_options()("config", "YAML config", cxxopts::value<std::string>())(
       "threads", "intra-op threads", cxxopts::value<int>()->default_value("1"))("h,help",
                                                                                 "show help");
   if (quiet) o.add_options()("quiet", "no progress lines");
+  if (nproc)
+    o.add_options()("nproc", "split the work across N local ranks (rank 0 writes the results)",
+                    cxxopts::value<int>()->default_value("1"));
   auto r = o.parse(argc, argv);
   if (r.count("help")) {
     std::cout << o.help() << "\n";
@@ -26,20 +30,25 @@ std::string parseConfigOnly(int argc, char** argv, const char* name, const char*
   if (!r.count("config")) throw CheckError("--config FILE is required");
   applyThreads(r["threads"].as<int>());
   if (quiet) *quiet = r.count("quiet") > 0;
+  if (nproc) *nproc = r["nproc"].as<int>();
   return r["config"].as<std::string>();
 }
 
 int generateCmd(int argc, char** argv) {
   bool quiet = false;
+  int nproc = 1;
   const std::string cfg = parseConfigOnly(
       argc, argv, "gamma generate",
-      "Random long-term motion: npz (AMASS SMPL-X), primitive HDF5 and GLB per sequence.", &quiet);
+      "Random long-term motion: npz (AMASS SMPL-X), primitive HDF5 and GLB per sequence.", &quiet,
+      &nproc);
   if (cfg.empty()) return 0;
+  if (nproc > 1) return launchRanks(nproc, "generate");
   const GenerateConfig c = loadGenerateConfig(cfg);
+  joinGroup(c.output_dir);
   GenerateResult g = runGenerate(c, quiet);
-  std::printf("generated %zu sequences, %.1f body-seconds in %.2f s (%.1f body-s/s)\n",
-              g.run.sequences.size(), g.run.body_seconds, g.run.seconds,
-              g.run.seconds > 0 ? g.run.body_seconds / g.run.seconds : 0.0);
+  std::printf("generated %lld sequences, %.1f body-seconds in %.2f s (%.1f body-s/s)\n",
+              static_cast<long long>(g.total_sequences), g.total_body_seconds, g.wall_seconds,
+              g.wall_seconds > 0 ? g.total_body_seconds / g.wall_seconds : 0.0);
   std::printf("outputs in %s (summary.json, seq_NNNN.{npz,glb}, seq_NNNN_primitives.h5)\n",
               c.output_dir.c_str());
   return 0;
@@ -66,11 +75,15 @@ int evaluateRealismCmd(int argc, char** argv) {
 
 int evaluateControlCmd(int argc, char** argv) {
   bool quiet = false;
+  int nproc = 1;
   const std::string cfg = parseConfigOnly(
       argc, argv, "gamma evaluate control",
-      "Table 1: steps, success rate, average distance and contact score per method.", &quiet);
+      "Table 1: steps, success rate, average distance and contact score per method.", &quiet,
+      &nproc);
   if (cfg.empty()) return 0;
+  if (nproc > 1) return launchRanks(nproc, "evaluate control");
   const EvaluateControlConfig c = loadEvaluateControlConfig(cfg);
+  joinGroup(c.output_dir);
   ControlResult r = runEvaluateControl(c, quiet);
   std::printf("%s\nwritten: %s, %s\n", r.markdown.c_str(), r.md_path.c_str(), r.csv_path.c_str());
   return 0;

@@ -94,12 +94,15 @@ int main(int argc, char** argv) {
   }
   std::vector<char*> sub = {args[0]};
   sub.insert(sub.end(), args.begin() + consumed, args.end());
-  // Only the trainers split their work across data-parallel ranks so far; any other
-  // command would repeat the whole job on every rank.
+  // Only these commands split their work across data-parallel ranks; any other would
+  // repeat the whole job on every rank.
   const char* ws = std::getenv("WORLD_SIZE");
-  if (ws && std::string(ws) != "1" && std::string(ws) != "" && name.rfind("train ", 0) != 0) {
+  const bool splits =
+      name.rfind("train ", 0) == 0 || name == "generate" || name == "evaluate control";
+  if (ws && std::string(ws) != "1" && std::string(ws) != "" && !splits) {
     std::cerr << "gamma " << name << ": WORLD_SIZE=" << ws
-              << " is set, but only the train commands run data parallel (docs/training.md)\n";
+              << " is set, but this command does not run data parallel (the train commands, "
+                 "generate and evaluate control do; docs/training.md)\n";
     return 1;
   }
   try {

@@ -7,6 +7,7 @@
 #include <cstdio>
 #include <nlohmann/json.hpp>
 
+#include "core/dist.h"
 #include "core/fs.h"
 #include "core/progress.h"
 #include "infer/export.h"
@@ -28,11 +29,12 @@ int64_t primitivesFor(double duration, bool use_2frame) {
 SynthesisRun synthesizeRandom(InferenceModels& models, const SynthesisConfig& syn,
                               const SearchConfig& search, const StartConfig& start, int64_t n,
                               double duration, int64_t batch, uint64_t seed, bool record_markers,
-                              Progress* progress) {
+                              Progress* progress, int rank, int world) {
   SynthesisRun r;
   const int64_t P = primitivesFor(duration, syn.use_2frame);
   int64_t done = 0;
   for (int64_t first = 0, bi = 0; first < n; first += batch, ++bi) {
+    if (bi % world != rank) continue;
     const int64_t nb = std::min(batch, n - first);
     StartBodies sb = makeStartBodies(models, start, seed, first, nb);
     const auto t0 = std::chrono::steady_clock::now();
@@ -51,9 +53,10 @@ SynthesisRun synthesizeRandom(InferenceModels& models, const SynthesisConfig& sy
     r.timing.body += t.body;
     r.timing.blend += t.blend;
     r.timing.search += t.search;
-    for (auto& s : seqs) {
-      r.body_seconds += s.params.size(0) / Synthesizer::kFps;
-      r.sequences.push_back(std::move(s));
+    for (size_t k = 0; k < seqs.size(); ++k) {
+      r.body_seconds += seqs[k].params.size(0) / Synthesizer::kFps;
+      r.sequences.push_back(std::move(seqs[k]));
+      r.index.push_back(first + static_cast<int64_t>(k));
     }
     done += P * nb;
   }
@@ -66,20 +69,26 @@ GenerateResult runGenerate(const GenerateConfig& c, bool quiet) {
       InferenceModels::load(c.models, c.body, c.markers, c.start.source == "pose_prior");
   ensureDirectory(c.output_dir);
   const std::string yaml = toYaml(c);
-  writeFileAtomic(c.output_dir + "/config.yaml", yaml);
+  // Data parallel: every rank makes the batches b with b % world == rank and writes their
+  // sequences' files (the same files one process writes); rank 0 writes the summary.
+  const int rank = dist::rank(), world = dist::world();
+  if (rank == 0) writeFileAtomic(c.output_dir + "/config.yaml", yaml);
   const int64_t P = primitivesFor(c.duration, c.synthesis.use_2frame);
   Progress prog("generate", P * c.num_sequences, "body-s");
   GenerateResult g;
   g.run = synthesizeRandom(models, c.synthesis, c.search, c.start, c.num_sequences, c.duration,
-                           c.batch, c.seed, true, quiet ? nullptr : &prog);
-  if (!quiet) prog.finish();
+                           c.batch, c.seed, true, quiet || rank > 0 ? nullptr : &prog, rank, world);
+  if (!quiet && rank == 0) prog.finish();
 
-  nlohmann::json seqs = nlohmann::json::array();
+  // Per sequence: gender, frames, primitives, contact median, final pelvis xyz (summed
+  // over ranks, each filling its own rows).
+  auto rows = at::zeros({c.num_sequences, 7}, at::kDouble);
   ContactOptions co;
   for (size_t i = 0; i < g.run.sequences.size(); ++i) {
     const auto& s = g.run.sequences[i];
+    const int64_t idx = g.run.index[i];
     char stem[64];
-    std::snprintf(stem, sizeof(stem), "seq_%04zu", i);
+    std::snprintf(stem, sizeof(stem), "seq_%04lld", static_cast<long long>(idx));
     const std::string base = c.output_dir + "/" + stem;
     const BodyModel& bm = models.body(s.gender);
     if (c.write_npz) {
@@ -97,26 +106,50 @@ GenerateResult runGenerate(const GenerateConfig& c, bool quiet) {
     auto contact = contactScore(s.prim_blended, 0.0, co);
     const auto q = quartiles(std::vector<double>(contact.data_ptr<float>(),
                                                  contact.data_ptr<float>() + contact.numel()));
-    seqs.push_back({{"name", stem},
-                    {"gender", genderName(s.gender)},
-                    {"frames", s.params.size(0)},
-                    {"seconds", s.params.size(0) / Synthesizer::kFps},
-                    {"primitives", s.prim_params.size(0)},
-                    {"contact_median", q.median},
-                    {"final_pelvis_xyz",
-                     {s.params[-1][0].item<double>(), s.params[-1][1].item<double>(),
-                      s.params[-1][2].item<double>()}}});
+    rows[idx][0] = static_cast<double>(static_cast<int>(s.gender));
+    rows[idx][1] = static_cast<double>(s.params.size(0));
+    rows[idx][2] = static_cast<double>(s.prim_params.size(0));
+    rows[idx][3] = q.median;
+    for (int k = 0; k < 3; ++k) rows[idx][4 + k] = s.params[-1][k].item<double>();
+  }
+  // Totals over ranks: motion and stage times summed, wall time the slowest rank's.
+  auto sums = at::tensor({g.run.body_seconds, g.run.timing.predictor, g.run.timing.regressor,
+                          g.run.timing.body, g.run.timing.blend, g.run.timing.search},
+                         at::kDouble);
+  auto wall = at::full({1}, g.run.seconds, at::kDouble);
+  dist::allreduceSum(rows);
+  dist::allreduceSum(sums);
+  dist::allreduceMax(wall);
+  g.total_sequences = c.num_sequences;
+  g.total_body_seconds = sums[0].item<double>();
+  g.wall_seconds = wall[0].item<double>();
+  if (rank > 0) return g;
+  nlohmann::json seqs = nlohmann::json::array();
+  for (int64_t i = 0; i < c.num_sequences; ++i) {
+    char stem[64];
+    std::snprintf(stem, sizeof(stem), "seq_%04lld", static_cast<long long>(i));
+    const double frames = rows[i][1].item<double>();
+    seqs.push_back(
+        {{"name", stem},
+         {"gender", genderName(static_cast<Gender>(static_cast<int>(rows[i][0].item<double>())))},
+         {"frames", static_cast<int64_t>(frames)},
+         {"seconds", frames / Synthesizer::kFps},
+         {"primitives", static_cast<int64_t>(rows[i][2].item<double>())},
+         {"contact_median", rows[i][3].item<double>()},
+         {"final_pelvis_xyz",
+          {rows[i][4].item<double>(), rows[i][5].item<double>(), rows[i][6].item<double>()}}});
   }
   nlohmann::json j;
   j["sequences"] = seqs;
-  j["wall_seconds"] = g.run.seconds;
-  j["body_seconds"] = g.run.body_seconds;
-  j["body_seconds_per_second"] = g.run.seconds > 0 ? g.run.body_seconds / g.run.seconds : 0;
-  j["stage_seconds"] = {{"predictor", g.run.timing.predictor},
-                        {"regressor", g.run.timing.regressor},
-                        {"body_model", g.run.timing.body},
-                        {"blend_canonicalize", g.run.timing.blend},
-                        {"search", g.run.timing.search}};
+  j["ranks"] = world;
+  j["wall_seconds"] = g.wall_seconds;
+  j["body_seconds"] = g.total_body_seconds;
+  j["body_seconds_per_second"] = g.wall_seconds > 0 ? g.total_body_seconds / g.wall_seconds : 0;
+  j["stage_seconds"] = {{"predictor", sums[1].item<double>()},
+                        {"regressor", sums[2].item<double>()},
+                        {"body_model", sums[3].item<double>()},
+                        {"blend_canonicalize", sums[4].item<double>()},
+                        {"search", sums[5].item<double>()}};
   g.summary_json = j.dump(2);
   writeFileAtomic(c.output_dir + "/summary.json", g.summary_json + "\n");
   g.files.push_back(c.output_dir + "/summary.json");

@@ -18,20 +18,25 @@ int64_t primitivesFor(double duration, bool use_2frame);
 
 struct SynthesisRun {
   std::vector<SynthesizedSequence> sequences;
+  std::vector<int64_t> index;  // of each sequence among all n (data parallel: this rank's)
   Synthesizer::Timing timing;
   double seconds = 0;       // wall time of synthesis (start bodies excluded)
   double body_seconds = 0;  // motion generated, summed over bodies
 };
 
 // n sequences of `duration` s from makeStartBodies(start), `batch` bodies at a time,
-// latents N(0, I) seeded by (seed, batch index).
+// latents N(0, I) seeded by (seed, batch index). With world > 1 only the batches b with
+// b % world == rank (a data-parallel rank's share; the same motion as one process makes).
 SynthesisRun synthesizeRandom(InferenceModels& models, const SynthesisConfig& syn,
                               const SearchConfig& search, const StartConfig& start, int64_t n,
                               double duration, int64_t batch, uint64_t seed, bool record_markers,
-                              Progress* progress = nullptr);
+                              Progress* progress = nullptr, int rank = 0, int world = 1);
 
 struct GenerateResult {
-  SynthesisRun run;
+  SynthesisRun run;                // this rank's sequences (all of them with one process)
+  int64_t total_sequences = 0;     // over all ranks
+  double total_body_seconds = 0;   // over all ranks
+  double wall_seconds = 0;         // the slowest rank's synthesis time
   std::vector<std::string> files;  // written outputs
   std::string summary_json;
 };

@@ -8,6 +8,7 @@
 #include <limits>
 #include <sstream>
 
+#include "core/dist.h"
 #include "core/fs.h"
 #include "core/progress.h"
 #include "infer/latent.h"
@@ -22,7 +23,11 @@ ControlResult runEvaluateControl(const EvaluateControlConfig& c, bool quiet) {
   torch::NoGradGuard ng;
   InferenceModels models = InferenceModels::load(c.models, c.body, c.markers, true);
   ensureDirectory(c.output_dir);
-  writeFileAtomic(c.output_dir + "/config.yaml", toYaml(c));
+  // Data parallel: rank r simulates the episode batches b with b % world == r (the same
+  // pairs and latents one process uses), the sums are reduced, rank 0 writes the table.
+  const int rank = dist::rank(), world = dist::world();
+  const bool show = !quiet && rank == 0;
+  if (rank == 0) writeFileAtomic(c.output_dir + "/config.yaml", toYaml(c));
   ControlResult res;
   PosePrior* prior = &models.posePrior();
   for (const auto& row : c.rows) {
@@ -48,6 +53,7 @@ ControlResult runEvaluateControl(const EvaluateControlConfig& c, bool quiet) {
     int64_t success = 0, nodes = 0, prims = 0;
     Progress prog("control " + row.name, c.env.episodes, "pairs");
     for (int64_t first = 0, bi = 0; first < c.env.episodes; first += c.batch_episodes, ++bi) {
+      if (bi % world != rank) continue;
       const int64_t E = std::min<int64_t>(c.batch_episodes, c.env.episodes - first);
       // The same pairs for every row: episodes depend on (seed, index) only.
       Episodes ep = makeEpisodes(models, env, c.seed, first, E);
@@ -75,9 +81,19 @@ ControlResult runEvaluateControl(const EvaluateControlConfig& c, bool quiet) {
         contact_sum += r.contact[d].masked_select(a).sum().item<double>();
         prims += a.sum().item<int64_t>();
       }
-      if (!quiet) prog.update(first + E, static_cast<double>(first + E));
+      if (show) prog.update(first + E, static_cast<double>(first + E));
     }
-    if (!quiet) prog.finish();
+    if (show) prog.finish();
+    auto sums = at::tensor({steps_sum, dist_sum, contact_sum, static_cast<double>(success),
+                            static_cast<double>(nodes), static_cast<double>(prims)},
+                           at::kDouble);
+    dist::allreduceSum(sums);
+    steps_sum = sums[0].item<double>();
+    dist_sum = sums[1].item<double>();
+    contact_sum = sums[2].item<double>();
+    success = static_cast<int64_t>(sums[3].item<double>());
+    nodes = static_cast<int64_t>(sums[4].item<double>());
+    prims = static_cast<int64_t>(sums[5].item<double>());
     ControlRowResult rr;
     rr.name = row.name;
     rr.pairs = c.env.episodes;
@@ -104,8 +120,10 @@ ControlResult runEvaluateControl(const EvaluateControlConfig& c, bool quiet) {
   res.markdown = md.str();
   res.md_path = c.output_dir + "/table1.md";
   res.csv_path = c.output_dir + "/table1.csv";
-  writeFileAtomic(res.md_path, res.markdown);
-  writeFileAtomic(res.csv_path, csv.str());
+  if (rank == 0) {
+    writeFileAtomic(res.md_path, res.markdown);
+    writeFileAtomic(res.csv_path, csv.str());
+  }
   return res;
 }
 
