@@ -6,6 +6,7 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <sstream>
 
 #include "core/config.h"
 #include "core/error.h"
@@ -167,6 +168,43 @@ TEST(Populate, WritesPerBodyAndSceneOutputs) {
   PopulateResult r2 = runPopulate(loadPopulateConfig(d + "/p.yaml"), true);
   EXPECT_EQ(r2.bake_seconds, 0);
   EXPECT_NEAR(r2.bodies[0].path_length, r.bodies[0].path_length, 1e-5);
+}
+
+TEST(Populate, TwoRanksWriteWhatOneProcessWrites) {
+  // --nproc 2: one batch of one body per rank in turn; rank 0 gathers and writes. The
+  // bodies' figures equal one process's (timings aside).
+  const std::string d = test::scratchDir("scene_pop_dp");
+  const std::string scene = room("popdp", 6, 4);
+  const ModelsConfig& m = test::tinyModels();
+  for (const char* run : {"one", "two"})
+    std::ofstream(d + "/" + run + ".yaml")
+        << "body: {model_dir: " << test::smallBodyDir() << "}\n"
+        << "models: {predictor_1f: " << m.predictor_1f << ", predictor_2f: " << m.predictor_2f
+        << ", regressor_male: " << m.regressor_male << ", regressor_female: " << m.regressor_female
+        << ", pose_prior: " << m.pose_prior << "}\n"
+        << "scene: {mesh: " << scene << ", navmesh: nav.bin}\n"
+        << "num_bodies: 3\nstarts: [[1, 1], [1, 3], [2, 2]]\n"
+           "goals: [[5, 1], [5, 3], [4, 1]]\nmax_seconds: 1\nbatch: 1\n"
+           "search: {children: 2}\noutput_dir: "
+        << run << "\n";
+  const std::string cli = "OPENBLAS_NUM_THREADS=1 " + std::string(GAMMA_CLI_PATH) + " populate ";
+  std::string out;
+  ASSERT_EQ(test::runCommand(cli + "--quiet --config " + d + "/one.yaml", &out), 0) << out;
+  ASSERT_EQ(test::runCommand(cli + "--quiet --nproc 2 --config " + d + "/two.yaml", &out), 0)
+      << out;
+  auto bodies = [](const std::string& f) {
+    std::ifstream in(f);
+    std::stringstream ss;
+    ss << in.rdbuf();
+    const std::string s = ss.str();
+    const size_t a = s.find("\"bodies\""), b = s.find("\"body_seconds\"");
+    return a == std::string::npos ? std::string() : s.substr(a, b - a);
+  };
+  const std::string b1 = bodies(d + "/one/summary.json");
+  EXPECT_NE(b1.find("\"body\": 2"), std::string::npos) << b1;
+  EXPECT_EQ(b1, bodies(d + "/two/summary.json"));
+  for (const char* f : {"scene.glb", "topdown.png", "body_001.npz", "body_002_primitives.h5"})
+    EXPECT_TRUE(std::filesystem::exists(d + "/two/" + f)) << f;
 }
 
 }  // namespace

@@ -97,12 +97,12 @@ int main(int argc, char** argv) {
   // Only these commands split their work across data-parallel ranks; any other would
   // repeat the whole job on every rank.
   const char* ws = std::getenv("WORLD_SIZE");
-  const bool splits =
-      name.rfind("train ", 0) == 0 || name == "generate" || name == "evaluate control";
+  const bool splits = name.rfind("train ", 0) == 0 || name == "generate" ||
+                      name == "evaluate control" || name == "populate";
   if (ws && std::string(ws) != "1" && std::string(ws) != "" && !splits) {
     std::cerr << "gamma " << name << ": WORLD_SIZE=" << ws
               << " is set, but this command does not run data parallel (the train commands, "
-                 "generate and evaluate control do; docs/training.md)\n";
+                 "generate, evaluate control and populate do; docs/training.md)\n";
     return 1;
   }
   try {

@@ -3,6 +3,7 @@
 #include <iostream>
 
 #include "cli/commands.h"
+#include "cli/launch.h"
 #include "core/config.h"
 #include "core/error.h"
 #include "scene/navmesh.h"
@@ -31,11 +32,14 @@ int sceneDemoCmd(int argc, char** argv) {
 
 int populateCmd(int argc, char** argv) {
   bool quiet = false;
+  int nproc = 1;
   const std::string cfg = parseConfigOnly(
       argc, argv, "gamma populate",
-      "Bodies of random shape walk navmesh paths in a scene (policy + search).", &quiet);
+      "Bodies of random shape walk navmesh paths in a scene (policy + search).", &quiet, &nproc);
   if (cfg.empty()) return 0;
+  if (nproc > 1) return launchRanks(nproc, "populate");
   const PopulateConfig c = loadPopulateConfig(cfg);
+  joinGroup(c.output_dir);
   PopulateResult res = runPopulate(c, quiet);
   int reached = 0;
   for (const auto& b : res.bodies) reached += b.reached;

@@ -191,15 +191,39 @@ void allreduceSum(std::vector<at::Tensor>& ts) {
   });
 }
 
-void broadcast(std::vector<at::Tensor>& ts) {
+void broadcast(std::vector<at::Tensor>& ts, int root) {
   if (!active()) return;
-  bucketed(ts, [](at::Tensor& buf, int64_t bytes) {
+  bucketed(ts, [root](at::Tensor& buf, int64_t bytes) {
     std::vector<at::Tensor> v{buf};
     c10d::BroadcastOptions o;
-    o.rootRank = 0;
+    o.rootRank = root;
     run(
         "broadcast", [&] { return state().pg->broadcast(v, o); }, bytes);
   });
+}
+
+at::Tensor shareFrom(const at::Tensor& t, int root) {
+  if (!active()) return t;
+  // Shape first: [defined, dtype, ndim, sizes (at most 8)].
+  auto meta = at::zeros({11}, at::kLong);
+  if (rank() == root && t.defined()) {
+    GAMMA_CHECK(t.dim() <= 8, "dist::shareFrom: at most 8 dimensions");
+    meta[0] = 1;
+    meta[1] = static_cast<int64_t>(t.scalar_type());
+    meta[2] = t.dim();
+    for (int64_t d = 0; d < t.dim(); ++d) meta[3 + d] = t.size(d);
+  }
+  std::vector<at::Tensor> m{meta};
+  broadcast(m, root);
+  if (meta[0].item<int64_t>() == 0) return at::Tensor();
+  std::vector<int64_t> sizes;
+  for (int64_t d = 0; d < meta[2].item<int64_t>(); ++d)
+    sizes.push_back(meta[3 + d].item<int64_t>());
+  const auto type = static_cast<at::ScalarType>(meta[1].item<int64_t>());
+  std::vector<at::Tensor> v{rank() == root ? t.contiguous().clone()
+                                           : at::zeros(sizes, at::TensorOptions().dtype(type))};
+  if (v[0].numel() > 0) broadcast(v, root);
+  return v[0];
 }
 
 void barrier() {

@@ -47,8 +47,11 @@ double timeoutSeconds();
 void allreduceSum(at::Tensor& t);
 void allreduceSum(std::vector<at::Tensor>& ts);
 void allreduceMax(at::Tensor& t);  // element-wise maximum over ranks, in place
-// Rank 0's values to every rank, in place (weights at start; one buffer for the list).
-void broadcast(std::vector<at::Tensor>& ts);
+// Rank `root`'s values to every rank, in place (weights at start; one buffer for the list).
+void broadcast(std::vector<at::Tensor>& ts, int root = 0);
+// Rank `root`'s tensor (any shape, dtype, or undefined) on every rank; the others pass
+// anything (its value is ignored).
+at::Tensor shareFrom(const at::Tensor& t, int root);
 void barrier();
 
 // Collective traffic of this process since the last reset.

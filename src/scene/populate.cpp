@@ -9,6 +9,7 @@
 #include <random>
 #include <sstream>
 
+#include "core/dist.h"
 #include "core/error.h"
 #include "core/fs.h"
 #include "core/plot.h"
@@ -59,7 +60,12 @@ PopulateResult runPopulate(const PopulateConfig& c, bool quiet) {
   NavMesh nav = sceneNavmesh(c, scene, &res.bake_seconds);
   ensureDirectory(c.output_dir);
   const std::string yaml = toYaml(c);
-  writeFileAtomic(c.output_dir + "/config.yaml", yaml);
+  // Data parallel: every rank plans all bodies (cheap, seeded per body), synthesises the
+  // batches b with b % world == rank (the same motion one process makes), then rank 0
+  // gathers every body and writes all outputs.
+  const int rank = dist::rank(), world = dist::world();
+  const bool show = !quiet && rank == 0;
+  if (rank == 0) writeFileAtomic(c.output_dir + "/config.yaml", yaml);
   const double max_h = c.scene.bake.max_climb + 0.05;
 
   // Plans: shape, pose, start, goal and the navmesh path of every body.
@@ -110,6 +116,7 @@ PopulateResult runPopulate(const PopulateConfig& c, bool quiet) {
   Progress prog("populate", static_cast<int64_t>(active.size()) * P, "body-s");
   int64_t done_units = 0;
   for (size_t first = 0, bi = 0; first < active.size(); first += c.batch, ++bi) {
+    if (static_cast<int>(bi % world) != rank) continue;
     const int64_t B = std::min<int64_t>(c.batch, active.size() - first);
     std::vector<Gender> g;
     std::vector<float> betas, params, xy, facing, floor, goals;
@@ -182,7 +189,7 @@ PopulateResult runPopulate(const PopulateConfig& c, bool quiet) {
         }
         all = all && reach_prim[body] >= 0;
       }
-      if (!quiet) prog.update(done_units + (d + 1) * B, (done_units + (d + 1) * B) * 0.2);
+      if (show) prog.update(done_units + (d + 1) * B, (done_units + (d + 1) * B) * 0.2);
       if (all) break;
     }
     auto out = synth.finish();
@@ -190,7 +197,36 @@ PopulateResult runPopulate(const PopulateConfig& c, bool quiet) {
     for (int64_t k = 0; k < B; ++k) seqs[active[first + k]] = std::move(out[k]);
     done_units += B * P;
   }
-  if (!quiet) prog.finish();
+  if (show) prog.finish();
+  if (world > 1) {
+    // Every body from the rank that made it (its batch's owner) to all ranks.
+    for (size_t j = 0; j < active.size(); ++j) {
+      const int owner = static_cast<int>((j / c.batch) % world);
+      SynthesizedSequence& s = seqs[active[j]];
+      const bool mine = owner == rank;
+      std::vector<at::Tensor*> fields = {
+          &s.betas,    &s.params,   &s.markers, &s.prim_markers, &s.prim_blended, &s.prim_params,
+          &s.transf_R, &s.transf_t, &s.z,       &s.cost};
+      for (at::Tensor* f : fields) *f = dist::shareFrom(mine ? *f : at::Tensor(), owner);
+      auto small = at::zeros({2}, at::kLong);  // gender, reached primitive
+      if (mine) {
+        small[0] = static_cast<int64_t>(s.gender);
+        small[1] = reach_prim[active[j]];
+      }
+      auto th = dist::shareFrom(
+          mine ? at::tensor(std::vector<int64_t>(s.t_his.begin(), s.t_his.end()), at::kLong)
+               : at::Tensor(),
+          owner);
+      small = dist::shareFrom(small, owner);
+      s.gender = static_cast<Gender>(small[0].item<int64_t>());
+      reach_prim[active[j]] = small[1].item<int64_t>();
+      s.t_his.assign(th.data_ptr<int64_t>(), th.data_ptr<int64_t>() + th.numel());
+    }
+    auto wall = at::full({1}, res.wall_seconds, at::kDouble);
+    dist::allreduceMax(wall);
+    res.wall_seconds = wall[0].item<double>();
+    if (rank > 0) return res;  // rank 0 writes everything
+  }
 
   // Per body: trim at the goal, write, measure.
   std::vector<GlbBody> glb_bodies;
