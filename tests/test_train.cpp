@@ -477,6 +477,7 @@ TEST(DataParallel, AMissingOrDeadRankEndsTheJobWithAnError) {
             0);
   EXPECT_NE(out.find("rank 0 of 2"), std::string::npos) << out;
   EXPECT_NE(out.find("3 s"), std::string::npos) << out;
+  EXPECT_EQ(out.find("frame #"), std::string::npos) << out;  // no C++ backtrace for users
   // Rank 1 killed mid-run: rank 0 stops with an error well inside its timeout.
   const int port2 = test::freePort();
   const std::string script =

@@ -46,6 +46,12 @@ int envInt(const char* name, int fallback, int lo, int hi) {
   return static_cast<int>(x);
 }
 
+// c10's errors carry a C++ backtrace in what(); the user gets the message alone.
+std::string brief(const std::exception& e) {
+  if (const auto* c = dynamic_cast<const c10::Error*>(&e)) return c->what_without_backtrace();
+  return e.what();
+}
+
 std::string where(const Env& e) {
   return e.master_addr + ":" + std::to_string(e.master_port);
 }
@@ -62,7 +68,7 @@ void run(const char* what, const std::function<c10::intrusive_ptr<c10d::Work>()>
     throw CheckError(std::string("distributed ") + what + " failed on rank " +
                      std::to_string(s.env.rank) + " of " + std::to_string(s.env.world) +
                      " (a rank died or did not answer within " +
-                     std::to_string(static_cast<int>(s.env.timeout_s)) + " s): " + e.what());
+                     std::to_string(static_cast<int>(s.env.timeout_s)) + " s): " + brief(e));
   }
   s.stats.calls++;
   s.stats.bytes += bytes;
@@ -133,7 +139,7 @@ void init(const Env& env) {
                      (env.rank == 0 ? "listen on " + where(env) + " (port in use? set MASTER_PORT)"
                                     : "reach rank 0's store at " + where(env) + " within " +
                                           std::to_string(static_cast<int>(env.timeout_s)) + " s") +
-                     ": " + e.what());
+                     ": " + brief(e));
   }
   auto opts = c10d::ProcessGroupGloo::Options::create();
   opts->timeout = timeout;
@@ -147,7 +153,7 @@ void init(const Env& env) {
     throw CheckError("rank " + std::to_string(env.rank) + " of " + std::to_string(env.world) +
                      ": the process group did not form within " +
                      std::to_string(static_cast<int>(env.timeout_s)) + " s (store " + where(env) +
-                     "; every rank started?): " + e.what());
+                     "; every rank started?): " + brief(e));
   }
 }
 
