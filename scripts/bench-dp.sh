@@ -1,6 +1,6 @@
 #!/bin/sh
 # Data-parallel throughput (issue 16; a benchmark, not a test): one epoch of the predictor
-# and the regressor and two PPO epochs of the policy, on 1 and on 2 local ranks (--nproc),
+# and the regressor and three PPO epochs of the policy, on 1 and on 2 local ranks (--nproc),
 # with the real-mocap configs (needs out/data/prepared_real from scripts/prepare-real.sh
 # and build/gamma). Run it on an otherwise idle machine. Outputs go to a scratch folder;
 # the figures are the trainers' own samples/s lines and the collective traffic they report.
@@ -32,11 +32,12 @@ for n in 1 2; do
     dp=$(sed -n 's/^data parallel: //p' "$T/$1_$n.log")
     echo "$1 N=$n: $sps samples/s, wall $(echo "$end - $start" | bc) s ${dp:+($dp)}"
   done
+  # PPO: three epochs; the figure is the mean collect + update time of epochs 2 and 3
+  # (the first epoch's policy is the untrained one, and single epochs vary by 10 %).
   cfg=$(config policy configs/policy/policy_real.yaml $n)
-  start=$(date +%s.%N)
-  $G train policy --config "$cfg" --nproc $n --stop-after 2 > "$T/policy_$n.log" 2>&1
-  end=$(date +%s.%N)
-  ep=$(grep -o 'collect [0-9.]* s  update [0-9.]* s' "$T/policy_$n.log" | tail -1)
+  $G train policy --config "$cfg" --nproc $n --stop-after 3 > "$T/policy_$n.log" 2>&1
+  ep=$(grep -o 'collect [0-9.]* s  update [0-9.]* s' "$T/policy_$n.log" | tail -2 |
+       awk '{c += $2; u += $5} END {printf "collect %.1f s + update %.1f s = %.1f s", c/2, u/2, (c+u)/2}')
   dp=$(sed -n 's/^data parallel: //p' "$T/policy_$n.log")
-  echo "policy N=$n: last epoch $ep, wall of 2 epochs $(echo "$end - $start" | bc) s ${dp:+($dp)}"
+  echo "policy N=$n: epochs 2-3 mean $ep ${dp:+($dp)}"
 done
