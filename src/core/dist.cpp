@@ -144,8 +144,11 @@ void init(const Env& env) {
   auto opts = c10d::ProcessGroupGloo::Options::create();
   opts->timeout = timeout;
   try {
-    // Rank 0 listens on the address its peers use; the others on their own host.
-    opts->devices.push_back(env.rank == 0
+    // Rank 0 listens on the address its peers use; the others on their own host, except
+    // in a job on one machine (MASTER_ADDR on loopback, as --nproc sets it), where all use
+    // loopback: a container's hostname need not resolve to a usable address.
+    const bool local = env.master_addr == "127.0.0.1" || env.master_addr == "localhost";
+    opts->devices.push_back(env.rank == 0 || local
                                 ? c10d::ProcessGroupGloo::createDeviceForHostname(env.master_addr)
                                 : c10d::ProcessGroupGloo::createDefaultDevice());
     s.pg = c10::make_intrusive<c10d::ProcessGroupGloo>(s.store, env.rank, env.world, opts);
