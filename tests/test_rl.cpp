@@ -9,7 +9,6 @@
 #include <filesystem>
 #include <fstream>
 #include <random>
-#include <sstream>
 
 #include "core/config.h"
 #include "core/error.h"
@@ -466,12 +465,7 @@ TEST(Policy, DataParallelEvaluationAndGenerationEqualOneProcess) {
   EXPECT_EQ(std::count(t1.begin(), t1.end(), '\n'), 3) << t1;
   EXPECT_EQ(t1, table(dir + "/c_two/table1.csv"));
   auto seqs = [](const std::string& f) {
-    std::ifstream in(f);
-    std::stringstream ss;
-    ss << in.rdbuf();
-    const std::string s = ss.str();
-    const size_t a = s.find("\"sequences\""), b = s.find("\"stage_seconds\"");
-    return a == std::string::npos ? std::string() : s.substr(a, b - a);
+    return test::fileSection(f, "\"sequences\"", "\"stage_seconds\"");
   };
   const std::string s1 = seqs(dir + "/g_one/summary.json");
   EXPECT_NE(s1.find("seq_0004"), std::string::npos) << s1;

@@ -6,7 +6,6 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
-#include <sstream>
 
 #include "core/config.h"
 #include "core/error.h"
@@ -193,12 +192,7 @@ TEST(Populate, TwoRanksWriteWhatOneProcessWrites) {
   ASSERT_EQ(test::runCommand(cli + "--quiet --nproc 2 --config " + d + "/two.yaml", &out), 0)
       << out;
   auto bodies = [](const std::string& f) {
-    std::ifstream in(f);
-    std::stringstream ss;
-    ss << in.rdbuf();
-    const std::string s = ss.str();
-    const size_t a = s.find("\"bodies\""), b = s.find("\"body_seconds\"");
-    return a == std::string::npos ? std::string() : s.substr(a, b - a);
+    return test::fileSection(f, "\"bodies\"", "\"body_seconds\"");
   };
   const std::string b1 = bodies(d + "/one/summary.json");
   EXPECT_NE(b1.find("\"body\": 2"), std::string::npos) << b1;

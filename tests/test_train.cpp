@@ -438,7 +438,7 @@ TEST(DataParallel, TwoRanksTrainTheWeightsOfOneAndResumeOnOne) {
   EXPECT_LT(dp::maxDiff(w1, w2), 1e-5);
   EXPECT_GT(dp::maxDiff(w1, dp::weights(two + "/out/checkpoints/epoch-0001.pt")), 1e-4);
   // Two ranks started by hand under torchrun's variables: the same job, bit for bit.
-  const int port = test::freePort();
+  const int port = dist::freeLoopbackPort();
   const std::string cfg = dp::writeConfig(envr);
   ASSERT_EQ(test::runCommand(
                 "(" + dp::env(2, 1, port) + dp::kCli + " train predictor --quiet --config " + cfg +
@@ -470,7 +470,7 @@ TEST(DataParallel, AMissingOrDeadRankEndsTheJobWithAnError) {
   const std::string cfg = dp::writeConfig(dir, 400);
   std::string out;
   // Rank 1 never comes: rank 0 gives up after the timeout with a message, no hang.
-  const int port = test::freePort();
+  const int port = dist::freeLoopbackPort();
   EXPECT_NE(test::runCommand(dp::env(2, 0, port) + "GAMMA_DIST_TIMEOUT=3 timeout 60 " + dp::kCli +
                                  " train predictor --quiet --config " + cfg,
                              &out),
@@ -479,7 +479,7 @@ TEST(DataParallel, AMissingOrDeadRankEndsTheJobWithAnError) {
   EXPECT_NE(out.find("3 s"), std::string::npos) << out;
   EXPECT_EQ(out.find("frame #"), std::string::npos) << out;  // no C++ backtrace for users
   // Rank 1 killed mid-run: rank 0 stops with an error well inside its timeout.
-  const int port2 = test::freePort();
+  const int port2 = dist::freeLoopbackPort();
   const std::string script =
       "(" + dp::env(2, 1, port2) + "GAMMA_DIST_TIMEOUT=60 " + dp::kCli +
       " train predictor --quiet --config " + cfg + " > " + dir + "/r1.log 2>&1 & p1=$!; " +

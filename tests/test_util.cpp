@@ -1,7 +1,5 @@
 #include "test_util.h"
 
-#include <netinet/in.h>
-#include <sys/socket.h>
 #include <unistd.h>
 
 #include <array>
@@ -9,6 +7,7 @@
 #include <filesystem>
 
 #include "body/synth_body.h"
+#include "core/fs.h"
 
 namespace fs = std::filesystem;
 
@@ -45,18 +44,12 @@ int runCommand(const std::string& cmd, std::string* output) {
   return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
 }
 
-int freePort() {
-  const int fd = ::socket(AF_INET, SOCK_STREAM, 0);
-  sockaddr_in a{};
-  a.sin_family = AF_INET;
-  a.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
-  socklen_t len = sizeof(a);
-  if (fd < 0 || ::bind(fd, reinterpret_cast<sockaddr*>(&a), sizeof(a)) != 0 ||
-      ::getsockname(fd, reinterpret_cast<sockaddr*>(&a), &len) != 0)
-    return 29400 + ::getpid() % 500;
-  const int port = ntohs(a.sin_port);
-  ::close(fd);
-  return port;
+std::string fileSection(const std::string& path, const std::string& from, const std::string& to) {
+  const std::string s = readTextFile(path);
+  const size_t a = s.find(from);
+  if (a == std::string::npos) return "";
+  const size_t b = s.find(to, a);
+  return s.substr(a, b == std::string::npos ? std::string::npos : b - a);
 }
 
 std::string numpyPython() {

@@ -5,10 +5,8 @@
 // launcher exits with an error that names the rank.
 #include "cli/launch.h"
 
-#include <netinet/in.h>
 #include <signal.h>
 #include <sys/prctl.h>
-#include <sys/socket.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -31,25 +29,6 @@ namespace {
 std::vector<std::string>& original() {
   static std::vector<std::string> a;
   return a;
-}
-
-// A port the kernel reports free on 127.0.0.1 now (released again for rank 0's store).
-int freePort() {
-  const int fd = ::socket(AF_INET, SOCK_STREAM, 0);
-  if (fd < 0) throw CheckError("--nproc: cannot open a socket to find a free port");
-  sockaddr_in a{};
-  a.sin_family = AF_INET;
-  a.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
-  a.sin_port = 0;
-  socklen_t len = sizeof(a);
-  if (::bind(fd, reinterpret_cast<sockaddr*>(&a), sizeof(a)) != 0 ||
-      ::getsockname(fd, reinterpret_cast<sockaddr*>(&a), &len) != 0) {
-    ::close(fd);
-    throw CheckError("--nproc: cannot find a free port on 127.0.0.1 (set MASTER_PORT)");
-  }
-  const int port = ntohs(a.sin_port);
-  ::close(fd);
-  return port;
 }
 
 std::string describe(int status) {
@@ -82,7 +61,8 @@ int launchRanks(int nproc, const std::string& command) {
     args.push_back(a[i]);
   }
   const char* port_env = std::getenv("MASTER_PORT");
-  const std::string port = port_env && *port_env ? port_env : std::to_string(freePort());
+  const std::string port =
+      port_env && *port_env ? port_env : std::to_string(dist::freeLoopbackPort());
   std::fflush(stdout);
   std::fflush(stderr);
   std::vector<pid_t> pids(nproc, -1);

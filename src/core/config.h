@@ -167,8 +167,8 @@ struct SynthesisConfig {
   double reproj_factor = 0.5;  // [-] 0..1, weight of the reprojected markers in the next seed
   // The official `_blend_params` (pose of the first two new frames averaged with their
   // neighbours). Off by default, unlike the official code: on both our model families it
-  // adds foot skating and jerk (real-mocap defaults: skating 0.504 -> 0.588, jerk 230 ->
-  // 299 m/s^3; docs/benchmarks.md).
+  // adds foot skating and jerk (shipped defaults: skating 0.559 -> 0.622, jerk 208 ->
+  // 275 m/s^3; docs/benchmarks.md).
   bool blend_params = false;
   bool use_2frame = true;  // 2-frame model after the first primitive (false: 1-frame only)
   // Not in the paper: keep each new primitive's lowest marker at the start pose's height

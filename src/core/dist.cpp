@@ -1,6 +1,9 @@
 #include "core/dist.h"
 
 #include <ATen/ATen.h>
+#include <netinet/in.h>
+#include <sys/socket.h>
+#include <unistd.h>
 
 #include <chrono>
 #include <cstdlib>
@@ -169,8 +172,19 @@ int rank() {
 int world() {
   return active() ? state().env.world : 1;
 }
-double timeoutSeconds() {
-  return state().env.timeout_s;
+int freeLoopbackPort() {
+  const int fd = ::socket(AF_INET, SOCK_STREAM, 0);
+  if (fd < 0) throw CheckError("cannot open a socket to find a free port (set MASTER_PORT)");
+  sockaddr_in a{};
+  a.sin_family = AF_INET;
+  a.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
+  a.sin_port = 0;
+  socklen_t len = sizeof(a);
+  const bool ok = ::bind(fd, reinterpret_cast<sockaddr*>(&a), sizeof(a)) == 0 &&
+                  ::getsockname(fd, reinterpret_cast<sockaddr*>(&a), &len) == 0;
+  ::close(fd);
+  if (!ok) throw CheckError("cannot find a free port on 127.0.0.1 (set MASTER_PORT)");
+  return ntohs(a.sin_port);
 }
 
 void allreduceSum(at::Tensor& t) {

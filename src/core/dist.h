@@ -40,7 +40,9 @@ void init(const Env& env);
 bool active();  // joined a group of world > 1
 int rank();     // 0 when not active
 int world();    // 1 when not active
-double timeoutSeconds();
+// A TCP port on 127.0.0.1 that the kernel reports free now (for MASTER_PORT of a job on
+// one machine); CheckError when no socket can be bound.
+int freeLoopbackPort();
 
 // Sum over ranks, in place. The list form flattens the tensors into one buffer per dtype
 // (one collective call, not one per tensor) and copies the sums back.

@@ -85,10 +85,17 @@ PpoPool makePool(const std::vector<at::Tensor>& states, const std::vector<at::Te
   return p;
 }
 
-std::vector<at::Tensor> minibatchIndices(int64_t n, int64_t size, std::mt19937_64& rng) {
+namespace {
+std::vector<int64_t> shuffled(int64_t n, std::mt19937_64& rng) {
   std::vector<int64_t> perm(n);
   std::iota(perm.begin(), perm.end(), 0);
   std::shuffle(perm.begin(), perm.end(), rng);
+  return perm;
+}
+}  // namespace
+
+std::vector<at::Tensor> minibatchIndices(int64_t n, int64_t size, std::mt19937_64& rng) {
+  const std::vector<int64_t> perm = shuffled(n, rng);
   std::vector<at::Tensor> out;
   for (int64_t i = 0; i < n; i += size) {
     std::vector<int64_t> b(perm.begin() + i, perm.begin() + std::min(n, i + size));
@@ -140,14 +147,7 @@ PpoStats ppoUpdate(GammaPolicy& policy, torch::optim::Optimizer& opt, const PpoP
       parts = minibatchIndices(n, s.minibatch, rng);
     } else {
       const int64_t M = (N + s.minibatch - 1) / s.minibatch;
-      auto perm = at::tensor(
-          [&] {
-            std::vector<int64_t> v(n);
-            std::iota(v.begin(), v.end(), 0);
-            std::shuffle(v.begin(), v.end(), rng);
-            return v;
-          }(),
-          at::kLong);
+      auto perm = at::tensor(shuffled(n, rng), at::kLong);
       totals = at::zeros({M}, at::kDouble);
       for (int64_t k = 0, at_ = 0; k < M; ++k) {
         const int64_t size = n / M + (k < n % M ? 1 : 0);

@@ -344,7 +344,7 @@ TrainResult runTraining(Trainer& tr, const TrainOptions& opt) {
     int64_t samples = 0, batches = 0;
     for (const auto& b : sampler.epoch()) {
       adam.zero_grad();
-      // This rank's contiguous shard of the global batch; the loss terms come back global.
+      // This rank's contiguous shard of the global batch; its loss terms are shares.
       const dist::Shard sh = dist::shardOf(static_cast<int64_t>(b.size()));
       dist::ShardScope scope(sh);
       StepLoss l =

@@ -62,8 +62,9 @@ struct TrainResult {
   std::vector<std::pair<std::string, double>> last_train, last_val;
   double samples_per_s = 0;  // of the whole group under data-parallel training
   std::string checkpoint, log_csv, plot_png;
-  // Data-parallel traffic of this call (zeros for one rank): collectives of the gradient
-  // sums, loss terms and the start broadcast.
+  // Data-parallel traffic of this call (zeros for one rank): the collectives of training
+  // (gradients with the loss-term shares, the robust KLD's global mean) and validation,
+  // not the start broadcast.
   int ranks = 1;
   int64_t steps = 0;
   double collective_seconds = 0;
