@@ -130,6 +130,8 @@ TEST(Config, EveryShippedConfigLoads) {
       EXPECT_NO_THROW(loadEvaluateControlConfig(p));
     else if (dir == "evaluate" && name.rfind("realism", 0) == 0)
       EXPECT_NO_THROW(loadEvaluateRealismConfig(p));
+    else if (dir == "evaluate" && name.rfind("scene", 0) == 0)
+      EXPECT_NO_THROW(loadEvaluateSceneConfig(p));
     else
       ADD_FAILURE() << "no loader for " << p;
     ++n;

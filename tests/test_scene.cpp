@@ -18,31 +18,12 @@
 namespace gm {
 namespace {
 
-// Box helper mirroring the demo scene's (outward faces).
-void box(std::ostream& os, int& base, float x0, float y0, float z0, float x1, float y1, float z1) {
-  const float c[8][3] = {{x0, y0, z0}, {x1, y0, z0}, {x1, y1, z0}, {x0, y1, z0},
-                         {x0, y0, z1}, {x1, y0, z1}, {x1, y1, z1}, {x0, y1, z1}};
-  for (const auto& v : c) os << "v " << v[0] << " " << v[1] << " " << v[2] << "\n";
-  const int f[12][3] = {{0, 2, 1}, {0, 3, 2}, {4, 5, 6}, {4, 6, 7}, {0, 1, 5}, {0, 5, 4},
-                        {1, 2, 6}, {1, 6, 5}, {2, 3, 7}, {2, 7, 6}, {3, 0, 4}, {3, 4, 7}};
-  for (const auto& t : f)
-    os << "f " << base + t[0] + 1 << " " << base + t[1] + 1 << " " << base + t[2] + 1 << "\n";
-  base += 8;
-}
-
 // A W x H room with walls; extra boxes given as {x0,y0,x1,y1,height}.
 std::string room(const std::string& name, float W, float H,
                  const std::vector<std::array<float, 5>>& boxes = {}) {
-  const std::string path = test::scratchDir("scene_" + name) + "/" + name + ".obj";
-  std::ofstream os(path);
-  int b = 0;
-  box(os, b, 0, 0, -0.1f, W, H, 0);
-  box(os, b, 0, 0, 0, W, 0.1f, 2);
-  box(os, b, 0, H - 0.1f, 0, W, H, 2);
-  box(os, b, 0, 0, 0, 0.1f, H, 2);
-  box(os, b, W - 0.1f, 0, 0, W, H, 2);
-  for (const auto& x : boxes) box(os, b, x[0], x[1], 0, x[2], x[3], x[4]);
-  return path;
+  std::vector<std::array<float, 6>> b;
+  for (const auto& x : boxes) b.push_back({x[0], x[1], 0, x[2], x[3], x[4]});
+  return test::roomObj(name, W, H, b);
 }
 
 NavmeshConfig fine() {

@@ -19,28 +19,10 @@
 namespace gm {
 namespace {
 
-// Writes the default synthetic body (as `gamma body synth` does) to dir/body.
-std::string writeDefaultBody(const std::string& dir) {
-  std::string out;
-  EXPECT_EQ(
-      test::runCommand(std::string(GAMMA_CLI_PATH) + " body synth --out " + dir + "/body", &out), 0)
-      << out;
-  return dir + "/body";
-}
-
-// That body and the shipped models.
-std::string shippedModelsYaml(const std::string& dir) {
-  const std::string m = std::string(GAMMA_SOURCE_DIR) + "/models/default/";
-  return "body: {model_dir: " + writeDefaultBody(dir) + "}\nmodels: {predictor_1f: " + m +
-         "predictor_1f.pt, predictor_2f: " + m + "predictor_2f.pt, regressor_male: " + m +
-         "regressor_male.pt, regressor_female: " + m + "regressor_female.pt, pose_prior: " + m +
-         "pose_prior.pt}\n";
-}
-
 TEST(Shipped, TwoBodiesReachTheirGoalsOnShortPaths) {
   const std::string src = GAMMA_SOURCE_DIR;
   const std::string d = test::scratchDir("shipped");
-  std::ofstream(d + "/p.yaml") << shippedModelsYaml(d) << "policy: " << src
+  std::ofstream(d + "/p.yaml") << test::shippedModelsYaml() << "policy: " << src
                                << "/models/default/policy.pt\n"
                                << "search: {children: 16, weight_goal: 1.0, weight_facing: 0.5}\n"
                                << "scene: {mesh: " << src << "/configs/scenes/demo_rooms.obj}\n"
@@ -85,7 +67,7 @@ TEST(Shipped, ShortPolicyTrainingRaisesNearGoalSuccess) {
   TrainPolicyConfig c =
       loadTrainPolicyConfig(std::string(GAMMA_SOURCE_DIR) + "/configs/policy/policy_near.yaml");
   ASSERT_EQ(c.num_epochs, 12);
-  c.body.model_dir = writeDefaultBody(d);
+  c.body.model_dir = test::defaultBodyDir();
   c.markers = c.body.model_dir + "/markers_ssm2_67.json";  // the loader's default, for this body
   c.output_dir = d + "/pol";
   InferenceModels models = InferenceModels::load(c.models, c.body, c.markers, true);

@@ -5,6 +5,8 @@
 #include <array>
 #include <cstdio>
 #include <filesystem>
+#include <fstream>
+#include <stdexcept>
 
 #include "body/synth_body.h"
 #include "core/fs.h"
@@ -55,6 +57,54 @@ std::string fileSection(const std::string& path, const std::string& from, const 
 std::string numpyPython() {
   if (runCommand("/usr/bin/python3 -c 'import numpy'") == 0) return "/usr/bin/python3";
   return "";
+}
+
+namespace {
+void box(std::ostream& os, int& base, const std::array<float, 6>& b) {
+  const float x0 = b[0], y0 = b[1], z0 = b[2], x1 = b[3], y1 = b[4], z1 = b[5];
+  const float c[8][3] = {{x0, y0, z0}, {x1, y0, z0}, {x1, y1, z0}, {x0, y1, z0},
+                         {x0, y0, z1}, {x1, y0, z1}, {x1, y1, z1}, {x0, y1, z1}};
+  for (const auto& v : c) os << "v " << v[0] << " " << v[1] << " " << v[2] << "\n";
+  const int f[12][3] = {{0, 2, 1}, {0, 3, 2}, {4, 5, 6}, {4, 6, 7}, {0, 1, 5}, {0, 5, 4},
+                        {1, 2, 6}, {1, 6, 5}, {2, 3, 7}, {2, 7, 6}, {3, 0, 4}, {3, 4, 7}};
+  for (const auto& t : f)
+    os << "f " << base + t[0] + 1 << " " << base + t[1] + 1 << " " << base + t[2] + 1 << "\n";
+  base += 8;
+}
+}  // namespace
+
+std::string roomObj(const std::string& name, float W, float H,
+                    const std::vector<std::array<float, 6>>& boxes) {
+  const std::string path = scratchDir("room_" + name) + "/" + name + ".obj";
+  std::ofstream os(path);
+  int b = 0;
+  box(os, b, {0, 0, -0.1f, W, H, 0});
+  box(os, b, {0, 0, 0, W, 0.1f, 2});
+  box(os, b, {0, H - 0.1f, 0, W, H, 2});
+  box(os, b, {0, 0, 0, 0.1f, H, 2});
+  box(os, b, {W - 0.1f, 0, 0, W, H, 2});
+  for (const auto& x : boxes) box(os, b, x);
+  return path;
+}
+
+const std::string& defaultBodyDir() {
+  static const std::string body = [] {
+    const std::string dir = scratchDir("shipped_body") + "/body";
+    std::string out;
+    if (runCommand(std::string(GAMMA_CLI_PATH) + " body synth --out " + dir, &out) != 0)
+      throw std::runtime_error("gamma body synth failed: " + out);
+    return dir;
+  }();
+  return body;
+}
+
+std::string shippedModelsYaml() {
+  const std::string& body = defaultBodyDir();
+  const std::string m = std::string(GAMMA_SOURCE_DIR) + "/models/default/";
+  return "body: {model_dir: " + body + "}\nmodels: {predictor_1f: " + m +
+         "predictor_1f.pt, predictor_2f: " + m + "predictor_2f.pt, regressor_male: " + m +
+         "regressor_male.pt, regressor_female: " + m + "regressor_female.pt, pose_prior: " + m +
+         "pose_prior.pt}\n";
 }
 
 }  // namespace gm::test

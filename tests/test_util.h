@@ -1,6 +1,8 @@
 #pragma once
 // Shared helpers for the tests: a scratch directory and a small synthetic body.
+#include <array>
 #include <string>
+#include <vector>
 
 namespace gm::test {
 
@@ -16,5 +18,15 @@ std::string fileSection(const std::string& path, const std::string& from, const 
 int runCommand(const std::string& cmd, std::string* output = nullptr);
 // Path of Debian's python3 with numpy, or "" when it is not installed.
 std::string numpyPython();
+
+// A W x H room (floor slab, 2 m walls 0.1 m thick) as an OBJ under a scratch dir, with
+// extra closed boxes {x0, y0, z0, x1, y1, z1}.
+std::string roomObj(const std::string& name, float W, float H,
+                    const std::vector<std::array<float, 6>>& boxes = {});
+// The default synthetic body (`gamma body synth`, written once per process).
+const std::string& defaultBodyDir();
+// That body and the shipped models (models/default) as the body: and models: lines of a
+// config.
+std::string shippedModelsYaml();
 
 }  // namespace gm::test

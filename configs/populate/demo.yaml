@@ -11,9 +11,9 @@ models:
   pose_prior: ../../models/default/pose_prior.pt
 policy: ../../models/default/policy.pt
 synthesis: {reproj_factor: 0.5, blend_params: false, use_2frame: true, floor_anchor: true}
-search:                 # greedy tree search: 16 children per primitive, keep the best
-  children: 16
-  keep: 1
+search:                 # tree search: 8 children of each of the 2 kept nodes per primitive
+  children: 8           # (a beam of 2 gets past dead ends at walls that greedy search stalls in)
+  keep: 2
   weight_floor: 1.0     # [1/m] lowest marker away from the floor (0.05 m slack)
   weight_skate: 1.0     # [s/m] slowest marker moving (0.075 m/s slack)
   weight_goal: 1.0      # [1/m] distance to the current waypoint
@@ -32,7 +32,19 @@ scene:
 num_bodies: 10
 min_path: 3             # [m] random start-goal pairs at least this far apart
 max_seconds: 40         # [s] of motion per body at most
-waypoint_thresh: 0.75   # [m]
+waypoint_thresh: 0.75   # [m] advance to the next waypoint within this
+goal_thresh: 0.5        # [m] pelvis this close to the goal: reached; the body then stands
+lookahead: true         # head for the farthest waypoint in a straight walkable line
+avoid:                  # scene terms of the search (docs/inference.md)
+  enabled: true
+  map_cell: 0.05            # [m] obstacle / walkable grid
+  penetration_slack: 0.02   # [m] a marker deeper inside an obstacle rejects its candidate
+  walkable_slack: 0.05      # [m] a foot marker farther off the walkable area rejects
+  weight_off_navmesh: 10    # [1/m] pelvis ending a primitive off the navmesh
+  clearance: 0.35           # [m] marker distance to obstacles wanted ...
+  weight_clearance: 20      # [1/m] ... cost per metre nearer
+  min_separation: 0.6       # [m] pelvis-to-pelvis distance kept between bodies
+  resample: 3               # re-draws before a body whose candidates are all rejected stands
 batch: 64
 seed: 0
 output_dir: ../../out/populate/demo

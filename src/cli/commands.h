@@ -16,6 +16,7 @@ int trainPosePriorCmd(int argc, char** argv);
 int generateCmd(int argc, char** argv);
 int evaluateRealismCmd(int argc, char** argv);
 int evaluateControlCmd(int argc, char** argv);
+int evaluateSceneCmd(int argc, char** argv);
 int trainPolicyCmd(int argc, char** argv);
 int sceneDemoCmd(int argc, char** argv);
 int populateCmd(int argc, char** argv);

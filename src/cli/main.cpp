@@ -53,6 +53,9 @@ const std::map<std::string, Command>& commands() {
        {"copy a checkpoint's weights in half precision (for shipping)", gm::cli::modelsHalfCmd}},
       {"generate",
        {"random long-term motion to npz, HDF5 and GLB from a YAML config", gm::cli::generateCmd}},
+      {"evaluate scene",
+       {"scene metrics of populations: reach, penetration, feet off, body distances",
+        gm::cli::evaluateSceneCmd}},
       {"evaluate realism",
        {"contact score (Eq. 11) and realism metrics per variant", gm::cli::evaluateRealismCmd}},
   };
@@ -98,7 +101,7 @@ int main(int argc, char** argv) {
   // repeat the whole job on every rank.
   const char* ws = std::getenv("WORLD_SIZE");
   const bool splits = name.rfind("train ", 0) == 0 || name == "generate" ||
-                      name == "evaluate control" || name == "populate";
+                      name == "evaluate control" || name == "populate" || name == "evaluate scene";
   if (ws && std::string(ws) != "1" && std::string(ws) != "" && !splits) {
     std::cerr << "gamma " << name << ": WORLD_SIZE=" << ws
               << " is set, but this command does not run data parallel (the train commands, "

@@ -5,7 +5,9 @@
 #include "cli/commands.h"
 #include "cli/launch.h"
 #include "core/config.h"
+#include "core/dist.h"
 #include "core/error.h"
+#include "scene/evaluate_scene.h"
 #include "scene/navmesh.h"
 #include "scene/populate.h"
 #include "scene/scene_mesh.h"
@@ -15,15 +17,21 @@ namespace gm::cli {
 
 int sceneDemoCmd(int argc, char** argv) {
   cxxopts::Options o("gamma scene demo",
-                     "Write the project's demo scene (rooms, corridor, obstacles) as a Z-up OBJ.");
-  o.add_options()("out", "OBJ file to write", cxxopts::value<std::string>())("h,help", "show help");
+                     "Write one of the project's scenes as a Z-up OBJ: rooms (the demo's rooms, "
+                     "corridor and obstacles) or apartment (a furnished flat with a terrace).");
+  o.add_options()("out", "OBJ file to write", cxxopts::value<std::string>())(
+      "scene", "rooms | apartment", cxxopts::value<std::string>()->default_value("rooms"))(
+      "h,help", "show help");
   auto r = o.parse(argc, argv);
   if (r.count("help")) {
     std::cout << o.help() << "\n";
     return 0;
   }
   if (!r.count("out")) throw CheckError("--out FILE.obj is required");
-  SceneMesh m = makeDemoScene();
+  const std::string which = r["scene"].as<std::string>();
+  if (which != "rooms" && which != "apartment")
+    throw CheckError("--scene: expected rooms or apartment, got '" + which + "'");
+  SceneMesh m = which == "rooms" ? makeDemoScene() : makeApartmentScene();
   writeSceneObj(r["out"].as<std::string>(), m);
   std::printf("wrote %s (%lld triangles)\n", r["out"].as<std::string>().c_str(),
               static_cast<long long>(m.numTriangles()));
@@ -41,15 +49,41 @@ int populateCmd(int argc, char** argv) {
   const PopulateConfig c = loadPopulateConfig(cfg);
   joinGroup(c.output_dir);
   PopulateResult res = runPopulate(c, quiet);
-  int reached = 0;
-  for (const auto& b : res.bodies) reached += b.reached;
+  if (dist::rank() > 0) return 0;
   if (res.bake_seconds > 0) std::printf("navmesh baked in %.2f s\n", res.bake_seconds);
-  std::printf("%d of %zu bodies reached their goals; %.1f body-seconds of motion in %.1f s\n",
-              reached, res.bodies.size(), res.body_seconds, res.wall_seconds);
+  std::printf("%s", populateSummaryText(res).c_str());
   std::printf(
       "outputs in %s:\n  %s (scene + all bodies, opens in Blender / any glTF viewer)\n"
       "  %s\n  %s (and summary.csv, body_NNN.npz, body_NNN_primitives.h5)\n",
       c.output_dir.c_str(), res.glb.c_str(), res.png.c_str(), res.summary_json.c_str());
+  return 0;
+}
+
+int evaluateSceneCmd(int argc, char** argv) {
+  bool quiet = false;
+  int nproc = 1;
+  const std::string cfg = parseConfigOnly(
+      argc, argv, "gamma evaluate scene",
+      "Scene metrics per variant of the scene terms: reach rate, time to goal, path ratio, "
+      "markers in obstacles, feet off the walkable area, body-body distances.",
+      &quiet, &nproc);
+  if (cfg.empty()) return 0;
+  if (nproc > 1) return launchRanks(nproc, "evaluate scene");
+  const EvaluateSceneConfig c = loadEvaluateSceneConfig(cfg);
+  joinGroup(c.base.output_dir);
+  const std::vector<SceneRow> rows = runEvaluateScene(c, quiet);
+  if (dist::rank() > 0) return 0;
+  std::printf("%-16s %9s %6s %6s %6s %8s %7s %8s %8s %7s %7s %8s\n", "variant", "reached", "rate",
+              "ttg_s", "ratio", "inside%", "pel_in", "offwalk%", "overlap", "min_d", "contact",
+              "skating");
+  for (const auto& r : rows)
+    std::printf("%-16s %5d/%-3d %6.2f %6.1f %6.2f %8.2f %7lld %8.2f %8lld %7.2f %7.3f %8.3f\n",
+                r.name.c_str(), r.reached, r.bodies, r.reach_rate, r.time_to_goal, r.path_ratio,
+                100 * r.marker_inside, static_cast<long long>(r.pelvis_inside),
+                100 * r.feet_off_walkable, static_cast<long long>(r.overlap_frames), r.min_distance,
+                r.contact, r.skating);
+  std::printf("written: %s/table.{csv,json,md} and a folder per variant\n",
+              c.base.output_dir.c_str());
   return 0;
 }
 

@@ -351,6 +351,20 @@ struct SceneConfig {
   NavmeshConfig bake;
 };
 
+// Scene terms of the populate search (section `avoid:`): every candidate primitive is
+// judged against the scene map (src/scene/scene_map.h) and the other bodies of its batch.
+struct AvoidConfig {
+  bool enabled = true;              // off: only the pelvis-off-navmesh cost (the search before #17)
+  double map_cell = 0.05;           // [m] 0.01..1, grid cell of the obstacle and walkable maps
+  double penetration_slack = 0.02;  // [m] 0..1, a marker this far inside an obstacle rejects
+  double walkable_slack = 0.05;    // [m] 0..1, a foot marker this far off the walkable area rejects
+  double weight_off_navmesh = 10;  // [1/m] 0..1e4, cost per metre the pelvis ends off the navmesh
+  double clearance = 0.35;         // [m] 0..2, marker distance to obstacles wanted
+  double weight_clearance = 20;    // [1/m] 0..1e4, cost per metre a marker is nearer than that
+  double min_separation = 0.6;     // [m] 0..10, pelvis distance kept between bodies (0: off)
+  int resample = 3;                // [count] 0..100, re-draws before a rejected body stands
+};
+
 // `gamma populate --config`: bodies walking navmesh paths with the policy and search.
 struct PopulateConfig {
   BodyModelConfig body;
@@ -365,8 +379,11 @@ struct PopulateConfig {
   double min_path = 3;            // [m] 0..1000, random start-goal pairs at least this far apart
   double max_seconds = 60;        // [s] 1..36000 of motion per body at most
   double waypoint_thresh = 0.75;  // [m] 0.05..10, advance to the next waypoint within this
-  double betas_std = 1.0;         // [std-devs] 0..3
-  int batch = 64;                 // [bodies] 1..4096 simulated together
+  double goal_thresh = 0.5;       // [m] 0.05..10, pelvis this close to the goal: reached, stands
+  bool lookahead = true;          // head for the farthest waypoint in a straight walkable line
+  AvoidConfig avoid;
+  double betas_std = 1.0;  // [std-devs] 0..3
+  int batch = 64;          // [bodies] 1..4096 simulated together
   uint64_t seed = 0;
   std::string output_dir;
   bool write_npz = true, write_details = true, write_glb = true;
@@ -374,6 +391,23 @@ struct PopulateConfig {
 
 PopulateConfig loadPopulateConfig(const std::string& path);
 std::string toYaml(const PopulateConfig& c);
+
+// `gamma evaluate scene --config`: the populate keys at the top level (scene, models,
+// bodies, seeds) plus `variants:`, each a name and overrides of `avoid`, `search`,
+// `lookahead` and `goal_thresh`; every variant populates the same plans.
+struct SceneVariant {
+  std::string name;
+  AvoidConfig avoid;
+  SearchConfig search;
+  bool lookahead = true;
+  double goal_thresh = 0.5;
+};
+struct EvaluateSceneConfig {
+  PopulateConfig base;                 // output_dir: the evaluation folder
+  std::vector<SceneVariant> variants;  // default: one, "scene_aware", the base's settings
+};
+EvaluateSceneConfig loadEvaluateSceneConfig(const std::string& path);
+std::string toYaml(const EvaluateSceneConfig& c);
 
 GenerateConfig loadGenerateConfig(const std::string& path);
 EvaluateRealismConfig loadEvaluateRealismConfig(const std::string& path);

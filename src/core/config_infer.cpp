@@ -414,10 +414,38 @@ std::string toYaml(const EvaluateControlConfig& c) {
   return std::string(e.c_str()) + "\n";
 }
 
-PopulateConfig loadPopulateConfig(const std::string& path) {
-  PopulateConfig c;
+namespace {
+
+void readAvoid(Section s, AvoidConfig& c) {
+  s.boolean("enabled", c.enabled);
+  s.number("map_cell", c.map_cell, 0.01, 1, "m");
+  s.number("penetration_slack", c.penetration_slack, 0, 1, "m");
+  s.number("walkable_slack", c.walkable_slack, 0, 1, "m");
+  s.number("weight_off_navmesh", c.weight_off_navmesh, 0, 1e4, "1/m");
+  s.number("clearance", c.clearance, 0, 2, "m");
+  s.number("weight_clearance", c.weight_clearance, 0, 1e4, "1/m");
+  s.number("min_separation", c.min_separation, 0, 10, "m");
+  s.number("resample", c.resample, 0, 100, "count");
+  s.finish();
+}
+
+void emitAvoid(YAML::Emitter& e, const AvoidConfig& c) {
+  e << YAML::Key << "avoid" << YAML::Value << YAML::BeginMap;
+  kv(e, "enabled", c.enabled);
+  kv(e, "map_cell", c.map_cell);
+  kv(e, "penetration_slack", c.penetration_slack);
+  kv(e, "walkable_slack", c.walkable_slack);
+  kv(e, "weight_off_navmesh", c.weight_off_navmesh);
+  kv(e, "clearance", c.clearance);
+  kv(e, "weight_clearance", c.weight_clearance);
+  kv(e, "min_separation", c.min_separation);
+  kv(e, "resample", c.resample);
+  e << YAML::EndMap;
+}
+
+// The populate keys of section s (the caller finishes s).
+void readPopulate(Section& s, const std::string& path, PopulateConfig& c) {
   c.search.children = 8;
-  Section s(loadYamlFile(path), path, "");
   readBodyModel(s.sub("body"), c.body);
   readMarkers(s, c.markers, c.body);
   readModels(s.sub("models"), c.models);
@@ -460,6 +488,9 @@ PopulateConfig loadPopulateConfig(const std::string& path) {
   s.number("min_path", c.min_path, 0, 1000, "m");
   s.number("max_seconds", c.max_seconds, 1, 36000, "s");
   s.number("waypoint_thresh", c.waypoint_thresh, 0.05, 10, "m");
+  s.number("goal_thresh", c.goal_thresh, 0.05, 10, "m");
+  s.boolean("lookahead", c.lookahead);
+  readAvoid(s.sub("avoid"), c.avoid);
   s.number("betas_std", c.betas_std, 0, 3, "std-devs");
   s.number("batch", c.batch, 1, 4096, "bodies");
   s.number("seed", c.seed, 0, 1e18, "");
@@ -469,13 +500,77 @@ PopulateConfig loadPopulateConfig(const std::string& path) {
   w.boolean("details", c.write_details);
   w.boolean("glb", c.write_glb);
   w.finish();
-  s.finish();
   if (!c.starts.empty() && static_cast<int>(c.starts.size()) != c.num_bodies)
     s.fail("starts", "one point per body (num_bodies = " + std::to_string(c.num_bodies) + ")");
   if (!c.goals.empty() && static_cast<int>(c.goals.size()) != c.num_bodies)
     s.fail("goals", "one point per body (num_bodies = " + std::to_string(c.num_bodies) + ")");
   if (c.output_dir.empty()) s.fail("output_dir", "a folder for the population");
+}
+
+}  // namespace
+
+PopulateConfig loadPopulateConfig(const std::string& path) {
+  PopulateConfig c;
+  Section s(loadYamlFile(path), path, "");
+  readPopulate(s, path, c);
+  s.finish();
   return c;
+}
+
+EvaluateSceneConfig loadEvaluateSceneConfig(const std::string& path) {
+  EvaluateSceneConfig c;
+  Section s(loadYamlFile(path), path, "");
+  YAML::Node vs = s.take("variants");
+  readPopulate(s, path, c.base);
+  s.finish();
+  auto fromBase = [&](const std::string& name) {
+    SceneVariant v;
+    v.name = name;
+    v.avoid = c.base.avoid;
+    v.search = c.base.search;
+    v.lookahead = c.base.lookahead;
+    v.goal_thresh = c.base.goal_thresh;
+    return v;
+  };
+  if (!vs) {
+    c.variants.push_back(fromBase("scene_aware"));
+    return c;
+  }
+  if (!vs.IsSequence() || vs.size() == 0)
+    s.fail("variants", "a list of variants, each {name, avoid, search, lookahead, goal_thresh}");
+  for (size_t i = 0; i < vs.size(); ++i) {
+    Section v(vs[i], path, "variants[" + std::to_string(i) + "]");
+    std::string name;
+    v.string("name", name);
+    if (name.empty() || name.find_first_of("/\\ ") != std::string::npos)
+      v.fail(v.full("name"), "a name without spaces or slashes (it names a folder)");
+    for (const auto& o : c.variants)
+      if (o.name == name) v.fail(v.full("name"), "a name not used by another variant");
+    SceneVariant sv = fromBase(name);
+    readAvoid(v.sub("avoid"), sv.avoid);
+    readSearch(v.sub("search"), sv.search);
+    v.boolean("lookahead", sv.lookahead);
+    v.number("goal_thresh", sv.goal_thresh, 0.05, 10, "m");
+    v.finish();
+    c.variants.push_back(sv);
+  }
+  return c;
+}
+
+std::string toYaml(const EvaluateSceneConfig& c) {
+  YAML::Emitter e;
+  e << YAML::BeginMap << YAML::Key << "variants" << YAML::Value << YAML::BeginSeq;
+  for (const auto& v : c.variants) {
+    e << YAML::BeginMap;
+    kv(e, "name", v.name);
+    emitAvoid(e, v.avoid);
+    emitSearch(e, v.search);
+    kv(e, "lookahead", v.lookahead);
+    kv(e, "goal_thresh", v.goal_thresh);
+    e << YAML::EndMap;
+  }
+  e << YAML::EndSeq << YAML::EndMap;
+  return toYaml(c.base) + e.c_str() + "\n";
 }
 
 std::string toYaml(const PopulateConfig& c) {
@@ -513,6 +608,9 @@ std::string toYaml(const PopulateConfig& c) {
   kv(e, "min_path", c.min_path);
   kv(e, "max_seconds", c.max_seconds);
   kv(e, "waypoint_thresh", c.waypoint_thresh);
+  kv(e, "goal_thresh", c.goal_thresh);
+  kv(e, "lookahead", c.lookahead);
+  emitAvoid(e, c.avoid);
   kv(e, "betas_std", c.betas_std);
   kv(e, "batch", c.batch);
   kv(e, "seed", c.seed);

@@ -147,12 +147,87 @@ at::Tensor Synthesizer::regress(const at::Tensor& y, int64_t m) const {
   return out;
 }
 
+at::Tensor Synthesizer::seedBodyMarkers() const {
+  torch::NoGradGuard ng;
+  auto p = seed_params_.select(1, seed_params_.size(1) - 1).unsqueeze(1).contiguous();
+  at::Tensor markers, joints;
+  forwardKinematics(p, nodes_per_body_, markers, joints);
+  return markers.select(1, 0);
+}
+
 at::Tensor Synthesizer::pelvis() const {
   return seed_joints_.select(1, -1).select(1, 0);
 }
 
+Synthesizer::Candidates Synthesizer::expand(LatentSource& latents, const RigidTransform& cf,
+                                            const at::Tensor& x, const at::Tensor& seed_par_local,
+                                            const at::Tensor& goal_c, const at::Tensor& goal_local,
+                                            const at::Tensor& floor_c, const StepHooks& hooks) {
+  const int64_t N = x.size(0), K = marker_ids_.size(), L = kFrames;
+  const int64_t m = N / numBodies();
+  const int t = t_his_, P = static_cast<int>(L) - t;
+  Candidates c;
+  auto t0 = Clock::now();
+  LatentRequest req;
+  req.t_his = t;
+  req.depth = depth();
+  req.seed = x;
+  req.z_dim = models_.zDim();
+  req.goal = goal_local;
+  c.z = latents.sample(req);
+  timing_.blend += since(t0);
+
+  t0 = Clock::now();
+  auto& predictor = models_.predictor(t);
+  at::Tensor goal_features;  // the g-CVAE baseline reads the Eq. 3 goal features too
+  if (predictor->options.goal_dim() > 0) {
+    GAMMA_CHECK(req.goal.defined(),
+                "a goal-conditioned predictor (g-CVAE) needs a goal: use it in evaluate control "
+                "or populate, not in random generation");
+    goal_features = goalFeatures(x, req.goal);
+  }
+  auto y = predictor->decode(x, c.z, goal_features);  // [N,P,K*3]
+  timing_.predictor += since(t0);
+
+  t0 = Clock::now();
+  c.params = at::cat({seed_par_local, regress(y, m)}, 1);
+  if (syn_.blend_params) blendFirstFrameJump(c.params, t);
+  timing_.regressor += since(t0);
+
+  t0 = Clock::now();
+  at::Tensor proj, joints;
+  forwardKinematics(c.params, m, proj, joints);
+  timing_.body += since(t0);
+
+  t0 = Clock::now();
+  c.pred = at::cat({x.reshape({N, t, K, 3}), y.reshape({N, P, K, 3})}, 1);
+  auto blended = c.pred.clone();
+  const double f = syn_.reproj_factor;
+  blended.narrow(1, t, P).mul_(1 - f).add_(proj.narrow(1, t, P), f);
+  c.blended = cf.toWorld(blended.reshape({N, L * K, 3})).reshape({N, L, K, 3});
+  // The scene hooks judge the body the output will show: the markers of the regressed
+  // parameters, not the blend that seeds the next primitive.
+  at::Tensor body_w;
+  if (hooks.cost) body_w = cf.toWorld(proj.reshape({N, L * K, 3})).reshape({N, L, K, 3});
+  c.joints = cf.toWorld(joints.reshape({N, L * 3, 3})).reshape({N, L, 3, 3});
+  timing_.blend += since(t0);
+
+  t0 = Clock::now();
+  if (m > search_.keep || goal_c.defined() || hooks.cost) {
+    auto jl = c.joints.select(1, L - 1);
+    const auto& cm =
+        search_.contact_markers == "feet" ? c.blended.index_select(2, feet_idx_) : c.blended;
+    c.cost = searchCost(cm, floor_c, jl.select(1, 0), facingOf(jl), goal_c, search_, kFps).total;
+    if (hooks.cost) c.cost = c.cost + hooks.cost(body_w, c.joints);
+  } else {
+    c.cost = at::zeros({N});
+  }
+  timing_.search += since(t0);
+  return c;
+}
+
 const PrimitiveLevel& Synthesizer::step(LatentSource& latents, const at::Tensor& goal,
-                                        const at::Tensor& floor, const ExtraCost& extra_cost) {
+                                        const at::Tensor& floor, const StepHooks& hooks) {
   torch::NoGradGuard ng;
   GAMMA_CHECK(seed_markers_.defined(), "Synthesizer::step before start()");
   // Without recording, a level's markers live until the next step (rewards read them).
@@ -176,71 +251,66 @@ const PrimitiveLevel& Synthesizer::step(LatentSource& latents, const at::Tensor&
   // Candidates: C children of each node, body-major.
   RigidTransform cf{frame.R.repeat_interleave(C, 0), frame.t.repeat_interleave(C, 0)};
   auto x = seed_local.reshape({NB, t, K * 3}).repeat_interleave(C, 0);
-  LatentRequest req;
-  req.t_his = t;
-  req.depth = depth();
-  req.seed = x;
-  req.z_dim = models_.zDim();
-  at::Tensor goal_c;
+  at::Tensor goal_c, goal_local;
   if (goal.defined()) {
     goal_c = goal.to(at::kFloat).index_select(0, node_body).repeat_interleave(C, 0);
-    req.goal = cf.toLocal(goal_c.unsqueeze(1)).squeeze(1);
+    goal_local = cf.toLocal(goal_c.unsqueeze(1)).squeeze(1);
   }
-  auto z = latents.sample(req);
+  auto floor_c = floor.defined()
+                     ? floor.to(at::kFloat).index_select(0, node_body).repeat_interleave(C, 0)
+                     : at::zeros({N});
+  const auto par_c = seed_par_local.repeat_interleave(C, 0);
   timing_.blend += since(t0);
-
-  t0 = Clock::now();
-  auto& predictor = models_.predictor(t);
-  at::Tensor goal_features;  // the g-CVAE baseline reads the Eq. 3 goal features too
-  if (predictor->options.goal_dim() > 0) {
-    GAMMA_CHECK(req.goal.defined(),
-                "a goal-conditioned predictor (g-CVAE) needs a goal: use it in evaluate control "
-                "or populate, not in random generation");
-    goal_features = goalFeatures(x, req.goal);
+  Candidates c = expand(latents, cf, x, par_c, goal_c, goal_local, floor_c, hooks);
+  // Bodies whose every candidate is rejected draw all of theirs again.
+  auto standing = hooks.hold.defined() ? hooks.hold.to(at::kBool) : at::zeros({B}, at::kBool);
+  for (int r = 0; r < hooks.resample; ++r) {
+    auto bad = c.cost.reshape({B, m}).isinf().all(1) & ~standing;
+    if (!bad.any().item<bool>()) break;
+    LatentSource& src = hooks.resample_latents ? *hooks.resample_latents : latents;
+    Candidates d = expand(src, cf, x, par_c, goal_c, goal_local, floor_c, hooks);
+    auto rows =
+        (bad.nonzero().squeeze(1).unsqueeze(1) * m + at::arange(m, at::kLong)).reshape({-1});
+    for (auto f : {&Candidates::z, &Candidates::params, &Candidates::pred, &Candidates::blended,
+                   &Candidates::joints, &Candidates::cost})
+      (c.*f).index_copy_(0, rows, (d.*f).index_select(0, rows));
+    redraws_ += bad.sum().item<int64_t>();
   }
-  auto y = predictor->decode(x, z, goal_features);  // [N,P,K*3]
-  timing_.predictor += since(t0);
-
-  t0 = Clock::now();
-  auto params = at::cat({seed_par_local.repeat_interleave(C, 0), regress(y, m)}, 1);
-  if (syn_.blend_params) blendFirstFrameJump(params, t);
-  timing_.regressor += since(t0);
-
-  t0 = Clock::now();
-  at::Tensor proj, joints;
-  forwardKinematics(params, m, proj, joints);
-  timing_.body += since(t0);
-
-  t0 = Clock::now();
-  auto pred = at::cat({x.reshape({N, t, K, 3}), y.reshape({N, P, K, 3})}, 1);
-  auto blended = pred.clone();
-  const double f = syn_.reproj_factor;
-  blended.narrow(1, t, P).mul_(1 - f).add_(proj.narrow(1, t, P), f);
-  auto blended_w = cf.toWorld(blended.reshape({N, L * K, 3})).reshape({N, L, K, 3});
-  auto joints_w = cf.toWorld(joints.reshape({N, L * 3, 3})).reshape({N, L, 3, 3});
-  timing_.blend += since(t0);
+  const auto& params = c.params;
+  const auto& blended_w = c.blended;
+  const auto& joints_w = c.joints;
+  const auto& pred = c.pred;
+  const auto& z = c.z;
+  auto cost = c.cost;
 
   // Search: the best `keep` of the m candidates of every body.
   t0 = Clock::now();
   const int64_t keep = std::min<int64_t>(search_.keep, m);
-  at::Tensor sel, cost;
-  if (m > keep || goal.defined()) {
-    auto fl = floor.defined()
-                  ? floor.to(at::kFloat).index_select(0, node_body).repeat_interleave(C, 0)
-                  : at::zeros({N});
-    auto jl = joints_w.select(1, L - 1);
-    const auto& cm =
-        search_.contact_markers == "feet" ? blended_w.index_select(2, feet_idx_) : blended_w;
-    cost = searchCost(cm, fl, jl.select(1, 0), facingOf(jl), goal_c, search_, kFps).total;
-    if (extra_cost) cost = cost + extra_cost(blended_w, joints_w);
-  } else {
-    cost = at::zeros({N});
-  }
-  if (m > keep) {
+  at::Tensor sel;
+  if (hooks.select) {
+    auto cm = cost.reshape({B, m});
+    sel = hooks.select(cm, joints_w);
+    cost = cm.reshape({-1});
+  } else if (m > keep) {
     auto best = std::get<1>(cost.reshape({B, m}).topk(keep, 1, /*largest=*/false, true));
     sel = (best + at::arange(B, at::kLong).unsqueeze(1) * m).reshape({-1});
   } else {
     sel = at::arange(N, at::kLong);
+  }
+  // A body asked to stand keeps the first child of its best node (the one its caller
+  // judged), in every kept slot.
+  if (hooks.hold.defined() && standing.any().item<bool>()) {
+    auto first_child = (at::arange(B, at::kLong) * m).unsqueeze(1).expand({B, keep});
+    sel = at::where(standing.unsqueeze(1).expand({B, keep}), first_child, sel.reshape({B, keep}))
+              .reshape({-1});
+  }
+  // A body stands when asked to, or when its best kept candidate is rejected; its other
+  // rejected nodes (keep > 1) become copies of its best, so none can be committed.
+  {
+    auto kc = cost.index_select(0, sel).reshape({B, keep});
+    standing = standing | kc.select(1, 0).isinf();
+    auto best = sel.reshape({B, keep}).select(1, 0).unsqueeze(1).expand({B, keep});
+    sel = at::where(kc.isinf(), best, sel.reshape({B, keep})).reshape({-1});
   }
   timing_.search += since(t0);
 
@@ -276,6 +346,25 @@ const PrimitiveLevel& Synthesizer::step(LatentSource& latents, const at::Tensor&
     if (lv.markers.defined()) lv.markers.narrow(1, t, P).select(-1, 2).add_(dz.view({-1, 1, 1}));
     lv.joints = joints_w.index_select(0, sel);
     lv.joints.narrow(1, t, P).select(-1, 2).add_(dz.view({-1, 1, 1}));
+  }
+  lv.held = standing;
+  if (standing.any().item<bool>()) {
+    // Standing bodies: every new frame repeats the node's last seed frame.
+    auto rows = standing.repeat_interleave(keep).nonzero().squeeze(1);
+    auto parent = sel.index_select(0, rows).div(C, "floor");
+    auto hold = [&](at::Tensor& dst, const at::Tensor& seed) {
+      if (!dst.defined()) return;
+      auto last = seed.index_select(0, parent).select(1, t - 1).unsqueeze(1);
+      std::vector<int64_t> shape(last.sizes().begin(), last.sizes().end());
+      shape[1] = P;
+      dst.narrow(1, t, P).index_copy_(0, rows, last.expand(shape).contiguous());
+    };
+    if (!lv.joints.defined()) lv.joints = joints_w.index_select(0, sel);
+    hold(par_w, seed_params_);
+    hold(lv.blended, seed_markers_);
+    hold(lv.markers, seed_markers_);
+    hold(lv.joints, seed_joints_);
+    lv.cost.index_fill_(0, rows, 0.f);
   }
   // The next seed: the last t' frames of the kept children.
   const int tn = syn_.use_2frame ? 2 : 1;

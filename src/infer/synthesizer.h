@@ -41,6 +41,27 @@ struct PrimitiveLevel {
   at::Tensor cost;             // [M] search cost (zeros without search)
   at::Tensor candidates_cost;  // [B,m] cost of every candidate of each body (search only)
   at::Tensor parent;           // [M] int64, node of the previous level (-1 at level 0)
+  at::Tensor held;             // [B] bool: bodies that stood still this level (StepHooks)
+};
+
+// Optional scene hooks of one level (gamma populate). Candidates are body-major: the m
+// candidates of body b are rows [b*m, (b+1)*m) of N = B*m.
+struct StepHooks {
+  // Extra search cost [N] of every candidate given its world markers [N,L,K,3] (of the
+  // body model on the regressed parameters: what the output shows) and joints [N,L,3,3]
+  // (pelvis, hips); +inf rejects the candidate.
+  std::function<at::Tensor(const at::Tensor& markers, const at::Tensor& joints)> cost;
+  // Chooses the kept candidates instead of the per-body top-k: cost [B,m] (the hook may set
+  // entries to +inf, e.g. when a candidate comes too close to another body's choice) and
+  // joints [N,L,3,3]; returns flat candidate indices [B*keep], body-major.
+  std::function<at::Tensor(at::Tensor& cost, const at::Tensor& joints)> select;
+  // Fresh draws of all candidates of a body whose every candidate is rejected, at most;
+  // from `resample_latents` when set (e.g. z ~ N(0, I) for more varied escapes than a
+  // policy gives), else from the step's latents.
+  int resample = 0;
+  LatentSource* resample_latents = nullptr;
+  // [B] bool, or undefined: bodies that stand still this level (e.g. at their goal).
+  at::Tensor hold;
 };
 
 // A finished sequence of one body: the best leaf traced back to the root.
@@ -82,11 +103,12 @@ class Synthesizer {
   void start(const StartBodies& bodies);
   // One level. goal: [B,3] world (undefined: no goal); floor: [B] world floor height
   // under each body (undefined: 0).
-  // extra_cost: optional scene term added to the search cost of every candidate, given
-  // its world markers [N,L,K,3] and joints [N,L,3,3] (e.g. leaving the navmesh).
-  using ExtraCost = std::function<at::Tensor(const at::Tensor&, const at::Tensor&)>;
+  // hooks: scene costs, rejection and selection (see StepHooks). A body whose kept
+  // candidate is rejected after the re-draws, or that hooks.hold names, stands still for
+  // the level: its new frames repeat its last seed frame (a rejected candidate is never
+  // committed).
   const PrimitiveLevel& step(LatentSource& latents, const at::Tensor& goal = {},
-                             const at::Tensor& floor = {}, const ExtraCost& extra_cost = {});
+                             const at::Tensor& floor = {}, const StepHooks& hooks = {});
 
   int64_t numBodies() const { return static_cast<int64_t>(genders_.size()); }
   int64_t depth() const { return static_cast<int64_t>(levels_.size()); }
@@ -96,6 +118,9 @@ class Synthesizer {
   // The current seed (world): markers [nodes,t,K,3], params [nodes,t,93].
   const at::Tensor& seedMarkers() const { return seed_markers_; }
   const at::Tensor& seedParams() const { return seed_params_; }
+  // Markers of the body model on the last seed frame's parameters, [nodes,K,3] world
+  // (what the output shows; the seed markers are the blend).
+  at::Tensor seedBodyMarkers() const;
   const std::vector<PrimitiveLevel>& levels() const { return levels_; }
 
   // Traces the lowest-cost leaf of every body back to the root and stitches it.
@@ -106,8 +131,18 @@ class Synthesizer {
     double predictor = 0, regressor = 0, body = 0, blend = 0, search = 0;
   };
   const Timing& timing() const { return timing_; }
+  // Re-draws made for bodies whose every candidate was rejected (StepHooks::resample).
+  int64_t redraws() const { return redraws_; }
 
  private:
+  // The m candidates of every body for one level (body-major, N rows).
+  struct Candidates {
+    at::Tensor z, params, pred, blended, joints, cost;  // [N,...]; world markers and joints
+  };
+  Candidates expand(LatentSource& latents, const RigidTransform& cf, const at::Tensor& x,
+                    const at::Tensor& seed_par_local, const at::Tensor& goal_c,
+                    const at::Tensor& goal_local, const at::Tensor& floor_c,
+                    const StepHooks& hooks);
   struct GenderGroup {
     Gender gender;
     std::vector<int64_t> bodies;  // body indices of this gender, ascending
@@ -138,6 +173,7 @@ class Synthesizer {
   at::Tensor seed_markers_, seed_params_, seed_joints_;  // world
   std::vector<PrimitiveLevel> levels_;
   Timing timing_;
+  int64_t redraws_ = 0;
 };
 
 // Places static start bodies: pelvis at xy [B,2], facing the horizontal direction at

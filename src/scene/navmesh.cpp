@@ -296,6 +296,22 @@ float NavMesh::distanceOff(float x, float y, float far) const {
   return std::hypot(nearest[0] - r[0], nearest[2] - r[2]);
 }
 
+bool NavMesh::lineOfWalk(const float from[3], const float to[3]) const {
+  float s[3], g[3], ext[3] = {1.f, 2.f, 1.f}, sn[3];
+  toRc(from, s);
+  toRc(to, g);
+  dtPolyRef sr = 0;
+  impl_->query->findNearestPoly(s, ext, &impl_->filter, &sr, sn);
+  if (!sr) return false;
+  g[1] = sn[1];
+  float t = 0, normal[3];
+  dtPolyRef polys[256];
+  int np = 0;
+  if (dtStatusFailed(impl_->query->raycast(sr, sn, g, &impl_->filter, &t, normal, polys, &np, 256)))
+    return false;
+  return t >= 1.f;  // FLT_MAX when the ray reaches `to`
+}
+
 int NavMesh::numPolygons() const {
   const dtNavMesh* m = impl_->mesh;
   int n = 0;

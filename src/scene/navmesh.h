@@ -41,6 +41,9 @@ class NavMesh {
   bool heightAt(float x, float y, float* z, float tol = 0.05f) const;
   // Horizontal distance from (x, y) to the navmesh (0 over it; `far` beyond 2 m).
   float distanceOff(float x, float y, float far = 2.f) const;
+  // The straight line from `from` to `to` stays on the navmesh (Detour raycast from the
+  // navmesh point nearest to `from`): a body there can walk straight to `to`.
+  bool lineOfWalk(const float from[3], const float to[3]) const;
   int numPolygons() const;
   double minHeight() const { return min_height_; }
   // Polygon outlines (xyz loops) for drawing.

@@ -145,4 +145,56 @@ SceneMesh makeDemoScene() {
   return m;
 }
 
+SceneMesh makeApartmentScene() {
+  SceneMesh m;
+  m.source = "apartment scene";
+  const float wall = 2.5f;
+  auto w = [&](float x0, float y0, float x1, float y1) { addBox(m, x0, y0, 0, x1, y1, wall); };
+  // Floor: the flat (12 x 9 m) and a terrace east of it (x in [12, 14], open edges).
+  addBox(m, 0, 0, -0.1f, 14, 9, 0);
+  // Exterior walls; the front door (y in [6, 7]) opens onto the terrace.
+  w(0, 0, 12, 0.1f);
+  w(0, 8.9f, 12, 9);
+  w(0, 0, 0.1f, 9);
+  w(11.9f, 0, 12, 6);
+  w(11.9f, 7, 12, 9);
+  // Living room (x < 7.5, y < 5); north wall with the bedroom door (x in [2, 2.9]) and
+  // the bathroom door (x in [6, 6.8], 0.8 m).
+  w(0, 4.95f, 2, 5.05f);
+  w(2.9f, 4.95f, 6, 5.05f);
+  w(6.8f, 4.95f, 8.05f, 5.05f);
+  // Kitchen (x > 7.5, y < 4): door to the living room (y in [1.5, 2.5]) and to the hall
+  // (x in [10, 11]); the hall (x > 8, y > 4) opens to the living room at x = 7.5, y in [4, 5].
+  w(7.45f, 0, 7.55f, 1.5f);
+  w(7.45f, 2.5f, 7.55f, 4.05f);
+  w(7.45f, 3.95f, 10, 4.05f);
+  w(11, 3.95f, 12, 4.05f);
+  // Bedroom (x < 5, y > 5) and bathroom (5 < x < 8, y > 5).
+  w(4.95f, 5, 5.05f, 9);
+  w(7.95f, 5, 8.05f, 9);
+  // Furniture: living room (sofa, coffee table, dining table and chairs, shelf).
+  addBox(m, 0.5f, 0.3f, 0, 2.7f, 1.2f, 0.8f);
+  addBox(m, 1.0f, 1.8f, 0, 2.2f, 2.5f, 0.45f);
+  addBox(m, 4, 2, 0, 5.6f, 3, 0.75f);
+  addBox(m, 4.2f, 1.45f, 0, 4.65f, 1.9f, 0.9f);
+  addBox(m, 4.95f, 1.45f, 0, 5.4f, 1.9f, 0.9f);
+  addBox(m, 4.2f, 3.1f, 0, 4.65f, 3.55f, 0.9f);
+  addBox(m, 4.95f, 3.1f, 0, 5.4f, 3.55f, 0.9f);
+  addBox(m, 6.9f, 0.1f, 0, 7.4f, 1.2f, 1.8f);
+  // Kitchen: counter along the south wall, an island.
+  addBox(m, 7.55f, 0.1f, 0, 11.9f, 0.7f, 0.9f);
+  addBox(m, 9, 2, 0, 11, 2.9f, 0.9f);
+  // Bedroom: bed, wardrobe, desk; bathroom: tub, sink; hall: cabinet, bench; terrace planter.
+  addBox(m, 0.1f, 6.5f, 0, 2.1f, 8.9f, 0.55f);
+  addBox(m, 3.8f, 8.3f, 0, 4.9f, 8.9f, 2.0f);
+  addBox(m, 3.5f, 5.05f, 0, 4.9f, 5.7f, 0.75f);
+  addBox(m, 5.05f, 7.5f, 0, 7.9f, 8.9f, 0.6f);
+  addBox(m, 7.3f, 5.6f, 0, 7.9f, 6.4f, 0.85f);
+  addBox(m, 11.4f, 8, 0, 11.9f, 8.9f, 1.2f);
+  addBox(m, 8.1f, 7, 0, 8.6f, 8.5f, 0.45f);
+  addBox(m, 13, 1, 0, 13.6f, 1.6f, 0.8f);
+  computeBounds(m);
+  return m;
+}
+
 }  // namespace gm

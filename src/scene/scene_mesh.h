@@ -23,5 +23,8 @@ void writeSceneObj(const std::string& path, const SceneMesh& m);  // Z up, atomi
 // The project's demo scene: a 16 x 10 m floor with outer walls, three rooms off a
 // corridor (walls with door gaps), and box obstacles (tables, cabinets).
 SceneMesh makeDemoScene();
+// A second scene: a 12 x 9 m flat (living room, kitchen, hall, bedroom, bathroom behind
+// a 0.8 m door) full of furniture, with a front door onto an open terrace.
+SceneMesh makeApartmentScene();
 
 }  // namespace gm

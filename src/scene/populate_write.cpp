@@ -1,0 +1,246 @@
+// The measure-and-write step of `gamma populate`: every body's motion is scored against
+// the scene (markers inside obstacles, feet off the walkable area and the navmesh) and
+// the other bodies (pelvis distances), then written.
+#include <torch/torch.h>
+
+#include <cmath>
+#include <cstdio>
+#include <nlohmann/json.hpp>
+#include <sstream>
+
+#include "core/fs.h"
+#include "core/plot.h"
+#include "infer/export.h"
+#include "infer/glb.h"
+#include "infer/models.h"
+#include "infer/realism.h"
+#include "scene/populate.h"
+#include "scene/populate_detail.h"
+#include "scene/scene_map.h"
+#include "scene/scene_mesh.h"
+
+namespace gm::populate_detail {
+
+namespace {
+
+constexpr float kInsideTol = 0.02f;       // [m] a marker counts as inside beyond this depth
+constexpr double kSeparationTol = 0.005;  // [m] bodies overlap when this much closer than allowed
+
+// Scores one body; `pelvis` gets its pelvis xy per frame.
+PopulatedBody measureBody(const PopulateConfig& c, InferenceModels& models, const NavMesh& nav,
+                          const SceneMap& map, const Plan& p, const SynthesizedSequence& s,
+                          const BodyRun& r, std::vector<float>& pelvis) {
+  PopulatedBody pb;
+  pb.gender = genderName(p.gender);
+  pb.path_status = pathStatusName(p.path.status);
+  pb.path_length = p.path.length();
+  pb.note = p.path.message;
+  if (!s.params.defined()) return pb;
+  const bool arrived = r.arrive_prim >= 0;
+  pb.reached = arrived && p.path.status == PathStatus::Ok;
+  pb.reached_path_end = arrived && p.path.status == PathStatus::Partial;
+  pb.stood = r.stood;
+  const int64_t T = s.params.size(0);
+  const int64_t walk_T = arrived ? std::min(T, framesThrough(s.t_his, r.arrive_prim)) : T;
+  pb.seconds = T / Synthesizer::kFps;
+  if (pb.reached) pb.time_to_goal = walk_T / Synthesizer::kFps;
+  const BodyModel& bm = models.body(s.gender);
+  ShapeCache cache = bm.prepare({s.betas.reshape({1, -1}), {}}, models.markers().vertex_ids);
+  BodyOutput o = bm.forwardSelected(cache, BodyPose::fromParams93(s.params));
+  auto mk = o.vertices.contiguous();  // [T,K,3]
+  auto walking = mk.narrow(0, 0, std::max<int64_t>(walk_T, 3));
+  auto contact = contactScore(primitiveWindows(walking), p.start[2], ContactOptions{});
+  pb.contact = quartiles(std::vector<double>(contact.data_ptr<float>(),
+                                             contact.data_ptr<float>() + contact.numel()))
+                   .median;
+  const auto feet = models.markers().footIndices();
+  auto fm = walking.index_select(1, at::tensor(feet, at::kLong)).contiguous();
+  pb.skating = footSkatingRatio(fm, p.start[2], ContactOptions{});
+  const int64_t K = mk.size(1);
+  const float* m = mk.data_ptr<float>();
+  auto pel = o.joints.select(1, 0).contiguous();
+  const float* pj = pel.data_ptr<float>();
+  pelvis.resize(2 * T);
+  int64_t outside = 0, off_walk = 0, below = 0, inside = 0;
+  for (int64_t t = 0; t < T; ++t) {
+    const float* q = m + t * K * 3;
+    pelvis[2 * t] = pj[3 * t], pelvis[2 * t + 1] = pj[3 * t + 1];
+    pb.pelvis_inside += map.insideObstacle(pj[3 * t], pj[3 * t + 1], pj[3 * t + 2], kInsideTol);
+    if (t >= walk_T) continue;
+    bool any_inside = false;
+    for (int64_t k = 0; k < K && !any_inside; ++k)
+      any_inside = map.insideObstacle(q[3 * k], q[3 * k + 1], q[3 * k + 2], kInsideTol);
+    bool off = false, walk = false, under = false;
+    for (int64_t k : feet) {
+      const float* f = q + 3 * k;
+      float h;
+      if (!nav.heightAt(f[0], f[1], &h, 0.05f))
+        off = true;
+      else if (f[2] < h - 0.03f)
+        under = true;
+      // Off the walkable area by more than one map cell (its edge is known to a cell:
+      // Recast's voxels may move the navmesh edge by one).
+      walk = walk || map.walkableDistance(f[0], f[1]) > map.cell();
+    }
+    inside += any_inside, outside += off, off_walk += walk, below += under;
+    if (t > 0) pb.walked += std::hypot(pj[3 * t] - pj[3 * t - 3], pj[3 * t + 1] - pj[3 * t - 2]);
+  }
+  const double n = static_cast<double>(std::max<int64_t>(walk_T, 1));
+  pb.feet_outside = outside / n;
+  pb.feet_off_walkable = off_walk / n;
+  pb.feet_below = below / n;
+  pb.marker_inside = inside / n;
+  const float* last = pj + 3 * (T - 1);
+  pb.final_dist = std::hypot(last[0] - p.goal[0], last[1] - p.goal[1]);
+  return pb;
+}
+
+// Pelvis distances between bodies, frame by frame (a shorter sequence stands at its end).
+void measureSeparation(const std::vector<std::vector<float>>& pelvis, double sep,
+                       std::vector<PopulatedBody>& bodies) {
+  const size_t n = pelvis.size();
+  for (size_t i = 0; i < n; ++i)
+    for (size_t j = i + 1; j < n; ++j) {
+      const auto& a = pelvis[i];
+      const auto& b = pelvis[j];
+      if (a.empty() || b.empty()) continue;
+      const size_t T = std::max(a.size(), b.size()) / 2;
+      double dmin = 1e9;
+      int64_t close = 0;
+      for (size_t t = 0; t < T; ++t) {
+        const size_t ta = std::min(t, a.size() / 2 - 1), tb = std::min(t, b.size() / 2 - 1);
+        const double d = std::hypot(a[2 * ta] - b[2 * tb], a[2 * ta + 1] - b[2 * tb + 1]);
+        dmin = std::min(dmin, d);
+        close += d < sep - kSeparationTol;
+      }
+      for (size_t k : {i, j}) {
+        auto& pb = bodies[k];
+        pb.min_distance = pb.min_distance < 0 ? dmin : std::min(pb.min_distance, dmin);
+        pb.overlap_frames += close;
+      }
+    }
+}
+
+nlohmann::json bodyJson(const PopulatedBody& pb, const Plan& p) {
+  return {{"body", pb.index},
+          {"gender", pb.gender},
+          {"path_status", pb.path_status},
+          {"reached", pb.reached},
+          {"reached_path_end", pb.reached_path_end},
+          {"seconds", pb.seconds},
+          {"time_to_goal_s", pb.time_to_goal},
+          {"path_length_m", pb.path_length},
+          {"walked_m", pb.walked},
+          {"contact_median", pb.contact},
+          {"skating", pb.skating},
+          {"feet_outside_navmesh", pb.feet_outside},
+          {"feet_off_walkable", pb.feet_off_walkable},
+          {"feet_below_floor", pb.feet_below},
+          {"marker_inside_obstacle", pb.marker_inside},
+          {"pelvis_inside_frames", pb.pelvis_inside},
+          {"min_distance_m", pb.min_distance},
+          {"overlap_frames", pb.overlap_frames},
+          {"primitives_stood", pb.stood},
+          {"final_dist_m", pb.final_dist},
+          {"start", {p.start[0], p.start[1], p.start[2]}},
+          {"goal", {p.goal[0], p.goal[1], p.goal[2]}},
+          {"note", pb.note}};
+}
+
+}  // namespace
+
+void writePopulation(const PopulateConfig& c, InferenceModels& models, const SceneMesh& scene,
+                     const NavMesh& nav, const SceneMap& map, const std::vector<Plan>& plans,
+                     std::vector<SynthesizedSequence>& seqs, const std::vector<BodyRun>& runs,
+                     const std::string& yaml, PopulateResult& res) {
+  std::vector<std::vector<float>> pelvis(c.num_bodies);
+  for (int i = 0; i < c.num_bodies; ++i) {
+    res.bodies.push_back(measureBody(c, models, nav, map, plans[i], seqs[i], runs[i], pelvis[i]));
+    res.bodies.back().index = i;
+    res.redraws += runs[i].redraws;
+  }
+  measureSeparation(pelvis, c.avoid.min_separation, res.bodies);
+
+  std::vector<GlbBody> glb_bodies;
+  TopDownLayer navl, paths, trajs;
+  for (const auto& o : nav.polygonOutlines()) {
+    std::vector<double> l;
+    for (size_t i = 0; i + 2 < o.size(); i += 3) l.insert(l.end(), {o[i], o[i + 1]});
+    navl.polylines.push_back(l);
+  }
+  navl.rgb[0] = navl.rgb[1] = navl.rgb[2] = 170;
+  navl.closed = true;
+  paths.rgb[0] = 230, paths.rgb[1] = 120, paths.rgb[2] = 30;
+  paths.endpoints = true;
+  trajs.rgb[0] = 30, trajs.rgb[1] = 90, trajs.rgb[2] = 200;
+  trajs.thick = 2;
+  std::ostringstream csv;
+  csv << "body,gender,path_status,reached,reached_path_end,seconds,time_to_goal_s,path_length_m,"
+         "walked_m,contact_median,skating,feet_outside,feet_off_walkable,feet_below,"
+         "marker_inside,pelvis_inside_frames,min_distance_m,overlap_frames,primitives_stood,"
+         "final_dist_m,note\n";
+  nlohmann::json jb = nlohmann::json::array();
+  for (int i = 0; i < c.num_bodies; ++i) {
+    const Plan& p = plans[i];
+    PopulatedBody& pb = res.bodies[i];
+    std::vector<double> pl;
+    for (size_t k = 0; k + 2 < p.path.points.size(); k += 3)
+      pl.insert(pl.end(), {p.path.points[k], p.path.points[k + 1]});
+    paths.polylines.push_back(pl);
+    SynthesizedSequence& s = seqs[i];
+    if (s.params.defined()) {
+      trajs.polylines.emplace_back(pelvis[i].begin(), pelvis[i].end());
+      char stem[64];
+      std::snprintf(stem, sizeof(stem), "body_%03d", i);
+      const std::string base = c.output_dir + "/" + stem;
+      const BodyModel& bm = models.body(s.gender);
+      if (c.write_npz) writeAmassSmplx(base + ".npz", toMotionSequence(s, bm, base + ".npz"));
+      if (c.write_details) writeSequenceDetails(base + "_primitives.h5", s, models.markers(), yaml);
+      glb_bodies.push_back({&bm, s.betas, s.params, stem});
+      res.body_seconds += pb.time_to_goal >= 0 ? pb.time_to_goal : pb.seconds;
+    }
+    char line[768];
+    std::snprintf(line, sizeof(line),
+                  "%d,%s,%s,%d,%d,%.2f,%.2f,%.2f,%.2f,%.3f,%.3f,%.3f,%.3f,%.3f,%.4f,%lld,%.3f,"
+                  "%lld,%lld,%.2f,\"%s\"\n",
+                  i, pb.gender.c_str(), pb.path_status.c_str(), pb.reached ? 1 : 0,
+                  pb.reached_path_end ? 1 : 0, pb.seconds, pb.time_to_goal, pb.path_length,
+                  pb.walked, pb.contact, pb.skating, pb.feet_outside, pb.feet_off_walkable,
+                  pb.feet_below, pb.marker_inside, static_cast<long long>(pb.pelvis_inside),
+                  pb.min_distance, static_cast<long long>(pb.overlap_frames),
+                  static_cast<long long>(pb.stood), pb.final_dist, pb.note.c_str());
+    csv << line;
+    jb.push_back(bodyJson(pb, p));
+    res.reached += pb.reached;
+    res.unreachable += p.path.status != PathStatus::Ok;
+  }
+  res.png = c.output_dir + "/topdown.png";
+  writeTopDown(res.png, {navl, paths, trajs},
+               "NAVMESH (GREY), PATHS (ORANGE), PELVIS TRAJECTORIES (BLUE)");
+  if (c.write_glb) {
+    GlbMesh sm;
+    sm.vertices = scene.vertices;
+    sm.faces.assign(scene.triangles.begin(), scene.triangles.end());
+    sm.name = "scene";
+    res.glb = c.output_dir + "/scene.glb";
+    writeGlb(res.glb, glb_bodies, {sm}, Synthesizer::kFps);
+  }
+  nlohmann::json j;
+  j["bodies"] = jb;
+  j["reached"] = res.reached;
+  j["unreachable"] = res.unreachable;
+  j["num_bodies"] = c.num_bodies;
+  j["navmesh_polygons"] = nav.numPolygons();
+  j["navmesh_bake_seconds"] = res.bake_seconds;
+  j["scene_map_seconds"] = res.map_seconds;
+  j["scene_map_cells"] = {{"obstacle", map.obstacleCells()}, {"walkable", map.walkableCells()}};
+  j["redraws"] = res.redraws;
+  j["synthesis_wall_seconds"] = res.wall_seconds;
+  j["body_seconds"] = res.body_seconds;
+  j["body_seconds_per_second"] = res.wall_seconds > 0 ? res.body_seconds / res.wall_seconds : 0;
+  res.summary_json = c.output_dir + "/summary.json";
+  writeFileAtomic(res.summary_json, j.dump(2) + "\n");
+  writeFileAtomic(c.output_dir + "/summary.csv", csv.str());
+}
+
+}  // namespace gm::populate_detail

@@ -1,0 +1,154 @@
+#include "scene/scene_search.h"
+
+#include <ATen/ATen.h>
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <numeric>
+
+#include "core/error.h"
+#include "scene/scene_map.h"
+
+namespace gm {
+
+namespace {
+constexpr float kInf = std::numeric_limits<float>::infinity();
+}
+
+ScenePenetration scenePenetration(const SceneMap& map, const at::Tensor& markers,
+                                  const std::vector<int64_t>& feet) {
+  auto mk = markers.to(at::kFloat).contiguous();
+  const int64_t B = mk.size(0), K = mk.size(1);
+  const float* M = mk.data_ptr<float>();
+  ScenePenetration p;
+  p.depth.assign(B, 0.f);
+  p.off_walkable.assign(B, 0.f);
+  for (int64_t b = 0; b < B; ++b) {
+    const float* q = M + b * K * 3;
+    for (int64_t k = 0; k < K; ++k)
+      p.depth[b] = std::max(p.depth[b], -map.obstacleDistance(q[3 * k], q[3 * k + 1]));
+    for (int64_t k : feet)
+      p.off_walkable[b] = std::max(p.off_walkable[b], map.walkableDistance(q[3 * k], q[3 * k + 1]));
+  }
+  return p;
+}
+
+at::Tensor sceneCandidateCost(const SceneMap& map, const at::Tensor& markers,
+                              const at::Tensor& joints, int first, const std::vector<int64_t>& feet,
+                              const AvoidConfig& c, const ScenePenetration* now) {
+  auto mk = markers.to(at::kFloat).contiguous();
+  auto jt = joints.to(at::kFloat).contiguous();
+  const int64_t N = mk.size(0), L = mk.size(1), K = mk.size(2);
+  GAMMA_CHECK(jt.size(0) == N && jt.size(1) == L, "sceneCandidateCost: markers and joints differ");
+  auto out = at::empty({N});
+  float* o = out.data_ptr<float>();
+  const float* M = mk.data_ptr<float>();
+  const float* J = jt.data_ptr<float>();
+  const int64_t J3 = jt.size(2);
+  const int64_t per_body = now ? N / static_cast<int64_t>(now->depth.size()) : N;
+  const float clear = static_cast<float>(c.clearance);
+  for (int64_t n = 0; n < N; ++n) {
+    // A body that already overlaps may move, as long as it goes no deeper.
+    float pen = static_cast<float>(c.penetration_slack);
+    float walk = static_cast<float>(c.walkable_slack);
+    if (now) {
+      pen = std::max(pen, now->depth[n / per_body]);
+      walk = std::max(walk, now->off_walkable[n / per_body]);
+    }
+    bool reject = false;
+    float closest = 1e9f;  // smallest obstacle distance of any marker
+    for (int64_t f = first; f < L && !reject; ++f) {
+      const float* q = M + ((n * L + f) * K) * 3;
+      for (int64_t k = 0; k < K; ++k) {
+        const float d = map.obstacleDistance(q[3 * k], q[3 * k + 1]);
+        closest = std::min(closest, d);
+        if (d < -pen) {
+          reject = true;
+          break;
+        }
+      }
+      for (int64_t k : feet)
+        if (!reject && map.walkableDistance(q[3 * k], q[3 * k + 1]) > walk) reject = true;
+    }
+    const float* p = J + ((n * L + L - 1) * J3) * 3;
+    o[n] = reject ? kInf
+                  : static_cast<float>(c.weight_off_navmesh) * map.navmeshDistance(p[0], p[1]) +
+                        static_cast<float>(c.weight_clearance) * std::max(0.f, clear - closest);
+  }
+  return out;
+}
+
+at::Tensor separationSelect(at::Tensor& cost, const at::Tensor& joints, const at::Tensor& nodes,
+                            const at::Tensor& standing, int first, int keep,
+                            double min_separation) {
+  cost = cost.to(at::kFloat).contiguous();
+  auto jt = joints.to(at::kFloat).contiguous();
+  auto nd = nodes.to(at::kFloat).contiguous();
+  auto st = standing.to(at::kBool).contiguous();
+  const int64_t B = cost.size(0), m = cost.size(1), L = jt.size(1), J3 = jt.size(2);
+  const int64_t npb = nd.size(1), C = m / npb, F = L - first;
+  keep = static_cast<int>(std::min<int64_t>(keep, m));
+  float* cs = cost.data_ptr<float>();
+  const float* J = jt.data_ptr<float>();
+  const float* P0 = nd.data_ptr<float>();  // [B,npb,2]
+  const bool* S = st.data_ptr<bool>();
+  const float sep = static_cast<float>(min_separation);
+  // Where every body may be in each new frame: its kept nodes standing until it has
+  // chosen, then its chosen candidates (any of them may end up on its traced path).
+  std::vector<std::vector<float>> paths(B);  // per body: (#paths * F * 2)
+  for (int64_t b = 0; b < B; ++b)
+    for (int64_t j = 0; j < npb; ++j)
+      for (int64_t f = 0; f < F; ++f)
+        paths[b].insert(paths[b].end(), {P0[(b * npb + j) * 2], P0[(b * npb + j) * 2 + 1]});
+  auto pel = [&](int64_t n, int64_t f) { return J + ((n * L + first + f) * J3) * 3; };
+  auto sel = at::empty({B * keep}, at::kLong);
+  int64_t* out = sel.data_ptr<int64_t>();
+  std::vector<int64_t> order(m);
+  for (int64_t b = 0; b < B; ++b) {
+    float* cb = cs + b * m;
+    std::iota(order.begin(), order.end(), 0);
+    std::stable_sort(order.begin(), order.end(),
+                     [&](int64_t x, int64_t y) { return cb[x] < cb[y]; });
+    std::vector<int64_t> ok;
+    if (!S[b]) {
+      for (int64_t i : order) {
+        if (std::isinf(cb[i])) break;
+        const int64_t n = b * m + i;
+        const float* from = &P0[(b * npb + i / C) * 2];  // the candidate's parent node
+        bool clear = true;
+        for (int64_t o = 0; o < B && clear; ++o) {
+          if (o == b) continue;
+          const auto& po = paths[o];
+          for (size_t q0 = 0; q0 < po.size() && clear; q0 += 2 * F) {
+            const float now = std::hypot(from[0] - po[q0], from[1] - po[q0 + 1]);
+            float dmin = 1e9f;
+            for (int64_t f = 0; f < F; ++f) {
+              const float* p = pel(n, f);
+              dmin = std::min(dmin, std::hypot(p[0] - po[q0 + 2 * f], p[1] - po[q0 + 2 * f + 1]));
+            }
+            if (dmin < sep && dmin < now) clear = false;
+          }
+        }
+        if (clear) ok.push_back(i);
+        if (static_cast<int>(ok.size()) == keep) break;
+      }
+    }
+    if (ok.empty()) {
+      cb[order[0]] = kInf;  // stands: its paths stay its nodes' places
+      for (int k = 0; k < keep; ++k) out[b * keep + k] = b * m + order[0];
+      continue;
+    }
+    for (int k = 0; k < keep; ++k)
+      out[b * keep + k] = b * m + ok[std::min<size_t>(k, ok.size() - 1)];
+    paths[b].clear();
+    for (int64_t i : ok)
+      for (int64_t f = 0; f < F; ++f) {
+        const float* p = pel(b * m + i, f);
+        paths[b].insert(paths[b].end(), {p[0], p[1]});
+      }
+  }
+  return sel;
+}
+
+}  // namespace gm

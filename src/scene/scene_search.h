@@ -1,0 +1,52 @@
+#pragma once
+// The scene terms of the populate search: every candidate primitive is judged against
+// the scene map (obstacles, walkable area, navmesh) and against the other bodies of the
+// batch. A penetrating candidate is rejected (+inf), not merely penalised; the
+// synthesizer re-draws for a body whose every candidate is rejected and, failing that,
+// lets it stand for one primitive (StepHooks in infer/synthesizer.h).
+#include <ATen/core/Tensor.h>
+
+#include <cstdint>
+#include <vector>
+
+#include "core/config.h"
+
+namespace gm {
+
+class SceneMap;
+
+// How deep each body already is in obstacles and off the walkable area [m] (from one
+// frame of markers [B,K,3]): a body placed or pushed into a wall may move out again.
+struct ScenePenetration {
+  std::vector<float> depth, off_walkable;  // [B], 0 when clear
+};
+ScenePenetration scenePenetration(const SceneMap& map, const at::Tensor& markers,
+                                  const std::vector<int64_t>& feet);
+
+// Cost [N] of candidates from their world markers [N,L,K,3] and joints [N,L,3,3]
+// (pelvis first), frames `first`..L-1 (the new ones): +inf when a marker lies more than
+// c.penetration_slack inside an obstacle or a foot marker (`feet`, marker indices) more
+// than c.walkable_slack off the walkable area; otherwise c.weight_off_navmesh times the
+// distance of the last frame's pelvis off the navmesh plus c.weight_clearance times the
+// shortfall of the closest marker's obstacle distance below c.clearance (bodies keep off
+// walls before a swinging arm would touch them).
+// With `now` (per body, candidates body-major), the slacks grow to what the body already
+// has, so that it is not stuck where it stands (it may not go deeper).
+at::Tensor sceneCandidateCost(const SceneMap& map, const at::Tensor& markers,
+                              const at::Tensor& joints, int first, const std::vector<int64_t>& feet,
+                              const AvoidConfig& c, const ScenePenetration* now = nullptr);
+
+// Selection that keeps bodies apart. Bodies in index order take their cheapest finite
+// candidates (up to `keep`) whose pelvis stays at least `min_separation` (horizontal)
+// from every other body in every new frame: from every chosen candidate of an earlier
+// body, from every kept node of a later or standing one (any of them may end up on a
+// traced path). A candidate closer than that, but not closer than its parent node is
+// now, is allowed (bodies too close may part). A body with no such candidate gets +inf
+// on its cheapest one in `cost`, so that it stands.
+// cost [B,m] (edited; m = nodes * children, node-major), joints [B*m,L,3,3], nodes
+// [B,npb,2] pelvis xy of the kept nodes now, standing [B] bool (bodies that stand this
+// level anyway). Returns flat indices [B*keep].
+at::Tensor separationSelect(at::Tensor& cost, const at::Tensor& joints, const at::Tensor& nodes,
+                            const at::Tensor& standing, int first, int keep, double min_separation);
+
+}  // namespace gm

@@ -1,0 +1,381 @@
+// Scene-aware search: the scene map (solid columns, obstacle and walkable distances)
+// against hand-built rooms, the candidate cost and the separation selection on
+// hand-made candidates, waypoint look-ahead, and standing bodies in the synthesizer.
+#include <gtest/gtest.h>
+#include <torch/torch.h>
+
+#include <array>
+#include <cmath>
+#include <fstream>
+
+#include "core/config.h"
+#include "core/error.h"
+#include "infer/latent.h"
+#include "infer/start.h"
+#include "infer/synthesizer.h"
+#include "scene/navmesh.h"
+#include "scene/populate.h"
+#include "scene/scene_map.h"
+#include "scene/scene_mesh.h"
+#include "scene/scene_search.h"
+#include "test_models.h"
+#include "test_util.h"
+
+namespace gm {
+namespace {
+
+NavmeshConfig fine() {
+  NavmeshConfig c;
+  c.cell_size = 0.05;
+  c.agent_radius = 0.2;
+  return c;
+}
+
+struct Baked {
+  SceneMesh mesh;
+  NavMesh nav;
+  SceneMap map;
+};
+
+Baked bake(const std::string& obj) {
+  SceneMesh mesh = loadSceneObj(obj);
+  NavMesh nav = NavMesh::bake(mesh, fine());
+  SceneMap map = SceneMap::build(mesh, nav, fine(), 0.05);
+  return {std::move(mesh), std::move(nav), std::move(map)};
+}
+
+// A table: a top (slab at 0.70 - 0.75 m) over [x0, x1] x [y0, y1] on four 5 cm legs.
+std::vector<std::array<float, 6>> table(float x0, float y0, float x1, float y1) {
+  const float l = 0.05f;
+  return {{x0, y0, 0.70f, x1, y1, 0.75f},
+          {x0, y0, 0, x0 + l, y0 + l, 0.7f},
+          {x1 - l, y0, 0, x1, y0 + l, 0.7f},
+          {x0, y1 - l, 0, x0 + l, y1, 0.7f},
+          {x1 - l, y1 - l, 0, x1, y1, 0.7f}};
+}
+
+TEST(SceneMap, DistanceTransformIsEuclidean) {
+  std::vector<uint8_t> t(5 * 3, 0);
+  t[1 * 5 + 0] = 1;  // (x 0, y 1)
+  auto d = distanceTransform(t, 5, 3);
+  EXPECT_FLOAT_EQ(d[1 * 5 + 0], 0);
+  EXPECT_FLOAT_EQ(d[1 * 5 + 4], 4);
+  EXPECT_NEAR(d[0 * 5 + 3], std::sqrt(10.f), 1e-5);
+  EXPECT_NEAR(d[2 * 5 + 1], std::sqrt(2.f), 1e-5);
+  std::vector<uint8_t> none(6, 0);
+  EXPECT_GT(distanceTransform(none, 3, 2)[0], 1e6);
+}
+
+TEST(SceneMap, ObstaclesWalkableAreaAndSolidColumns) {
+  // A 4 x 4 room (inner wall faces at 0.1 and 3.9), a 1 m cube at [1.5, 2.5]^2.
+  Baked b = bake(test::roomObj("map_cube", 4, 4, {{1.5f, 1.5f, 0, 2.5f, 2.5f, 1.0f}}));
+  const SceneMap& m = b.map;
+  EXPECT_NEAR(m.obstacleDistance(2, 2), -0.5, 0.03);       // centre of the cube
+  EXPECT_NEAR(m.obstacleDistance(3.0f, 2), 0.5, 0.03);     // 0.5 from the cube, 0.9 from the wall
+  EXPECT_NEAR(m.obstacleDistance(0.05f, 2), -0.05, 0.03);  // inside the west wall
+  EXPECT_TRUE(m.insideObstacle(2, 2, 0.5f, 0.02f));
+  EXPECT_FALSE(m.insideObstacle(2, 2, 1.2f, 0.02f));  // above the cube
+  EXPECT_FALSE(m.insideObstacle(3, 2, 0.5f, 0.02f));
+  EXPECT_FALSE(m.insideObstacle(2.49f, 2, 0.5f, 0.02f));  // within the tolerance of its face
+  // Walkable: the navmesh (0.2 m clear of the geometry) grown back by the agent radius.
+  EXPECT_LT(m.walkableDistance(3.0f, 2), -0.3);
+  // 5 cm from the wall face: on it or on its edge (Recast's voxels may add one cell).
+  EXPECT_NEAR(m.walkableDistance(0.15f, 2), -0.025, 0.03);
+  EXPECT_LT(m.walkableDistance(0.25f, 2), -0.05);
+  EXPECT_GT(m.walkableDistance(2, 2), 0.4);            // on the cube
+  EXPECT_GT(m.walkableDistance(-0.4f, 2), 0.4);        // outside the room
+  EXPECT_NEAR(m.navmeshDistance(2, 0.2f), 0.1, 0.04);  // navmesh edge at y = 0.3
+  EXPECT_NEAR(m.navmeshDistance(3.2f, 3.0f), 0.0, 1e-6);
+}
+
+TEST(SceneMap, TableTopsBlockButLeaveRoomBelow) {
+  // A table top (slab at 0.70 - 0.75 m) on four legs, and a wall without thickness (one
+  // vertical quad).
+  const std::string obj = test::roomObj("map_table", 5, 4, table(1.5f, 1.5f, 2.5f, 2.5f));
+  {
+    std::ofstream os(obj, std::ios::app);
+    const int base = 10 * 8;  // five room boxes and five table boxes of 8 vertices
+    os << "v 3.8 0.1 0\nv 3.8 3.0 0\nv 3.8 3.0 2\nv 3.8 0.1 2\n";
+    os << "f " << base + 1 << " " << base + 2 << " " << base + 3 << "\nf " << base + 1 << " "
+       << base + 3 << " " << base + 4 << "\n";
+  }
+  Baked b = bake(obj);
+  const SceneMap& m = b.map;
+  EXPECT_LT(m.obstacleDistance(2, 2), -0.3);          // the table's footprint is an obstacle
+  EXPECT_TRUE(m.insideObstacle(2, 2, 0.72f, 0.02f));  // in the top
+  EXPECT_FALSE(m.insideObstacle(2, 2, 0.3f, 0.02f));  // under it
+  EXPECT_LE(m.obstacleDistance(3.8f, 1.5f), 0.03);    // the thin wall
+  EXPECT_NEAR(m.obstacleDistance(4.2f, 1.5f), 0.4, 0.06);
+  float z;
+  EXPECT_FALSE(b.nav.heightAt(3.8f, 1.5f, &z));  // Recast agrees: not walkable there
+}
+
+TEST(SceneSearch, CandidateCostRejectsPenetrationAndFeetOffTheFloor) {
+  Baked b = bake(test::roomObj("cost_cube", 4, 4, {{1.5f, 1.5f, 0, 2.5f, 2.5f, 1.0f}}));
+  // 5 candidates, 3 frames, 2 markers (marker 1 is a foot), joints: pelvis + 2 hips.
+  auto mk = at::zeros({5, 3, 2, 3});
+  auto jt = at::zeros({5, 3, 3, 3});
+  auto place = [&](int64_t n, float x, float y) {
+    mk[n].select(-1, 0).fill_(x), mk[n].select(-1, 1).fill_(y);
+    mk[n].select(-1, 2).fill_(0.5f);
+    jt[n].select(-1, 0).fill_(x), jt[n].select(-1, 1).fill_(y);
+  };
+  for (int64_t n = 0; n < 5; ++n) place(n, 3.0f, 2.0f);
+  mk[1][2][0] = at::tensor({2.f, 2.f, 0.5f});   // a marker in the cube in a new frame
+  mk[2][2][1] = at::tensor({-0.5f, 2.f, 0.f});  // a foot outside the room
+  place(3, 2.6f, 2.0f);                         // 0.1 m off the navmesh (its edge at 2.7)
+  mk[4][0][0] = at::tensor({2.f, 2.f, 0.5f});   // penetrating only in a seed frame
+  AvoidConfig c;
+  c.weight_off_navmesh = 10;
+  auto cost = sceneCandidateCost(b.map, mk, jt, /*first=*/1, {1}, c);
+  EXPECT_NEAR(cost[0].item<float>(), 0.f, 1e-6);
+  EXPECT_TRUE(std::isinf(cost[1].item<float>()));
+  EXPECT_TRUE(std::isinf(cost[2].item<float>()));
+  // Recast's voxels put the navmesh edge 0.2 - 0.25 m from the cube (at 2.7 - 2.75).
+  EXPECT_NEAR(b.map.navmeshDistance(2.6f, 2.0f), 0.125, 0.06);
+  // ... plus the clearance term: markers 0.1 m from the cube, short of c.clearance.
+  EXPECT_NEAR(cost[3].item<float>(),
+              10 * b.map.navmeshDistance(2.6f, 2.0f) + c.weight_clearance * (c.clearance - 0.1),
+              0.05);
+  EXPECT_NEAR(cost[4].item<float>(), 0.f, 1e-6);
+}
+
+// Joints [B*m,L,3,3] with every frame's pelvis on a line from `from` to `to`.
+void line(at::Tensor& jt, int64_t n, float x0, float y0, float x1, float y1) {
+  const int64_t L = jt.size(1);
+  for (int64_t f = 0; f < L; ++f) {
+    const float a = static_cast<float>(f) / (L - 1);
+    jt[n][f][0][0] = x0 + a * (x1 - x0);
+    jt[n][f][0][1] = y0 + a * (y1 - y0);
+  }
+}
+
+TEST(SceneSearch, SeparationSelectKeepsBodiesApart) {
+  // Body 0 at (0, 0), body 1 at (2, 0); 2 candidates each, frames 1..2 new.
+  auto jt = at::zeros({4, 3, 3, 3});
+  line(jt, 0, 0, 0, 1.6f, 0);  // body 0, cheapest: ends 0.4 m from body 1
+  line(jt, 1, 0, 0, 0, 1);     // body 0: away, up
+  line(jt, 2, 2, 0, 2, 0.5f);  // body 1, cheapest: fine
+  line(jt, 3, 2, 0, 2, -0.5f);
+  auto cur = at::tensor({0.f, 0.f, 2.f, 0.f}).reshape({2, 1, 2});
+  auto cost = at::tensor({0.f, 1.f, 0.f, 1.f}).reshape({2, 2});
+  auto none = at::zeros({2}, at::kBool);
+  auto sel = separationSelect(cost, jt, cur, none, 1, 1, 0.6);
+  EXPECT_EQ(sel[0].item<int64_t>(), 1);
+  EXPECT_EQ(sel[1].item<int64_t>(), 2);
+  // Body 1's candidates both run into body 0's chosen path: it stands (+inf).
+  line(jt, 1, 0, 0, 1.2f, 0.3f);
+  line(jt, 2, 2, 0, 1.7f, 0.3f);
+  line(jt, 3, 2, 0, 1.6f, 0.0f);
+  cost = at::tensor({5.f, 0.f, 0.f, 1.f}).reshape({2, 2});
+  sel = separationSelect(cost, jt, cur, none, 1, 1, 0.6);
+  EXPECT_EQ(sel[0].item<int64_t>(), 1);
+  EXPECT_TRUE(std::isinf(cost[1][0].item<float>()));
+  // Bodies already too close may part, but not come closer.
+  cur = at::tensor({0.f, 0.f, 0.4f, 0.f}).reshape({2, 1, 2});
+  line(jt, 0, 0, 0, -0.05f, 0);  // away: 0.45 m, allowed
+  line(jt, 1, 0, 0, 0.1f, 0);    // closer: 0.3 m
+  cost = at::tensor({1.f, 0.f, 0.f, 0.f}).reshape({2, 2});
+  auto standing = at::tensor({0, 1}).to(at::kBool);  // body 1 stands where it is
+  sel = separationSelect(cost, jt, cur, standing, 1, 1, 0.6);
+  EXPECT_EQ(sel[0].item<int64_t>(), 0);
+}
+
+TEST(Populate, WaypointsAdvanceAndLookAhead) {
+  NavPath p;
+  p.status = PathStatus::Ok;
+  p.points = {0, 0, 0, 2, 0, 0, 2, 2, 0, 4, 2, 0};
+  EXPECT_EQ(advanceWaypoint(p, 1, 0.5f, 0, 0.75, nullptr), 1u);
+  EXPECT_EQ(advanceWaypoint(p, 1, 1.5f, 0, 0.75, nullptr), 2u);
+  EXPECT_EQ(advanceWaypoint(p, 1, 2.0f, 0.5f, 2.5, nullptr), 3u);   // past two at once
+  EXPECT_EQ(advanceWaypoint(p, 3, 4.0f, 2.0f, 0.75, nullptr), 3u);  // never beyond the goal
+  // Look-ahead on a navmesh: a block from y = 0 to 3 between start and goal.
+  Baked b = bake(test::roomObj("lookahead", 6, 4, {{2.8f, 0, 0, 3.2f, 3, 1.5f}}));
+  const float s[3] = {1, 1, 0}, g[3] = {5, 1, 0};
+  NavPath q = b.nav.findPath(s, g);
+  ASSERT_EQ(q.status, PathStatus::Ok);
+  const size_t last = q.points.size() / 3 - 1;
+  ASSERT_GE(last, 2u);
+  EXPECT_LT(advanceWaypoint(q, 1, 1, 1, 0.3, &b.nav), last);         // the goal is behind the block
+  EXPECT_EQ(advanceWaypoint(q, 1, 3.45f, 3.4f, 0.3, &b.nav), last);  // over it: in sight
+  EXPECT_EQ(framesThrough({1, 2, 2}, 0), 10);
+  EXPECT_EQ(framesThrough({1, 2, 2}, 2), 26);
+}
+
+TEST(Synthesizer, StandingBodiesRepeatTheirLastFrameAndRejectedOnesRedraw) {
+  torch::NoGradGuard ng;
+  InferenceModels m = test::loadTiny();
+  StartBodies sb = makeStartBodies(m, StartConfig{}, 3, 0, 2);
+  SearchConfig sc;
+  sc.children = 4;
+  Synthesizer s(m, SynthesisConfig{}, sc);
+  s.start(sb);
+  GaussianLatent z(5);
+  s.step(z);
+  const auto before = s.seedParams().clone();  // [2, t, 93]
+  const int t = static_cast<int>(before.size(1));
+  StepHooks h;
+  h.hold = at::tensor({1, 0}).to(at::kBool);
+  const PrimitiveLevel& lv = s.step(z, {}, {}, h);
+  EXPECT_TRUE(lv.held[0].item<bool>());
+  EXPECT_FALSE(lv.held[1].item<bool>());
+  for (int64_t f = t; f < Synthesizer::kFrames; ++f)
+    EXPECT_TRUE(at::allclose(lv.params[0][f], before[0][t - 1])) << "frame " << f;
+  EXPECT_FALSE(at::allclose(lv.params[1][Synthesizer::kFrames - 1], before[1][t - 1]));
+  // Body 1's candidates are all rejected: it draws twice more, then stands.
+  StepHooks r;
+  r.cost = [](const at::Tensor& mk, const at::Tensor&) {
+    auto c = at::zeros({mk.size(0)});
+    c.narrow(0, c.size(0) / 2, c.size(0) / 2).fill_(std::numeric_limits<float>::infinity());
+    return c;
+  };
+  r.resample = 2;
+  const auto seed1 = s.seedParams().clone();
+  const PrimitiveLevel& lv2 = s.step(z, {}, {}, r);
+  EXPECT_EQ(s.redraws(), 2);
+  EXPECT_FALSE(lv2.held[0].item<bool>());
+  EXPECT_TRUE(lv2.held[1].item<bool>());
+  EXPECT_TRUE(at::allclose(lv2.params[1][Synthesizer::kFrames - 1], seed1[1][t - 1]));
+  EXPECT_EQ(lv2.cost[1].item<float>(), 0.f);
+}
+
+// A population of the shipped models (policy, a beam of 2 x 8 children, foot cost) in `obj`.
+PopulateResult populate(const std::string& name, const std::string& obj, const std::string& bodies,
+                        double seconds) {
+  const std::string d = test::scratchDir("avoid_" + name);
+  std::ofstream(d + "/p.yaml") << test::shippedModelsYaml() << "policy: " << GAMMA_SOURCE_DIR
+                               << "/models/default/policy.pt\n"
+                               << "search: {children: 8, keep: 2, contact_markers: feet}\n"
+                               << "scene: {mesh: " << obj << "}\n"
+                               << bodies << "max_seconds: " << seconds
+                               << "\noutput_dir: out\nwrite: {npz: false, details: false}\n";
+  return runPopulate(loadPopulateConfig(d + "/p.yaml"), true);
+}
+
+void expectNoPenetration(const PopulatedBody& b) {
+  SCOPED_TRACE("body " + std::to_string(b.index));
+  EXPECT_EQ(b.pelvis_inside, 0);
+  EXPECT_LE(b.marker_inside, 0.01);
+  EXPECT_LE(b.feet_off_walkable, 0.05);
+}
+
+TEST(PopulateScene, GoesAroundAWallBesideTheStraightLine) {
+  // A corridor 8 x 3 m; a wall from the south side to y = 1.8 at x = 4 stands across the
+  // straight line from start to goal.
+  const std::string obj = test::roomObj("corridor", 8, 3, {{3.9f, 0, 0, 4.1f, 1.8f, 2}});
+  PopulateResult r =
+      populate("corridor", obj, "num_bodies: 1\nstarts: [[1, 0.8]]\ngoals: [[7, 0.8]]\n", 25);
+  ASSERT_EQ(r.bodies.size(), 1u);
+  EXPECT_TRUE(r.bodies[0].reached);
+  expectNoPenetration(r.bodies[0]);
+  EXPECT_GT(r.bodies[0].walked, 5.6);  // the goal radius is 0.5 m
+}
+
+TEST(PopulateScene, TwoBodiesCrossANarrowDoorWithoutOverlapping) {
+  // Two rooms joined by a 1.0 m door (x = 4, y in [1.5, 2.5]); the bodies swap sides.
+  const std::string obj =
+      test::roomObj("door", 8, 4, {{3.95f, 0, 0, 4.05f, 1.5f, 2}, {3.95f, 2.5f, 0, 4.05f, 4, 2}});
+  PopulateResult r = populate("door", obj,
+                              "num_bodies: 2\nstarts: [[1.5, 2.0], [6.5, 2.0]]\n"
+                              "goals: [[6.5, 1.0], [1.5, 3.0]]\n",
+                              30);
+  ASSERT_EQ(r.bodies.size(), 2u);
+  for (const auto& b : r.bodies) {
+    expectNoPenetration(b);
+    EXPECT_EQ(b.overlap_frames, 0) << "body " << b.index;
+    EXPECT_GE(b.min_distance, 0.6 - 0.01) << "body " << b.index;
+  }
+  EXPECT_GE(r.reached, 1);
+}
+
+TEST(PopulateScene, ReachesAGoalBehindATable) {
+  const std::string obj = test::roomObj("table", 6, 4, table(2.5f, 1.0f, 3.5f, 3.0f));
+  PopulateResult r =
+      populate("table", obj, "num_bodies: 1\nstarts: [[1, 2]]\ngoals: [[4.4, 2]]\n", 20);
+  ASSERT_EQ(r.bodies.size(), 1u);
+  EXPECT_TRUE(r.bodies[0].reached);
+  expectNoPenetration(r.bodies[0]);
+}
+
+TEST(PopulateScene, UnreachableGoalIsNotReachedAndSaysSo) {
+  // A wall without a door splits the room: the path is partial.
+  const std::string obj = test::roomObj("split", 8, 4, {{3.95f, 0, 0, 4.05f, 4, 2}});
+  PopulateResult r =
+      populate("split", obj, "num_bodies: 1\nstarts: [[1.5, 2]]\ngoals: [[6.5, 2]]\n", 8);
+  ASSERT_EQ(r.bodies.size(), 1u);
+  EXPECT_EQ(r.bodies[0].path_status, "partial");
+  EXPECT_FALSE(r.bodies[0].reached);
+  EXPECT_EQ(r.reached, 0);
+  EXPECT_EQ(r.unreachable, 1);
+  const std::string text = populateSummaryText(r);
+  EXPECT_NE(text.find("0 of 1 bodies reached their goals; 1 goals unreachable"), std::string::npos)
+      << text;
+  expectNoPenetration(r.bodies[0]);
+}
+
+TEST(PopulateScene, ABodyAtItsGoalStandsWhileOthersWalk) {
+  const std::string obj = test::roomObj("stop", 7, 4);
+  PopulateResult r = populate("stop", obj,
+                              "num_bodies: 2\nstarts: [[1, 1], [1, 3]]\n"
+                              "goals: [[2.6, 1], [6, 3]]\n",
+                              15);
+  ASSERT_EQ(r.bodies.size(), 2u);
+  const PopulatedBody& a = r.bodies[0];
+  const PopulatedBody& b = r.bodies[1];
+  ASSERT_TRUE(a.reached);
+  ASSERT_TRUE(b.reached);
+  EXPECT_LT(a.time_to_goal + 1, b.time_to_goal);
+  // The first stands at its goal until the last arrives, instead of walking on or being cut.
+  EXPECT_NEAR(a.seconds, b.seconds, 1e-6);
+  EXPECT_LT(a.final_dist, 0.5);
+  EXPECT_EQ(a.stood, 0);  // standing at the goal is not counted as stuck
+}
+
+}  // namespace
+}  // namespace gm
+
+namespace gm {
+namespace {
+
+TEST(EvaluateSceneConfig, VariantsOverrideTheBaseAndBadOnesAreErrors) {
+  const std::string d = test::scratchDir("evscene_cfg");
+  const std::string base = "body: {model_dir: " + test::smallBodyDir() +
+                           "}\nscene: {mesh: room.obj}\noutput_dir: out\n"
+                           "avoid: {min_separation: 0.5}\nsearch: {children: 4}\n";
+  std::ofstream(d + "/a.yaml") << base
+                               << "variants:\n  - name: off\n    avoid: {enabled: false}\n"
+                                  "    lookahead: false\n  - name: on\n    search: {keep: 3}\n";
+  EvaluateSceneConfig c = loadEvaluateSceneConfig(d + "/a.yaml");
+  ASSERT_EQ(c.variants.size(), 2u);
+  EXPECT_FALSE(c.variants[0].avoid.enabled);
+  EXPECT_DOUBLE_EQ(c.variants[0].avoid.min_separation, 0.5);  // from the base
+  EXPECT_FALSE(c.variants[0].lookahead);
+  EXPECT_TRUE(c.variants[1].avoid.enabled);
+  EXPECT_EQ(c.variants[1].search.keep, 3);
+  EXPECT_EQ(c.variants[1].search.children, 4);
+  const std::string y = toYaml(c);
+  EXPECT_NE(y.find("variants:"), std::string::npos);
+  EXPECT_NE(y.find("name: off"), std::string::npos);
+  // No variants: one, the base.
+  std::ofstream(d + "/b.yaml") << base;
+  EXPECT_EQ(loadEvaluateSceneConfig(d + "/b.yaml").variants.at(0).name, "scene_aware");
+  auto err = [&](const std::string& variants) {
+    std::ofstream(d + "/c.yaml") << base << variants;
+    try {
+      loadEvaluateSceneConfig(d + "/c.yaml");
+    } catch (const ConfigError& e) {
+      return std::string(e.what());
+    }
+    return std::string();
+  };
+  EXPECT_NE(err("variants:\n  - name: a b\n").find("variants[0].name"), std::string::npos);
+  EXPECT_NE(err("variants:\n  - name: a\n  - name: a\n").find("not used by another"),
+            std::string::npos);
+  EXPECT_NE(err("variants:\n  - name: a\n    avoid: {bogus: 1}\n").find("bogus"),
+            std::string::npos);
+  EXPECT_NE(err("variants:\n  - name: a\n    avoid: {clearance: 5}\n").find("clearance"),
+            std::string::npos);
+}
+
+}  // namespace
+}  // namespace gm
