@@ -6,7 +6,7 @@ set -euo pipefail
 cd "$(dirname "$0")/.."
 scripts/install-deps.sh
 cmake -S . -B build
-cmake --build build -j2
+cmake --build build -j2 --target gamma   # the main job needs only the command-line tool
 build/gamma body synth --out models/synthetic
 build/gamma populate --config configs/populate/demo.yaml
 echo "demo: open out/populate/demo/scene.glb in Blender or any glTF viewer;"

@@ -140,5 +140,76 @@ TEST(Config, EveryShippedConfigLoads) {
   EXPECT_GE(n, 18);
 }
 
+// Every generate, populate and evaluate config either names inputs that a fresh clone
+// has (the shipped models, scenes, marker sets; the synthetic body that the README's
+// first command writes with `gamma body synth`) or says in its first line that it needs
+// the outputs of earlier commands (out/...).
+TEST(Config, ShippedInferenceConfigsNameInputsAFreshCloneHasOrSaySo) {
+  const std::string src = GAMMA_SOURCE_DIR;
+  int checked = 0;
+  for (const char* dir : {"generate", "populate", "evaluate"}) {
+    for (const auto& e : std::filesystem::directory_iterator(src + "/configs/" + dir)) {
+      const std::string p = e.path().string(), name = e.path().filename().string();
+      if (e.path().extension() != ".yaml" || name[0] == '.') continue;  // scratch copies
+      SCOPED_TRACE(p);
+      std::vector<std::string> inputs;
+      auto models = [&](const ModelsConfig& m) {
+        for (const auto* s : {&m.predictor_1f, &m.predictor_2f, &m.regressor_male,
+                              &m.regressor_female, &m.regressor_neutral, &m.pose_prior})
+          inputs.push_back(*s);
+      };
+      std::string body_dir;
+      if (std::string(dir) == "generate") {
+        const GenerateConfig c = loadGenerateConfig(p);
+        models(c.models);
+        body_dir = c.body.model_dir;
+        if (c.start.source == "dataset") inputs.push_back(c.start.dataset);
+      } else if (std::string(dir) == "populate" || name.rfind("scene", 0) == 0) {
+        const PopulateConfig c = std::string(dir) == "populate" ? loadPopulateConfig(p)
+                                                                : loadEvaluateSceneConfig(p).base;
+        models(c.models);
+        inputs.push_back(c.policy);
+        inputs.push_back(c.scene.mesh);
+        body_dir = c.body.model_dir;
+      } else if (name.rfind("realism", 0) == 0) {
+        const EvaluateRealismConfig c = loadEvaluateRealismConfig(p);
+        models(c.models);
+        inputs.push_back(c.real_data);
+        for (const auto& v : c.variants)
+          inputs.insert(inputs.end(), {v.predictor_1f, v.predictor_2f});
+        body_dir = c.body.model_dir;
+      } else if (name.rfind("control", 0) == 0) {
+        const EvaluateControlConfig c = loadEvaluateControlConfig(p);
+        models(c.models);
+        for (const auto& r : c.rows)
+          inputs.insert(inputs.end(), {r.policy, r.predictor_1f, r.predictor_2f});
+        body_dir = c.body.model_dir;
+      } else {
+        ADD_FAILURE() << "unknown kind of config";
+        continue;
+      }
+      std::ifstream f(p);
+      std::string first;
+      std::getline(f, first);
+      const bool says = first.rfind("# Needs outputs of earlier commands", 0) == 0;
+      bool needs = false;
+      EXPECT_TRUE(body_dir == src + "/models/synthetic" || std::filesystem::exists(body_dir))
+          << body_dir;
+      for (const auto& in : inputs) {
+        if (in.empty()) continue;
+        if (in.rfind(src + "/out/", 0) == 0) {
+          needs = true;
+          EXPECT_TRUE(says) << in << " is a training output, but the first line does not say so";
+        } else {
+          EXPECT_TRUE(std::filesystem::exists(in)) << in << " is not in the source tree";
+        }
+      }
+      if (!needs) EXPECT_FALSE(says) << "says it needs outputs but names none";
+      ++checked;
+    }
+  }
+  EXPECT_GE(checked, 9);
+}
+
 }  // namespace
 }  // namespace gm

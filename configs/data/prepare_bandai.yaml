@@ -1,3 +1,4 @@
+# Needs outputs of earlier commands (out/data): see docs/training.md.
 # gamma data prepare on the Bandai-Namco clips imported by scripts/prepare-bandai.sh
 # (real mocap retargeted onto the synthetic male body; split by style: proud = test,
 # sad = validation, the other eight styles = training).

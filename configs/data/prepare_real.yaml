@@ -1,3 +1,4 @@
+# Needs outputs of earlier commands (out/data): see docs/training.md.
 # gamma data prepare on the Bandai-Namco clips imported by scripts/prepare-real.sh
 # (datasets 1 and 2, real mocap retargeted onto the synthetic male and female bodies,
 # per-clip shapes; split by style, see the script). CC BY-NC 4.0 data.

@@ -1,3 +1,4 @@
+# Needs outputs of earlier commands (out/smoke): see docs/training.md.
 body:
   model_dir: ../../models/synthetic
 input_dir: ../../out/smoke/synth_amass

@@ -1,3 +1,4 @@
+# Needs outputs of earlier commands (out/data): see docs/training.md.
 # gamma data prepare on the procedural sequences of configs/data/synth.yaml.
 body:
   model_dir: ../../models/synthetic

@@ -1,3 +1,4 @@
+# Needs outputs of earlier commands (out/train): see docs/training.md.
 # Table-1 protocol on near goals (1-2 m, 12 primitives), for the quick policy training of
 # configs/policy/policy_near.yaml: 48 character-goal pairs, 16 clones each.
 body:

@@ -1,3 +1,4 @@
+# Needs outputs of earlier commands (out/data, out/train): see docs/training.md.
 # Motion realism (paper 4.1, Fig. 3 top): 10 s of random motion from static poses of
 # the held-out test split, per variant, scored with the contact score of Eq. 11 per
 # primitive, next to the held-out real data through the same code.

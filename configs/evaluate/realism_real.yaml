@@ -1,3 +1,4 @@
+# Needs outputs of earlier commands (out/data): see docs/training.md.
 # Issue 15: realism of the shipped default models (models/default, trained on real mocap by
 # scripts/train-defaults.sh) against the held-out real test styles of scripts/prepare-real.sh
 # (dataset-2 masculine, dataset-1 proud and masculinity; both genders, varied shapes):

@@ -1,13 +1,14 @@
 # Random long-term motion from pose-prior start poses (paper 4.1), no search.
-# Models: the ones `docs/training.md` trains into out/train.
+# Models: the shipped defaults (models/default); point them at out/train/... checkpoints
+# to generate with models you trained (docs/training.md).
 body:
   model_dir: ../../models/synthetic
 models:
-  predictor_1f: ../../out/train/predictor_1f_rollout/checkpoints/last.pt
-  predictor_2f: ../../out/train/predictor_2f_rollout/checkpoints/last.pt
-  regressor_male: ../../out/train/regressor_male/checkpoints/last.pt
-  regressor_female: ../../out/train/regressor_female/checkpoints/last.pt
-  pose_prior: ../../out/train/poseprior/checkpoints/last.pt
+  predictor_1f: ../../models/default/predictor_1f.pt
+  predictor_2f: ../../models/default/predictor_2f.pt
+  regressor_male: ../../models/default/regressor_male.pt
+  regressor_female: ../../models/default/regressor_female.pt
+  pose_prior: ../../models/default/pose_prior.pt
 synthesis:
   reproj_factor: 0.5    # [-] weight of reprojected markers in the next seed
   blend_params: false   # the official first-frame smoothing adds skating here (docs/inference.md)
@@ -18,7 +19,7 @@ search:
   keep: 1
 start:
   source: pose_prior    # or: dataset (static poses of a held-out split)
-  dataset: ../../out/data/prepared_synth/test.h5
+  # dataset: ../../out/data/prepared_synth/test.h5   # with source: dataset (after data prepare)
   gender: random
   betas_std: 1.0
   spacing: 3.0          # [m]

@@ -1,3 +1,4 @@
+# Needs outputs of earlier commands (out/train): see docs/training.md.
 # Goal-reaching latent policy with PPO (official MPVAEPolicy_v0): 20 x 20 m area,
 # 8 episodes x 32 clones per epoch, at most 60 primitives, alpha = 10.
 body:

@@ -1,3 +1,4 @@
+# Needs outputs of earlier commands (out/train): see docs/training.md.
 # As policy.yaml with alpha = 1 (Table 1, "policy (1)"): 20 x 20 m area,
 # 8 episodes x 32 clones per epoch, at most 60 primitives.
 body:

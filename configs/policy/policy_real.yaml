@@ -1,3 +1,4 @@
+# Needs outputs of earlier commands (out/train): see docs/training.md.
 # Goal-reaching latent policy with PPO as the official trainer (MPVAEPolicy_v0 network,
 # rewards, 20 x 20 m area, 60 primitives, alpha = 10), in the faster layout of
 # policy_fast.yaml: 48 episodes x 4 clones per epoch and discount 0.5 (official 8 x 32 and

@@ -1,3 +1,4 @@
+# Needs outputs of earlier commands (out/data): see docs/training.md.
 # Pose prior: a VAE over the 63 body-pose numbers (VPoser's role in GAMMA).
 data:
   train: ../../out/data/prepared_synth/train.h5

@@ -1,3 +1,4 @@
+# Needs outputs of earlier commands (out/data): see docs/training.md.
 # Pose prior: a VAE over the 63 body-pose numbers (VPoser's role in GAMMA).
 # On the Bandai-Namco datasets 1+2 (scripts/prepare-real.sh); CC BY-NC 4.0 data.
 data:

@@ -1,3 +1,4 @@
+# Needs outputs of earlier commands (out/smoke): see docs/training.md.
 data:
   train: ../../out/smoke/prepared/train.h5
   val: ../../out/smoke/prepared/val.h5

@@ -1,3 +1,4 @@
+# Needs outputs of earlier commands (out/data): see docs/training.md.
 # Marker predictor, 1-frame model, from scratch (official MPVAE_1frame_v2).
 data:
   train: ../../out/data/prepared_synth/train.h5

@@ -1,3 +1,4 @@
+# Needs outputs of earlier commands (out/data): see docs/training.md.
 # g-CVAE baseline of Table 1, 1-frame model: the marker predictor whose seed encoder also
 # reads the Eq. 3 goal features; training goals on the ray through the data's own future
 # pelvis (docs/training.md).

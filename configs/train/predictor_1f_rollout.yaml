@@ -1,3 +1,4 @@
+# Needs outputs of earlier commands (out/data): see docs/training.md.
 # Marker predictor, 1-frame model, rollout fine-tuning (official MPVAE_1frame_v4).
 # Start it from the from-scratch model:
 #   gamma train predictor --config configs/train/predictor_1f_rollout.yaml \

@@ -1,3 +1,4 @@
+# Needs outputs of earlier commands (out/smoke): see docs/training.md.
 # Smoke rollout fine-tuning; start with --init-from out/smoke/predictor_1f/checkpoints/last.pt
 data:
   train: ../../out/smoke/prepared/train.h5

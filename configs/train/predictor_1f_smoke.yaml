@@ -1,3 +1,4 @@
+# Needs outputs of earlier commands (out/smoke): see docs/training.md.
 # Smoke training (seconds) on configs/data/prepare_smoke.yaml; the tests use these values.
 data:
   train: ../../out/smoke/prepared/train.h5

@@ -1,3 +1,4 @@
+# Needs outputs of earlier commands (out/data): see docs/training.md.
 # Marker predictor, 2-frame model, from scratch (official MPVAE_2frame_v2).
 # On the Bandai-Namco real mocap (scripts/prepare-bandai.sh: 1,214 training primitives).
 data:

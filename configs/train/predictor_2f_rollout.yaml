@@ -1,3 +1,4 @@
+# Needs outputs of earlier commands (out/data): see docs/training.md.
 # Marker predictor, 2-frame model, rollout fine-tuning (official MPVAE_2frame_v4).
 # Start it from the from-scratch model:
 #   gamma train predictor --config configs/train/predictor_2f_rollout.yaml \

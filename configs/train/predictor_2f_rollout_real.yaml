@@ -1,3 +1,4 @@
+# Needs outputs of earlier commands (out/data): see docs/training.md.
 # Marker predictor, 2-frame model, rollout fine-tuning (official MPVAE_2frame_v4).
 # On the Bandai-Namco datasets 1+2 (scripts/prepare-real.sh), both genders; CC BY-NC 4.0 data.
 # Start it from the from-scratch model:

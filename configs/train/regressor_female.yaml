@@ -1,3 +1,4 @@
+# Needs outputs of earlier commands (out/data): see docs/training.md.
 # Body regressor, female (official MoshRegressor_v3_female).
 data:
   train: ../../out/data/prepared_synth/train.h5

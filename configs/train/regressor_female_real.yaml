@@ -1,3 +1,4 @@
+# Needs outputs of earlier commands (out/data): see docs/training.md.
 # Body regressor, female (official MoshRegressor_v3_female).
 # On the Bandai-Namco datasets 1+2 (scripts/prepare-real.sh); CC BY-NC 4.0 data.
 data:

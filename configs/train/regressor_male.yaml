@@ -1,3 +1,4 @@
+# Needs outputs of earlier commands (out/data): see docs/training.md.
 # Body regressor, male (official MoshRegressor_v3_male).
 data:
   train: ../../out/data/prepared_synth/train.h5

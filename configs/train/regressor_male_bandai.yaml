@@ -1,3 +1,4 @@
+# Needs outputs of earlier commands (out/data): see docs/training.md.
 # Body regressor, male (official MoshRegressor_v3_male).
 # On the Bandai-Namco real mocap (scripts/prepare-bandai.sh: 1,214 training primitives).
 data:

@@ -1,3 +1,4 @@
+# Needs outputs of earlier commands (out/data): see docs/training.md.
 # Body regressor (male), second stage of the real-mocap campaign (issue 15): from the 20-epoch
 # regressor_male_real.yaml weights, 40 more epochs at half the learning rate; the validation
 # marker error kept falling (male 19.2 -> 13.0 mm, female 19.2 -> 14.2 mm; docs/training.md).
