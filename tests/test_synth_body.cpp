@@ -1,6 +1,7 @@
 #include <ATen/ATen.h>
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <map>
 #include <set>
 
@@ -28,6 +29,45 @@ TEST(SynthBody, WritesTheOfficialSchema) {
     EXPECT_EQ(r.get("shapedirs").shape, (std::vector<int64_t>{V, 3, 20}));  // v1.0 layout
     EXPECT_EQ(r.get("posedirs").shape, (std::vector<int64_t>{V, 3, 486}));
     EXPECT_EQ(r.get("J_regressor").shape, (std::vector<int64_t>{55, V}));
+  }
+}
+
+// The landmark arrays that `smplx.create` (the reference Python package) requires, with
+// the official shapes, face indices in range and barycentric coordinates summing to one.
+TEST(SynthBody, WritesTheLandmarkArraysTheSmplxPackageNeeds) {
+  for (Gender g : {Gender::Male, Gender::Female, Gender::Neutral}) {
+    NpzReader r(dir() + "/" + bodyModelFileName(g));
+    const int64_t F = r.get("f").shape[0];
+    const std::vector<float> v = r.get("v_template").toFloats();
+    const std::vector<int64_t> faces = r.get("f").toInt64s();
+    float lo = 1e9f, hi = -1e9f;
+    for (size_t i = 1; i < v.size(); i += 3) lo = std::min(lo, v[i]), hi = std::max(hi, v[i]);
+    struct Want {
+      const char* faces;
+      const char* bary;
+      std::vector<int64_t> shape;
+    };
+    for (const Want& w : {Want{"lmk_faces_idx", "lmk_bary_coords", {51}},
+                          Want{"dynamic_lmk_faces_idx", "dynamic_lmk_bary_coords", {79, 17}}}) {
+      ASSERT_TRUE(r.has(w.faces)) << w.faces;
+      ASSERT_TRUE(r.has(w.bary)) << w.bary;
+      EXPECT_EQ(r.get(w.faces).shape, w.shape);
+      std::vector<int64_t> bshape = w.shape;
+      bshape.push_back(3);
+      EXPECT_EQ(r.get(w.bary).shape, bshape);
+      const std::vector<int64_t> idx = r.get(w.faces).toInt64s();
+      EXPECT_GE(*std::min_element(idx.begin(), idx.end()), 0);
+      EXPECT_LT(*std::max_element(idx.begin(), idx.end()), F);
+      EXPECT_GT(std::set<int64_t>(idx.begin(), idx.end()).size(), 10u);  // spread over the head
+      for (int64_t fi : idx)  // on the head: the top fifth of the body (model space, Y up)
+        for (int k = 0; k < 3; ++k)
+          EXPECT_GT(v[3 * faces[3 * fi + k] + 1], lo + 0.8f * (hi - lo)) << w.faces << " " << fi;
+      const std::vector<float> b = r.get(w.bary).toFloats();
+      for (size_t i = 0; i + 2 < b.size(); i += 3) {
+        EXPECT_NEAR(b[i] + b[i + 1] + b[i + 2], 1.f, 1e-6);
+        EXPECT_GE(std::min({b[i], b[i + 1], b[i + 2]}), 0.f);
+      }
+    }
   }
 }
 

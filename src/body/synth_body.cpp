@@ -254,6 +254,57 @@ void handPca(int side, std::vector<float>& comps, std::vector<float>& mean) {
   for (int j = 0; j < 12; ++j) mean[3 * j + 2] = static_cast<float>(0.15 * flex);
 }
 
+constexpr int64_t kStaticLmk = 51, kDynRows = 79, kDynCols = 17;
+
+struct FaceLandmarks {
+  std::vector<int64_t> static_faces, dynamic_faces;
+  std::vector<float> static_bary, dynamic_bary;
+};
+
+// Face indices and barycentric coordinates on the head, in the shapes of the official
+// SMPL-X files: the 51 static landmarks are the most frontal head faces (model space: Y up,
+// facing +Z); the 79 x 17 dynamic contour landmarks walk around the head by azimuth, one
+// row per head yaw bin. Head faces are those whose vertices all follow the head, jaw or eyes.
+FaceLandmarks faceLandmarks(const Mesh& m) {
+  auto dominant = [&](int v) {
+    return static_cast<int>(std::max_element(m.w[v].begin(), m.w[v].end()) - m.w[v].begin());
+  };
+  auto onHead = [&](int v) {
+    const int j = dominant(v);
+    return j == 15 || j == 22 || j == 23 || j == 24;
+  };
+  std::vector<int64_t> head;
+  double cx = 0, cz = 0;
+  for (size_t f = 0; f < m.f.size(); ++f) {
+    const auto& t = m.f[f];
+    if (!onHead(t[0]) || !onHead(t[1]) || !onHead(t[2])) continue;
+    head.push_back(static_cast<int64_t>(f));
+    for (int k = 0; k < 3; ++k) cx += m.v[t[k]][0] / 3, cz += m.v[t[k]][2] / 3;
+  }
+  GAMMA_CHECK(!head.empty(), "synthetic body: no head faces for the landmarks");
+  cx /= head.size(), cz /= head.size();
+  auto centroid = [&](int64_t f, int c) {
+    const auto& t = m.f[f];
+    return (m.v[t[0]][c] + m.v[t[1]][c] + m.v[t[2]][c]) / 3;
+  };
+  FaceLandmarks l;
+  std::vector<int64_t> front = head;
+  std::stable_sort(front.begin(), front.end(),
+                   [&](int64_t a, int64_t b) { return centroid(a, 2) > centroid(b, 2); });
+  for (int64_t i = 0; i < kStaticLmk; ++i) l.static_faces.push_back(front[i % front.size()]);
+  std::vector<int64_t> around = head;
+  auto azimuth = [&](int64_t f) { return std::atan2(centroid(f, 0) - cx, centroid(f, 2) - cz); };
+  std::stable_sort(around.begin(), around.end(),
+                   [&](int64_t a, int64_t b) { return azimuth(a) < azimuth(b); });
+  const int64_t H = static_cast<int64_t>(around.size());
+  for (int64_t r = 0; r < kDynRows; ++r)
+    for (int64_t c = 0; c < kDynCols; ++c)
+      l.dynamic_faces.push_back(around[(c * H / kDynCols + r * H / (4 * kDynRows)) % H]);
+  l.static_bary.assign(kStaticLmk * 3, 1.f / 3);
+  l.dynamic_bary.assign(kDynRows * kDynCols * 3, 1.f / 3);
+  return l;
+}
+
 std::vector<float> flatten(const std::vector<Vec3>& v) {
   std::vector<float> out;
   out.reserve(v.size() * 3);
@@ -315,6 +366,7 @@ SynthBody makeSynthBody(Gender g, const SynthBodyOptions& opts) {
   std::vector<float> cl, ml, cr, mr;
   handPca(+1, cl, ml);
   handPca(-1, cr, mr);
+  const FaceLandmarks lmk = faceLandmarks(m);
 
   SynthBody out;
   out.num_vertices = V;
@@ -330,6 +382,12 @@ SynthBody makeSynthBody(Gender g, const SynthBodyOptions& opts) {
   a["hands_componentsr"] = NpyArray::fromFloats(cr, {45, 45});
   a["hands_meanl"] = NpyArray::fromFloats(ml, {45});
   a["hands_meanr"] = NpyArray::fromFloats(mr, {45});
+  // The landmark arrays the reference `smplx` package requires (SMPL-X's FLAME-style
+  // face landmarks): 51 static ones, 79 x 17 dynamic contour ones.
+  a["lmk_faces_idx"] = NpyArray::fromInt64s(lmk.static_faces, {kStaticLmk});
+  a["lmk_bary_coords"] = NpyArray::fromFloats(lmk.static_bary, {kStaticLmk, 3});
+  a["dynamic_lmk_faces_idx"] = NpyArray::fromInt64s(lmk.dynamic_faces, {kDynRows, kDynCols});
+  a["dynamic_lmk_bary_coords"] = NpyArray::fromFloats(lmk.dynamic_bary, {kDynRows, kDynCols, 3});
   return out;
 }
 
