@@ -148,6 +148,11 @@ TEST(Populate, WritesPerBodyAndSceneOutputs) {
   PopulateResult r2 = runPopulate(loadPopulateConfig(d + "/p.yaml"), true);
   EXPECT_EQ(r2.bake_seconds, 0);
   EXPECT_NEAR(r2.bodies[0].path_length, r.bodies[0].path_length, 1e-5);
+  // Other bake settings: the saved navmesh is not reused.
+  PopulateConfig other = loadPopulateConfig(d + "/p.yaml");
+  other.scene.bake.agent_radius = 0.3;
+  EXPECT_GT(runPopulate(other, true).bake_seconds, 0);
+  EXPECT_TRUE(NavMesh::load(d + "/nav.bin").bakedFor(other.scene.bake));
 }
 
 TEST(Populate, TwoRanksWriteWhatOneProcessWrites) {

@@ -22,11 +22,11 @@ search:                 # tree search: 8 children of each of the 2 kept nodes pe
   contact_markers: feet # floor and skate terms on the foot markers, per frame (docs/inference.md)
 scene:
   mesh: ../scenes/apartment.obj   # written by `gamma scene demo --scene apartment`
-  navmesh: ../../out/populate/apartment.navmesh   # baked once, then loaded
+  navmesh: ../../out/populate/apartment_r30.navmesh   # baked once, then loaded
   bake:
     cell_size: 0.05     # [m]
     cell_height: 0.02   # [m]
-    agent_radius: 0.25  # [m]
+    agent_radius: 0.3   # [m] clearance of the paths from walls (a body with swinging arms needs it)
     agent_height: 1.8   # [m]
     max_climb: 0.2      # [m]
     max_slope: 45       # [deg]

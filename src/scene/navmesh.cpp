@@ -312,6 +312,19 @@ bool NavMesh::lineOfWalk(const float from[3], const float to[3]) const {
   return t >= 1.f;  // FLT_MAX when the ray reaches `to`
 }
 
+bool NavMesh::bakedFor(const NavmeshConfig& c) const {
+  const dtNavMesh* m = impl_->mesh;
+  for (int i = 0; i < m->getMaxTiles(); ++i) {
+    const dtMeshTile* t = m->getTile(i);
+    if (!t || !t->header) continue;
+    const dtMeshHeader& h = *t->header;
+    return std::abs(h.walkableRadius - c.agent_radius) < 1e-4 &&
+           std::abs(h.walkableHeight - c.agent_height) < 1e-4 &&
+           std::abs(h.walkableClimb - c.max_climb) < 1e-4;
+  }
+  return false;
+}
+
 int NavMesh::numPolygons() const {
   const dtNavMesh* m = impl_->mesh;
   int n = 0;

@@ -49,6 +49,9 @@ class NavMesh {
   // Polygon outlines (xyz loops) for drawing.
   std::vector<std::vector<float>> polygonOutlines() const;
   double bakeSeconds() const { return bake_seconds_; }
+  // The agent this navmesh was baked for (from Detour's tile header) equals c's, so that a
+  // saved navmesh is not reused after the bake settings changed.
+  bool bakedFor(const NavmeshConfig& c) const;
 
  private:
   NavMesh();

@@ -283,8 +283,10 @@ using namespace populate_detail;
 
 NavMesh sceneNavmesh(const PopulateConfig& c, const SceneMesh& scene, double* bake_s) {
   *bake_s = 0;
-  if (!c.scene.navmesh.empty() && fileExists(c.scene.navmesh))
-    return NavMesh::load(c.scene.navmesh);
+  if (!c.scene.navmesh.empty() && fileExists(c.scene.navmesh)) {
+    NavMesh n = NavMesh::load(c.scene.navmesh);
+    if (n.bakedFor(c.scene.bake)) return n;  // else baked again below, and saved over it
+  }
   NavMesh n = NavMesh::bake(scene, c.scene.bake);
   *bake_s = n.bakeSeconds();
   if (!c.scene.navmesh.empty()) n.save(c.scene.navmesh);
