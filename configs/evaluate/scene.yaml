@@ -44,7 +44,7 @@ avoid:                  # scene terms of the search (docs/inference.md)
   clearance: 0.35           # [m] marker distance to obstacles wanted ...
   weight_clearance: 20      # [1/m] ... cost per metre nearer
   min_separation: 0.6       # [m] pelvis-to-pelvis distance kept between bodies
-  resample: 3               # re-draws before a body whose candidates are all rejected stands
+  resample: 1               # re-draws before a body whose candidates are all rejected stands
 batch: 64
 seed: 0
 output_dir: ../../out/evaluate/scene_rooms

@@ -362,7 +362,7 @@ struct AvoidConfig {
   double clearance = 0.35;         // [m] 0..2, marker distance to obstacles wanted
   double weight_clearance = 20;    // [1/m] 0..1e4, cost per metre a marker is nearer than that
   double min_separation = 0.6;     // [m] 0..10, pelvis distance kept between bodies (0: off)
-  int resample = 3;                // [count] 0..100, re-draws before a rejected body stands
+  int resample = 1;                // [count] 0..100, re-draws before a rejected body stands
 };
 
 // `gamma populate --config`: bodies walking navmesh paths with the policy and search.
