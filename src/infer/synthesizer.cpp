@@ -262,6 +262,9 @@ const PrimitiveLevel& Synthesizer::step(LatentSource& latents, const at::Tensor&
   const auto par_c = seed_par_local.repeat_interleave(C, 0);
   timing_.blend += since(t0);
   Candidates c = expand(latents, cf, x, par_c, goal_c, goal_local, floor_c, hooks);
+  // Scene hooks may reject candidates and make bodies stand; without them (generation,
+  // rollouts) none of that bookkeeping runs.
+  const bool scene = hooks.cost || hooks.select || hooks.hold.defined();
   // Bodies whose every candidate is rejected draw all of theirs again.
   auto standing = hooks.hold.defined() ? hooks.hold.to(at::kBool) : at::zeros({B}, at::kBool);
   for (int r = 0; r < hooks.resample; ++r) {
@@ -306,7 +309,7 @@ const PrimitiveLevel& Synthesizer::step(LatentSource& latents, const at::Tensor&
   }
   // A body stands when asked to, or when its best kept candidate is rejected; its other
   // rejected nodes (keep > 1) become copies of its best, so none can be committed.
-  {
+  if (scene) {
     auto kc = cost.index_select(0, sel).reshape({B, keep});
     standing = standing | kc.select(1, 0).isinf();
     auto best = sel.reshape({B, keep}).select(1, 0).unsqueeze(1).expand({B, keep});
@@ -348,7 +351,7 @@ const PrimitiveLevel& Synthesizer::step(LatentSource& latents, const at::Tensor&
     lv.joints.narrow(1, t, P).select(-1, 2).add_(dz.view({-1, 1, 1}));
   }
   lv.held = standing;
-  if (standing.any().item<bool>()) {
+  if (scene && standing.any().item<bool>()) {
     // Standing bodies: every new frame repeats the node's last seed frame.
     auto rows = standing.repeat_interleave(keep).nonzero().squeeze(1);
     auto parent = sel.index_select(0, rows).div(C, "floor");

@@ -178,11 +178,11 @@ double simulateBatch(const PopulateConfig& c, InferenceModels& models, GammaPoli
   const std::vector<int64_t> feet = models.markers().footIndices();
   int first = 1;  // seed frames of the level being drawn
   auto hold = at::zeros({B}, at::kBool);
-  auto current = at::zeros({B, 2});
+  std::vector<float> cur(2 * B);  // pelvis xy of every body's best node now
   StepHooks hooks;
   ScenePenetration now;
   hooks.cost = [&](const at::Tensor& mk, const at::Tensor& jt) {
-    return sceneCandidateCost(map, mk, jt, first, feet, avoid, &now);
+    return sceneCandidateCost(map, mk, jt, first, feet, avoid, c.avoid.enabled ? &now : nullptr);
   };
   GaussianLatent escape(batch_seed ^ 0x5eedull);
   if (c.avoid.enabled) {
@@ -200,7 +200,6 @@ double simulateBatch(const PopulateConfig& c, InferenceModels& models, GammaPoli
   std::vector<uint8_t> stuck(B, 0);  // stood last level with every candidate rejected
   const int64_t P = primitivesFor(c.max_seconds, c.synthesis.use_2frame);
   bool* H = hold.data_ptr<bool>();
-  float* cur = current.data_ptr<float>();
   for (int64_t d = 0; d < P; ++d) {
     first = static_cast<int>(synth.seedMarkers().size(1));
     auto pel = synth.pelvis().contiguous();
@@ -222,9 +221,8 @@ double simulateBatch(const PopulateConfig& c, InferenceModels& models, GammaPoli
         // obstacle (the distance field's gradient) and from bodies within 1.2 m (turned
         // 60 degrees to the right, so that two bodies face to face both keep right),
         // leaning towards the waypoint.
-        constexpr float e = 0.1f;
-        float ox = map.obstacleDistance(px + e, py) - map.obstacleDistance(px - e, py);
-        float oy = map.obstacleDistance(px, py + e) - map.obstacleDistance(px, py - e);
+        float ox, oy;
+        map.obstacleChange(px, py, 0.1f, &ox, &oy);
         const float on = std::hypot(ox, oy), wn = std::max(std::hypot(gx - px, gy - py), 1e-3f);
         float dx = (on > 1e-4f ? ox / on : 0) + 0.5f * (gx - px) / wn;
         float dy = (on > 1e-4f ? oy / on : 0) + 0.5f * (gy - py) / wn;
@@ -241,10 +239,11 @@ double simulateBatch(const PopulateConfig& c, InferenceModels& models, GammaPoli
       goal[k] = at::tensor({gx, gy, w[2]});
     }
     hooks.hold = hold.clone();
-    now = scenePenetration(
-        map,
-        synth.seedBodyMarkers().index_select(0, at::arange(B, at::kLong) * synth.nodesPerBody()),
-        feet);
+    if (c.avoid.enabled)
+      now = scenePenetration(
+          map,
+          synth.seedBodyMarkers().index_select(0, at::arange(B, at::kLong) * synth.nodesPerBody()),
+          feet);
     const PrimitiveLevel& lv = synth.step(lat, goal, fl, hooks);
     auto held = lv.held.contiguous();
     pel = synth.pelvis().contiguous();

@@ -258,16 +258,21 @@ bool SceneMap::clearLine(float x0, float y0, float x1, float y1, float clearance
   return true;
 }
 
+void SceneMap::obstacleChange(float x, float y, float h, float* gx, float* gy) const {
+  *gx = obstacleDistance(x + h, y) - obstacleDistance(x - h, y);
+  *gy = obstacleDistance(x, y + h) - obstacleDistance(x, y - h);
+}
+
 void SceneMap::pushAway(float& x, float& y, float clearance, float max_move) const {
-  const float step = static_cast<float>(cell_), e = static_cast<float>(cell_);
+  const float step = static_cast<float>(cell_);
   float moved = 0;
   while (moved + step <= max_move) {
     const float d = obstacleDistance(x, y);
     if (d >= clearance) return;
-    const float gx = obstacleDistance(x + e, y) - obstacleDistance(x - e, y);
-    const float gy = obstacleDistance(x, y + e) - obstacleDistance(x, y - e);
+    float gx, gy;
+    obstacleChange(x, y, step, &gx, &gy);
     const float g = std::hypot(gx, gy);
-    if (g < 1e-4f) return;
+    if (g < 1e-4f) return;  // no slope: open space
     const float nx = x + step * gx / g, ny = y + step * gy / g;
     if (obstacleDistance(nx, ny) <= d) return;  // a ridge: the middle of a passage
     x = nx, y = ny, moved += step;

@@ -33,6 +33,9 @@ class SceneMap {
   // (x, y, z) is inside an obstacle: more than `tol` inside horizontally, and within one
   // of the cell's solid intervals vertically. The floor is not an obstacle.
   bool insideObstacle(float x, float y, float z, float tol) const;
+  // Change of obstacleDistance from -h to +h [m] along x and y: a central difference, 2h
+  // times the gradient; it points away from the nearest obstacle (zero in open space).
+  void obstacleChange(float x, float y, float h, float* dx, float* dy) const;
   // The segment keeps `clearance` from obstacles (or, near an end already closer, that
   // end's distance), sampled every half cell.
   bool clearLine(float x0, float y0, float x1, float y1, float clearance) const;
