@@ -10,7 +10,10 @@ endif()
 
 find_program(CCACHE_PROGRAM ccache)
 if(CCACHE_PROGRAM)
-  set(CMAKE_CXX_COMPILER_LAUNCHER ${CCACHE_PROGRAM})
+  # ccache caches objects built with a precompiled header only with this sloppiness.
+  set(CMAKE_CXX_COMPILER_LAUNCHER ${CMAKE_COMMAND} -E env
+    CCACHE_SLOPPINESS=pch_defines,time_macros,include_file_mtime,include_file_ctime
+    ${CCACHE_PROGRAM})
 endif()
 # gold links LibTorch binaries in a fraction of a second (see docs/toolchain notes).
 include(CheckCXXSourceCompiles)
@@ -39,6 +42,9 @@ find_library(DETOUR_LIBRARY Detour REQUIRED)
 find_library(GLOO_LIBRARY gloo REQUIRED)
 find_path(GLOO_INCLUDE_DIR gloo/config.h REQUIRED)
 find_path(RECAST_INCLUDE_DIR Recast.h PATH_SUFFIXES recastnavigation REQUIRED)
+# `gamma view`: Debian's cpp-httplib is a compiled library (its header declares only).
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(HTTPLIB REQUIRED IMPORTED_TARGET cpp-httplib)
 
 # ---- the library everything links ------------------------------------------
 file(GLOB_RECURSE GAMMA_LIB_SOURCES CONFIGURE_DEPENDS
@@ -49,28 +55,48 @@ file(GLOB_RECURSE GAMMA_LIB_SOURCES CONFIGURE_DEPENDS
   ${CMAKE_SOURCE_DIR}/src/train/*.cpp
   ${CMAKE_SOURCE_DIR}/src/rl/*.cpp
   ${CMAKE_SOURCE_DIR}/src/infer/*.cpp
-  ${CMAKE_SOURCE_DIR}/src/scene/*.cpp)
-add_library(gamma_lib STATIC ${GAMMA_LIB_SOURCES})
-target_include_directories(gamma_lib PUBLIC ${CMAKE_SOURCE_DIR}/src PRIVATE ${RECAST_INCLUDE_DIR})
-target_compile_options(gamma_lib PRIVATE -Wall -Wextra -Wno-unused-parameter)
+  ${CMAKE_SOURCE_DIR}/src/scene/*.cpp
+  ${CMAKE_SOURCE_DIR}/src/view/*.cpp)
+# The viewer page and its npm three.js are served from the source tree.
+set_source_files_properties(${CMAKE_SOURCE_DIR}/src/view/viewer.cpp PROPERTIES
+  COMPILE_DEFINITIONS GAMMA_VIEW_WEB_DIR="${CMAKE_SOURCE_DIR}/src/view/web")
+# What the library's sources compile and link against.
+add_library(gamma_deps INTERFACE)
+target_include_directories(gamma_deps INTERFACE ${CMAKE_SOURCE_DIR}/src ${RECAST_INCLUDE_DIR})
+target_link_libraries(gamma_deps INTERFACE torch Eigen3::Eigen yaml-cpp
+  nlohmann_json::nlohmann_json HDF5::HDF5 PNG::PNG ${MINIZIP_LIBRARY} ZLIB::ZLIB
+  TinyGLTF::TinyGLTF tinyobjloader::tinyobjloader ${RECAST_LIBRARY} ${DETOUR_LIBRARY}
+  ${GLOO_LIBRARY} PkgConfig::HTTPLIB)
+# Precompiled headers by weight of LibTorch include (cmake/GammaSources.cmake).
+# GAMMA_NO_PCH=ON builds without them (to check that every source's includes are complete).
+option(GAMMA_NO_PCH "build without precompiled headers" OFF)
+set(GAMMA_UNITY 8 CACHE STRING "sources per unity-build batch (0: no unity build)")
+include(cmake/GammaSources.cmake)
+set(GAMMA_WARNINGS -Wall -Wextra -Wno-unused-parameter)
+add_library(gamma_lib STATIC)
+gamma_add_sources(gamma_lib SOURCES ${GAMMA_LIB_SOURCES} LIBS gamma_deps OPTIONS ${GAMMA_WARNINGS})
+target_include_directories(gamma_lib PUBLIC ${CMAKE_SOURCE_DIR}/src)
 target_link_libraries(gamma_lib PUBLIC torch Eigen3::Eigen yaml-cpp nlohmann_json::nlohmann_json
   PRIVATE HDF5::HDF5 PNG::PNG ${MINIZIP_LIBRARY} ZLIB::ZLIB TinyGLTF::TinyGLTF
-  tinyobjloader::tinyobjloader ${RECAST_LIBRARY} ${DETOUR_LIBRARY} ${GLOO_LIBRARY})
+  tinyobjloader::tinyobjloader ${RECAST_LIBRARY} ${DETOUR_LIBRARY} ${GLOO_LIBRARY}
+  PkgConfig::HTTPLIB)
 
 # ---- thin command-line front end -------------------------------------------
 file(GLOB GAMMA_CLI_SOURCES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/src/cli/*.cpp)
-add_executable(gamma ${GAMMA_CLI_SOURCES})
+add_executable(gamma)
+gamma_add_sources(gamma SOURCES ${GAMMA_CLI_SOURCES} LIBS gamma_deps cxxopts::cxxopts
+  OPTIONS ${GAMMA_WARNINGS} PCH_FROM gamma_lib)
 target_link_libraries(gamma PRIVATE gamma_lib cxxopts::cxxopts)
 
 # ---- tests -----------------------------------------------------------------
 enable_testing()
 find_package(GTest REQUIRED)
 file(GLOB GAMMA_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/tests/*.cpp)
-add_executable(gamma_tests ${GAMMA_TEST_SOURCES})
-target_link_libraries(gamma_tests PRIVATE gamma_lib GTest::gtest_main)
-target_compile_definitions(gamma_tests PRIVATE
-  GAMMA_SOURCE_DIR="${CMAKE_SOURCE_DIR}"
-  GAMMA_CLI_PATH="$<TARGET_FILE:gamma>")
+add_executable(gamma_tests)
+gamma_add_sources(gamma_tests SOURCES ${GAMMA_TEST_SOURCES} LIBS gamma_deps GTest::gtest
+  OPTIONS ${GAMMA_WARNINGS} PCH_FROM gamma_lib
+  DEFINITIONS GAMMA_SOURCE_DIR="${CMAKE_SOURCE_DIR}" GAMMA_CLI_PATH="$<TARGET_FILE:gamma>")
+target_link_libraries(gamma_tests PRIVATE gamma_lib GTest::gtest_main PkgConfig::HTTPLIB PNG::PNG)
 add_dependencies(gamma_tests gamma)
 include(GoogleTest)
 gtest_discover_tests(gamma_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300)
@@ -78,5 +104,7 @@ gtest_discover_tests(gamma_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300)
 # ---- benchmarks (not tests: run by hand, figures go in notes) ---------------
 find_package(benchmark REQUIRED)
 file(GLOB GAMMA_BENCH_SOURCES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/bench/*.cpp)
-add_executable(gamma_bench ${GAMMA_BENCH_SOURCES})
+add_executable(gamma_bench)
+gamma_add_sources(gamma_bench SOURCES ${GAMMA_BENCH_SOURCES} LIBS gamma_deps benchmark::benchmark
+  OPTIONS ${GAMMA_WARNINGS} PCH_FROM gamma_lib)
 target_link_libraries(gamma_bench PRIVATE gamma_lib benchmark::benchmark)

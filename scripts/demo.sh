@@ -9,5 +9,6 @@ cmake -S . -B build
 cmake --build build -j2 --target gamma   # the main job needs only the command-line tool
 build/gamma body synth --out models/synthetic
 build/gamma populate --config configs/populate/demo.yaml
-echo "demo: open out/populate/demo/scene.glb in Blender or any glTF viewer;"
+echo "demo: watch it with  build/gamma view out/populate/demo  (then open the printed URL);"
+echo "      out/populate/demo/scene.glb opens in Blender or any glTF viewer too;"
 echo "      out/populate/demo/topdown.png shows the navmesh, paths and trajectories"

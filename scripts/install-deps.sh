@@ -11,7 +11,17 @@ PACKAGES=(
   libtinygltf-dev librecast-dev libtinyobjloader-dev  # GLB export, navmeshes, scene OBJs
   libgloo-dev                         # c10d Gloo headers: data-parallel training (--nproc)
   python3-numpy python3-h5py          # tests check that numpy and h5py read what we write
+  libcpp-httplib-dev chromium         # `gamma view`'s server; its test drives headless Chromium
 )
+# The viewer's three.js comes from npm (pinned in src/view/web/package-lock.json).
+command -v npm >/dev/null 2>&1 || PACKAGES+=(npm)
+ROOT="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
+
+install_three() {
+  if [ -f "$ROOT/src/view/web/node_modules/three/build/three.module.js" ]; then return; fi
+  echo "install-deps: installing three.js (npm ci --prefix src/view/web)"
+  npm ci --prefix "$ROOT/src/view/web" --no-audit --no-fund
+}
 
 missing=()
 for p in "${PACKAGES[@]}"; do
@@ -19,6 +29,7 @@ for p in "${PACKAGES[@]}"; do
 done
 if [ ${#missing[@]} -eq 0 ]; then
   echo "install-deps: all ${#PACKAGES[@]} packages already installed"
+  install_three
   exit 0
 fi
 
@@ -27,3 +38,4 @@ if [ "$(id -u)" -ne 0 ]; then SUDO="sudo"; fi
 echo "install-deps: installing ${missing[*]}"
 $SUDO apt-get update -q
 DEBIAN_FRONTEND=noninteractive $SUDO apt-get install -y -q --no-install-recommends "${missing[@]}"
+install_three

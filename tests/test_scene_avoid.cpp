@@ -24,7 +24,7 @@
 namespace gm {
 namespace {
 
-NavmeshConfig fine() {
+NavmeshConfig fineMapNavmesh() {
   NavmeshConfig c;
   c.cell_size = 0.05;
   c.agent_radius = 0.2;
@@ -39,8 +39,8 @@ struct Baked {
 
 Baked bake(const std::string& obj) {
   SceneMesh mesh = loadSceneObj(obj);
-  NavMesh nav = NavMesh::bake(mesh, fine());
-  SceneMap map = SceneMap::build(mesh, nav, fine(), 0.05);
+  NavMesh nav = NavMesh::bake(mesh, fineMapNavmesh());
+  SceneMap map = SceneMap::build(mesh, nav, fineMapNavmesh(), 0.05);
   return {std::move(mesh), std::move(nav), std::move(map)};
 }
 

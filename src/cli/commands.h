@@ -21,6 +21,7 @@ int trainPolicyCmd(int argc, char** argv);
 int sceneDemoCmd(int argc, char** argv);
 int populateCmd(int argc, char** argv);
 int modelsHalfCmd(int argc, char** argv);
+int viewCmd(int argc, char** argv);
 
 // Parses `--config FILE [--threads N] [--quiet] [--nproc N] [--help]`; returns "" after
 // printing help. `quiet` null: the command has no --quiet option; `nproc` null: no --nproc

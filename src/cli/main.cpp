@@ -56,6 +56,8 @@ const std::map<std::string, Command>& commands() {
       {"evaluate scene",
        {"scene metrics of populations: reach, penetration, feet off, body distances",
         gm::cli::evaluateSceneCmd}},
+      {"view",
+       {"play a result folder or GLB in the browser (local page, three.js)", gm::cli::viewCmd}},
       {"evaluate realism",
        {"contact score (Eq. 11) and realism metrics per variant", gm::cli::evaluateRealismCmd}},
   };

@@ -122,6 +122,9 @@ void measureSeparation(const std::vector<std::vector<float>>& pelvis, double sep
 }
 
 nlohmann::json bodyJson(const PopulatedBody& pb, const Plan& p) {
+  nlohmann::json path = nlohmann::json::array();  // the navmesh path's corners (viewer)
+  for (size_t k = 0; k + 2 < p.path.points.size(); k += 3)
+    path.push_back({p.path.points[k], p.path.points[k + 1], p.path.points[k + 2]});
   return {{"body", pb.index},
           {"gender", pb.gender},
           {"path_status", pb.path_status},
@@ -144,6 +147,7 @@ nlohmann::json bodyJson(const PopulatedBody& pb, const Plan& p) {
           {"final_dist_m", pb.final_dist},
           {"start", {p.start[0], p.start[1], p.start[2]}},
           {"goal", {p.goal[0], p.goal[1], p.goal[2]}},
+          {"path", path},
           {"note", pb.note}};
 }
 
