@@ -17,6 +17,7 @@
 #include "infer/models.h"
 #include "infer/synthesizer.h"
 #include "models/gamma_policy.h"
+#include "models/load.h"
 #include "rl/episodes.h"
 #include "rl/evaluate_control.h"
 #include "rl/policy_latent.h"
@@ -414,9 +415,9 @@ TEST(Policy, DataParallelPpoSplitsEpisodesAndIsDeterministic) {
   EXPECT_EQ(lines, 3);
   InferenceModels models = test::loadTiny();
   GammaPolicy a =
-      loadPolicyCheckpoint(dir + "/a/checkpoints/last.pt", models.numMarkers(), models.zDim());
+      loadGammaPolicy(dir + "/a/checkpoints/last.pt", models.numMarkers(), models.zDim());
   GammaPolicy b =
-      loadPolicyCheckpoint(dir + "/b/checkpoints/last.pt", models.numMarkers(), models.zDim());
+      loadGammaPolicy(dir + "/b/checkpoints/last.pt", models.numMarkers(), models.zDim());
   auto pa = a->parameters(), pb = b->parameters();
   ASSERT_EQ(pa.size(), pb.size());
   for (size_t i = 0; i < pa.size(); ++i) EXPECT_TRUE(at::equal(pa[i], pb[i])) << i;

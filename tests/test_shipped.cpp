@@ -10,6 +10,7 @@
 #include "core/config.h"
 #include "infer/models.h"
 #include "infer/synthesizer.h"
+#include "models/load.h"
 #include "rl/episodes.h"
 #include "rl/policy_latent.h"
 #include "rl/train_policy.h"
@@ -80,7 +81,7 @@ TEST(Shipped, ShortPolicyTrainingRaisesNearGoalSuccess) {
   const PolicyTrainResult res = trainPolicy(c, f);
   ASSERT_EQ(res.epochs_run, 12);
   const double after = nearGoalSuccess(
-      models, c, loadPolicyCheckpoint(res.checkpoint, models.numMarkers(), models.zDim()));
+      models, c, loadGammaPolicy(res.checkpoint, models.numMarkers(), models.zDim()));
   std::printf("near-goal success ratio: untrained %.3f, after 12 epochs %.3f\n", before, after);
   EXPECT_GE(after, before + 0.1);
 }

@@ -11,7 +11,7 @@
 #include "scene/navmesh.h"
 #include "scene/populate.h"
 #include "scene/scene_mesh.h"
-#include "train/trainer.h"
+#include "models/checkpoint.h"
 
 namespace gm::cli {
 

@@ -75,43 +75,52 @@ struct Swing {
   double lift;
 };
 
-}  // namespace
+// The shaped body's measurements the gait needs (model space: Y up, +Z forward, +X left).
+struct Measures {
+  std::array<Vector3d, 55> J;   // rest joints, copied out once: the per-frame IK reads them often
+  double ankle_h = 0;           // ankle above the sole
+  double L1[2], L2[2], leg[2];  // thigh, shank, leg lengths (left, right)
+  double stand_h = 0;           // pelvis height, straight legs
+  double half_width = 0;        // half the distance between the ankles
+  double meanLeg() const { return 0.5 * (leg[0] + leg[1]); }
+};
 
-Locomotion synthesizeLocomotion(const BodyModel& model, Gender gender,
-                                const std::vector<float>& betas_in, const LocomotionOptions& o,
-                                std::mt19937_64& rng) {
-  std::uniform_real_distribution<double> U(0.0, 1.0);
-  auto uni = [&](double a, double b) { return a + (b - a) * U(rng); };
-  const double dt = 1.0 / o.fps;
-  const int64_t T = static_cast<int64_t>(std::floor(o.duration * o.fps)) + 1;
-
-  // --- body measurements (model space: Y up, +Z forward, +X left) ----------------
-  at::NoGradGuard ng;
-  auto betas = at::tensor(betas_in).reshape({1, -1});
+Measures measure(const BodyModel& model, const at::Tensor& betas) {
+  Measures m;
   auto Jt = model.restJoints({betas, {}})[0].to(at::kDouble).contiguous();
-  // Rest joints copied out once: the per-frame IK below reads them many times.
-  std::array<Vector3d, 55> Jrest;
   const double* jp = Jt.data_ptr<double>();
-  for (int j = 0; j < 55; ++j) Jrest[j] = Vector3d(jp[3 * j], jp[3 * j + 1], jp[3 * j + 2]);
-  auto J = [&](int j) -> const Vector3d& { return Jrest[j]; };
+  for (int j = 0; j < 55; ++j) m.J[j] = Vector3d(jp[3 * j], jp[3 * j + 1], jp[3 * j + 2]);
   BodyPose zero;
   zero.body_pose = at::zeros({1, 63});
   const double sole_y =
       model.forward({betas, {}}, zero).vertices[0].select(1, 1).min().item<double>();
-  const double ankle_h = 0.5 * (J(kAnkle[0]).y() + J(kAnkle[1]).y()) - sole_y;
-  double L1[2], L2[2], leg[2];
+  m.ankle_h = 0.5 * (m.J[kAnkle[0]].y() + m.J[kAnkle[1]].y()) - sole_y;
   for (int s = 0; s < 2; ++s) {
-    L1[s] = (J(kKnee[s]) - J(kHip[s])).norm();
-    L2[s] = (J(kAnkle[s]) - J(kKnee[s])).norm();
-    leg[s] = L1[s] + L2[s];
+    m.L1[s] = (m.J[kKnee[s]] - m.J[kHip[s]]).norm();
+    m.L2[s] = (m.J[kAnkle[s]] - m.J[kKnee[s]]).norm();
+    m.leg[s] = m.L1[s] + m.L2[s];
   }
-  const double stand_h = J(kPelvis).y() - sole_y;  // pelvis height, straight legs
-  const double half_width = 0.5 * (J(kAnkle[0]).x() - J(kAnkle[1]).x());
-  const double cadence_scale = uni(0.9, 1.1), lift_scale = uni(0.8, 1.2);
+  m.stand_h = m.J[kPelvis].y() - sole_y;
+  m.half_width = 0.5 * (m.J[kAnkle[0]].x() - m.J[kAnkle[1]].x());
+  return m;
+}
 
-  // --- plan: segments of body-frame velocity targets ------------------------------
-  Locomotion out;
-  std::vector<double> vf(T, 0), vl(T, 0), w(T, 0);
+// Body-frame velocity targets per frame (forward, left [m/s], yaw rate [rad/s]) from random
+// segments (stand, walk, turn, backward, sideways), smoothed; their descriptions in
+// `segments`.
+struct Velocities {
+  std::vector<double> vf, vl, w;
+};
+
+Velocities planVelocities(const LocomotionOptions& o, double dt, int64_t T, double mean_leg,
+                          std::mt19937_64& rng, std::vector<std::string>& segments) {
+  std::uniform_real_distribution<double> U(0.0, 1.0);
+  auto uni = [&](double a, double b) { return a + (b - a) * U(rng); };
+  Velocities v;
+  std::vector<double>&vf = v.vf, &vl = v.vl, &w = v.w;
+  vf.assign(T, 0);
+  vl.assign(T, 0);
+  w.assign(T, 0);
   double t = 0;
   bool first = true;
   while (t < o.duration) {
@@ -123,7 +132,7 @@ Locomotion synthesizeLocomotion(const BodyModel& model, Gender gender,
       len = uni(1.0, 2.5);
     } else if (r < 0.6) {
       // Shorter legs walk slower at the same effort (dynamic similarity): scale by leg length.
-      const double leg_scale = std::clamp(0.5 * (leg[0] + leg[1]) / 0.8, 0.75, 1.1);
+      const double leg_scale = std::clamp(mean_leg / 0.8, 0.75, 1.1);
       f = std::clamp(uni(o.speed_min, o.speed_max) * leg_scale, o.speed_min, o.speed_max);
       om = U(rng) < 0.4 ? 0.0 : uni(-0.6, 0.6);
       name = "walk";
@@ -146,7 +155,7 @@ Locomotion synthesizeLocomotion(const BodyModel& model, Gender gender,
     char buf[128];
     std::snprintf(buf, sizeof(buf), "%s %.2f m/s fwd, %.2f m/s left, %.2f rad/s, %.1f s",
                   name.c_str(), f, l, om, len);
-    out.segments.push_back(buf);
+    segments.push_back(buf);
     for (int64_t i = static_cast<int64_t>(t / dt); i < T && i * dt < t + len; ++i) {
       vf[i] = f;
       vl[i] = l;
@@ -157,29 +166,57 @@ Locomotion synthesizeLocomotion(const BodyModel& model, Gender gender,
   smooth(vf, 0.35, dt);
   smooth(vl, 0.35, dt);
   smooth(w, 0.3, dt);
+  return v;
+}
 
-  // --- root path ------------------------------------------------------------------
-  std::vector<Vector2d> path(T);
-  std::vector<double> yaw(T);
-  yaw[0] = uni(-M_PI, M_PI);
+// The root's path on the floor and its yaw per frame, and the foot targets beside it.
+struct RootPath {
+  std::vector<Vector2d> path;
+  std::vector<double> yaw;
+  double dt = 0, half_width = 0;
+  int64_t at(double tt) const {
+    return std::clamp<int64_t>(std::lround(tt / dt), 0, static_cast<int64_t>(path.size()) - 1);
+  }
+  Foot target(int foot, double tt) const {
+    const int64_t i = at(tt);
+    Vector2d left(-std::sin(yaw[i]), std::cos(yaw[i]));
+    return Foot{path[i] + (foot == 0 ? 1.0 : -1.0) * half_width * left, yaw[i]};
+  }
+};
+
+RootPath integratePath(const Velocities& v, double yaw0, double dt, double half_width) {
+  const int64_t T = static_cast<int64_t>(v.vf.size());
+  RootPath r;
+  r.dt = dt;
+  r.half_width = half_width;
+  std::vector<Vector2d>& path = r.path;
+  std::vector<double>& yaw = r.yaw;
+  const std::vector<double>&vf = v.vf, &vl = v.vl, &w = v.w;
+  path.resize(T);
+  yaw.resize(T);
+  yaw[0] = yaw0;
   path[0] = Vector2d::Zero();
   for (int64_t i = 1; i < T; ++i) {
     yaw[i] = yaw[i - 1] + w[i - 1] * dt;
     Vector2d fwd(std::cos(yaw[i - 1]), std::sin(yaw[i - 1])), left(-fwd.y(), fwd.x());
     path[i] = path[i - 1] + (vf[i - 1] * fwd + vl[i - 1] * left) * dt;
   }
-  auto at_time = [&](double tt) { return std::clamp<int64_t>(std::lround(tt / dt), 0, T - 1); };
-  auto target = [&](int foot, double tt) {
-    int64_t i = at_time(tt);
-    Vector2d left(-std::sin(yaw[i]), std::cos(yaw[i]));
-    return Foot{path[i] + (foot == 0 ? 1.0 : -1.0) * half_width * left, yaw[i]};
-  };
+  return r;
+}
 
-  // --- footsteps --------------------------------------------------------------------
+// Footsteps along the path: cadence from speed, alternating feet while moving, a step of
+// the farther foot when standing needs one; steps within reach of the stance foot.
+std::vector<Swing> planFootsteps(const RootPath& root, const Velocities& v, const Measures& m,
+                                 double cadence_scale, double lift_scale, double duration) {
+  const double dt = root.dt;
+  const std::vector<double>&vf = v.vf, &vl = v.vl, &w = v.w;
+  const double* leg = m.leg;
+  auto at_time = [&](double tt) { return root.at(tt); };
+  auto target = [&](int foot, double tt) { return root.target(foot, tt); };
   Foot feet[2] = {target(0, 0), target(1, 0)};
   std::vector<Swing> swings;
   int last = -1;
-  for (double ts = 0.3; ts < o.duration;) {
+  for (double ts = 0.3; ts < duration;) {
     const int64_t i = at_time(ts);
     const double speed = std::hypot(vf[i], vl[i]);
     // Cadence rises with speed; steps stay under ~0.75 leg lengths, since flat feet (no
@@ -214,13 +251,29 @@ Locomotion synthesizeLocomotion(const BodyModel& model, Gender gender,
     last = s;
     ts += Ts;
   }
+  return swings;
+}
 
-  // --- per-frame feet, stance flags and weight shift ----------------------------------
+// Per-frame ankle positions and foot yaws (planted, or swinging on a smooth arc), the
+// stance flags of `out`, and the sideways weight shift over the stance foot.
+struct FeetTrack {
   std::vector<Vector3d> ankle[2];
   std::vector<double> foot_yaw[2];
+  std::vector<double> shift;
+};
+
+FeetTrack trackFeet(const RootPath& root, const std::vector<Swing>& swings, double ankle_h,
+                    Locomotion& out) {
+  const int64_t T = static_cast<int64_t>(root.path.size());
+  const double dt = root.dt;
+  auto target = [&](int foot, double tt) { return root.target(foot, tt); };
+  FeetTrack f;
+  std::vector<Vector3d>* ankle = f.ankle;
+  std::vector<double>* foot_yaw = f.foot_yaw;
+  std::vector<double>& shift = f.shift;
   out.stance_left.assign(T, 1);
   out.stance_right.assign(T, 1);
-  std::vector<double> shift(T, 0.0);
+  shift.assign(T, 0.0);
   for (int s = 0; s < 2; ++s) {
     ankle[s].resize(T);
     foot_yaw[s].resize(T);
@@ -250,14 +303,36 @@ Locomotion synthesizeLocomotion(const BodyModel& model, Gender gender,
   for (int64_t i = 0; i < T; ++i)  // slow weight shifts while standing
     if (out.stance_left[i] && out.stance_right[i]) shift[i] += 0.02 * std::sin(i * dt * 1.6);
   smooth(shift, 0.12, dt);
+  return f;
+}
 
-  // --- pelvis: position, orientation, then the height the legs allow -------------------
+// The pelvis per frame: between its path and the feet, shifted over the stance foot, turned
+// with the path (and a little with the stride), as high as both legs reach (smoothed, never
+// above the reach).
+struct PelvisTrack {
+  std::vector<Matrix3d> Rp;
+  std::vector<Vector3d> P;  // z: the height
+};
+
+PelvisTrack trackPelvis(const RootPath& root, const FeetTrack& feet, const Measures& m) {
+  const int64_t T = static_cast<int64_t>(root.path.size());
+  const double dt = root.dt;
+  const std::vector<Vector2d>& path = root.path;
+  const std::vector<double>& yaw = root.yaw;
+  const std::vector<Vector3d>* ankle = feet.ankle;
+  const std::vector<double>& shift = feet.shift;
+  const double* leg = m.leg;
+  const double stand_h = m.stand_h;
+  auto J = [&](int j) -> const Vector3d& { return m.J[j]; };
+  PelvisTrack pt;
+  std::vector<Matrix3d>& Rp = pt.Rp;
+  std::vector<Vector3d>& P = pt.P;
   Matrix3d base;  // model (left, up, forward) -> world (y, z, x) at yaw 0
   base.col(0) = Vector3d::UnitY();
   base.col(1) = Vector3d::UnitZ();
   base.col(2) = Vector3d::UnitX();
-  std::vector<Matrix3d> Rp(T);
-  std::vector<Vector3d> P(T);
+  Rp.resize(T);
+  P.resize(T);
   std::vector<double> hz(T);
   for (int64_t i = 0; i < T; ++i) {
     Vector2d mid = 0.5 * (ankle[0][i].head<2>() + ankle[1][i].head<2>());
@@ -287,13 +362,27 @@ Locomotion synthesizeLocomotion(const BodyModel& model, Gender gender,
     smooth(hs, 0.05, dt);
     for (int64_t i = 0; i < T; ++i) hs[i] = std::min(hs[i], hz[i]);
   }
+  for (int64_t i = 0; i < T; ++i) P[i].z() = hs[i];
+  return pt;
+}
 
-  // --- joint rotations ----------------------------------------------------------------
+// The SMPL-X parameters per frame: root from the pelvis, legs by two-bone IK to the ankles
+// (knees toward the foot's facing), feet flat, a forward lean with speed, arms swinging
+// against the legs; the lowest pelvis and the longest leg extension in `out`.
+void poseFrames(const Measures& m, const Velocities& v, const RootPath& root, const FeetTrack& feet,
+                const PelvisTrack& pelvis, Locomotion& out) {
+  const int64_t T = static_cast<int64_t>(root.path.size());
+  const double dt = root.dt;
+  const std::vector<double>&vf = v.vf, &vl = v.vl;
+  const std::vector<double>& yaw = root.yaw;
+  const std::vector<Vector3d>* ankle = feet.ankle;
+  const std::vector<double>* foot_yaw = feet.foot_yaw;
+  const std::vector<Matrix3d>& Rp = pelvis.Rp;
+  const std::vector<Vector3d>& P = pelvis.P;
+  const double *L1 = m.L1, *L2 = m.L2, *leg = m.leg;
+  const double stand_h = m.stand_h;
+  auto J = [&](int j) -> const Vector3d& { return m.J[j]; };
   MotionSequence& seq = out.seq;
-  seq.gender = gender;
-  seq.betas = betas_in;
-  seq.fps = o.fps;
-  seq.frames = T;
   seq.transl.resize(T * 3);
   seq.root_orient.resize(T * 3);
   seq.pose_body.assign(T * 63, 0.f);
@@ -304,13 +393,12 @@ Locomotion synthesizeLocomotion(const BodyModel& model, Gender gender,
   };
   const Vector3d model_fwd = Vector3d::UnitZ();
   for (int64_t i = 0; i < T; ++i) {
-    if (hs[i] / stand_h < out.min_pelvis_ratio) {
-      out.min_pelvis_ratio = hs[i] / stand_h;
+    if (P[i].z() / stand_h < out.min_pelvis_ratio) {
+      out.min_pelvis_ratio = P[i].z() / stand_h;
       out.min_pelvis_time = i * dt;
     }
   }
   for (int64_t i = 0; i < T; ++i) {
-    P[i].z() = hs[i];
     const Matrix3d& R0 = Rp[i];
     Vector3d transl = P[i] - J(kPelvis);
     Vector3d ra = toAa(R0);
@@ -355,6 +443,33 @@ Locomotion synthesizeLocomotion(const BodyModel& model, Gender gender,
       setLocal(i, kElbow[s], rotY(-side * (0.25 + 0.15 * speed)));
     }
   }
+}
+
+}  // namespace
+
+Locomotion synthesizeLocomotion(const BodyModel& model, Gender gender,
+                                const std::vector<float>& betas_in, const LocomotionOptions& o,
+                                std::mt19937_64& rng) {
+  std::uniform_real_distribution<double> U(0.0, 1.0);
+  auto uni = [&](double a, double b) { return a + (b - a) * U(rng); };
+  const double dt = 1.0 / o.fps;
+  const int64_t T = static_cast<int64_t>(std::floor(o.duration * o.fps)) + 1;
+  at::NoGradGuard ng;
+  const Measures m = measure(model, at::tensor(betas_in).reshape({1, -1}));
+  const double cadence_scale = uni(0.9, 1.1), lift_scale = uni(0.8, 1.2);
+
+  Locomotion out;
+  const Velocities v = planVelocities(o, dt, T, m.meanLeg(), rng, out.segments);
+  const RootPath root = integratePath(v, uni(-M_PI, M_PI), dt, m.half_width);
+  const std::vector<Swing> swings =
+      planFootsteps(root, v, m, cadence_scale, lift_scale, o.duration);
+  const FeetTrack feet = trackFeet(root, swings, m.ankle_h, out);
+  const PelvisTrack pelvis = trackPelvis(root, feet, m);
+  out.seq.gender = gender;
+  out.seq.betas = betas_in;
+  out.seq.fps = o.fps;
+  out.seq.frames = T;
+  poseFrames(m, v, root, feet, pelvis, out);
   return out;
 }
 

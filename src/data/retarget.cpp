@@ -311,6 +311,76 @@ std::vector<MappedBone> mappedBones(const BvhClip& clip, const SkeletonMapConfig
   return bones;
 }
 
+namespace {
+
+// Target global rotations per frame [T*kJ], joint by joint (parents first): a mapped
+// joint's is its source's times one constant offset, the rotation mean over the clip of the
+// swing that aims its rest bone at the source bone (pelvis and spine3: the frame of the bone
+// and the hip or shoulder line); unmapped joints follow their parent, or between two
+// mapped ones (Bandai spine2) take half the bend. Gs, Ps: source world rotations and
+// positions [T*S].
+std::vector<Mat3> targetRotations(const std::vector<int>& src, const std::vector<int>& child,
+                                  const std::vector<Vec3>& rest_pos, const std::vector<Vec3>& Jt,
+                                  const std::vector<Mat3>& Gs, const std::vector<Vec3>& Ps,
+                                  int64_t T) {
+  const int64_t S = static_cast<int64_t>(Gs.size()) / T;
+  std::vector<Mat3> Gt(T * kJ, Mat3::Identity());
+  std::vector<Mat3> C(kJ, Mat3::Identity());
+  for (int j = 0; j < kJ; ++j) {
+    const int p = kParent[j];
+    if (src[j] < 0) {
+      for (int64_t t = 0; t < T; ++t) Gt[t * kJ + j] = p >= 0 ? Gt[t * kJ + p] : Mat3::Identity();
+      continue;
+    }
+    const int c = child[j];
+    const auto [l, r] = sidePair(j, src, rest_pos);
+    if (c < 0) {
+      // An end joint (no bone to aim): its frame relates to its source like its parent's.
+      int a = p;
+      while (a >= 0 && src[a] < 0) a = kParent[a];
+      C[j] = a >= 0 ? C[a] : Mat3::Identity();
+    } else {
+      Eigen::Matrix4d M = Eigen::Matrix4d::Zero();
+      const Vec3 a_rest = Jt[c] - Jt[j];
+      const bool two = l >= 0 && (j == 0 || j == 9);
+      const Mat3 Ft = two ? frame(a_rest, Jt[l] - Jt[r]) : Mat3::Identity();
+      for (int64_t t = 0; t < T; ++t) {
+        const Vec3 a_obs = Ps[t * S + src[c]] - Ps[t * S + src[j]];
+        if (a_obs.norm() < 1e-9) continue;
+        Mat3 Gik;
+        double w = 1;
+        if (two) {
+          Gik = frame(a_obs, Ps[t * S + src[l]] - Ps[t * S + src[r]]) * Ft.transpose();
+        } else {
+          const Mat3 Gp = p >= 0 ? Gt[t * kJ + p] : Mat3::Identity();
+          const Vec3 cur = Gp * a_rest;
+          Gik = Quat::FromTwoVectors(cur, a_obs).toRotationMatrix() * Gp;
+          // Swings near 180 degrees have no defined axis: weight them down.
+          const double cosang = cur.normalized().dot(a_obs.normalized());
+          w = 0.25 * (1 + cosang) * (1 + cosang);
+        }
+        const Quat q(Gs[t * S + src[j]].transpose() * Gik);
+        const Eigen::Vector4d v = quatVec(q.normalized());
+        M += w * v * v.transpose();
+      }
+      C[j] = meanRotation(M).toRotationMatrix();
+    }
+    for (int64_t t = 0; t < T; ++t) Gt[t * kJ + j] = Gs[t * S + src[j]] * C[j];
+  }
+  // Unmapped joints between mapped ones (Bandai spine2) take half the bend.
+  for (int j = 0; j < kJ; ++j) {
+    const int d = kMainChild[j];
+    if (src[j] >= 0 || kParent[j] < 0 || d < 0 || src[d] < 0) continue;
+    for (int64_t t = 0; t < T; ++t) {
+      const Quat qp(Gt[t * kJ + kParent[j]]), qd(Gt[t * kJ + d]);
+      Gt[t * kJ + j] = qp.slerp(0.5, qd).toRotationMatrix();
+    }
+  }
+  return Gt;
+}
+
+}  // namespace
+
 Retargeted retargetBvh(const BvhClip& clip, const SkeletonMapConfig& map, const BodyModel& model,
                        const RetargetOptions& opts) {
   const std::vector<int> src = resolveMap(clip, map);
@@ -385,59 +455,7 @@ Retargeted retargetBvh(const BvhClip& clip, const SkeletonMapConfig& map, const 
   }
   rep.bone_length_rms = std::sqrt(sq / std::max<size_t>(1, pairs.size()));
 
-  // Target global rotations, joint by joint (parents first).
-  std::vector<Mat3> Gt(T * kJ, Mat3::Identity());
-  std::vector<Mat3> C(kJ, Mat3::Identity());
-  for (int j = 0; j < kJ; ++j) {
-    const int p = kParent[j];
-    if (src[j] < 0) {
-      for (int64_t t = 0; t < T; ++t) Gt[t * kJ + j] = p >= 0 ? Gt[t * kJ + p] : Mat3::Identity();
-      continue;
-    }
-    const int c = child[j];
-    const auto [l, r] = sidePair(j, src, rest.pos);
-    if (c < 0) {
-      // An end joint (no bone to aim): its frame relates to its source like its parent's.
-      int a = p;
-      while (a >= 0 && src[a] < 0) a = kParent[a];
-      C[j] = a >= 0 ? C[a] : Mat3::Identity();
-    } else {
-      Eigen::Matrix4d M = Eigen::Matrix4d::Zero();
-      const Vec3 a_rest = Jt[c] - Jt[j];
-      const bool two = l >= 0 && (j == 0 || j == 9);
-      const Mat3 Ft = two ? frame(a_rest, Jt[l] - Jt[r]) : Mat3::Identity();
-      for (int64_t t = 0; t < T; ++t) {
-        const Vec3 a_obs = Ps[t * S + src[c]] - Ps[t * S + src[j]];
-        if (a_obs.norm() < 1e-9) continue;
-        Mat3 Gik;
-        double w = 1;
-        if (two) {
-          Gik = frame(a_obs, Ps[t * S + src[l]] - Ps[t * S + src[r]]) * Ft.transpose();
-        } else {
-          const Mat3 Gp = p >= 0 ? Gt[t * kJ + p] : Mat3::Identity();
-          const Vec3 cur = Gp * a_rest;
-          Gik = Quat::FromTwoVectors(cur, a_obs).toRotationMatrix() * Gp;
-          // Swings near 180 degrees have no defined axis: weight them down.
-          const double cosang = cur.normalized().dot(a_obs.normalized());
-          w = 0.25 * (1 + cosang) * (1 + cosang);
-        }
-        const Quat q(Gs[t * S + src[j]].transpose() * Gik);
-        const Eigen::Vector4d v = quatVec(q.normalized());
-        M += w * v * v.transpose();
-      }
-      C[j] = meanRotation(M).toRotationMatrix();
-    }
-    for (int64_t t = 0; t < T; ++t) Gt[t * kJ + j] = Gs[t * S + src[j]] * C[j];
-  }
-  // Unmapped joints between mapped ones (Bandai spine2) take half the bend.
-  for (int j = 0; j < kJ; ++j) {
-    const int d = kMainChild[j];
-    if (src[j] >= 0 || kParent[j] < 0 || d < 0 || src[d] < 0) continue;
-    for (int64_t t = 0; t < T; ++t) {
-      const Quat qp(Gt[t * kJ + kParent[j]]), qd(Gt[t * kJ + d]);
-      Gt[t * kJ + j] = qp.slerp(0.5, qd).toRotationMatrix();
-    }
-  }
+  const std::vector<Mat3> Gt = targetRotations(src, child, rest.pos, Jt, Gs, Ps, T);
 
   // Sequence: root orientation, local body rotations, pelvis translation.
   MotionSequence& seq = out.seq;

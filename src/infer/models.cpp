@@ -2,53 +2,9 @@
 
 #include "body/body_loading.h"
 #include "core/error.h"
-#include "train/trainers.h"
+#include "models/load.h"
 
 namespace gm {
-
-namespace {
-
-// GAMMA's primitives are 10 frames at 40 fps; the predictor's t_pred follows from it.
-constexpr int64_t kPrimitiveFrames = 10;
-
-std::string storedConfig(const std::string& path, const std::string& kind) {
-  return readCheckpointInfo(path, kind).config_yaml;
-}
-
-template <typename M>
-void eval(M& m) {
-  m->to(at::kFloat);  // shipped checkpoints hold half-precision weights
-  m->eval();
-  for (auto& p : m->parameters()) p.set_requires_grad(false);
-}
-
-}  // namespace
-
-MarkerPredictor loadPredictorCheckpoint(const std::string& path, int64_t num_markers) {
-  const auto c = loadTrainPredictorConfigText(storedConfig(path, "predictor"), path);
-  MarkerPredictor m = buildPredictor(c, num_markers, kPrimitiveFrames);
-  loadCheckpoint(path, *m, nullptr, "predictor");
-  eval(m);
-  return m;
-}
-
-BodyRegressor loadRegressorCheckpoint(const std::string& path, int64_t num_markers,
-                                      std::string* gender) {
-  const auto c = loadTrainRegressorConfigText(storedConfig(path, "regressor"), path);
-  BodyRegressor m = buildRegressor(c, num_markers);
-  loadCheckpoint(path, *m, nullptr, "regressor");
-  eval(m);
-  if (gender) *gender = c.gender;
-  return m;
-}
-
-PosePrior loadPosePriorCheckpoint(const std::string& path) {
-  const auto c = loadTrainPosePriorConfigText(storedConfig(path, "poseprior"), path);
-  PosePrior m = buildPosePrior(c);
-  loadCheckpoint(path, *m, nullptr, "poseprior");
-  eval(m);
-  return m;
-}
 
 InferenceModels InferenceModels::load(const ModelsConfig& mc, const BodyModelConfig& body,
                                       const std::string& markers_path, bool need_pose_prior) {
@@ -62,7 +18,7 @@ InferenceModels InferenceModels::load(const ModelsConfig& mc, const BodyModelCon
   for (const auto& [g, path] : regs) {
     if (path.empty()) continue;
     std::string trained_for;
-    r.regressors_.emplace(g, loadRegressorCheckpoint(path, r.numMarkers(), &trained_for));
+    r.regressors_.emplace(g, loadBodyRegressor(path, r.numMarkers(), &trained_for));
     if (trained_for != genderName(g))
       throw ConfigError(path + ": key 'models.regressor_" + std::string(genderName(g)) +
                         "' holds a regressor trained for " + trained_for + " bodies");
@@ -72,7 +28,7 @@ InferenceModels InferenceModels::load(const ModelsConfig& mc, const BodyModelCon
     throw ConfigError(
         "key 'models.regressor_male' / 'models.regressor_female': at least one "
         "body regressor is needed");
-  if (!mc.pose_prior.empty()) r.pose_prior_ = loadPosePriorCheckpoint(mc.pose_prior);
+  if (!mc.pose_prior.empty()) r.pose_prior_ = loadPosePrior(mc.pose_prior);
   if (need_pose_prior && r.pose_prior_.is_empty())
     throw ConfigError("key 'models.pose_prior': a pose-prior checkpoint is needed here");
   return r;
@@ -92,7 +48,7 @@ MarkerPredictor& InferenceModels::predictor(int t_his) {
 void InferenceModels::setPredictor(int t_his, const std::string& checkpoint) {
   std::string& current = t_his == 1 ? p1_path_ : p2_path_;
   if (checkpoint == current) return;
-  (t_his == 1 ? p1_ : p2_) = loadPredictorCheckpoint(checkpoint, numMarkers());
+  (t_his == 1 ? p1_ : p2_) = loadMarkerPredictor(checkpoint, numMarkers());
   current = checkpoint;
 }
 

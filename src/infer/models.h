@@ -47,11 +47,4 @@ class InferenceModels {
   MarkerSet markers_;
 };
 
-// Loads one checkpoint into a freshly built network (architecture from its stored
-// config). IoError naming the file when it is missing or holds another kind.
-MarkerPredictor loadPredictorCheckpoint(const std::string& path, int64_t num_markers);
-BodyRegressor loadRegressorCheckpoint(const std::string& path, int64_t num_markers,
-                                      std::string* gender = nullptr);
-PosePrior loadPosePriorCheckpoint(const std::string& path);
-
 }  // namespace gm

@@ -226,6 +226,47 @@ Synthesizer::Candidates Synthesizer::expand(LatentSource& latents, const RigidTr
   return c;
 }
 
+namespace {
+
+// The kept candidates of every body, [B*keep] indices into the B*m candidates (body-major):
+// the hooks' selection or the `keep` cheapest; bodies asked to stand keep the first child of
+// their best node; with scene hooks a body whose best kept candidate is rejected stands
+// (`standing` gains it) and its other rejected nodes become copies of its best, so none is
+// committed. `cost` may be replaced by the one the hooks' selection leaves.
+at::Tensor selectKept(at::Tensor& cost, const at::Tensor& joints, const StepHooks& hooks,
+                      bool scene, int64_t B, int64_t m, int64_t keep, at::Tensor& standing) {
+  const int64_t N = B * m;
+  at::Tensor sel;
+  if (hooks.select) {
+    auto cm = cost.reshape({B, m});
+    sel = hooks.select(cm, joints);
+    cost = cm.reshape({-1});
+  } else if (m > keep) {
+    auto best = std::get<1>(cost.reshape({B, m}).topk(keep, 1, /*largest=*/false, true));
+    sel = (best + at::arange(B, at::kLong).unsqueeze(1) * m).reshape({-1});
+  } else {
+    sel = at::arange(N, at::kLong);
+  }
+  // A body asked to stand keeps the first child of its best node (the one its caller
+  // judged), in every kept slot.
+  if (hooks.hold.defined() && standing.any().item<bool>()) {
+    auto first_child = (at::arange(B, at::kLong) * m).unsqueeze(1).expand({B, keep});
+    sel = at::where(standing.unsqueeze(1).expand({B, keep}), first_child, sel.reshape({B, keep}))
+              .reshape({-1});
+  }
+  // A body stands when asked to, or when its best kept candidate is rejected; its other
+  // rejected nodes (keep > 1) become copies of its best, so none can be committed.
+  if (scene) {
+    auto kc = cost.index_select(0, sel).reshape({B, keep});
+    standing = standing | kc.select(1, 0).isinf();
+    auto best = sel.reshape({B, keep}).select(1, 0).unsqueeze(1).expand({B, keep});
+    sel = at::where(kc.isinf(), best, sel.reshape({B, keep})).reshape({-1});
+  }
+  return sel;
+}
+
+}  // namespace
+
 const PrimitiveLevel& Synthesizer::step(LatentSource& latents, const at::Tensor& goal,
                                         const at::Tensor& floor, const StepHooks& hooks) {
   torch::NoGradGuard ng;
@@ -289,32 +330,7 @@ const PrimitiveLevel& Synthesizer::step(LatentSource& latents, const at::Tensor&
   // Search: the best `keep` of the m candidates of every body.
   t0 = Clock::now();
   const int64_t keep = std::min<int64_t>(search_.keep, m);
-  at::Tensor sel;
-  if (hooks.select) {
-    auto cm = cost.reshape({B, m});
-    sel = hooks.select(cm, joints_w);
-    cost = cm.reshape({-1});
-  } else if (m > keep) {
-    auto best = std::get<1>(cost.reshape({B, m}).topk(keep, 1, /*largest=*/false, true));
-    sel = (best + at::arange(B, at::kLong).unsqueeze(1) * m).reshape({-1});
-  } else {
-    sel = at::arange(N, at::kLong);
-  }
-  // A body asked to stand keeps the first child of its best node (the one its caller
-  // judged), in every kept slot.
-  if (hooks.hold.defined() && standing.any().item<bool>()) {
-    auto first_child = (at::arange(B, at::kLong) * m).unsqueeze(1).expand({B, keep});
-    sel = at::where(standing.unsqueeze(1).expand({B, keep}), first_child, sel.reshape({B, keep}))
-              .reshape({-1});
-  }
-  // A body stands when asked to, or when its best kept candidate is rejected; its other
-  // rejected nodes (keep > 1) become copies of its best, so none can be committed.
-  if (scene) {
-    auto kc = cost.index_select(0, sel).reshape({B, keep});
-    standing = standing | kc.select(1, 0).isinf();
-    auto best = sel.reshape({B, keep}).select(1, 0).unsqueeze(1).expand({B, keep});
-    sel = at::where(kc.isinf(), best, sel.reshape({B, keep})).reshape({-1});
-  }
+  const at::Tensor sel = selectKept(cost, joints_w, hooks, scene, B, m, keep, standing);
   timing_.search += since(t0);
 
   t0 = Clock::now();

@@ -7,6 +7,8 @@
 #include <torch/nn/modules/linear.h>
 #include <torch/nn/pimpl.h>
 
+#include <string>
+
 namespace gm {
 
 struct BodyRegressorOptions {
@@ -15,6 +17,8 @@ struct BodyRegressorOptions {
   TORCH_ARG(int64_t, h_dim) = 128;
   TORCH_ARG(int64_t, n_blocks) = 10;
   TORCH_ARG(int64_t, n_recur) = 3;
+  // The body it is trained for (male | female | neutral): a regressor serves one gender.
+  TORCH_ARG(std::string, gender) = "neutral";
 };
 
 class BodyRegressorImpl : public torch::nn::Module {

@@ -13,9 +13,9 @@
 #include "core/progress.h"
 #include "infer/latent.h"
 #include "infer/models.h"
+#include "models/load.h"
 #include "rl/episodes.h"
 #include "rl/policy_latent.h"
-#include "rl/train_policy.h"
 
 namespace gm {
 
@@ -36,7 +36,7 @@ ControlResult runEvaluateControl(const EvaluateControlConfig& c, bool quiet) {
     models.setPredictor(2, row.predictor_2f.empty() ? c.models.predictor_2f : row.predictor_2f);
     GammaPolicy policy{nullptr};
     if (row.latent == "policy")
-      policy = loadPolicyCheckpoint(row.policy, models.numMarkers(), models.zDim());
+      policy = loadGammaPolicy(row.policy, models.numMarkers(), models.zDim());
     // Search rows: one body per pair, K kept nodes with clones/K children each.
     PolicyEnvConfig env = c.env;
     SearchConfig search = c.search;

@@ -15,6 +15,7 @@
 #include "core/fs.h"
 #include "core/plot.h"
 #include "infer/models.h"
+#include "models/load.h"
 #include "rl/episodes.h"
 #include "rl/policy_latent.h"
 #include "rl/ppo.h"
@@ -23,19 +24,7 @@
 namespace gm {
 
 GammaPolicy buildPolicy(const TrainPolicyConfig& c, int64_t K, int64_t z_dim) {
-  GammaPolicyOptions o;
-  o.state_dim(2 * K * 3).h_dim(c.h_dim).z_dim(z_dim).n_blocks(c.n_blocks);
-  o.min_logvar(c.min_logvar).max_logvar(c.max_logvar);
-  return GammaPolicy(o);
-}
-
-GammaPolicy loadPolicyCheckpoint(const std::string& path, int64_t K, int64_t z_dim) {
-  const auto c = loadTrainPolicyConfigText(readCheckpointInfo(path, "policy").config_yaml, path);
-  GammaPolicy p = buildPolicy(c, K, z_dim);
-  loadCheckpoint(path, *p, nullptr, "policy");
-  p->to(at::kFloat);  // shipped checkpoints hold half-precision weights
-  p->eval();
-  return p;
+  return GammaPolicy(policyOptionsFor(c, K, z_dim));
 }
 
 namespace {
@@ -66,6 +55,80 @@ void plotCurves(const std::string& path, const std::vector<PolicyEpochLog>& rows
   o.title = "POLICY TRAINING";
   o.xlabel = "EPOCH";
   writeLinePlot(path, {s, r, d}, o);
+}
+
+// Per-clone rewards, reach, distances and env-steps/s of one collection, reduced over the
+// clones of all ranks (sums and extremes, then divided).
+void summarizeRollout(const Rollout& ro_out, int64_t clones_here, PolicyEpochLog& l) {
+  auto rsum = at::zeros({clones_here}), rcnt = at::zeros_like(rsum);
+  double steps = 0;
+  for (int64_t d = 0; d < ro_out.steps; ++d) {
+    auto a = ro_out.alive[d].to(at::kFloat);
+    rsum += ro_out.reward[d] * a;
+    rcnt += a;
+    steps += a.sum().item<double>();
+  }
+  auto per_clone = rsum / rcnt.clamp_min(1);
+  // Over the clones of all ranks: sums and extremes reduced, then divided.
+  auto sums = at::zeros({5}, at::kDouble);
+  sums[0] = per_clone.sum().item<double>();
+  sums[1] = (ro_out.reached_step >= 0).sum().item<double>();
+  sums[2] = ro_out.final_dist.sum().item<double>();
+  sums[3] = steps;
+  sums[4] = static_cast<double>(per_clone.numel());
+  auto ext = at::zeros({2}, at::kDouble);  // max of -reward (worst reward), max dist
+  ext[0] = -per_clone.min().item<double>();
+  ext[1] = ro_out.final_dist.max().item<double>();
+  dist::allreduceSum(sums);
+  dist::allreduceMax(ext);
+  const double clones = sums[4].item<double>();
+  l.mean_reward = sums[0].item<double>() / clones;
+  l.worst_reward = -ext[0].item<double>();
+  l.success = sums[1].item<double>() / clones;
+  l.mean_dist = sums[2].item<double>() / clones;
+  l.worst_dist = ext[1].item<double>();
+  l.env_steps_per_s = sums[3].item<double>() / std::max(1e-9, l.collect_s);
+}
+
+// PPO on the 1-frame pool (first primitives), then the 2-frame pool; the log keeps the
+// losses of the last pool that had samples.
+void updatePools(GammaPolicy& policy, torch::optim::Adam& opt, const PolicyLatent& latent,
+                 const std::vector<at::Tensor>& returns, const Rollout& ro_out, int64_t episodes,
+                 AdvantageNorm norm, const PpoSettings& ps, std::mt19937_64& rng,
+                 PolicyEpochLog& l) {
+  for (int t : {1, 2}) {
+    std::vector<at::Tensor> s, z, lp, v, R, al;
+    for (size_t d = 0; d < latent.steps.size(); ++d) {
+      if (latent.steps[d].t_his != t) continue;
+      s.push_back(latent.steps[d].states);
+      z.push_back(latent.steps[d].z);
+      lp.push_back(latent.steps[d].logp);
+      v.push_back(latent.steps[d].value);
+      R.push_back(returns[d]);
+      al.push_back(ro_out.alive[d]);
+    }
+    PpoStats st = ppoUpdate(policy, opt, makePool(s, z, lp, v, R, al, episodes, norm), ps, rng);
+    if (t == 2 || st.samples > 0) {
+      l.policy_loss = st.policy_loss;
+      l.value_loss = st.value_loss;
+      l.kld = st.kld;
+    }
+  }
+}
+
+// The epochs of the log CSV (success, rewards, distance) for the curves.
+std::vector<PolicyEpochLog> readCurves(const std::string& csv) {
+  std::vector<PolicyEpochLog> all;
+  std::istringstream in(csv);
+  std::string line;
+  std::getline(in, line);
+  while (std::getline(in, line)) {
+    PolicyEpochLog l;
+    std::sscanf(line.c_str(), "%d,%lf,%lf,%lf,%lf", &l.epoch, &l.success, &l.mean_reward,
+                &l.worst_reward, &l.mean_dist);
+    all.push_back(l);
+  }
+  return all;
 }
 
 }  // namespace
@@ -140,59 +203,12 @@ PolicyTrainResult trainPolicy(const TrainPolicyConfig& c, const TrainFlags& f) {
     PolicyEpochLog l;
     l.epoch = epoch + 1;
     l.collect_s = std::chrono::duration<double>(Clock::now() - t0).count();
-    {
-      auto rsum = at::zeros({ep.bodies.params.size(0)}), rcnt = at::zeros_like(rsum);
-      double steps = 0;
-      for (int64_t d = 0; d < ro_out.steps; ++d) {
-        auto a = ro_out.alive[d].to(at::kFloat);
-        rsum += ro_out.reward[d] * a;
-        rcnt += a;
-        steps += a.sum().item<double>();
-      }
-      auto per_clone = rsum / rcnt.clamp_min(1);
-      // Over the clones of all ranks: sums and extremes reduced, then divided.
-      auto sums = at::zeros({5}, at::kDouble);
-      sums[0] = per_clone.sum().item<double>();
-      sums[1] = (ro_out.reached_step >= 0).sum().item<double>();
-      sums[2] = ro_out.final_dist.sum().item<double>();
-      sums[3] = steps;
-      sums[4] = static_cast<double>(per_clone.numel());
-      auto ext = at::zeros({2}, at::kDouble);  // max of -reward (worst reward), max dist
-      ext[0] = -per_clone.min().item<double>();
-      ext[1] = ro_out.final_dist.max().item<double>();
-      dist::allreduceSum(sums);
-      dist::allreduceMax(ext);
-      const double clones = sums[4].item<double>();
-      l.mean_reward = sums[0].item<double>() / clones;
-      l.worst_reward = -ext[0].item<double>();
-      l.success = sums[1].item<double>() / clones;
-      l.mean_dist = sums[2].item<double>() / clones;
-      l.worst_dist = ext[1].item<double>();
-      l.env_steps_per_s = sums[3].item<double>() / std::max(1e-9, l.collect_s);
-    }
+    summarizeRollout(ro_out, ep.bodies.params.size(0), l);
     // Update: the 1-frame pool (first primitives), then the 2-frame pool.
     t0 = Clock::now();
     policy->train();
     std::mt19937_64 rng(es + 99 + rank_seed);
-    for (int t : {1, 2}) {
-      std::vector<at::Tensor> s, z, lp, v, R, al;
-      for (size_t d = 0; d < latent.steps.size(); ++d) {
-        if (latent.steps[d].t_his != t) continue;
-        s.push_back(latent.steps[d].states);
-        z.push_back(latent.steps[d].z);
-        lp.push_back(latent.steps[d].logp);
-        v.push_back(latent.steps[d].value);
-        R.push_back(returns[d]);
-        al.push_back(ro_out.alive[d]);
-      }
-      PpoStats st =
-          ppoUpdate(policy, opt, makePool(s, z, lp, v, R, al, ep.episodes, norm), ps, rng);
-      if (t == 2 || st.samples > 0) {
-        l.policy_loss = st.policy_loss;
-        l.value_loss = st.value_loss;
-        l.kld = st.kld;
-      }
-    }
+    updatePools(policy, opt, latent, returns, ro_out, ep.episodes, norm, ps, rng, l);
     l.update_s = std::chrono::duration<double>(Clock::now() - t0).count();
     if (!std::isfinite(l.policy_loss) || !std::isfinite(l.value_loss))
       throw CheckError("policy epoch " + std::to_string(l.epoch) +
@@ -214,25 +230,15 @@ PolicyTrainResult trainPolicy(const TrainPolicyConfig& c, const TrainFlags& f) {
       char name[64];
       std::snprintf(name, sizeof(name), "/epoch-%04d.pt", epoch + 1);
       if (lead) {
-        saveCheckpoint(ck + name, "policy", *policy, &opt, epoch + 1, c.seed, yaml);
-        saveCheckpoint(ck + "/last.pt", "policy", *policy, &opt, epoch + 1, c.seed, yaml);
+        const std::string net = optionsYaml(policy->options);
+        saveCheckpoint(ck + name, "policy", *policy, &opt, epoch + 1, c.seed, yaml, net);
+        saveCheckpoint(ck + "/last.pt", "policy", *policy, &opt, epoch + 1, c.seed, yaml, net);
       }
       res.checkpoint = ck + "/last.pt";
     }
   }
   // The curves of the whole run (earlier rows of a resumed run included).
-  std::vector<PolicyEpochLog> all;
-  {
-    std::istringstream in(csv);
-    std::string line;
-    std::getline(in, line);
-    while (std::getline(in, line)) {
-      PolicyEpochLog l;
-      std::sscanf(line.c_str(), "%d,%lf,%lf,%lf,%lf", &l.epoch, &l.success, &l.mean_reward,
-                  &l.worst_reward, &l.mean_dist);
-      all.push_back(l);
-    }
-  }
+  const std::vector<PolicyEpochLog> all = readCurves(csv);
   if (lead) plotCurves(res.plot_png, all);
   dist::barrier();  // rank 0's last checkpoint is on disk before any rank leaves
   res.epochs_run = end - start;

@@ -14,8 +14,6 @@
 namespace gm {
 
 GammaPolicy buildPolicy(const TrainPolicyConfig& c, int64_t num_markers, int64_t z_dim);
-// A trained policy (architecture from the config stored in the checkpoint).
-GammaPolicy loadPolicyCheckpoint(const std::string& path, int64_t num_markers, int64_t z_dim);
 
 struct PolicyEpochLog {
   int epoch = 0;

@@ -18,8 +18,8 @@
 #include "infer/models.h"
 #include "infer/start.h"
 #include "infer/synthesizer.h"
+#include "models/load.h"
 #include "rl/policy_latent.h"
-#include "rl/train_policy.h"
 #include "scene/navmesh.h"
 #include "scene/populate_detail.h"
 #include "scene/scene_map.h"
@@ -351,8 +351,7 @@ PopulateResult runPopulate(const PopulateConfig& c, bool quiet) {
   for (int i = 0; i < c.num_bodies; ++i)
     if (plans[i].path.status != PathStatus::NoPath) active.push_back(i);
   GammaPolicy policy{nullptr};
-  if (!c.policy.empty())
-    policy = loadPolicyCheckpoint(c.policy, models.numMarkers(), models.zDim());
+  if (!c.policy.empty()) policy = loadGammaPolicy(c.policy, models.numMarkers(), models.zDim());
   const int64_t P = primitivesFor(c.max_seconds, c.synthesis.use_2frame);
   std::vector<SynthesizedSequence> seqs(c.num_bodies);
   std::vector<BodyRun> runs(c.num_bodies);

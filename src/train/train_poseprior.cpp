@@ -14,9 +14,7 @@
 namespace gm {
 
 PosePrior buildPosePrior(const TrainPosePriorConfig& c) {
-  PosePriorOptions o;
-  o.h_dim(c.h_dim).z_dim(c.z_dim);
-  return PosePrior(o);
+  return PosePrior(posePriorOptionsFor(c));
 }
 
 namespace {
@@ -46,6 +44,7 @@ class PosePriorTrainer : public DatasetTrainer {
     model_->setNormalization(mean.to(torch::kFloat), var.sqrt().to(torch::kFloat));
   }
   std::string kind() const override { return "poseprior"; }
+  std::string network() const override { return optionsYaml(model_->options); }
   torch::nn::Module& module() override { return *model_; }
 
  private:

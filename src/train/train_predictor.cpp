@@ -17,11 +17,7 @@
 namespace gm {
 
 MarkerPredictor buildPredictor(const TrainPredictorConfig& c, int64_t K, int64_t frames) {
-  MarkerPredictorOptions o;
-  o.in_dim(K * 3).h_dim(c.h_dim).z_dim(c.z_dim).t_his(c.t_his).t_pred(frames - c.t_his);
-  o.residual(c.residual);
-  if (c.goal_cond) o.goal_dim(K * 3);
-  return MarkerPredictor(o);
+  return MarkerPredictor(predictorOptionsFor(c, K, frames));
 }
 
 namespace {
@@ -40,6 +36,7 @@ class PredictorTrainer : public DatasetTrainer {
     w_.robust = c.robust_kld;
   }
   std::string kind() const override { return "predictor"; }
+  std::string network() const override { return optionsYaml(model_->options); }
   torch::nn::Module& module() override { return *model_; }
 
  private:

@@ -20,10 +20,7 @@ namespace fs = std::filesystem;
 namespace gm {
 
 BodyRegressor buildRegressor(const TrainRegressorConfig& c, int64_t K) {
-  BodyRegressorOptions o;
-  o.in_dim(K * 3).num_betas(c.body.num_betas).h_dim(c.h_dim).n_blocks(c.n_blocks);
-  o.n_recur(c.n_recur);
-  return BodyRegressor(o);
+  return BodyRegressor(regressorOptionsFor(c, K));
 }
 
 namespace {
@@ -40,6 +37,7 @@ class RegressorTrainer : public DatasetTrainer {
     model_ = buildRegressor(c, train_->numMarkers());
   }
   std::string kind() const override { return "regressor"; }
+  std::string network() const override { return optionsYaml(model_->options); }
   torch::nn::Module& module() override { return *model_; }
 
  private:

@@ -2,7 +2,6 @@
 
 #include <torch/nn/utils/clip_grad.h>
 #include <torch/optim/adam.h>
-#include <torch/serialize/archive.h>
 #include <torch/types.h>
 
 #include <chrono>
@@ -22,128 +21,6 @@
 namespace fs = std::filesystem;
 
 namespace gm {
-
-void saveCheckpoint(const std::string& path, const std::string& kind, torch::nn::Module& module,
-                    torch::optim::Optimizer* optimizer, int epoch, uint64_t seed,
-                    const std::string& config_yaml) {
-  torch::serialize::OutputArchive ar, m;
-  module.save(m);
-  ar.write("model", m);
-  if (optimizer) {
-    torch::serialize::OutputArchive o;
-    optimizer->save(o);
-    ar.write("optimizer", o);
-  }
-  ar.write("kind", c10::IValue(kind));
-  ar.write("epoch", c10::IValue(static_cast<int64_t>(epoch)));
-  ar.write("seed", c10::IValue(static_cast<int64_t>(seed)));
-  ar.write("config", c10::IValue(config_yaml));
-  ar.write("format", c10::IValue(std::string("gamma-checkpoint-1")));
-  const std::string tmp = temporaryNameFor(path);
-  ar.save_to(tmp);
-  commitTemporary(tmp, path);
-}
-
-namespace {
-
-// Reads the metadata of an open archive; IoError naming the file when it is not ours.
-CheckpointInfo readInfo(torch::serialize::InputArchive& ar, const std::string& path,
-                        const std::string& expect_kind) {
-  CheckpointInfo info;
-  c10::IValue v;
-  if (!ar.try_read("format", v)) throw IoError(path + ": not a gamma checkpoint");
-  ar.read("kind", v);
-  info.kind = v.toStringRef();
-  if (!expect_kind.empty() && info.kind != expect_kind)
-    throw IoError(path + ": checkpoint holds a " + info.kind + ", expected a " + expect_kind);
-  ar.read("epoch", v);
-  info.epoch = static_cast<int>(v.toInt());
-  ar.read("seed", v);
-  info.seed = static_cast<uint64_t>(v.toInt());
-  ar.read("config", v);
-  info.config_yaml = v.toStringRef();
-  return info;
-}
-
-template <typename F>
-CheckpointInfo withArchive(const std::string& path, const std::string& expect_kind, F&& body) {
-  if (!fs::exists(path)) throw IoError(path + ": checkpoint not found");
-  try {
-    torch::serialize::InputArchive ar;
-    ar.load_from(path);
-    CheckpointInfo info = readInfo(ar, path, expect_kind);
-    body(ar);
-    return info;
-  } catch (const IoError&) {
-    throw;
-  } catch (const std::exception& e) {
-    std::string what = e.what();
-    throw IoError(path + ": cannot load checkpoint (" + what.substr(0, what.find('\n')) + ")");
-  }
-}
-
-}  // namespace
-
-namespace {
-void copyHalf(torch::serialize::InputArchive& in, torch::serialize::OutputArchive& out) {
-  for (const auto& k : in.keys()) {
-    torch::Tensor t;
-    torch::serialize::InputArchive sub;
-    if (in.try_read(k, t)) {
-      out.write(k, t.is_floating_point() ? t.to(torch::kHalf) : t);
-    } else if (in.try_read(k, sub)) {
-      torch::serialize::OutputArchive o;
-      copyHalf(sub, o);
-      out.write(k, o);
-    }
-  }
-}
-}  // namespace
-
-int64_t writeHalfCheckpoint(const std::string& in, const std::string& out) {
-  torch::serialize::OutputArchive ar, m;
-  withArchive(in, "", [&](torch::serialize::InputArchive& a) {
-    torch::serialize::InputArchive model;
-    a.read("model", model);
-    copyHalf(model, m);
-    for (const char* k : {"kind", "epoch", "seed", "config", "format"}) {
-      c10::IValue v;
-      a.read(k, v);
-      ar.write(k, v);
-    }
-  });
-  ar.write("model", m);
-  ar.write("precision", c10::IValue(std::string("half")));
-  ensureDirectory(
-      fs::path(out).parent_path().string().empty() ? "." : fs::path(out).parent_path().string());
-  const std::string tmp = temporaryNameFor(out);
-  ar.save_to(tmp);
-  commitTemporary(tmp, out);
-  return static_cast<int64_t>(fs::file_size(out));
-}
-
-CheckpointInfo readCheckpointInfo(const std::string& path, const std::string& expect_kind) {
-  return withArchive(path, expect_kind, [](torch::serialize::InputArchive&) {});
-}
-
-CheckpointInfo loadCheckpoint(const std::string& path, torch::nn::Module& module,
-                              torch::optim::Optimizer* optimizer, const std::string& expect_kind) {
-  return withArchive(path, expect_kind, [&](torch::serialize::InputArchive& ar) {
-    torch::serialize::InputArchive m;
-    ar.read("model", m);
-    // Half-precision copies (writeHalfCheckpoint) load into a half module, then float.
-    c10::IValue precision;
-    const bool half = ar.try_read("precision", precision) && precision.toStringRef() == "half";
-    if (half) module.to(torch::kHalf);
-    module.load(m);
-    if (half) module.to(torch::kFloat);
-    if (optimizer) {
-      torch::serialize::InputArchive o;
-      ar.read("optimizer", o);
-      optimizer->load(o);
-    }
-  });
-}
 
 namespace {
 
@@ -407,8 +284,9 @@ TrainResult runTraining(Trainer& tr, const TrainOptions& opt) {
       res.checkpoint = (fs::path(ckdir) / name).string();
       if (lead) {
         saveCheckpoint(res.checkpoint, tr.kind(), tr.module(), &adam, epoch + 1, oc.seed,
-                       opt.config_yaml);
-        saveCheckpoint(last, tr.kind(), tr.module(), &adam, epoch + 1, oc.seed, opt.config_yaml);
+                       opt.config_yaml, tr.network());
+        saveCheckpoint(last, tr.kind(), tr.module(), &adam, epoch + 1, oc.seed, opt.config_yaml,
+                       tr.network());
       }
     }
     res.last_train = sums;

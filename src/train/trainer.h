@@ -12,6 +12,7 @@
 #include <vector>
 
 #include "core/config.h"
+#include "models/checkpoint.h"  // the file format the loop writes
 
 namespace torch::optim {
 class Optimizer;
@@ -32,6 +33,8 @@ class Trainer {
   virtual ~Trainer() = default;
   virtual std::string kind() const = 0;  // "predictor", "regressor", "poseprior"
   virtual torch::nn::Module& module() = 0;
+  // The network's options as the checkpoint stores them (optionsYaml() in models/load.h).
+  virtual std::string network() const = 0;
   virtual int64_t trainSize() const = 0;  // items the sampler draws from
   virtual StepLoss step(const std::vector<int64_t>& batch) = 0;
   // Validation terms (no gradient); must include "loss".
@@ -80,25 +83,5 @@ void broadcastModule(torch::nn::Module& module);
 // `values` (e.g. loss-term shares) are summed in the same collective when given.
 void sumGradientsOverRanks(torch::nn::Module& module, std::vector<torch::Tensor>& scratch,
                            std::vector<std::pair<std::string, double>>* values = nullptr);
-
-struct CheckpointInfo {
-  std::string kind, config_yaml;
-  int epoch = 0;  // epochs completed
-  uint64_t seed = 0;
-};
-
-// Atomic: written to a temporary name, then renamed.
-void saveCheckpoint(const std::string& path, const std::string& kind, torch::nn::Module& module,
-                    torch::optim::Optimizer* optimizer, int epoch, uint64_t seed,
-                    const std::string& config_yaml);
-// The metadata only (kind, epoch, seed, stored config); IoError as below.
-CheckpointInfo readCheckpointInfo(const std::string& path, const std::string& expect_kind = "");
-// Copies a checkpoint without its optimizer state, floating-point weights in half
-// precision (shipping size); loaders turn them back to float. Atomic. Returns bytes.
-int64_t writeHalfCheckpoint(const std::string& in, const std::string& out);
-// Loads weights (and optimizer state when given); IoError naming the file otherwise.
-CheckpointInfo loadCheckpoint(const std::string& path, torch::nn::Module& module,
-                              torch::optim::Optimizer* optimizer = nullptr,
-                              const std::string& expect_kind = "");
 
 }  // namespace gm

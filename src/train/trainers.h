@@ -5,6 +5,7 @@
 
 #include "core/config.h"
 #include "models/body_regressor.h"
+#include "models/load.h"
 #include "models/marker_predictor.h"
 #include "models/pose_prior.h"
 #include "train/trainer.h"
