@@ -204,7 +204,9 @@ TEST(Config, ShippedInferenceConfigsNameInputsAFreshCloneHasOrSaySo) {
           EXPECT_TRUE(std::filesystem::exists(in)) << in << " is not in the source tree";
         }
       }
-      if (!needs) EXPECT_FALSE(says) << "says it needs outputs but names none";
+      if (!needs) {
+        EXPECT_FALSE(says) << "says it needs outputs but names none";
+      }
       ++checked;
     }
   }

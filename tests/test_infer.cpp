@@ -286,7 +286,7 @@ TEST(Realism, EvaluateWritesContactSkatingAndSpeedRows) {
   c.body = test::smallBody();
   c.markers = c.body.model_dir + "/markers_ssm2_67.json";
   c.models = test::tinyModels();
-  c.variants = {RealismVariant{"tiny", "", "", SynthesisConfig{}}};
+  c.variants = {RealismVariant{"tiny", "", "", SynthesisConfig{}, SearchConfig{}}};
   c.num_sequences = 3;
   c.duration = 1.0;
   c.batch = 3;

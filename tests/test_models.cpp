@@ -19,7 +19,8 @@ const ModelsConfig& tinyModels() {
       c.h_dim = 32;
       c.z_dim = 8;
       c.output_dir = dir;
-      c.data = {dir + "/unused_train.h5", dir + "/unused_val.h5"};
+      c.data.train = dir + "/unused_train.h5";
+      c.data.val = dir + "/unused_val.h5";
       auto p = buildPredictor(c, 67, 10);
       const std::string path = dir + "/p" + std::to_string(t) + ".pt";
       saveCheckpoint(path, "predictor", *p, nullptr, 1, 0, toYaml(c));
@@ -33,7 +34,8 @@ const ModelsConfig& tinyModels() {
       c.n_blocks = 2;
       c.n_recur = 1;
       c.output_dir = dir;
-      c.data = {dir + "/unused_train.h5", dir + "/unused_val.h5"};
+      c.data.train = dir + "/unused_train.h5";
+      c.data.val = dir + "/unused_val.h5";
       auto r = buildRegressor(c, 67);
       const std::string path = dir + "/r_" + g + ".pt";
       saveCheckpoint(path, "regressor", *r, nullptr, 1, 0, toYaml(c));
@@ -43,7 +45,8 @@ const ModelsConfig& tinyModels() {
     c.h_dim = 32;
     c.z_dim = 4;
     c.output_dir = dir;
-    c.data = {dir + "/unused_train.h5", dir + "/unused_val.h5"};
+    c.data.train = dir + "/unused_train.h5";
+    c.data.val = dir + "/unused_val.h5";
     auto pp = buildPosePrior(c);
     // Small poses: scale the standardisation so decoded poses stay near the rest pose.
     pp->setNormalization(at::zeros({63}), at::full({63}, 0.1));

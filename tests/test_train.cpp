@@ -93,7 +93,8 @@ TrainPredictorConfig smokePredictor(const std::string& out, int t_his = 1,
                                     const std::string& file = "") {
   TrainPredictorConfig c = loadTrainPredictorConfig(
       smokeConfig(file.empty() ? "predictor_" + std::to_string(t_his) + "f_smoke.yaml" : file));
-  c.data = {smokeData() + "/train.h5", smokeData() + "/val.h5"};
+  c.data.train = smokeData() + "/train.h5";
+  c.data.val = smokeData() + "/val.h5";
   c.output_dir = out;
   return c;
 }
@@ -183,7 +184,8 @@ TEST(Train, RolloutFineTuningStartsFromATrainedModel) {
 
 TEST(Train, RegressorSmokeReachesMillimetreBound) {
   TrainRegressorConfig c = loadTrainRegressorConfig(smokeConfig("regressor_male_smoke.yaml"));
-  c.data = {smokeData() + "/train.h5", smokeData() + "/val.h5"};
+  c.data.train = smokeData() + "/train.h5";
+  c.data.val = smokeData() + "/val.h5";
   c.body.model_dir = test::smallBodyDir();
   c.output_dir = test::scratchDir("train_reg");
   TrainFlags q;
@@ -197,7 +199,8 @@ TEST(Train, RegressorSmokeReachesMillimetreBound) {
 
 TEST(Train, PosePriorSmokeLowersValidationLoss) {
   TrainPosePriorConfig c = loadTrainPosePriorConfig(smokeConfig("poseprior_smoke.yaml"));
-  c.data = {smokeData() + "/train.h5", smokeData() + "/val.h5"};
+  c.data.train = smokeData() + "/train.h5";
+  c.data.val = smokeData() + "/val.h5";
   c.output_dir = test::scratchDir("train_pp");
   TrainFlags q;
   q.quiet = true;

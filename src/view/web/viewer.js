@@ -159,7 +159,8 @@ function frameAll() {
   const box = new THREE.Box3().setFromObject(state.gltf.scene);
   if (box.isEmpty()) box.set(new THREE.Vector3(-2, 0, -2), new THREE.Vector3(2, 2, 2));
   const c = box.getCenter(new THREE.Vector3());
-  const size = box.getSize(new THREE.Vector3()).length();
+  // At least 4 m across: a lone body (generate) is seen with the floor around it.
+  const size = Math.max(4, box.getSize(new THREE.Vector3()).length());
   controls.target.copy(c);
   camera.position.set(c.x + 0.25 * size, c.y + 0.85 * size, c.z + 0.55 * size);
   camera.near = Math.max(0.01, size / 1000);
@@ -197,7 +198,8 @@ async function loadItem(k) {
   state.overlay = buildOverlay(rows);
   scene3.add(state.overlay);
   listBodies(rows);
-  $('title').textContent = `${item.glb} — ${state.bodies.length} bodies, ${state.duration.toFixed(2)} s`;
+  const nb = state.bodies.length;
+  $('title').textContent = `${item.glb} — ${nb} ${nb === 1 ? 'body' : 'bodies'}, ${state.duration.toFixed(2)} s`;
   $('time').max = String(state.duration);
   setTime(Math.min(Number(params.get('t') || 0), state.duration));
   frameAll();
