@@ -5,7 +5,10 @@
 #include <fstream>
 
 #include "core/config.h"
+#include "core/config_reference.h"
+#include "core/config_section.h"
 #include "core/error.h"
+#include "core/fs.h"
 #include "test_util.h"
 
 namespace gm {
@@ -211,6 +214,29 @@ TEST(Config, ShippedInferenceConfigsNameInputsAFreshCloneHasOrSaySo) {
     }
   }
   EXPECT_GE(checked, 9);
+}
+
+}  // namespace
+}  // namespace gm
+
+namespace gm {
+namespace {
+
+TEST(ConfigReference, DocsConfigsMdIsInSyncWithTheLoaders) {
+  const std::string md = configReferenceMarkdown(std::string(GAMMA_SOURCE_DIR) + "/configs");
+  // Entries come from the reader calls: type, range and unit as the errors give them, and
+  // the struct defaults (not the example file's values).
+  EXPECT_NE(md.find("| `optim.batch_size` | an integer in [1, 65536] (windows) |"),
+            std::string::npos);
+  EXPECT_NE(md.find("| `avoid.min_separation` | a number in "), std::string::npos);
+  EXPECT_NE(md.find("| `search.contact_markers` | one of all, feet | all |"), std::string::npos);
+  EXPECT_NE(md.find("| `variants` | a list of {name, avoid, search, lookahead, goal_thresh}"),
+            std::string::npos);
+  EXPECT_EQ(md.find("variants[0]"), std::string::npos);
+  EXPECT_EQ(config_detail::fieldRecorder(), nullptr);  // reference mode is off again
+  const std::string path = std::string(GAMMA_SOURCE_DIR) + "/docs/configs.md";
+  EXPECT_EQ(md, readTextFile(path))
+      << "docs/configs.md is out of date: run build/gamma config reference > docs/configs.md";
 }
 
 }  // namespace

@@ -22,6 +22,7 @@ int sceneDemoCmd(int argc, char** argv);
 int populateCmd(int argc, char** argv);
 int modelsHalfCmd(int argc, char** argv);
 int viewCmd(int argc, char** argv);
+int configReferenceCmd(int argc, char** argv);
 
 // Parses `--config FILE [--threads N] [--quiet] [--nproc N] [--help]`; returns "" after
 // printing help. `quiet` null: the command has no --quiet option; `nproc` null: no --nproc

@@ -121,6 +121,7 @@ void readOptim(Section s, OptimConfig& o) {
 void readTrainData(Section s, TrainDataConfig& d, const std::string& file) {
   s.path("train", d.train);
   s.path("val", d.val);
+  s.note("mix", "a list of {file: PATH, weight: W} mixed into each epoch");
   YAML::Node mix = s.take("mix");
   if (mix) {
     if (!mix.IsSequence()) s.fail(s.full("mix"), "a list of {file, weight} mappings");
@@ -305,6 +306,7 @@ SkeletonMapConfig readSkeletonMap(const YAML::Node& root, const std::string& ori
   s.number("unit", c.unit, 1e-4, 100, "m per file unit");
   s.choice("up_axis", c.up_axis, {"y", "z"});
   s.number("skip_frames", c.skip_frames, 0, 1e6, "frames");
+  s.note("joints", "a mapping of SMPL-X body joint names to BVH joint names");
   YAML::Node j = s.take("joints");
   const std::string expect = "a mapping of SMPL-X body joint names to BVH joint names";
   if (!j || !j.IsMap()) s.fail("joints", expect);

@@ -160,6 +160,7 @@ EvaluateRealismConfig loadEvaluateRealismConfig(const std::string& path) {
   s.number("real_primitives", c.real_primitives, 1, 1e7, "count");
   s.choice("contact_markers", c.contact_markers, {"all", "feet"});
   s.path("output_dir", c.output_dir);
+  s.note("variants", "a list of {name, predictor_1f, predictor_2f, synthesis, search}");
   YAML::Node vs = s.take("variants");
   if (vs) {
     if (!vs.IsSequence()) s.fail("variants", "a list of mappings with a 'name' each");
@@ -205,6 +206,7 @@ EvaluateControlConfig loadEvaluateControlConfig(const std::string& path) {
   s.number("batch_episodes", c.batch_episodes, 1, 1000, "count");
   s.number("seed", c.seed, 0, 1e18, "");
   s.path("output_dir", c.output_dir);
+  s.note("rows", "a list of {name, method, policy, ...} (docs/inference.md)");
   YAML::Node rs = s.take("rows");
   if (rs) {
     if (!rs.IsSequence()) s.fail("rows", "a list of mappings with a 'name' each");
@@ -472,9 +474,10 @@ void readPopulate(Section& s, const std::string& path, PopulateConfig& c) {
   s.number("num_bodies", c.num_bodies, 1, 10000, "count");
   for (auto* pts : {&c.starts, &c.goals}) {
     const char* key = pts == &c.starts ? "starts" : "goals";
+    const std::string expect = "a list of [x, y] points in metres";
+    s.note(key, expect + ", one per body (empty: random)");
     YAML::Node n = s.take(key);
     if (!n) continue;
-    const std::string expect = "a list of [x, y] points in metres";
     if (!n.IsSequence()) s.fail(key, expect);
     for (const auto& p : n) {
       if (!p.IsSequence() || p.size() != 2) s.fail(key, expect);
@@ -520,6 +523,7 @@ PopulateConfig loadPopulateConfig(const std::string& path) {
 EvaluateSceneConfig loadEvaluateSceneConfig(const std::string& path) {
   EvaluateSceneConfig c;
   Section s(loadYamlFile(path), path, "");
+  s.note("variants", "a list of {name, avoid, search, lookahead, goal_thresh} overrides");
   YAML::Node vs = s.take("variants");
   readPopulate(s, path, c.base);
   s.finish();

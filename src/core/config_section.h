@@ -14,6 +14,18 @@
 
 namespace gm::config_detail {
 
+// Reference mode: while a recorder is set (docs/configs.md is generated this way, by
+// `gamma config reference`), every key a reader asks for is recorded with what it expects
+// (the same text its errors give) and its default (the member's value before reading), so
+// the reference comes from the very calls that parse.
+struct FieldRecord {
+  std::string key, expect, default_value;
+};
+inline std::vector<FieldRecord>*& fieldRecorder() {
+  static thread_local std::vector<FieldRecord>* r = nullptr;
+  return r;
+}
+
 // A YAML mapping being read: remembers which keys were consumed so that unknown
 // keys can be reported, and formats every error with file and full key path.
 class Section {
@@ -31,6 +43,9 @@ class Section {
     return prefix_.empty() ? key : prefix_ + "." + key;
   }
 
+  // The reference entry of a key read by hand (lists of sections, point lists).
+  void note(const std::string& key, const std::string& expect) const { record(key, expect, "[]"); }
+
   YAML::Node take(const std::string& key) {
     used_.insert(key);
     return node_ ? node_[key] : YAML::Node();
@@ -39,10 +54,11 @@ class Section {
   template <typename T>
   void number(const std::string& key, T& out, double lo, double hi, const std::string& unit) {
     YAML::Node v = take(key);
-    if (!v) return;
     const std::string expect = std::string(std::is_integral<T>::value ? "an integer" : "a number") +
                                " in [" + fmt(lo) + ", " + fmt(hi) + "]" +
                                (unit.empty() ? "" : " (" + unit + ")");
+    record(key, expect, fmt(static_cast<double>(out)));
+    if (!v) return;
     if (!v.IsScalar()) fail(full(key), expect);
     T x;
     try {
@@ -57,6 +73,7 @@ class Section {
 
   void boolean(const std::string& key, bool& out) {
     YAML::Node v = take(key);
+    record(key, "true or false", out ? "true" : "false");
     if (!v) return;
     try {
       out = v.as<bool>();
@@ -66,15 +83,16 @@ class Section {
   }
 
   void string(const std::string& key, std::string& out) {
-    YAML::Node v = take(key);
-    if (!v) return;
-    if (!v.IsScalar()) fail(full(key), "a string");
-    out = v.Scalar();
+    record(key, "a string", out);
+    readString(key, out);
   }
 
   void choice(const std::string& key, std::string& out, const std::vector<std::string>& options) {
+    std::string all;
+    for (const auto& o : options) all += (all.empty() ? "" : ", ") + o;
+    record(key, "one of " + all, out);
     std::string v = out;
-    string(key, v);
+    readString(key, v);
     for (const auto& o : options)
       if (o == v) {
         out = v;
@@ -86,8 +104,9 @@ class Section {
   }
 
   void path(const std::string& key, std::string& out) {
+    record(key, "a path (relative to this file, or under $GAMMA_DATA)", out);
     std::string v;
-    string(key, v);
+    readString(key, v);
     if (!v.empty()) out = resolveConfigPath(v, file_, full(key));
   }
 
@@ -101,9 +120,10 @@ class Section {
   void counts(const std::string& key, std::vector<std::pair<std::string, int>>& out, int lo,
               int hi) {
     YAML::Node v = take(key);
-    if (!v) return;
     const std::string expect =
         "a mapping of names to integers in [" + fmt(lo) + ", " + fmt(hi) + "]";
+    record(key, expect, out.empty() ? "{}" : "(see the shipped configs)");
+    if (!v) return;
     if (!v.IsMap()) fail(full(key), expect);
     out.clear();
     for (const auto& kv : v) {
@@ -122,8 +142,9 @@ class Section {
   void lists(const std::string& key,
              std::vector<std::pair<std::string, std::vector<std::string>>>& out) {
     YAML::Node v = take(key);
-    if (!v) return;
     const std::string expect = "a mapping of split names to lists of subset folder names";
+    record(key, expect, out.empty() ? "{}" : "(see the shipped configs)");
+    if (!v) return;
     if (!v.IsMap()) fail(full(key), expect);
     out.clear();
     for (const auto& kv : v) {
@@ -149,6 +170,15 @@ class Section {
   }
 
  private:
+  void readString(const std::string& key, std::string& out) {
+    YAML::Node v = take(key);
+    if (!v) return;
+    if (!v.IsScalar()) fail(full(key), "a string");
+    out = v.Scalar();
+  }
+  void record(const std::string& key, const std::string& expect, const std::string& dflt) const {
+    if (auto* r = fieldRecorder()) r->push_back({full(key), expect, dflt});
+  }
   static std::string fmt(double v) {
     std::ostringstream os;
     os << v;
