@@ -76,10 +76,9 @@ set(GAMMA_WARNINGS -Wall -Wextra -Wno-unused-parameter)
 add_library(gamma_lib STATIC)
 gamma_add_sources(gamma_lib SOURCES ${GAMMA_LIB_SOURCES} LIBS gamma_deps OPTIONS ${GAMMA_WARNINGS})
 target_include_directories(gamma_lib PUBLIC ${CMAKE_SOURCE_DIR}/src)
+# Headers its users need are public; the rest it links through gamma_deps.
 target_link_libraries(gamma_lib PUBLIC torch Eigen3::Eigen yaml-cpp nlohmann_json::nlohmann_json
-  PRIVATE HDF5::HDF5 PNG::PNG ${MINIZIP_LIBRARY} ZLIB::ZLIB TinyGLTF::TinyGLTF
-  tinyobjloader::tinyobjloader ${RECAST_LIBRARY} ${DETOUR_LIBRARY} ${GLOO_LIBRARY}
-  PkgConfig::HTTPLIB)
+  PRIVATE gamma_deps)
 
 # ---- thin command-line front end -------------------------------------------
 file(GLOB GAMMA_CLI_SOURCES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/src/cli/*.cpp)

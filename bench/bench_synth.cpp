@@ -36,7 +36,8 @@ gm::InferenceModels& models() {
     for (int t : {1, 2}) {
       gm::TrainPredictorConfig c;  // paper defaults
       c.t_his = t;
-      c.data = {d + "/unused.h5", d + "/unused.h5"};
+      c.data.train = d + "/unused.h5";
+      c.data.val = d + "/unused.h5";
       c.output_dir = d;
       auto p = gm::buildPredictor(c, 67, 10);
       const std::string path = d + "/p" + std::to_string(t) + ".pt";
@@ -44,7 +45,8 @@ gm::InferenceModels& models() {
       (t == 1 ? mc.predictor_1f : mc.predictor_2f) = path;
     }
     gm::TrainRegressorConfig rc;
-    rc.data = {d + "/unused.h5", d + "/unused.h5"};
+    rc.data.train = d + "/unused.h5";
+    rc.data.val = d + "/unused.h5";
     rc.body.model_dir = d;
     rc.output_dir = d;
     auto r = gm::buildRegressor(rc, 67);

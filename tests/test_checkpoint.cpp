@@ -6,6 +6,7 @@
 #include <torch/torch.h>
 
 #include <algorithm>
+#include <cctype>
 #include <filesystem>
 #include <fstream>
 #include <regex>
@@ -48,7 +49,7 @@ TEST(Checkpoint, NetworkOptionsRoundTripThroughYaml) {
   OptionsYaml gin(optionsYaml(g), "test");
   visitOptions(gin, g2);
   EXPECT_EQ(g2.min_logvar(), -1.25);
-  EXPECT_EQ(g2.max_logvar(), 0.1);  // exact: the shortest text that reads back the double
+  EXPECT_EQ(g2.max_logvar(), 0.1);  // exact: written with 17 significant digits
 
   BodyRegressorOptions r;
   r.gender("female").n_recur(2);
@@ -183,34 +184,69 @@ TEST(Layers, InferenceEvaluationAndPopulationIncludeNothingFromTheTrainers) {
   }
 }
 
-// Lines of each function defined at the top level of a source (a line at column 0 ending
-// in `) {`, `) const {` or a constructor's `) : init {`, to its balancing brace); strings,
-// characters and comments do not count braces. Functions inside class bodies are not seen.
-TEST(Layers, NoFunctionInSrcIsLongerThan150Lines) {
-  const std::regex start("^[A-Za-z].*\\)( const)?( override)? \\{$|^[A-Za-z].*\\) : .*\\{$");
+// The functions defined at the top level of a source, as {first line, length in lines}:
+// a definition starts at column 0 with a name and a '(' and its signature (up to 8 lines)
+// ends in '{' before any ';'; it runs to the balancing brace. Strings, characters and
+// comments do not count. Functions inside class bodies are not seen.
+std::vector<std::pair<size_t, size_t>> topLevelFunctions(const std::vector<std::string>& lines) {
   const std::regex strip("//.*$|\"(\\\\.|[^\"\\\\])*\"|'(\\\\.|[^'\\\\])*'");
-  int functions = 0;
+  const std::regex head("^[A-Za-z].*\\(.*");
+  const std::regex not_fn(
+      "^(namespace|using|struct|class|enum|union|template|typedef|extern)\\b.*");
+  auto code = [&](size_t i) { return std::regex_replace(lines[i], strip, ""); };
+  std::vector<std::pair<size_t, size_t>> out;
+  for (size_t i = 0; i < lines.size(); ++i) {
+    if (!std::regex_match(lines[i], head) || std::regex_match(lines[i], not_fn)) continue;
+    size_t open = lines.size();
+    for (size_t k = i; k < lines.size() && k < i + 8; ++k) {
+      std::string c = code(k);
+      while (!c.empty() && std::isspace(static_cast<unsigned char>(c.back()))) c.pop_back();
+      if (c.find(';') != std::string::npos && c.find('{') == std::string::npos) break;
+      if (!c.empty() && c.back() == '{') {
+        open = k;
+        break;
+      }
+    }
+    if (open == lines.size()) continue;
+    int depth = 0;
+    size_t j = i;
+    for (; j < lines.size(); ++j) {
+      const std::string c = code(j);
+      depth += static_cast<int>(std::count(c.begin(), c.end(), '{')) -
+               static_cast<int>(std::count(c.begin(), c.end(), '}'));
+      if (j >= open && depth == 0) break;
+    }
+    out.emplace_back(i, j - i + 1);
+    i = j;
+  }
+  return out;
+}
+
+TEST(Layers, NoFunctionInSrcIsLongerThan150Lines) {
+  // The scan itself, on a made-up source: a declaration, a one-line signature, and a
+  // signature over two lines with a 160-line body (whose strings and comments hold braces).
+  std::vector<std::string> fake = {"int g(int a);",       "int h() {",
+                                   "  return 1;",         "}",
+                                   "Locomotion f(int a,", "             int b) {"};
+  for (int k = 0; k < 160; ++k) fake.push_back("  x(\"{\", '}');  // {");
+  fake.push_back("}");
+  const auto found = topLevelFunctions(fake);
+  ASSERT_EQ(found.size(), 2u);
+  EXPECT_EQ(found[0], std::make_pair(size_t{1}, size_t{3}));
+  EXPECT_EQ(found[1], std::make_pair(size_t{4}, size_t{163}));
+
+  size_t functions = 0;
   for (const auto& e : fs::recursive_directory_iterator(fs::path(GAMMA_SOURCE_DIR) / "src")) {
     if (e.path().extension() != ".cpp") continue;
     std::ifstream in(e.path());
     std::vector<std::string> lines;
     for (std::string l; std::getline(in, l);) lines.push_back(l);
-    for (size_t i = 0; i < lines.size(); ++i) {
-      if (lines[i].rfind("namespace", 0) == 0 || !std::regex_match(lines[i], start)) continue;
-      int depth = 0;
-      size_t j = i;
-      for (; j < lines.size(); ++j) {
-        const std::string code = std::regex_replace(lines[j], strip, "");
-        depth += static_cast<int>(std::count(code.begin(), code.end(), '{')) -
-                 static_cast<int>(std::count(code.begin(), code.end(), '}'));
-        if (depth == 0) break;
-      }
+    for (const auto& [first, length] : topLevelFunctions(lines)) {
       ++functions;
-      EXPECT_LE(j - i + 1, 150u) << e.path().string() << ":" << i + 1 << " " << lines[i];
-      i = j;
+      EXPECT_LE(length, 150u) << e.path().string() << ":" << first + 1 << " " << lines[first];
     }
   }
-  EXPECT_GT(functions, 300);  // the scan found the sources' functions
+  EXPECT_GT(functions, 500u);  // the scan found the sources' functions (565 when written)
 }
 
 }  // namespace

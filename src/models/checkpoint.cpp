@@ -196,7 +196,7 @@ void OptionsYaml::field(const char* key, double& v) {
     v = parseAs<double>(raw(key), origin_, key, "a number");
   } else {
     YAML::Emitter e;
-    e << v;  // shortest text that reads back the same double
+    e << v;  // 17 significant digits: reads back the same double
     out_ += std::string(key) + ": " + e.c_str() + "\n";
   }
 }

@@ -1,7 +1,7 @@
 #pragma once
 // The checkpoint file format, owned by the models layer: trainers write it, inference,
-// evaluation and population read it through here and the networks' loaders
-// (load<Network>() beside each network), none of them through src/train.
+// evaluation and population read it through here and the network loaders of
+// models/load.h, none of them through src/train.
 // A LibTorch archive holding
 //   format     "gamma-checkpoint-1"
 //   kind       predictor | regressor | poseprior | policy
@@ -9,7 +9,8 @@
 //              before it have none, and their loaders take the options from `config`
 //   model      the weights; precision "half" when `gamma models half` wrote the file
 //   optimizer  the trainer's Adam state (absent in shipped copies), epoch, seed
-//   config     the resolved training config: provenance, never needed to load a network
+//   config     the resolved training config: provenance; read to build a network only
+//              from files without `network`
 #include <cstdint>
 #include <map>
 #include <set>

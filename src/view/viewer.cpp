@@ -14,6 +14,7 @@
 #include <thread>
 
 #include "core/error.h"
+#include "core/fs.h"
 
 #ifndef GAMMA_VIEW_WEB_DIR
 #define GAMMA_VIEW_WEB_DIR ""
@@ -117,15 +118,7 @@ int serveViewer(const ViewOptions& o) {
     throw IoError(index.root + ": cannot serve this folder");
   const std::string page = web + "/index.html";
   svr.Get("/", [page](const httplib::Request&, httplib::Response& res) {
-    std::FILE* f = std::fopen(page.c_str(), "rb");
-    std::string html;
-    if (f) {
-      char buf[4096];
-      size_t n;
-      while ((n = std::fread(buf, 1, sizeof(buf), f)) > 0) html.append(buf, n);
-      std::fclose(f);
-    }
-    res.set_content(html, "text/html");
+    res.set_content(readTextFile(page), "text/html");  // read anew: edits show on reload
   });
   svr.Get("/api/list", [list](const httplib::Request&, httplib::Response& res) {
     res.set_content(list, "application/json");
