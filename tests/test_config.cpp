@@ -3,6 +3,7 @@
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <sstream>
 
 #include "core/config.h"
 #include "core/config_reference.h"
@@ -98,49 +99,37 @@ TEST(Config, MissingFileIsAnError) {
 namespace gm {
 namespace {
 
-// Every config the project ships must load (guards against drift between code and YAML).
-TEST(Config, EveryShippedConfigLoads) {
+// Every config the project ships must load (guards against drift between code and YAML),
+// and its resolved config, as runs write it, reads back to the same text: emission and
+// reading are the same field descriptions.
+TEST(Config, EveryShippedConfigLoadsAndItsResolvedCopyReadsBackTheSame) {
   setenv("GAMMA_DATA", "/data", 1);
+  const std::string scratch = test::scratchDir("config_resolved");
   int n = 0;
   for (const auto& e :
        std::filesystem::recursive_directory_iterator(std::string(GAMMA_SOURCE_DIR) + "/configs")) {
     if (e.path().extension() != ".yaml") continue;
     const std::string p = e.path().string(), name = e.path().filename().string();
     if (name[0] == '.') continue;  // scratch copies of scripts (scripts/ablate-ppo.sh)
-    const std::string dir = e.path().parent_path().filename().string();
     SCOPED_TRACE(p);
-    if (dir == "body")
-      EXPECT_NO_THROW(loadBodyDemoConfig(p));
-    else if (name.rfind("synth", 0) == 0)
-      EXPECT_NO_THROW(loadDataSynthConfig(p));
-    else if (name.rfind("prepare", 0) == 0)
-      EXPECT_NO_THROW(loadDataPrepareConfig(p));
-    else if (name.rfind("predictor", 0) == 0)
-      EXPECT_NO_THROW(loadTrainPredictorConfig(p));
-    else if (name.rfind("regressor", 0) == 0)
-      EXPECT_NO_THROW(loadTrainRegressorConfig(p));
-    else if (name.rfind("poseprior", 0) == 0)
-      EXPECT_NO_THROW(loadTrainPosePriorConfig(p));
-    else if (dir == "skeletons")
-      EXPECT_NO_THROW(loadSkeletonMapConfig(p));
-    else if (dir == "generate")
-      EXPECT_NO_THROW(loadGenerateConfig(p));
-    else if (dir == "policy")
-      EXPECT_NO_THROW(loadTrainPolicyConfig(p));
-    else if (dir == "populate")
-      EXPECT_NO_THROW(loadPopulateConfig(p));
-    else if (dir == "evaluate" && name.rfind("control", 0) == 0)
-      EXPECT_NO_THROW(loadEvaluateControlConfig(p));
-    else if (dir == "evaluate" && name.rfind("realism", 0) == 0)
-      EXPECT_NO_THROW(loadEvaluateRealismConfig(p));
-    else if (dir == "evaluate" && name.rfind("scene", 0) == 0)
-      EXPECT_NO_THROW(loadEvaluateSceneConfig(p));
-    else
+    const std::string command = guessConfigCommand(p);
+    if (command.empty()) {
       ADD_FAILURE() << "no loader for " << p;
+      continue;
+    }
+    std::string resolved;
+    ASSERT_NO_THROW(resolved = resolveConfigYaml(command, p));
+    const std::string copy = scratch + "/" + std::to_string(n) + "_" + name;
+    std::ofstream(copy) << resolved;
+    EXPECT_EQ(resolveConfigYaml(command, copy), resolved);
     ++n;
   }
   unsetenv("GAMMA_DATA");
   EXPECT_GE(n, 18);
+  EXPECT_EQ(guessConfigCommand("configs/train/predictor_2f_real.yaml"), "train predictor");
+  EXPECT_EQ(guessConfigCommand("configs/evaluate/scene_apartment.yaml"), "evaluate scene");
+  EXPECT_EQ(guessConfigCommand("/tmp/my.yaml"), "");
+  EXPECT_THROW(resolveConfigYaml("train everything", "x.yaml"), ConfigError);
 }
 
 // Every generate, populate and evaluate config either names inputs that a fresh clone
@@ -224,19 +213,106 @@ namespace {
 
 TEST(ConfigReference, DocsConfigsMdIsInSyncWithTheLoaders) {
   const std::string md = configReferenceMarkdown(std::string(GAMMA_SOURCE_DIR) + "/configs");
-  // Entries come from the reader calls: type, range and unit as the errors give them, and
-  // the struct defaults (not the example file's values).
-  EXPECT_NE(md.find("| `optim.batch_size` | an integer in [1, 65536] (windows) |"),
+  // Entries come from the reader calls: meaning, type, range and unit as the errors give
+  // them, and the struct defaults (not the example file's values).
+  EXPECT_NE(md.find("| `optim.batch_size` | training windows per step | an integer in [1, 65536] "
+                    "(windows) |"),
             std::string::npos);
-  EXPECT_NE(md.find("| `avoid.min_separation` | a number in "), std::string::npos);
-  EXPECT_NE(md.find("| `search.contact_markers` | one of all, feet | all |"), std::string::npos);
-  EXPECT_NE(md.find("| `variants` | a list of {name, avoid, search, lookahead, goal_thresh}"),
+  EXPECT_NE(md.find("| `avoid.min_separation` | pelvis distance kept between bodies (0: off) | "
+                    "a number in "),
             std::string::npos);
+  EXPECT_NE(md.find("| one of all, feet | all |"), std::string::npos);
+  EXPECT_NE(md.find("| a list of variants, each {name, avoid, search, lookahead, goal_thresh} |"),
+            std::string::npos);
+  EXPECT_NE(md.find("| `variants[].name` | variant label; names its folder |"), std::string::npos);
+  EXPECT_EQ(md.find("variants[].search."), std::string::npos);  // sections listed once above
+  // Every field has a meaning: the second cell of every table row is filled in.
+  std::istringstream lines(md);
+  int rows = 0;
+  for (std::string line; std::getline(lines, line);) {
+    if (line.rfind("| `", 0) != 0) continue;
+    ++rows;
+    const size_t a = line.find(" | "), b = line.find(" | ", a + 3);
+    EXPECT_NE(line.substr(a + 3, b - a - 3), "(none)") << line;
+  }
+  EXPECT_GT(rows, 200);
   EXPECT_EQ(md.find("variants[0]"), std::string::npos);
   EXPECT_EQ(config_detail::fieldRecorder(), nullptr);  // reference mode is off again
   const std::string path = std::string(GAMMA_SOURCE_DIR) + "/docs/configs.md";
   EXPECT_EQ(md, readTextFile(path))
       << "docs/configs.md is out of date: run build/gamma config reference > docs/configs.md";
+}
+
+}  // namespace
+}  // namespace gm
+
+namespace gm {
+namespace {
+
+using config_detail::EmitState;
+using config_detail::ItemStyle;
+using config_detail::Section;
+
+struct Toy {
+  int n = 3;
+  double x = 0.5;
+  std::string name = "a";
+  struct Item {
+    std::string label;
+    double w = 1;
+  };
+  std::vector<Item> items;
+};
+
+void describeToy(Section& s, Toy& t) {
+  s.number("n", t.n, 0, 10, "count", "how many");
+  Section sub = s.sub("inner");
+  sub.number("x", t.x, 0, 1, "m", "a length");
+  sub.finish();
+  s.string("name", t.name, "a label");
+  s.items("items", t.items, Toy::Item{}, ItemStyle{true, false}, "a list", "things",
+          [](Section& i, Toy::Item& it) {
+            i.string("label", it.label, "item label");
+            i.number("w", it.w, 0, 5, "", "weight");
+            i.finish();
+          });
+  s.finish();
+  s.require(t.n != 7, "n", "not 7");  // checks are skipped when writing
+}
+
+TEST(ConfigSection, TheSameDescriptionReadsAndEmits) {
+  Toy t;
+  t.n = 7;
+  t.items = {{"p", 2}, {"q", 0.25}};
+  const std::string yaml = config_detail::emitYaml(t, describeToy);
+  EXPECT_EQ(yaml,
+            "n: 7\ninner:\n  x: 0.5\nname: a\nitems:\n  - {label: p, w: 2}\n  - {label: q, "
+            "w: 0.25}\n");
+  // Read back (n = 7 fails the cross-field check only when reading).
+  Toy r;
+  Section in(YAML::Load(yaml), "toy.yaml", "");
+  EXPECT_THROW(describeToy(in, r), ConfigError);
+  Toy r2;
+  Section in2(YAML::Load("n: 2\ninner: {x: 0.25}\nitems: [{label: z}]\n"), "toy.yaml", "");
+  describeToy(in2, r2);
+  EXPECT_EQ(r2.n, 2);
+  EXPECT_DOUBLE_EQ(r2.x, 0.25);
+  ASSERT_EQ(r2.items.size(), 1u);
+  EXPECT_EQ(r2.items[0].label, "z");
+  EXPECT_DOUBLE_EQ(r2.items[0].w, 1);  // the item prototype's default
+  // An empty list with emit_empty false is left out.
+  Toy e;
+  EXPECT_EQ(config_detail::emitYaml(e, describeToy), "n: 3\ninner:\n  x: 0.5\nname: a\n");
+}
+
+TEST(ConfigSection, WritingAKeyWhileASubSectionIsOpenIsABug) {
+  EmitState st;
+  Section s(st);
+  int n = 1;
+  Section sub = s.sub("inner");
+  EXPECT_THROW(s.number("n", n, 0, 2, "", "d"), std::logic_error);
+  sub.finish();
+  EXPECT_NO_THROW(s.number("n", n, 0, 2, "", "d"));
 }
 
 }  // namespace

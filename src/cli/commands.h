@@ -23,6 +23,7 @@ int populateCmd(int argc, char** argv);
 int modelsHalfCmd(int argc, char** argv);
 int viewCmd(int argc, char** argv);
 int configReferenceCmd(int argc, char** argv);
+int configResolveCmd(int argc, char** argv);
 
 // Parses `--config FILE [--threads N] [--quiet] [--nproc N] [--help]`; returns "" after
 // printing help. `quiet` null: the command has no --quiet option; `nproc` null: no --nproc

@@ -1,10 +1,12 @@
 // `gamma config reference`: the configuration reference (docs/configs.md) on stdout.
+// `gamma config resolve FILE`: a config checked and printed with every default filled in.
 #include <cstdio>
 #include <cxxopts.hpp>
 #include <iostream>
 
 #include "cli/commands.h"
 #include "core/config_reference.h"
+#include "core/error.h"
 
 namespace gm::cli {
 
@@ -20,6 +22,35 @@ int configReferenceCmd(int argc, char** argv) {
     return 0;
   }
   std::cout << configReferenceMarkdown(r["configs"].as<std::string>());
+  return 0;
+}
+
+int configResolveCmd(int argc, char** argv) {
+  std::string names;
+  for (const auto& n : configCommands()) names += (names.empty() ? "" : ", ") + n;
+  cxxopts::Options o("gamma config resolve",
+                     "Check a config with every test its command makes before running and "
+                     "print the resolved config (defaults filled in, paths resolved) as the "
+                     "run writes it next to its outputs.");
+  o.add_options()("config", "YAML config", cxxopts::value<std::string>())(
+      "command", "whose config it is: " + names + " (default: guessed from its folder and name)",
+      cxxopts::value<std::string>()->default_value(""))("h,help", "show help");
+  o.parse_positional({"config"});
+  o.positional_help("FILE");
+  auto r = o.parse(argc, argv);
+  if (r.count("help") || !r.count("config")) {
+    std::cout << o.help() << "\n";
+    return r.count("help") ? 0 : 2;
+  }
+  const std::string path = r["config"].as<std::string>();
+  std::string command = r["command"].as<std::string>();
+  if (command.empty()) command = guessConfigCommand(path);
+  if (command.empty())
+    throw ConfigError(path +
+                      ": cannot tell whose config this is from its folder and name; give "
+                      "--command (one of " +
+                      names + ")");
+  std::cout << resolveConfigYaml(command, path);
   return 0;
 }
 

@@ -59,6 +59,8 @@ const std::map<std::string, Command>& commands() {
       {"config reference",
        {"print every config key, what it expects and its default (docs/configs.md)",
         gm::cli::configReferenceCmd}},
+      {"config resolve",
+       {"check a config and print it resolved, as a run records it", gm::cli::configResolveCmd}},
       {"view",
        {"play a result folder or GLB in the browser (local page, three.js)", gm::cli::viewCmd}},
       {"evaluate realism",

@@ -35,420 +35,305 @@ std::string resolveConfigPath(const std::string& value, const std::string& confi
   return (base / p).lexically_normal().string();
 }
 
+namespace {
+
+const char* kMarkersDoc = "marker-set JSON; empty: <body.model_dir>/markers_ssm2_67.json";
+
+void describeBodyDemo(Section& s, BodyDemoConfig& c) {
+  readBodyModel(s.sub("body"), c.body);
+  s.path("markers", c.markers, kMarkersDoc);
+  s.number("num_bodies", c.num_bodies, 1, 100, "count", "bodies written side by side");
+  s.number("seed", c.seed, 0, 1.8e19, "", "random seed of shapes, genders and poses");
+  s.choice("gender", c.gender, {"random", "male", "female", "neutral"}, "body model of each body");
+  s.number("betas_std", c.betas_std, 0, 3, "standard deviations", "spread of sampled betas");
+  s.number("pose_std", c.pose_std, 0, 1, "radians", "std-dev of random body-joint rotations");
+  s.number("spacing", c.spacing, 0.1, 10, "metres", "distance between bodies along x");
+  s.path("output", c.output, "OBJ file to write (markers go to <stem>_markers.obj)");
+  s.finish();
+  s.require(!c.output.empty(), "output", "a path for the OBJ file to write");
+  if (c.markers.empty()) c.markers = (fs::path(c.body.model_dir) / "markers_ssm2_67.json").string();
+}
+
+void describeDataSynth(Section& s, DataSynthConfig& c) {
+  readBodyModel(s.sub("body"), c.body);
+  s.path("markers", c.markers, kMarkersDoc);
+  s.path("output_dir", c.output_dir, "sequences go to <output_dir>/<subset>/seq_NNNN.npz");
+  s.counts("subsets", c.subsets, 1, 100000, "subset name -> number of sequences");
+  s.number("duration", c.duration, 2, 600, "seconds", "length of each sequence");
+  s.number("fps", c.fps, 10, 500, "Hz", "rate the sequences are written at");
+  s.number("seed", c.seed, 0, 1.8e19, "", "random seed of bodies, paths and speeds");
+  s.choice("gender", c.gender, {"random", "male", "female", "neutral"}, "body model per sequence");
+  s.number("betas_std", c.betas_std, 0, 3, "standard deviations", "spread of sampled betas");
+  s.number("speed_min", c.speed_min, 0.1, 3, "m/s", "slowest walking speed");
+  s.number("speed_max", c.speed_max, 0.1, 3, "m/s", "fastest walking speed (>= speed_min)");
+  s.number("workers", c.workers, 1, 64, "threads", "sequences written in parallel");
+  s.finish();
+  s.require(!c.output_dir.empty(), "output_dir", "a folder to write the sequences to");
+  s.require(!c.subsets.empty(), "subsets", "at least one subset, e.g. {SynthTrain: 100}");
+  s.require(c.speed_max >= c.speed_min, "speed_max", "a value >= speed_min");
+  if (c.markers.empty()) c.markers = (fs::path(c.body.model_dir) / "markers_ssm2_67.json").string();
+}
+
+void describeDataPrepare(Section& s, DataPrepareConfig& c) {
+  readBodyModel(s.sub("body"), c.body);
+  s.path("markers", c.markers, kMarkersDoc);
+  s.path("input_dir", c.input_dir, "folder whose sub-folders are subsets (CMU/, KIT/, ...)");
+  s.path("output_dir", c.output_dir, "the <split>.h5 files are written here");
+  s.lists("splits", c.splits, "split name -> its subsets (splits must be disjoint)");
+  s.number("fps", c.fps, 1, 500, "Hz", "target rate (GAMMA: 40)");
+  s.number("primitive_frames", c.primitive_frames, 2, 100, "frames",
+           "frames per motion primitive (GAMMA: 10)");
+  s.number("clip_primitives", c.clip_primitives, 1, 100, "count",
+           "primitives per rollout clip (GAMMA: 10)");
+  s.number("max_sequences", c.max_sequences, 0, 1e9, "count per split", "0 = all");
+  s.number("workers", c.workers, 1, 64, "threads", "sequences read in parallel");
+  s.finish();
+  s.require(!c.input_dir.empty(), "input_dir", "a folder whose sub-folders are subsets");
+  s.require(!c.output_dir.empty(), "output_dir", "a folder for the <split>.h5 files");
+  s.require(!c.splits.empty(), "splits", "at least one split, e.g. {train: [CMU]}");
+  // Test subsets must never appear in training.
+  for (const auto& [name, subsets] : c.splits)
+    for (const auto& sub : subsets)
+      for (const auto& [other, osubs] : c.splits)
+        s.require(other == name || std::find(osubs.begin(), osubs.end(), sub) == osubs.end(),
+                  "splits." + name,
+                  "disjoint splits, but subset '" + sub + "' is also in '" + other + "'");
+  if (c.markers.empty()) c.markers = (fs::path(c.body.model_dir) / "markers_ssm2_67.json").string();
+}
+
+}  // namespace
+
 BodyDemoConfig loadBodyDemoConfig(const std::string& path) {
   BodyDemoConfig c;
   Section s(loadYamlFile(path), path, "");
-  readBodyModel(s.sub("body"), c.body);
-  s.path("markers", c.markers);
-  s.number("num_bodies", c.num_bodies, 1, 100, "count");
-  s.number("seed", c.seed, 0, 1.8e19, "");
-  s.choice("gender", c.gender, {"random", "male", "female", "neutral"});
-  s.number("betas_std", c.betas_std, 0, 3, "standard deviations");
-  s.number("pose_std", c.pose_std, 0, 1, "radians");
-  s.number("spacing", c.spacing, 0.1, 10, "metres");
-  s.path("output", c.output);
-  s.finish();
-  if (c.output.empty()) s.fail("output", "a path for the OBJ file to write");
-  if (c.markers.empty()) c.markers = (fs::path(c.body.model_dir) / "markers_ssm2_67.json").string();
+  describeBodyDemo(s, c);
   return c;
+}
+std::string toYaml(const BodyDemoConfig& c) {
+  return emitYaml(c, describeBodyDemo);
 }
 
 DataSynthConfig loadDataSynthConfig(const std::string& path) {
   DataSynthConfig c;
   Section s(loadYamlFile(path), path, "");
-  readBodyModel(s.sub("body"), c.body);
-  s.path("markers", c.markers);
-  s.path("output_dir", c.output_dir);
-  s.counts("subsets", c.subsets, 1, 100000);
-  s.number("duration", c.duration, 2, 600, "seconds");
-  s.number("fps", c.fps, 10, 500, "Hz");
-  s.number("seed", c.seed, 0, 1.8e19, "");
-  s.choice("gender", c.gender, {"random", "male", "female", "neutral"});
-  s.number("betas_std", c.betas_std, 0, 3, "standard deviations");
-  s.number("speed_min", c.speed_min, 0.1, 3, "m/s");
-  s.number("speed_max", c.speed_max, 0.1, 3, "m/s");
-  s.number("workers", c.workers, 1, 64, "threads");
-  s.finish();
-  if (c.output_dir.empty()) s.fail("output_dir", "a folder to write the sequences to");
-  if (c.subsets.empty()) s.fail("subsets", "at least one subset, e.g. {SynthTrain: 100}");
-  if (c.speed_max < c.speed_min) s.fail("speed_max", "a value >= speed_min");
-  if (c.markers.empty()) c.markers = (fs::path(c.body.model_dir) / "markers_ssm2_67.json").string();
+  describeDataSynth(s, c);
   return c;
+}
+std::string toYaml(const DataSynthConfig& c) {
+  return emitYaml(c, describeDataSynth);
 }
 
 DataPrepareConfig loadDataPrepareConfig(const std::string& path) {
   DataPrepareConfig c;
   Section s(loadYamlFile(path), path, "");
-  readBodyModel(s.sub("body"), c.body);
-  s.path("markers", c.markers);
-  s.path("input_dir", c.input_dir);
-  s.path("output_dir", c.output_dir);
-  s.lists("splits", c.splits);
-  s.number("fps", c.fps, 1, 500, "Hz");
-  s.number("primitive_frames", c.primitive_frames, 2, 100, "frames");
-  s.number("clip_primitives", c.clip_primitives, 1, 100, "count");
-  s.number("max_sequences", c.max_sequences, 0, 1e9, "count per split");
-  s.number("workers", c.workers, 1, 64, "threads");
-  s.finish();
-  if (c.input_dir.empty()) s.fail("input_dir", "a folder whose sub-folders are subsets");
-  if (c.output_dir.empty()) s.fail("output_dir", "a folder for the <split>.h5 files");
-  if (c.splits.empty()) s.fail("splits", "at least one split, e.g. {train: [CMU]}");
-  // Test subsets must never appear in training.
-  for (const auto& [name, subsets] : c.splits)
-    for (const auto& sub : subsets)
-      for (const auto& [other, osubs] : c.splits)
-        if (other != name && std::find(osubs.begin(), osubs.end(), sub) != osubs.end())
-          s.fail("splits." + name,
-                 "disjoint splits, but subset '" + sub + "' is also in '" + other + "'");
-  if (c.markers.empty()) c.markers = (fs::path(c.body.model_dir) / "markers_ssm2_67.json").string();
+  describeDataPrepare(s, c);
   return c;
+}
+std::string toYaml(const DataPrepareConfig& c) {
+  return emitYaml(c, describeDataPrepare);
 }
 
 namespace {
 
 void readOptim(Section s, OptimConfig& o) {
-  s.number("learning_rate", o.learning_rate, 1e-7, 1, "Adam step size");
-  s.number("batch_size", o.batch_size, 1, 65536, "windows");
-  s.number("num_epochs", o.num_epochs, 1, 100000, "epochs");
-  s.number("num_epochs_fix", o.num_epochs_fix, 0, 100000, "epochs");
-  s.number("grad_clip", o.grad_clip, 0, 1e6, "L2 norm, 0 = off");
-  s.number("save_every", o.save_every, 1, 100000, "epochs");
-  s.number("seed", o.seed, 0, 1.8e19, "");
+  s.number("learning_rate", o.learning_rate, 1e-7, 1, "Adam step size",
+           "learning rate at the start (constant for num_epochs_fix epochs)");
+  s.number("batch_size", o.batch_size, 1, 65536, "windows", "training windows per step");
+  s.number("num_epochs", o.num_epochs, 1, 100000, "epochs", "length of the training");
+  s.number("num_epochs_fix", o.num_epochs_fix, 0, 100000, "epochs",
+           "constant learning rate for these, then linear decay to 0 (<= num_epochs)");
+  s.number("grad_clip", o.grad_clip, 0, 1e6, "L2 norm, 0 = off", "gradient norm clip");
+  s.number("save_every", o.save_every, 1, 100000, "epochs",
+           "checkpoint period (the last epoch is always saved)");
+  s.number("seed", o.seed, 0, 1.8e19, "", "batches and noise are derived from (seed, epoch)");
   s.finish();
-  if (o.num_epochs_fix > o.num_epochs) s.fail(s.full("num_epochs_fix"), "a value <= num_epochs");
+  s.require(o.num_epochs_fix <= o.num_epochs, s.full("num_epochs_fix"), "a value <= num_epochs");
 }
 
-void readTrainData(Section s, TrainDataConfig& d, const std::string& file) {
-  s.path("train", d.train);
-  s.path("val", d.val);
-  s.note("mix", "a list of {file: PATH, weight: W} mixed into each epoch");
-  YAML::Node mix = s.take("mix");
-  if (mix) {
-    if (!mix.IsSequence()) s.fail(s.full("mix"), "a list of {file, weight} mappings");
-    for (size_t i = 0; i < mix.size(); ++i) {
-      Section m(mix[i], file, s.full("mix[" + std::to_string(i) + "]"));
-      TrainDataConfig::Mix x;
-      m.path("file", x.file);
-      m.number("weight", x.weight, 0.001, 100, "draws per row and epoch");
-      m.finish();
-      if (x.file.empty()) m.fail(m.full("file"), "a path to a prepared .h5 file");
-      d.mix.push_back(x);
-    }
-  }
+void readTrainData(Section s, TrainDataConfig& d) {
+  s.path("train", d.train, "<split>.h5 from `gamma data prepare`");
+  s.path("val", d.val, "validation split");
+  s.items("mix", d.mix, TrainDataConfig::Mix{}, ItemStyle{true, false},
+          "a list of {file, weight} mappings",
+          "further training files: each epoch draws round(weight x rows) rows of each beside "
+          "every row of `train` once (weight < 1: an evenly spaced subset, > 1: rows "
+          "repeated)",
+          [](Section& m, TrainDataConfig::Mix& x) {
+            m.path("file", x.file, "a prepared .h5 with the same markers");
+            m.number("weight", x.weight, 0.001, 100, "draws per row and epoch",
+                     "rows of this file drawn per epoch, as a multiple of its size");
+            m.finish();
+            m.require(!x.file.empty(), m.full("file"), "a path to a prepared .h5 file");
+          });
   s.finish();
-  if (d.train.empty()) s.fail(s.full("train"), "a path to a prepared .h5 file");
-  if (d.val.empty()) s.fail(s.full("val"), "a path to a prepared .h5 file");
+  s.require(!d.train.empty(), s.full("train"), "a path to a prepared .h5 file");
+  s.require(!d.val.empty(), s.full("val"), "a path to a prepared .h5 file");
 }
+
+const char* kOutputDoc = "checkpoints, log.csv, losses.png and config.yaml go here";
 
 void requireOutput(Section& s, const std::string& out) {
-  if (out.empty()) s.fail("output_dir", "a folder for checkpoints and logs");
+  s.require(!out.empty(), "output_dir", "a folder for checkpoints and logs");
 }
 
-}  // namespace
-
-namespace {
-TrainPredictorConfig parseTrainPredictor(const YAML::Node& root, const std::string& path) {
-  TrainPredictorConfig c;
-  Section s(root, path, "");
-  readTrainData(s.sub("data"), c.data, path);
-  s.path("output_dir", c.output_dir);
+void describeTrainPredictor(Section& s, TrainPredictorConfig& c) {
+  readTrainData(s.sub("data"), c.data);
+  s.path("output_dir", c.output_dir, kOutputDoc);
   Section m = s.sub("model");
-  m.number("t_his", c.t_his, 1, 2, "seed frames");
-  m.number("h_dim", c.h_dim, 8, 4096, "");
-  m.number("z_dim", c.z_dim, 1, 1024, "");
-  m.boolean("residual", c.residual);
+  m.number("t_his", c.t_his, 1, 2, "seed frames", "the 1-frame and 2-frame models");
+  m.number("h_dim", c.h_dim, 8, 4096, "", "hidden width of the encoder and decoder GRUs");
+  m.number("z_dim", c.z_dim, 1, 1024, "", "latent size");
+  m.boolean("residual", c.residual, "the decoder predicts offsets from the last seed frame");
   m.finish();
   Section l = s.sub("loss");
-  l.number("weight_rec", c.weight_rec, 0, 1e3, "");
-  l.number("weight_td", c.weight_td, 0, 1e3, "");
-  l.number("weight_kld", c.weight_kld, 0, 1e3, "");
-  l.boolean("robust_kld", c.robust_kld);
+  l.number("weight_rec", c.weight_rec, 0, 1e3, "", "L1 reconstruction (Eq. 1)");
+  l.number("weight_td", c.weight_td, 0, 1e3, "", "L1 of temporal differences (lambda in Eq. 1)");
+  l.number("weight_kld", c.weight_kld, 0, 1e3, "", "KL divergence term");
+  l.boolean("robust_kld", c.robust_kld, "Psi(s) = sqrt(1 + s^2) - 1 on the KLD (paper 3.2)");
   l.finish();
   Section r = s.sub("rollout");
-  r.boolean("enabled", c.rollout);
-  r.number("max_rollout", c.max_rollout, 1, 100, "primitives");
+  r.boolean("enabled", c.rollout, "fine-tune over chained primitives of the rollout clips");
+  r.number("max_rollout", c.max_rollout, 1, 100, "primitives", "longest chain trained");
   r.finish();
   Section g = s.sub("goal");
-  g.boolean("enabled", c.goal_cond);
-  g.number("max_distance", c.goal_max_distance, 0, 100, "m");
+  g.boolean("enabled", c.goal_cond,
+            "g-CVAE (the Table-1 baseline): the seed encoder also sees the Eq. 3 goal "
+            "features, goals drawn on the ray through the data's own future pelvis");
+  g.number("max_distance", c.goal_max_distance, 0, 100, "m",
+           "training goals lie on the ray from the primitive's first to its last pelvis, "
+           "at a distance uniform in [its travel, this] (primitives moving < 5 cm: their "
+           "last pelvis)");
   g.finish();
   readOptim(s.sub("optim"), c.optim);
   s.finish();
   requireOutput(s, c.output_dir);
-  if (c.goal_cond && c.rollout)
-    s.fail("goal.enabled", "false with rollout.enabled (the g-CVAE trains on single primitives)");
+  s.require(!(c.goal_cond && c.rollout), "goal.enabled",
+            "false with rollout.enabled (the g-CVAE trains on single primitives)");
+}
+
+TrainPredictorConfig parseTrainPredictor(const YAML::Node& root, const std::string& path) {
+  TrainPredictorConfig c;
+  Section s(root, path, "");
+  describeTrainPredictor(s, c);
   return c;
 }
+
+void describeTrainRegressor(Section& s, TrainRegressorConfig& c) {
+  readTrainData(s.sub("data"), c.data);
+  readBodyModel(s.sub("body"), c.body);
+  s.choice("gender", c.gender, {"male", "female", "neutral"}, "body model the regressor is for");
+  s.path("output_dir", c.output_dir, kOutputDoc);
+  Section m = s.sub("model");
+  m.number("h_dim", c.h_dim, 8, 4096, "", "hidden width");
+  m.number("n_blocks", c.n_blocks, 1, 100, "count", "residual blocks");
+  m.number("n_recur", c.n_recur, 1, 20, "count", "recurrent refinement passes");
+  m.finish();
+  Section l = s.sub("loss");
+  l.number("weight_rec", c.weight_rec, 0, 1e3, "", "L1 of the markers through the body (Eq. 2)");
+  l.number("weight_hand", c.weight_hand, 0, 1e3, "", "hand-PCA L2 (alpha in Eq. 2)");
+  l.finish();
+  readOptim(s.sub("optim"), c.optim);
+  s.finish();
+  requireOutput(s, c.output_dir);
+}
+
+TrainRegressorConfig parseTrainRegressor(const YAML::Node& root, const std::string& path) {
+  TrainRegressorConfig c;
+  Section s(root, path, "");
+  describeTrainRegressor(s, c);
+  return c;
+}
+
+void describeTrainPosePrior(Section& s, TrainPosePriorConfig& c) {
+  readTrainData(s.sub("data"), c.data);
+  s.path("output_dir", c.output_dir, kOutputDoc);
+  Section m = s.sub("model");
+  m.number("h_dim", c.h_dim, 8, 4096, "", "hidden width");
+  m.number("z_dim", c.z_dim, 1, 512, "", "latent size");
+  m.finish();
+  Section l = s.sub("loss");
+  l.number("weight_kld", c.weight_kld, 0, 1e3, "", "KL divergence term");
+  l.finish();
+  readOptim(s.sub("optim"), c.optim);
+  s.finish();
+  requireOutput(s, c.output_dir);
+}
+
+TrainPosePriorConfig parseTrainPosePrior(const YAML::Node& root, const std::string& path) {
+  TrainPosePriorConfig c;
+  Section s(root, path, "");
+  describeTrainPosePrior(s, c);
+  return c;
+}
+
 }  // namespace
 
 TrainPredictorConfig loadTrainPredictorConfig(const std::string& path) {
   return parseTrainPredictor(loadYamlFile(path), path);
 }
-
 TrainPredictorConfig loadTrainPredictorConfigText(const std::string& text,
                                                   const std::string& origin) {
   return parseTrainPredictor(parseYamlText(text, origin), origin);
 }
-
-namespace {
-TrainRegressorConfig parseTrainRegressor(const YAML::Node& root, const std::string& path) {
-  TrainRegressorConfig c;
-  Section s(root, path, "");
-  readTrainData(s.sub("data"), c.data, path);
-  readBodyModel(s.sub("body"), c.body);
-  s.choice("gender", c.gender, {"male", "female", "neutral"});
-  s.path("output_dir", c.output_dir);
-  Section m = s.sub("model");
-  m.number("h_dim", c.h_dim, 8, 4096, "");
-  m.number("n_blocks", c.n_blocks, 1, 100, "count");
-  m.number("n_recur", c.n_recur, 1, 20, "count");
-  m.finish();
-  Section l = s.sub("loss");
-  l.number("weight_rec", c.weight_rec, 0, 1e3, "");
-  l.number("weight_hand", c.weight_hand, 0, 1e3, "");
-  l.finish();
-  readOptim(s.sub("optim"), c.optim);
-  s.finish();
-  requireOutput(s, c.output_dir);
-  return c;
+std::string toYaml(const TrainPredictorConfig& c) {
+  return emitYaml(c, describeTrainPredictor);
 }
-}  // namespace
 
 TrainRegressorConfig loadTrainRegressorConfig(const std::string& path) {
   return parseTrainRegressor(loadYamlFile(path), path);
 }
-
 TrainRegressorConfig loadTrainRegressorConfigText(const std::string& text,
                                                   const std::string& origin) {
   return parseTrainRegressor(parseYamlText(text, origin), origin);
 }
-
-namespace {
-TrainPosePriorConfig parseTrainPosePrior(const YAML::Node& root, const std::string& path) {
-  TrainPosePriorConfig c;
-  Section s(root, path, "");
-  readTrainData(s.sub("data"), c.data, path);
-  s.path("output_dir", c.output_dir);
-  Section m = s.sub("model");
-  m.number("h_dim", c.h_dim, 8, 4096, "");
-  m.number("z_dim", c.z_dim, 1, 512, "");
-  m.finish();
-  Section l = s.sub("loss");
-  l.number("weight_kld", c.weight_kld, 0, 1e3, "");
-  l.finish();
-  readOptim(s.sub("optim"), c.optim);
-  s.finish();
-  requireOutput(s, c.output_dir);
-  return c;
+std::string toYaml(const TrainRegressorConfig& c) {
+  return emitYaml(c, describeTrainRegressor);
 }
-}  // namespace
 
 TrainPosePriorConfig loadTrainPosePriorConfig(const std::string& path) {
   return parseTrainPosePrior(loadYamlFile(path), path);
 }
-
 TrainPosePriorConfig loadTrainPosePriorConfigText(const std::string& text,
                                                   const std::string& origin) {
   return parseTrainPosePrior(parseYamlText(text, origin), origin);
 }
-
-namespace {}  // namespace
-
-std::string toYaml(const DataSynthConfig& c) {
-  YAML::Emitter e;
-  e << YAML::BeginMap;
-  emitBody(e, c.body);
-  e << YAML::Key << "markers" << YAML::Value << c.markers;
-  e << YAML::Key << "output_dir" << YAML::Value << c.output_dir;
-  e << YAML::Key << "subsets" << YAML::Value << YAML::BeginMap;
-  for (const auto& [k, v] : c.subsets) e << YAML::Key << k << YAML::Value << v;
-  e << YAML::EndMap;
-  e << YAML::Key << "duration" << YAML::Value << c.duration;
-  e << YAML::Key << "fps" << YAML::Value << c.fps;
-  e << YAML::Key << "seed" << YAML::Value << c.seed;
-  e << YAML::Key << "gender" << YAML::Value << c.gender;
-  e << YAML::Key << "betas_std" << YAML::Value << c.betas_std;
-  e << YAML::Key << "speed_min" << YAML::Value << c.speed_min;
-  e << YAML::Key << "speed_max" << YAML::Value << c.speed_max;
-  e << YAML::Key << "workers" << YAML::Value << c.workers;
-  e << YAML::EndMap;
-  return std::string(e.c_str()) + "\n";
-}
-
-std::string toYaml(const DataPrepareConfig& c) {
-  YAML::Emitter e;
-  e << YAML::BeginMap;
-  emitBody(e, c.body);
-  e << YAML::Key << "markers" << YAML::Value << c.markers;
-  e << YAML::Key << "input_dir" << YAML::Value << c.input_dir;
-  e << YAML::Key << "output_dir" << YAML::Value << c.output_dir;
-  e << YAML::Key << "splits" << YAML::Value << YAML::BeginMap;
-  for (const auto& [k, v] : c.splits) {
-    e << YAML::Key << k << YAML::Value << YAML::Flow << YAML::BeginSeq;
-    for (const auto& x : v) e << x;
-    e << YAML::EndSeq;
-  }
-  e << YAML::EndMap;
-  e << YAML::Key << "fps" << YAML::Value << c.fps;
-  e << YAML::Key << "primitive_frames" << YAML::Value << c.primitive_frames;
-  e << YAML::Key << "clip_primitives" << YAML::Value << c.clip_primitives;
-  e << YAML::Key << "max_sequences" << YAML::Value << c.max_sequences;
-  e << YAML::Key << "workers" << YAML::Value << c.workers;
-  e << YAML::EndMap;
-  return std::string(e.c_str()) + "\n";
+std::string toYaml(const TrainPosePriorConfig& c) {
+  return emitYaml(c, describeTrainPosePrior);
 }
 
 namespace {
+
+void describeSkeletonMap(Section& s, SkeletonMapConfig& c) {
+  s.string("name", c.name, "label written into reports");
+  s.number("unit", c.unit, 1e-4, 100, "m per file unit", "cm: 0.01; CMU: 0.056444");
+  s.choice("up_axis", c.up_axis, {"y", "z"}, "the file's vertical axis (y is rotated to z)");
+  s.number("skip_frames", c.skip_frames, 0, 1e6, "frames",
+           "leading frames dropped (CMU: 1, a T-pose)");
+  const std::string expect = "a mapping of SMPL-X body joint names to BVH joint names";
+  s.pairs("joints", c.joints, expect,
+          "which BVH joint drives each SMPL-X body joint; pelvis, both hips, knees and "
+          "ankles are required, an unmapped joint follows its neighbours");
+  s.finish();
+  s.require(!c.joints.empty(), "joints", expect);
+}
+
 SkeletonMapConfig readSkeletonMap(const YAML::Node& root, const std::string& origin) {
   SkeletonMapConfig c;
   Section s(root, origin, "");
-  s.string("name", c.name);
-  s.number("unit", c.unit, 1e-4, 100, "m per file unit");
-  s.choice("up_axis", c.up_axis, {"y", "z"});
-  s.number("skip_frames", c.skip_frames, 0, 1e6, "frames");
-  s.note("joints", "a mapping of SMPL-X body joint names to BVH joint names");
-  YAML::Node j = s.take("joints");
-  const std::string expect = "a mapping of SMPL-X body joint names to BVH joint names";
-  if (!j || !j.IsMap()) s.fail("joints", expect);
-  for (const auto& kv : j) {
-    if (!kv.second.IsScalar()) s.fail("joints." + kv.first.as<std::string>(), expect);
-    c.joints.emplace_back(kv.first.as<std::string>(), kv.second.Scalar());
-  }
-  s.finish();
+  describeSkeletonMap(s, c);
   return c;
 }
+
 }  // namespace
 
 SkeletonMapConfig loadSkeletonMapConfig(const std::string& path) {
   return readSkeletonMap(loadYamlFile(path), path);
 }
-
 SkeletonMapConfig loadSkeletonMapConfigText(const std::string& text, const std::string& origin) {
   return readSkeletonMap(parseYamlText(text, origin), origin);
 }
-
 std::string toYaml(const SkeletonMapConfig& c) {
-  YAML::Emitter e;
-  e << YAML::BeginMap;
-  kv(e, "name", c.name);
-  kv(e, "unit", c.unit);
-  kv(e, "up_axis", c.up_axis);
-  kv(e, "skip_frames", c.skip_frames);
-  e << YAML::Key << "joints" << YAML::Value << YAML::BeginMap;
-  for (const auto& [k, v] : c.joints) kv(e, k.c_str(), v);
-  e << YAML::EndMap << YAML::EndMap;
-  return std::string(e.c_str()) + "\n";
-}
-
-std::string toYaml(const BodyDemoConfig& c) {
-  YAML::Emitter e;
-  e << YAML::BeginMap;
-  e << YAML::Key << "body" << YAML::Value << YAML::BeginMap;
-  e << YAML::Key << "model_dir" << YAML::Value << c.body.model_dir;
-  e << YAML::Key << "num_betas" << YAML::Value << c.body.num_betas;
-  e << YAML::Key << "num_pca_comps" << YAML::Value << c.body.num_pca_comps;
-  e << YAML::Key << "flat_hand_mean" << YAML::Value << c.body.flat_hand_mean;
-  e << YAML::EndMap;
-  e << YAML::Key << "markers" << YAML::Value << c.markers;
-  e << YAML::Key << "num_bodies" << YAML::Value << c.num_bodies;
-  e << YAML::Key << "seed" << YAML::Value << c.seed;
-  e << YAML::Key << "gender" << YAML::Value << c.gender;
-  e << YAML::Key << "betas_std" << YAML::Value << c.betas_std;
-  e << YAML::Key << "pose_std" << YAML::Value << c.pose_std;
-  e << YAML::Key << "spacing" << YAML::Value << c.spacing;
-  e << YAML::Key << "output" << YAML::Value << c.output;
-  e << YAML::EndMap;
-  return std::string(e.c_str()) + "\n";
-}
-
-namespace {
-void emitOptim(YAML::Emitter& e, const OptimConfig& o) {
-  e << YAML::Key << "optim" << YAML::Value << YAML::BeginMap;
-  e << YAML::Key << "learning_rate" << YAML::Value << o.learning_rate;
-  e << YAML::Key << "batch_size" << YAML::Value << o.batch_size;
-  e << YAML::Key << "num_epochs" << YAML::Value << o.num_epochs;
-  e << YAML::Key << "num_epochs_fix" << YAML::Value << o.num_epochs_fix;
-  e << YAML::Key << "grad_clip" << YAML::Value << o.grad_clip;
-  e << YAML::Key << "save_every" << YAML::Value << o.save_every;
-  e << YAML::Key << "seed" << YAML::Value << o.seed;
-  e << YAML::EndMap;
-}
-void emitData(YAML::Emitter& e, const TrainDataConfig& d) {
-  e << YAML::Key << "data" << YAML::Value << YAML::BeginMap;
-  e << YAML::Key << "train" << YAML::Value << d.train;
-  e << YAML::Key << "val" << YAML::Value << d.val;
-  if (!d.mix.empty()) {
-    e << YAML::Key << "mix" << YAML::Value << YAML::BeginSeq;
-    for (const auto& m : d.mix)
-      e << YAML::Flow << YAML::BeginMap << YAML::Key << "file" << YAML::Value << m.file << YAML::Key
-        << "weight" << YAML::Value << m.weight << YAML::EndMap;
-    e << YAML::EndSeq;
-  }
-  e << YAML::EndMap;
-}
-}  // namespace
-
-std::string toYaml(const TrainPredictorConfig& c) {
-  YAML::Emitter e;
-  e << YAML::BeginMap;
-  emitData(e, c.data);
-  kv(e, "output_dir", c.output_dir);
-  e << YAML::Key << "model" << YAML::Value << YAML::BeginMap;
-  kv(e, "t_his", c.t_his);
-  kv(e, "h_dim", c.h_dim);
-  kv(e, "z_dim", c.z_dim);
-  kv(e, "residual", c.residual);
-  e << YAML::EndMap << YAML::Key << "loss" << YAML::Value << YAML::BeginMap;
-  kv(e, "weight_rec", c.weight_rec);
-  kv(e, "weight_td", c.weight_td);
-  kv(e, "weight_kld", c.weight_kld);
-  kv(e, "robust_kld", c.robust_kld);
-  e << YAML::EndMap << YAML::Key << "rollout" << YAML::Value << YAML::BeginMap;
-  kv(e, "enabled", c.rollout);
-  kv(e, "max_rollout", c.max_rollout);
-  e << YAML::EndMap << YAML::Key << "goal" << YAML::Value << YAML::BeginMap;
-  kv(e, "enabled", c.goal_cond);
-  kv(e, "max_distance", c.goal_max_distance);
-  e << YAML::EndMap;
-  emitOptim(e, c.optim);
-  e << YAML::EndMap;
-  return std::string(e.c_str()) + "\n";
-}
-
-std::string toYaml(const TrainRegressorConfig& c) {
-  YAML::Emitter e;
-  e << YAML::BeginMap;
-  emitData(e, c.data);
-  emitBody(e, c.body);
-  kv(e, "gender", c.gender);
-  kv(e, "output_dir", c.output_dir);
-  e << YAML::Key << "model" << YAML::Value << YAML::BeginMap;
-  kv(e, "h_dim", c.h_dim);
-  kv(e, "n_blocks", c.n_blocks);
-  kv(e, "n_recur", c.n_recur);
-  e << YAML::EndMap << YAML::Key << "loss" << YAML::Value << YAML::BeginMap;
-  kv(e, "weight_rec", c.weight_rec);
-  kv(e, "weight_hand", c.weight_hand);
-  e << YAML::EndMap;
-  emitOptim(e, c.optim);
-  e << YAML::EndMap;
-  return std::string(e.c_str()) + "\n";
-}
-
-std::string toYaml(const TrainPosePriorConfig& c) {
-  YAML::Emitter e;
-  e << YAML::BeginMap;
-  emitData(e, c.data);
-  kv(e, "output_dir", c.output_dir);
-  e << YAML::Key << "model" << YAML::Value << YAML::BeginMap;
-  kv(e, "h_dim", c.h_dim);
-  kv(e, "z_dim", c.z_dim);
-  e << YAML::EndMap << YAML::Key << "loss" << YAML::Value << YAML::BeginMap;
-  kv(e, "weight_kld", c.weight_kld);
-  e << YAML::EndMap;
-  emitOptim(e, c.optim);
-  e << YAML::EndMap;
-  return std::string(e.c_str()) + "\n";
+  return emitYaml(c, describeSkeletonMap);
 }
 
 }  // namespace gm
