@@ -224,9 +224,11 @@ TEST(Synthesizer, StandingBodiesRepeatTheirLastFrameAndRejectedOnesRedraw) {
   EXPECT_FALSE(at::allclose(lv.params[1][Synthesizer::kFrames - 1], before[1][t - 1]));
   // Body 1's candidates are all rejected: it draws twice more, then stands.
   StepHooks r;
-  r.cost = [](const at::Tensor& mk, const at::Tensor&) {
+  r.cost = [](const at::Tensor& mk, const at::Tensor&, const std::vector<int64_t>& who) {
     auto c = at::zeros({mk.size(0)});
-    c.narrow(0, c.size(0) / 2, c.size(0) / 2).fill_(std::numeric_limits<float>::infinity());
+    const int64_t per = mk.size(0) / static_cast<int64_t>(who.size());
+    for (size_t i = 0; i < who.size(); ++i)
+      if (who[i] == 1) c.narrow(0, i * per, per).fill_(std::numeric_limits<float>::infinity());
     return c;
   };
   r.resample = 2;
@@ -237,6 +239,43 @@ TEST(Synthesizer, StandingBodiesRepeatTheirLastFrameAndRejectedOnesRedraw) {
   EXPECT_TRUE(lv2.held[1].item<bool>());
   EXPECT_TRUE(at::allclose(lv2.params[1][Synthesizer::kFrames - 1], seed1[1][t - 1]));
   EXPECT_EQ(lv2.cost[1].item<float>(), 0.f);
+}
+
+// z = 0 for every row, counting the rows asked for.
+struct ZeroLatent : LatentSource {
+  std::vector<int64_t> rows;
+  at::Tensor sample(const LatentRequest& r) override {
+    rows.push_back(r.seed.size(0));
+    return at::zeros({r.seed.size(0), r.z_dim});
+  }
+};
+
+TEST(Synthesizer, StandingBodiesDrawNothingAndTheOthersMoveAsWithoutThem) {
+  torch::NoGradGuard ng;
+  InferenceModels m = test::loadTiny();
+  StartBodies sb = makeStartBodies(m, StartConfig{}, 3, 0, 3);
+  SearchConfig sc;
+  sc.children = 4;
+  auto run = [&](const at::Tensor& hold, ZeroLatent& z) {
+    Synthesizer s(m, SynthesisConfig{}, sc);
+    s.start(sb);
+    s.step(z);
+    StepHooks h;
+    h.hold = hold;
+    h.cost = [](const at::Tensor& mk, const at::Tensor&, const std::vector<int64_t>&) {
+      return at::zeros({mk.size(0)});
+    };
+    return s.step(z, {}, {}, h).params.clone();
+  };
+  ZeroLatent all, two;
+  const auto free = run(at::zeros({3}, at::kBool), all);
+  const auto held = run(at::tensor({0, 1, 0}).to(at::kBool), two);
+  EXPECT_EQ(all.rows, (std::vector<int64_t>{12, 12}));
+  EXPECT_EQ(two.rows, (std::vector<int64_t>{12, 8}));  // body 1 stands: none of its 4 drawn
+  for (int b : {0, 2})
+    EXPECT_TRUE(at::allclose(held[b], free[b], 1e-4, 1e-4))  // batch-size rounding only
+        << "body " << b << ": " << (held[b] - free[b]).abs().max().item<double>();
+  EXPECT_FALSE(at::allclose(held[1], free[1], 1e-4, 1e-4));
 }
 
 // A population of the shipped models (policy, a beam of 2 x 8 children, foot cost) in `obj`.

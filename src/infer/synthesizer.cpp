@@ -2,7 +2,9 @@
 
 #include <torch/torch.h>
 
+#include <algorithm>
 #include <chrono>
+#include <numeric>
 
 #include "core/error.h"
 #include "infer/latent.h"
@@ -116,33 +118,59 @@ at::Tensor Synthesizer::nodeBodyIndex(int64_t per_body) const {
   return at::arange(numBodies(), at::kLong).repeat_interleave(per_body);
 }
 
+Synthesizer::GroupRows Synthesizer::groupRows(const GenderGroup& g, int64_t m,
+                                              const std::vector<int64_t>* bodies) const {
+  GroupRows r;
+  std::vector<int64_t> pos, local;
+  for (size_t j = 0; j < g.bodies.size(); ++j) {
+    if (!bodies) {
+      pos.push_back(g.bodies[j]);
+      continue;
+    }
+    auto it = std::lower_bound(bodies->begin(), bodies->end(), g.bodies[j]);
+    if (it == bodies->end() || *it != g.bodies[j]) continue;
+    pos.push_back(it - bodies->begin());
+    local.push_back(static_cast<int64_t>(j));
+  }
+  if (pos.empty()) return r;
+  r.rows = (at::tensor(pos, at::kLong).unsqueeze(1) * m + at::arange(m, at::kLong)).reshape({-1});
+  if (bodies) r.local = at::tensor(local, at::kLong);
+  return r;
+}
+
 void Synthesizer::forwardKinematics(const at::Tensor& params, int64_t m, at::Tensor& markers,
-                                    at::Tensor& joints) const {
+                                    at::Tensor& joints, const std::vector<int64_t>* bodies) const {
   const int64_t N = params.size(0), L = params.size(1), K = marker_ids_.size();
   markers = at::empty({N, L, K, 3});
   joints = at::empty({N, L, 3, 3});
   for (const auto& g : groups_) {
-    // Candidates of body b are rows [b*m, (b+1)*m).
-    auto rows =
-        (at::tensor(g.bodies, at::kLong).unsqueeze(1) * m + at::arange(m, at::kLong)).reshape({-1});
+    const GroupRows gr = groupRows(g, m, bodies);
+    if (!gr.rows.defined()) continue;
+    const auto& rows = gr.rows;
+    ShapeCache cache = g.cache;
+    if (gr.local.defined()) {
+      cache.joints_rest = cache.joints_rest.index_select(0, gr.local);
+      cache.verts_rest = cache.verts_rest.index_select(0, gr.local);
+    }
     auto p = params.index_select(0, rows).reshape({-1, 93});
-    BodyOutput o = models_.body(g.gender).forwardSelected(g.cache, BodyPose::fromParams93(p));
+    BodyOutput o = models_.body(g.gender).forwardSelected(cache, BodyPose::fromParams93(p));
     const int64_t n = rows.size(0);
     markers.index_copy_(0, rows, o.vertices.reshape({n, L, K, 3}));
     joints.index_copy_(0, rows, o.joints.narrow(1, 0, 3).reshape({n, L, 3, 3}));
   }
 }
 
-at::Tensor Synthesizer::regress(const at::Tensor& y, int64_t m) const {
+at::Tensor Synthesizer::regress(const at::Tensor& y, int64_t m,
+                                const std::vector<int64_t>* bodies) const {
   const int64_t N = y.size(0), P = y.size(1);
   auto out = at::empty({N, P, 93});
   for (const auto& g : groups_) {
-    auto rows =
-        (at::tensor(g.bodies, at::kLong).unsqueeze(1) * m + at::arange(m, at::kLong)).reshape({-1});
-    auto x = y.index_select(0, rows).reshape({-1, y.size(2)});
-    auto betas = g.betas.repeat_interleave(m * P, 0);
-    auto p = models_.regressor(g.gender)->forward(x, betas);
-    out.index_copy_(0, rows, p.reshape({-1, P, 93}));
+    const GroupRows gr = groupRows(g, m, bodies);
+    if (!gr.rows.defined()) continue;
+    auto x = y.index_select(0, gr.rows).reshape({-1, y.size(2)});
+    const auto& gb = gr.local.defined() ? g.betas.index_select(0, gr.local) : g.betas;
+    auto p = models_.regressor(g.gender)->forward(x, gb.repeat_interleave(m * P, 0));
+    out.index_copy_(0, gr.rows, p.reshape({-1, P, 93}));
   }
   return out;
 }
@@ -159,13 +187,52 @@ at::Tensor Synthesizer::pelvis() const {
   return seed_joints_.select(1, -1).select(1, 0);
 }
 
-Synthesizer::Candidates Synthesizer::expand(LatentSource& latents, const RigidTransform& cf,
-                                            const at::Tensor& x, const at::Tensor& seed_par_local,
-                                            const at::Tensor& goal_c, const at::Tensor& goal_local,
-                                            const at::Tensor& floor_c, const StepHooks& hooks) {
-  const int64_t N = x.size(0), K = marker_ids_.size(), L = kFrames;
-  const int64_t m = N / numBodies();
+Synthesizer::Candidates Synthesizer::standCandidates(const RigidTransform& cf, const at::Tensor& x,
+                                                     const at::Tensor& seed_par_local) const {
+  const int64_t N = x.size(0), K = marker_ids_.size(), L = kFrames, C = N / seed_joints_.size(0);
   const int t = t_his_, P = static_cast<int>(L) - t;
+  auto repeatLast = [&](const at::Tensor& seed) {  // [N,t,...] -> [N,L,...]
+    std::vector<int64_t> shape(seed.sizes().begin(), seed.sizes().end());
+    shape[1] = P;
+    return at::cat({seed, seed.narrow(1, t - 1, 1).expand(shape)}, 1);
+  };
+  Candidates c;
+  c.z = at::zeros({N, models_.zDim()});
+  c.params = repeatLast(seed_par_local);
+  c.pred = repeatLast(x.reshape({N, t, K, 3}));
+  c.blended = cf.toWorld(c.pred.reshape({N, L * K, 3})).reshape({N, L, K, 3});
+  c.joints = repeatLast(seed_joints_.repeat_interleave(C, 0));
+  c.cost = at::zeros({N});
+  return c;
+}
+
+Synthesizer::Candidates Synthesizer::expand(LatentSource& latents, const RigidTransform& cf_all,
+                                            const at::Tensor& x_all, const at::Tensor& par_all,
+                                            const at::Tensor& goal_all,
+                                            const at::Tensor& goal_local_all,
+                                            const at::Tensor& floor_all, const StepHooks& hooks,
+                                            const std::vector<int64_t>* bodies) {
+  const int64_t K = marker_ids_.size(), L = kFrames;
+  const int64_t m = x_all.size(0) / numBodies();
+  const int t = t_his_, P = static_cast<int>(L) - t;
+  // The rows of `bodies` only.
+  std::vector<int64_t> all_bodies;
+  if (!bodies) {
+    all_bodies.resize(numBodies());
+    std::iota(all_bodies.begin(), all_bodies.end(), 0);
+  }
+  const std::vector<int64_t>& who = bodies ? *bodies : all_bodies;
+  at::Tensor rows;
+  auto pick = [&](const at::Tensor& a) {
+    return !bodies || !a.defined() ? a : a.index_select(0, rows);
+  };
+  if (bodies)
+    rows =
+        (at::tensor(*bodies, at::kLong).unsqueeze(1) * m + at::arange(m, at::kLong)).reshape({-1});
+  const RigidTransform cf{pick(cf_all.R), pick(cf_all.t)};
+  const at::Tensor x = pick(x_all), seed_par_local = pick(par_all), goal_c = pick(goal_all),
+                   goal_local = pick(goal_local_all), floor_c = pick(floor_all);
+  const int64_t N = x.size(0);
   Candidates c;
   auto t0 = Clock::now();
   LatentRequest req;
@@ -190,13 +257,13 @@ Synthesizer::Candidates Synthesizer::expand(LatentSource& latents, const RigidTr
   timing_.predictor += since(t0);
 
   t0 = Clock::now();
-  c.params = at::cat({seed_par_local, regress(y, m)}, 1);
+  c.params = at::cat({seed_par_local, regress(y, m, bodies)}, 1);
   if (syn_.blend_params) blendFirstFrameJump(c.params, t);
   timing_.regressor += since(t0);
 
   t0 = Clock::now();
   at::Tensor proj, joints;
-  forwardKinematics(c.params, m, proj, joints);
+  forwardKinematics(c.params, m, proj, joints, bodies);
   timing_.body += since(t0);
 
   t0 = Clock::now();
@@ -218,7 +285,7 @@ Synthesizer::Candidates Synthesizer::expand(LatentSource& latents, const RigidTr
     const auto& cm =
         search_.contact_markers == "feet" ? c.blended.index_select(2, feet_idx_) : c.blended;
     c.cost = searchCost(cm, floor_c, jl.select(1, 0), facingOf(jl), goal_c, search_, kFps).total;
-    if (hooks.cost) c.cost = c.cost + hooks.cost(body_w, c.joints);
+    if (hooks.cost) c.cost = c.cost + hooks.cost(body_w, c.joints, who);
   } else {
     c.cost = at::zeros({N});
   }
@@ -302,23 +369,42 @@ const PrimitiveLevel& Synthesizer::step(LatentSource& latents, const at::Tensor&
                      : at::zeros({N});
   const auto par_c = seed_par_local.repeat_interleave(C, 0);
   timing_.blend += since(t0);
-  Candidates c = expand(latents, cf, x, par_c, goal_c, goal_local, floor_c, hooks);
   // Scene hooks may reject candidates and make bodies stand; without them (generation,
   // rollouts) none of that bookkeeping runs.
   const bool scene = hooks.cost || hooks.select || hooks.hold.defined();
-  // Bodies whose every candidate is rejected draw all of theirs again.
   auto standing = hooks.hold.defined() ? hooks.hold.to(at::kBool) : at::zeros({B}, at::kBool);
+  // Bodies asked to stand draw nothing: their rows are the stand they commit anyway.
+  auto bodiesWhere = [](const at::Tensor& mask) {
+    auto idx = mask.nonzero().squeeze(1).contiguous();
+    return std::vector<int64_t>(idx.data_ptr<int64_t>(), idx.data_ptr<int64_t>() + idx.numel());
+  };
+  auto rowsOf = [&](const std::vector<int64_t>& bodies) {
+    return (at::tensor(bodies, at::kLong).unsqueeze(1) * m + at::arange(m, at::kLong))
+        .reshape({-1});
+  };
+  auto scatter = [](Candidates& dst, const Candidates& src, const at::Tensor& rows) {
+    for (auto f : {&Candidates::z, &Candidates::params, &Candidates::pred, &Candidates::blended,
+                   &Candidates::joints, &Candidates::cost})
+      (dst.*f).index_copy_(0, rows, src.*f);
+  };
+  Candidates c;
+  if (hooks.hold.defined() && standing.any().item<bool>()) {
+    c = standCandidates(cf, x, par_c);
+    const std::vector<int64_t> moving = bodiesWhere(~standing);
+    if (!moving.empty())
+      scatter(c, expand(latents, cf, x, par_c, goal_c, goal_local, floor_c, hooks, &moving),
+              rowsOf(moving));
+  } else {
+    c = expand(latents, cf, x, par_c, goal_c, goal_local, floor_c, hooks, nullptr);
+  }
+  // Bodies whose every candidate is rejected draw all of theirs again.
   for (int r = 0; r < hooks.resample; ++r) {
     auto bad = c.cost.reshape({B, m}).isinf().all(1) & ~standing;
     if (!bad.any().item<bool>()) break;
     LatentSource& src = hooks.resample_latents ? *hooks.resample_latents : latents;
-    Candidates d = expand(src, cf, x, par_c, goal_c, goal_local, floor_c, hooks);
-    auto rows =
-        (bad.nonzero().squeeze(1).unsqueeze(1) * m + at::arange(m, at::kLong)).reshape({-1});
-    for (auto f : {&Candidates::z, &Candidates::params, &Candidates::pred, &Candidates::blended,
-                   &Candidates::joints, &Candidates::cost})
-      (c.*f).index_copy_(0, rows, (d.*f).index_select(0, rows));
-    redraws_ += bad.sum().item<int64_t>();
+    const std::vector<int64_t> redo = bodiesWhere(bad);
+    scatter(c, expand(src, cf, x, par_c, goal_c, goal_local, floor_c, hooks, &redo), rowsOf(redo));
+    redraws_ += static_cast<int64_t>(redo.size());
   }
   const auto& params = c.params;
   const auto& blended_w = c.blended;

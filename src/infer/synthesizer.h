@@ -50,7 +50,11 @@ struct StepHooks {
   // Extra search cost [N] of every candidate given its world markers [N,L,K,3] (of the
   // body model on the regressed parameters: what the output shows) and joints [N,L,3,3]
   // (pelvis, hips); +inf rejects the candidate.
-  std::function<at::Tensor(const at::Tensor& markers, const at::Tensor& joints)> cost;
+  // `bodies`: the body of each block of m rows (candidates are drawn only for bodies that
+  // do not stand, and re-drawn only for rejected ones).
+  std::function<at::Tensor(const at::Tensor& markers, const at::Tensor& joints,
+                           const std::vector<int64_t>& bodies)>
+      cost;
   // Chooses the kept candidates instead of the per-body top-k: cost [B,m] (the hook may set
   // entries to +inf, e.g. when a candidate comes too close to another body's choice) and
   // joints [N,L,3,3]; returns flat candidate indices [B*keep], body-major.
@@ -60,7 +64,8 @@ struct StepHooks {
   // policy gives), else from the step's latents.
   int resample = 0;
   LatentSource* resample_latents = nullptr;
-  // [B] bool, or undefined: bodies that stand still this level (e.g. at their goal).
+  // [B] bool, or undefined: bodies that stand still this level (e.g. at their goal); none
+  // of their candidates is drawn.
   at::Tensor hold;
 };
 
@@ -139,10 +144,15 @@ class Synthesizer {
   struct Candidates {
     at::Tensor z, params, pred, blended, joints, cost;  // [N,...]; world markers and joints
   };
+  // Candidates of `bodies` (ascending body indices; null: all), m rows each, in that order.
+  // Inputs are the N rows of all bodies.
   Candidates expand(LatentSource& latents, const RigidTransform& cf, const at::Tensor& x,
                     const at::Tensor& seed_par_local, const at::Tensor& goal_c,
-                    const at::Tensor& goal_local, const at::Tensor& floor_c,
-                    const StepHooks& hooks);
+                    const at::Tensor& goal_local, const at::Tensor& floor_c, const StepHooks& hooks,
+                    const std::vector<int64_t>* bodies);
+  // Every row standing: the seed's last frame repeated (what a standing body commits).
+  Candidates standCandidates(const RigidTransform& cf, const at::Tensor& x,
+                             const at::Tensor& seed_par_local) const;
   struct GenderGroup {
     Gender gender;
     std::vector<int64_t> bodies;  // body indices of this gender, ascending
@@ -152,10 +162,17 @@ class Synthesizer {
   };
   // FK of local params [N,L,93] of candidates grouped by body (m per body) ->
   // markers [N,L,K,3], joints [N,L,3,3] (pelvis, hips).
+  // `bodies` as in expand (null: all).
   void forwardKinematics(const at::Tensor& params, int64_t m, at::Tensor& markers,
-                         at::Tensor& joints) const;
-  at::Tensor regress(const at::Tensor& markers, int64_t m) const;  // [N,P,K*3] -> [N,P,93]
-  at::Tensor nodeBodyIndex(int64_t per_body) const;                // [B*per_body]
+                         at::Tensor& joints, const std::vector<int64_t>* bodies = nullptr) const;
+  at::Tensor regress(const at::Tensor& markers, int64_t m,
+                     const std::vector<int64_t>* bodies = nullptr) const;  // [N,P,K*3] -> [N,P,93]
+  // Rows (m per body) of group g's bodies among `bodies`, and their indices in the group.
+  struct GroupRows {
+    at::Tensor rows, local;  // local undefined: the whole group
+  };
+  GroupRows groupRows(const GenderGroup& g, int64_t m, const std::vector<int64_t>* bodies) const;
+  at::Tensor nodeBodyIndex(int64_t per_body) const;  // [B*per_body]
 
   InferenceModels& models_;
   SynthesisConfig syn_;

@@ -181,8 +181,9 @@ double simulateBatch(const PopulateConfig& c, InferenceModels& models, GammaPoli
   std::vector<float> cur(2 * B);  // pelvis xy of every body's best node now
   StepHooks hooks;
   ScenePenetration now;
-  hooks.cost = [&](const at::Tensor& mk, const at::Tensor& jt) {
-    return sceneCandidateCost(map, mk, jt, first, feet, avoid, c.avoid.enabled ? &now : nullptr);
+  hooks.cost = [&](const at::Tensor& mk, const at::Tensor& jt, const std::vector<int64_t>& who) {
+    return sceneCandidateCost(map, mk, jt, first, feet, avoid, c.avoid.enabled ? &now : nullptr,
+                              &who);
   };
   GaussianLatent escape(batch_seed ^ 0x5eedull);
   if (c.avoid.enabled) {

@@ -36,7 +36,8 @@ ScenePenetration scenePenetration(const SceneMap& map, const at::Tensor& markers
 
 at::Tensor sceneCandidateCost(const SceneMap& map, const at::Tensor& markers,
                               const at::Tensor& joints, int first, const std::vector<int64_t>& feet,
-                              const AvoidConfig& c, const ScenePenetration* now) {
+                              const AvoidConfig& c, const ScenePenetration* now,
+                              const std::vector<int64_t>* bodies) {
   auto mk = markers.to(at::kFloat).contiguous();
   auto jt = joints.to(at::kFloat).contiguous();
   const int64_t N = mk.size(0), L = mk.size(1), K = mk.size(2);
@@ -46,15 +47,19 @@ at::Tensor sceneCandidateCost(const SceneMap& map, const at::Tensor& markers,
   const float* M = mk.data_ptr<float>();
   const float* J = jt.data_ptr<float>();
   const int64_t J3 = jt.size(2);
-  const int64_t per_body = now ? N / static_cast<int64_t>(now->depth.size()) : N;
+  const int64_t blocks = bodies ? static_cast<int64_t>(bodies->size())
+                         : now  ? static_cast<int64_t>(now->depth.size())
+                                : 1;
+  const int64_t per_body = N / std::max<int64_t>(blocks, 1);
   const float clear = static_cast<float>(c.clearance);
   for (int64_t n = 0; n < N; ++n) {
     // A body that already overlaps may move, as long as it goes no deeper.
     float pen = static_cast<float>(c.penetration_slack);
     float walk = static_cast<float>(c.walkable_slack);
     if (now) {
-      pen = std::max(pen, now->depth[n / per_body]);
-      walk = std::max(walk, now->off_walkable[n / per_body]);
+      const int64_t b = bodies ? (*bodies)[n / per_body] : n / per_body;
+      pen = std::max(pen, now->depth[b]);
+      walk = std::max(walk, now->off_walkable[b]);
     }
     bool reject = false;
     float closest = 1e9f;  // smallest obstacle distance of any marker
