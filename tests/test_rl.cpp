@@ -271,7 +271,8 @@ TEST(Episodes, TrainingRunsClonesPastTheGoalWithAConstantBonus) {
       EXPECT_TRUE(at::allclose(r.reward[d], want, 1e-5, 1e-6)) << "L " << L << " step " << d;
   }
   // And the trainer uses that rule unless asked for the old one.
-  EXPECT_FALSE(TrainPolicyConfig{}.stop_at_goal);
+  const TrainPolicyConfig defaults;
+  EXPECT_FALSE(defaults.stop_at_goal);
 }
 
 TEST(Ppo, ToyProblemImprovesTheObjective) {

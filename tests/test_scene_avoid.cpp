@@ -14,6 +14,7 @@
 #include "infer/start.h"
 #include "infer/synthesizer.h"
 #include "scene/navmesh.h"
+#include "scene/path_follow.h"
 #include "scene/populate.h"
 #include "scene/scene_map.h"
 #include "scene/scene_mesh.h"
@@ -200,6 +201,43 @@ TEST(Populate, WaypointsAdvanceAndLookAhead) {
   EXPECT_EQ(advanceWaypoint(q, 1, 3.45f, 3.4f, 0.3, &b.nav), last);  // over it: in sight
   EXPECT_EQ(framesThrough({1, 2, 2}, 0), 10);
   EXPECT_EQ(framesThrough({1, 2, 2}, 2), 26);
+}
+
+TEST(PathFollow, ABodyStuckForSomeLevelsDetoursToAFreePointThenPlansAgain) {
+  Baked b = bake(test::roomObj("follow", 6, 4, {}));
+  PopulateConfig c;
+  const float s[3] = {1, 2, 0}, g[3] = {5, 2, 0};
+  NavPath path = b.nav.findPath(s, g);
+  ASSERT_EQ(path.status, PathStatus::Ok);
+  PathFollower f(c, b.nav, b.map, {path, path}, 7);
+  std::vector<float> cur = {1, 2, 2, 2};  // body 1 stands 1 m ahead of body 0
+  auto t = f.target(0, cur, 0, false);
+  EXPECT_NEAR(t[0], 5, 1e-4);  // straight to the goal
+  for (int i = 0; i < PathFollower::kPatience; ++i) {
+    f.stood(0, true);
+    t = f.target(0, cur, 0, false);
+    if (i + 1 < PathFollower::kPatience) {
+      EXPECT_FALSE(f.detouring(0));
+    }
+  }
+  ASSERT_TRUE(f.detouring(0));
+  const float r = std::hypot(t[0] - 1, t[1] - 2);
+  EXPECT_GE(r, 0.6f);
+  EXPECT_LE(r, 1.5f);
+  EXPECT_GE(std::hypot(t[0] - 2, t[1] - 2), c.avoid.min_separation + 0.3 - 1e-4);
+  EXPECT_GE(b.map.obstacleDistance(t[0], t[1]), 0.45f);
+  // Reaching the detour point ends it: a new path from there, to the same goal.
+  cur[0] = t[0], cur[1] = t[1];
+  f.stood(0, false);
+  auto u = f.target(0, cur, 0, false);
+  EXPECT_FALSE(f.detouring(0));
+  EXPECT_NEAR(f.path(0).points[0], t[0], 0.05);
+  EXPECT_NEAR(f.path(0).points.end()[-3], 5, 1e-3);
+  EXPECT_NEAR(u[0], 5, 1e-3);
+  // A body at its goal never detours.
+  for (int i = 0; i < 2 * PathFollower::kPatience; ++i) f.stood(1, true);
+  f.target(1, cur, 0, true);
+  EXPECT_FALSE(f.detouring(1));
 }
 
 TEST(Synthesizer, StandingBodiesRepeatTheirLastFrameAndRejectedOnesRedraw) {

@@ -21,6 +21,7 @@
 #include "models/load.h"
 #include "rl/policy_latent.h"
 #include "scene/navmesh.h"
+#include "scene/path_follow.h"
 #include "scene/populate_detail.h"
 #include "scene/scene_map.h"
 #include "scene/scene_mesh.h"
@@ -197,8 +198,9 @@ double simulateBatch(const PopulateConfig& c, InferenceModels& models, GammaPoli
       };
   }
   auto goal = at::zeros({B, 3}), fl = at::tensor(floor);
-  std::vector<size_t> wp(B, 1);
-  std::vector<uint8_t> stuck(B, 0);  // stood last level with every candidate rejected
+  std::vector<NavPath> paths;
+  for (int id : ids) paths.push_back(plans[id].path);
+  PathFollower follow(c, nav, map, std::move(paths), batch_seed ^ 0xde70u);
   const int64_t P = primitivesFor(c.max_seconds, c.synthesis.use_2frame);
   bool* H = hold.data_ptr<bool>();
   for (int64_t d = 0; d < P; ++d) {
@@ -208,36 +210,10 @@ double simulateBatch(const PopulateConfig& c, InferenceModels& models, GammaPoli
     const int64_t npb = synth.nodesPerBody();
     for (int64_t k = 0; k < B; ++k)
       cur[2 * k] = q[3 * k * npb], cur[2 * k + 1] = q[3 * k * npb + 1];
+    float* G = goal.data_ptr<float>();
     for (int64_t k = 0; k < B; ++k) {
-      const float px = cur[2 * k], py = cur[2 * k + 1];
-      const NavPath& path = plans[ids[k]].path;
-      if (!H[k])
-        wp[k] = advanceWaypoint(path, wp[k], px, py, c.waypoint_thresh,
-                                c.lookahead ? &nav : nullptr, c.avoid.enabled ? &map : nullptr,
-                                c.scene.bake.agent_radius + c.avoid.clearance);
-      const float* w = &path.points[3 * wp[k]];
-      float gx = w[0], gy = w[1];
-      if (stuck[k]) {
-        // Stuck against a wall or another body: head 0.8 m away from the nearest
-        // obstacle (the distance field's gradient) and from bodies within 1.2 m (turned
-        // 60 degrees to the right, so that two bodies face to face both keep right),
-        // leaning towards the waypoint.
-        float ox, oy;
-        map.obstacleChange(px, py, 0.1f, &ox, &oy);
-        const float on = std::hypot(ox, oy), wn = std::max(std::hypot(gx - px, gy - py), 1e-3f);
-        float dx = (on > 1e-4f ? ox / on : 0) + 0.5f * (gx - px) / wn;
-        float dy = (on > 1e-4f ? oy / on : 0) + 0.5f * (gy - py) / wn;
-        for (int64_t o = 0; o < B; ++o) {
-          const float rx = px - cur[2 * o], ry = py - cur[2 * o + 1], rn = std::hypot(rx, ry);
-          if (o == k || rn > 1.2f || rn < 1e-4f) continue;
-          const float ux = rx / rn, uy = ry / rn;  // away; then 60 degrees clockwise
-          dx += 0.5f * ux + 0.866f * uy;
-          dy += -0.866f * ux + 0.5f * uy;
-        }
-        const float n = std::max(std::hypot(dx, dy), 1e-3f);
-        gx = px + 0.8f * dx / n, gy = py + 0.8f * dy / n;
-      }
-      goal[k] = at::tensor({gx, gy, w[2]});
+      const auto t = follow.target(static_cast<int>(k), cur, fl[k].item<float>(), H[k]);
+      std::copy(t.begin(), t.end(), G + 3 * k);
     }
     hooks.hold = hold.clone();
     if (c.avoid.enabled)
@@ -253,8 +229,9 @@ double simulateBatch(const PopulateConfig& c, InferenceModels& models, GammaPoli
     for (int64_t k = 0; k < B; ++k) {
       BodyRun& r = runs[ids[k]];
       if (H[k]) continue;
-      stuck[k] = held.data_ptr<bool>()[k];
-      r.stood += stuck[k];
+      const bool stood = held.data_ptr<bool>()[k];
+      r.stood += stood;
+      follow.stood(static_cast<int>(k), stood);
       const float px = q[3 * k * synth.nodesPerBody()], py = q[3 * k * synth.nodesPerBody() + 1];
       float h;
       if (nav.heightAt(px, py, &h, 0.3f)) fl[k] = h;

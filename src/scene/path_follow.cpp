@@ -1,0 +1,105 @@
+#include "scene/path_follow.h"
+
+#include <algorithm>
+#include <cmath>
+
+#include "scene/populate.h"
+#include "scene/scene_map.h"
+
+namespace gm {
+
+bool pickDetour(const NavMesh& nav, const SceneMap& map, const std::vector<float>& xy, int k,
+                double sep, std::mt19937_64& rng, float out[2]) {
+  const float px = xy[2 * k], py = xy[2 * k + 1];
+  std::uniform_real_distribution<float> angle(0, 6.2831853f), radius(0.6f, 1.5f);
+  for (int tries = 0; tries < 40; ++tries) {
+    const float a = angle(rng), r = radius(rng);
+    const float x = px + r * std::cos(a), y = py + r * std::sin(a);
+    float h;
+    if (!nav.heightAt(x, y, &h, 0.05f) || map.obstacleDistance(x, y) < 0.45f ||
+        !map.clearLine(px, py, x, y, 0.3f))
+      continue;
+    bool apart = true;
+    for (size_t o = 0; o < xy.size() / 2 && apart; ++o)
+      apart = static_cast<int>(o) == k ||
+              std::hypot(x - xy[2 * o], y - xy[2 * o + 1]) >= static_cast<float>(sep) + 0.3f;
+    if (!apart) continue;
+    out[0] = x, out[1] = y;
+    return true;
+  }
+  return false;
+}
+
+PathFollower::PathFollower(const PopulateConfig& c, const NavMesh& nav, const SceneMap& map,
+                           std::vector<NavPath> paths, uint64_t seed)
+    : c_(c), nav_(nav), map_(map), paths_(std::move(paths)), rng_(seed) {
+  const size_t B = paths_.size();
+  wp_.assign(B, 1);
+  stuck_.assign(B, 0);
+  stood_run_.assign(B, 0);
+  detour_left_.assign(B, 0);
+  detour_.assign(2 * B, 0);
+}
+
+std::array<float, 3> PathFollower::target(int k, const std::vector<float>& cur, float floor,
+                                          bool arrived) {
+  const float px = cur[2 * k], py = cur[2 * k + 1];
+  const bool detours = c_.avoid.enabled;
+  if (!arrived && detour_left_[k] > 0 &&
+      (--detour_left_[k] == 0 ||
+       std::hypot(detour_[2 * k] - px, detour_[2 * k + 1] - py) < 0.35f)) {
+    detour_left_[k] = 0;  // detour done: a new path from here
+    const float from[3] = {px, py, floor};
+    NavPath again = nav_.findPath(from, &paths_[k].points[paths_[k].points.size() - 3]);
+    if (again.status == PathStatus::Ok && again.points.size() >= 6) {
+      paths_[k] = std::move(again);
+      wp_[k] = 1;
+    }
+  }
+  if (detours && !arrived && detour_left_[k] == 0 && stood_run_[k] >= kPatience &&
+      pickDetour(nav_, map_, cur, k, c_.avoid.min_separation, rng_, &detour_[2 * k])) {
+    detour_left_[k] = kDetourLevels;
+    stood_run_[k] = 0;
+  }
+  const NavPath& path = paths_[k];
+  if (!arrived)
+    wp_[k] = advanceWaypoint(path, wp_[k], px, py, c_.waypoint_thresh,
+                             c_.lookahead ? &nav_ : nullptr, c_.avoid.enabled ? &map_ : nullptr,
+                             c_.scene.bake.agent_radius + c_.avoid.clearance);
+  const float* w = &path.points[3 * wp_[k]];
+  if (detour_left_[k] > 0) return {detour_[2 * k], detour_[2 * k + 1], w[2]};
+  if (stuck_[k]) {
+    const auto e = escape(k, cur, w[0], w[1]);
+    return {e[0], e[1], w[2]};
+  }
+  return {w[0], w[1], w[2]};
+}
+
+std::array<float, 2> PathFollower::escape(int k, const std::vector<float>& cur, float gx,
+                                          float gy) const {
+  // Stuck against a wall or another body: head 0.8 m away from the nearest obstacle (the
+  // distance field's gradient) and from bodies within 1.2 m (turned 60 degrees to the
+  // right, so that two bodies face to face both keep right), leaning towards the waypoint.
+  const float px = cur[2 * k], py = cur[2 * k + 1];
+  float ox, oy;
+  map_.obstacleChange(px, py, 0.1f, &ox, &oy);
+  const float on = std::hypot(ox, oy), wn = std::max(std::hypot(gx - px, gy - py), 1e-3f);
+  float dx = (on > 1e-4f ? ox / on : 0) + 0.5f * (gx - px) / wn;
+  float dy = (on > 1e-4f ? oy / on : 0) + 0.5f * (gy - py) / wn;
+  for (size_t o = 0; o < cur.size() / 2; ++o) {
+    const float rx = px - cur[2 * o], ry = py - cur[2 * o + 1], rn = std::hypot(rx, ry);
+    if (static_cast<int>(o) == k || rn > 1.2f || rn < 1e-4f) continue;
+    const float ux = rx / rn, uy = ry / rn;  // away; then 60 degrees clockwise
+    dx += 0.5f * ux + 0.866f * uy;
+    dy += -0.866f * ux + 0.5f * uy;
+  }
+  const float n = std::max(std::hypot(dx, dy), 1e-3f);
+  return {px + 0.8f * dx / n, py + 0.8f * dy / n};
+}
+
+void PathFollower::stood(int k, bool stood) {
+  stuck_[k] = stood;
+  stood_run_[k] = stood ? stood_run_[k] + 1 : 0;
+}
+
+}  // namespace gm

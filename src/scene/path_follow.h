@@ -1,0 +1,59 @@
+#pragma once
+// Where each body of a populate batch heads, level by level (not in the paper, which
+// walks one body in an empty world): the waypoints of its navmesh path (advanceWaypoint),
+// an escape step after a level it stood (every candidate rejected), and a detour out of
+// deadlocks: a body that stood kPatience levels in a row (two bodies face to face in a
+// door, a body pressed against a corner) heads for a random free point near it for up to
+// kDetourLevels levels, then plans its path again from where it is. The random choice
+// breaks the symmetry that holds both bodies of a deadlock.
+#include <array>
+#include <cstdint>
+#include <random>
+#include <vector>
+
+#include "core/config.h"
+#include "scene/navmesh.h"
+
+namespace gm {
+
+class SceneMap;
+
+// A detour for body k (pelvis xy[2k..2k+1]): a random point 0.6-1.5 m away, on the
+// navmesh, 0.45 m from obstacles, in a clear line from the body (0.3 m) and `sep` + 0.3 m
+// from every other body. False when 40 draws find none.
+bool pickDetour(const NavMesh& nav, const SceneMap& map, const std::vector<float>& xy, int k,
+                double sep, std::mt19937_64& rng, float out[2]);
+
+class PathFollower {
+ public:
+  static constexpr int kPatience = 3, kDetourLevels = 10;
+
+  PathFollower(const PopulateConfig& c, const NavMesh& nav, const SceneMap& map,
+               std::vector<NavPath> paths, uint64_t seed);
+
+  // The point [x, y, z] body k heads for this level, from every body's pelvis xy `cur`
+  // and the floor height under body k; `arrived`: it stands at its goal (no waypoint
+  // advance, no detour).
+  std::array<float, 3> target(int k, const std::vector<float>& cur, float floor, bool arrived);
+  // After the level: whether body k stood with every candidate rejected.
+  void stood(int k, bool stood);
+
+  bool detouring(int k) const { return detour_left_[k] > 0; }
+  const NavPath& path(int k) const { return paths_[k]; }
+  size_t waypoint(int k) const { return wp_[k]; }
+
+ private:
+  std::array<float, 2> escape(int k, const std::vector<float>& cur, float gx, float gy) const;
+
+  const PopulateConfig& c_;
+  const NavMesh& nav_;
+  const SceneMap& map_;
+  std::vector<NavPath> paths_;
+  std::vector<size_t> wp_;
+  std::vector<uint8_t> stuck_;  // stood last level
+  std::vector<int> stood_run_, detour_left_;
+  std::vector<float> detour_;  // xy per body
+  std::mt19937_64 rng_;
+};
+
+}  // namespace gm
