@@ -234,10 +234,21 @@ TEST(PathFollow, ABodyStuckForSomeLevelsDetoursToAFreePointThenPlansAgain) {
   EXPECT_NEAR(f.path(0).points[0], t[0], 0.05);
   EXPECT_NEAR(f.path(0).points.end()[-3], 5, 1e-3);
   EXPECT_NEAR(u[0], 5, 1e-3);
-  // A body at its goal never detours.
+  // A body at its goal never detours by itself ...
   for (int i = 0; i < 2 * PathFollower::kPatience; ++i) f.stood(1, true);
   f.target(1, cur, 0, true);
   EXPECT_FALSE(f.detouring(1));
+  // ... but steps aside when it blocks a stuck one, away from it, which then waits.
+  cur = {1.2f, 2, 2, 2};
+  for (int i = 0; i < PathFollower::kPatience; ++i) f.stood(0, true);
+  ASSERT_TRUE(f.makeWay(1, 0, cur));
+  EXPECT_TRUE(f.detouring(1));
+  EXPECT_EQ(f.stoodRun(0), 0);
+  const auto a = f.target(1, cur, 0, false);
+  EXPECT_GE(std::hypot(a[0] - 1.2f, a[1] - 2), c.avoid.min_separation + 0.3 - 1e-4);
+  EXPECT_GT(std::hypot(a[0] - 1.2f, a[1] - 2), 1.6f)  // the farthest of the draws
+      << a[0] << ", " << a[1];
+  EXPECT_GE(b.map.obstacleDistance(a[0], a[1]), 0.45f);
 }
 
 TEST(Synthesizer, StandingBodiesRepeatTheirLastFrameAndRejectedOnesRedraw) {

@@ -9,7 +9,9 @@
 namespace gm {
 
 bool pickDetour(const NavMesh& nav, const SceneMap& map, const std::vector<float>& xy, int k,
-                double sep, std::mt19937_64& rng, float out[2]) {
+                double sep, std::mt19937_64& rng, float out[2], int away) {
+  bool found = false;
+  float best = -1;
   const float px = xy[2 * k], py = xy[2 * k + 1];
   std::uniform_real_distribution<float> angle(0, 6.2831853f), radius(0.6f, 1.5f);
   for (int tries = 0; tries < 40; ++tries) {
@@ -24,10 +26,12 @@ bool pickDetour(const NavMesh& nav, const SceneMap& map, const std::vector<float
       apart = static_cast<int>(o) == k ||
               std::hypot(x - xy[2 * o], y - xy[2 * o + 1]) >= static_cast<float>(sep) + 0.3f;
     if (!apart) continue;
-    out[0] = x, out[1] = y;
-    return true;
+    const float score = away >= 0 ? std::hypot(x - xy[2 * away], y - xy[2 * away + 1]) : 0.f;
+    if (!found || score > best) out[0] = x, out[1] = y, best = score;
+    found = true;
+    if (away < 0) return true;
   }
-  return false;
+  return found;
 }
 
 PathFollower::PathFollower(const PopulateConfig& c, const NavMesh& nav, const SceneMap& map,
@@ -95,6 +99,14 @@ std::array<float, 2> PathFollower::escape(int k, const std::vector<float>& cur, 
   }
   const float n = std::max(std::hypot(dx, dy), 1e-3f);
   return {px + 0.8f * dx / n, py + 0.8f * dy / n};
+}
+
+bool PathFollower::makeWay(int o, int k, const std::vector<float>& cur) {
+  if (!pickDetour(nav_, map_, cur, o, c_.avoid.min_separation, rng_, &detour_[2 * o], k))
+    return false;
+  detour_left_[o] = kDetourLevels;
+  stood_run_[k] = 0;  // k waits for o instead of detouring itself
+  return true;
 }
 
 void PathFollower::stood(int k, bool stood) {

@@ -5,7 +5,8 @@
 // deadlocks: a body that stood kPatience levels in a row (two bodies face to face in a
 // door, a body pressed against a corner) heads for a random free point near it for up to
 // kDetourLevels levels, then plans its path again from where it is. The random choice
-// breaks the symmetry that holds both bodies of a deadlock.
+// breaks the symmetry that holds both bodies of a deadlock. A body standing at its goal
+// that blocks a stuck one steps aside the same way and comes back (makeWay).
 #include <array>
 #include <cstdint>
 #include <random>
@@ -20,9 +21,10 @@ class SceneMap;
 
 // A detour for body k (pelvis xy[2k..2k+1]): a random point 0.6-1.5 m away, on the
 // navmesh, 0.45 m from obstacles, in a clear line from the body (0.3 m) and `sep` + 0.3 m
-// from every other body. False when 40 draws find none.
+// from every other body. With `away` (a body index), the farthest from that body of the
+// 40 draws; else the first found. False when 40 draws find none.
 bool pickDetour(const NavMesh& nav, const SceneMap& map, const std::vector<float>& xy, int k,
-                double sep, std::mt19937_64& rng, float out[2]);
+                double sep, std::mt19937_64& rng, float out[2], int away = -1);
 
 class PathFollower {
  public:
@@ -37,6 +39,11 @@ class PathFollower {
   std::array<float, 3> target(int k, const std::vector<float>& cur, float floor, bool arrived);
   // After the level: whether body k stood with every candidate rejected.
   void stood(int k, bool stood);
+  // Body k, stuck kPatience levels beside body o that stands at its goal (a body waiting
+  // in a passage blocks it): o steps aside to a free point away from k (a detour, then back
+  // to its goal) and k waits for it instead of detouring. False when o finds no such point.
+  bool makeWay(int o, int k, const std::vector<float>& cur);
+  int stoodRun(int k) const { return stood_run_[k]; }
 
   bool detouring(int k) const { return detour_left_[k] > 0; }
   const NavPath& path(int k) const { return paths_[k]; }

@@ -210,6 +210,18 @@ double simulateBatch(const PopulateConfig& c, InferenceModels& models, GammaPoli
     const int64_t npb = synth.nodesPerBody();
     for (int64_t k = 0; k < B; ++k)
       cur[2 * k] = q[3 * k * npb], cur[2 * k + 1] = q[3 * k * npb + 1];
+    // A body stuck beside one standing at its goal asks it to step aside.
+    for (int64_t k = 0; k < B && c.avoid.enabled; ++k) {
+      if (H[k] || follow.stoodRun(static_cast<int>(k)) < PathFollower::kPatience) continue;
+      for (int64_t o = 0; o < B; ++o)
+        if (H[o] &&
+            std::hypot(cur[2 * k] - cur[2 * o], cur[2 * k + 1] - cur[2 * o + 1]) <
+                c.avoid.min_separation + 0.5 &&
+            follow.makeWay(static_cast<int>(o), static_cast<int>(k), cur)) {
+          H[o] = false;
+          break;
+        }
+    }
     float* G = goal.data_ptr<float>();
     for (int64_t k = 0; k < B; ++k) {
       const auto t = follow.target(static_cast<int>(k), cur, fl[k].item<float>(), H[k]);
@@ -230,15 +242,17 @@ double simulateBatch(const PopulateConfig& c, InferenceModels& models, GammaPoli
       BodyRun& r = runs[ids[k]];
       if (H[k]) continue;
       const bool stood = held.data_ptr<bool>()[k];
-      r.stood += stood;
+      if (r.arrive_prim < 0) r.stood += stood;
       follow.stood(static_cast<int>(k), stood);
       const float px = q[3 * k * synth.nodesPerBody()], py = q[3 * k * synth.nodesPerBody() + 1];
       float h;
       if (nav.heightAt(px, py, &h, 0.3f)) fl[k] = h;
       const auto& pts = plans[ids[k]].path.points;
       const float* end = &pts[pts.size() - 3];
-      if (std::hypot(px - end[0], py - end[1]) < c.goal_thresh) {
-        r.arrive_prim = d;
+      // (A body stepping aside for another comes back before it stands again.)
+      if (!follow.detouring(static_cast<int>(k)) &&
+          std::hypot(px - end[0], py - end[1]) < c.goal_thresh) {
+        if (r.arrive_prim < 0) r.arrive_prim = d;
         H[k] = true;
       }
       all = all && H[k];
