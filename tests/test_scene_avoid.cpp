@@ -199,6 +199,14 @@ TEST(Populate, WaypointsAdvanceAndLookAhead) {
   ASSERT_GE(last, 2u);
   EXPECT_LT(advanceWaypoint(q, 1, 1, 1, 0.3, &b.nav), last);         // the goal is behind the block
   EXPECT_EQ(advanceWaypoint(q, 1, 3.45f, 3.4f, 0.3, &b.nav), last);  // over it: in sight
+  // With a scene map, the corner waypoint over the block (y < 3) is passed only once the
+  // way on to the goal behind it is clear.
+  NavPath corner;
+  corner.status = PathStatus::Ok;
+  corner.points = {1, 1, 0, 3, 3.45f, 0, 5, 1, 0};
+  EXPECT_EQ(advanceWaypoint(corner, 1, 2.5f, 2.9f, 0.75, nullptr, &b.map, 0.65), 1u);
+  EXPECT_EQ(advanceWaypoint(corner, 1, 2.5f, 2.9f, 0.75, nullptr), 2u);  // no map: as before
+  EXPECT_EQ(advanceWaypoint(corner, 1, 3.0f, 3.3f, 0.75, nullptr, &b.map, 0.65), 2u);
   EXPECT_EQ(framesThrough({1, 2, 2}, 0), 10);
   EXPECT_EQ(framesThrough({1, 2, 2}, 2), 26);
 }

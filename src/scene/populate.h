@@ -55,7 +55,9 @@ PopulateResult runPopulate(const PopulateConfig& c, bool quiet = false);
 std::string populateSummaryText(const PopulateResult& r);
 
 // Path following: the index of the waypoint a body with pelvis (x, y) heads for, from
-// `next` (>= 1; 0 is the start). It advances past waypoints within `thresh` and, with a
+// `next` (>= 1; 0 is the start). It advances past waypoints within `thresh` (with a scene
+// map: farther than 0.3 m only when the straight line to the next one keeps 0.25 m, or
+// `clearance` if less, from obstacles) and, with a
 // navmesh for look-ahead, to the farthest later waypoint the body can walk to in a
 // straight line on the navmesh (and, with a scene map, `clearance` from obstacles along
 // it). Never beyond the last point.
