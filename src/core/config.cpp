@@ -104,30 +104,21 @@ void describeDataPrepare(Section& s, DataPrepareConfig& c) {
 }  // namespace
 
 BodyDemoConfig loadBodyDemoConfig(const std::string& path) {
-  BodyDemoConfig c;
-  Section s(loadYamlFile(path), path, "");
-  describeBodyDemo(s, c);
-  return c;
+  return readYaml<BodyDemoConfig>(loadYamlFile(path), path, describeBodyDemo);
 }
 std::string toYaml(const BodyDemoConfig& c) {
   return emitYaml(c, describeBodyDemo);
 }
 
 DataSynthConfig loadDataSynthConfig(const std::string& path) {
-  DataSynthConfig c;
-  Section s(loadYamlFile(path), path, "");
-  describeDataSynth(s, c);
-  return c;
+  return readYaml<DataSynthConfig>(loadYamlFile(path), path, describeDataSynth);
 }
 std::string toYaml(const DataSynthConfig& c) {
   return emitYaml(c, describeDataSynth);
 }
 
 DataPrepareConfig loadDataPrepareConfig(const std::string& path) {
-  DataPrepareConfig c;
-  Section s(loadYamlFile(path), path, "");
-  describeDataPrepare(s, c);
-  return c;
+  return readYaml<DataPrepareConfig>(loadYamlFile(path), path, describeDataPrepare);
 }
 std::string toYaml(const DataPrepareConfig& c) {
   return emitYaml(c, describeDataPrepare);
@@ -211,13 +202,6 @@ void describeTrainPredictor(Section& s, TrainPredictorConfig& c) {
             "false with rollout.enabled (the g-CVAE trains on single primitives)");
 }
 
-TrainPredictorConfig parseTrainPredictor(const YAML::Node& root, const std::string& path) {
-  TrainPredictorConfig c;
-  Section s(root, path, "");
-  describeTrainPredictor(s, c);
-  return c;
-}
-
 void describeTrainRegressor(Section& s, TrainRegressorConfig& c) {
   readTrainData(s.sub("data"), c.data);
   readBodyModel(s.sub("body"), c.body);
@@ -237,13 +221,6 @@ void describeTrainRegressor(Section& s, TrainRegressorConfig& c) {
   requireOutput(s, c.output_dir);
 }
 
-TrainRegressorConfig parseTrainRegressor(const YAML::Node& root, const std::string& path) {
-  TrainRegressorConfig c;
-  Section s(root, path, "");
-  describeTrainRegressor(s, c);
-  return c;
-}
-
 void describeTrainPosePrior(Section& s, TrainPosePriorConfig& c) {
   readTrainData(s.sub("data"), c.data);
   s.path("output_dir", c.output_dir, kOutputDoc);
@@ -259,43 +236,39 @@ void describeTrainPosePrior(Section& s, TrainPosePriorConfig& c) {
   requireOutput(s, c.output_dir);
 }
 
-TrainPosePriorConfig parseTrainPosePrior(const YAML::Node& root, const std::string& path) {
-  TrainPosePriorConfig c;
-  Section s(root, path, "");
-  describeTrainPosePrior(s, c);
-  return c;
-}
-
 }  // namespace
 
 TrainPredictorConfig loadTrainPredictorConfig(const std::string& path) {
-  return parseTrainPredictor(loadYamlFile(path), path);
+  return readYaml<TrainPredictorConfig>(loadYamlFile(path), path, describeTrainPredictor);
 }
 TrainPredictorConfig loadTrainPredictorConfigText(const std::string& text,
                                                   const std::string& origin) {
-  return parseTrainPredictor(parseYamlText(text, origin), origin);
+  return readYaml<TrainPredictorConfig>(parseYamlText(text, origin), origin,
+                                        describeTrainPredictor);
 }
 std::string toYaml(const TrainPredictorConfig& c) {
   return emitYaml(c, describeTrainPredictor);
 }
 
 TrainRegressorConfig loadTrainRegressorConfig(const std::string& path) {
-  return parseTrainRegressor(loadYamlFile(path), path);
+  return readYaml<TrainRegressorConfig>(loadYamlFile(path), path, describeTrainRegressor);
 }
 TrainRegressorConfig loadTrainRegressorConfigText(const std::string& text,
                                                   const std::string& origin) {
-  return parseTrainRegressor(parseYamlText(text, origin), origin);
+  return readYaml<TrainRegressorConfig>(parseYamlText(text, origin), origin,
+                                        describeTrainRegressor);
 }
 std::string toYaml(const TrainRegressorConfig& c) {
   return emitYaml(c, describeTrainRegressor);
 }
 
 TrainPosePriorConfig loadTrainPosePriorConfig(const std::string& path) {
-  return parseTrainPosePrior(loadYamlFile(path), path);
+  return readYaml<TrainPosePriorConfig>(loadYamlFile(path), path, describeTrainPosePrior);
 }
 TrainPosePriorConfig loadTrainPosePriorConfigText(const std::string& text,
                                                   const std::string& origin) {
-  return parseTrainPosePrior(parseYamlText(text, origin), origin);
+  return readYaml<TrainPosePriorConfig>(parseYamlText(text, origin), origin,
+                                        describeTrainPosePrior);
 }
 std::string toYaml(const TrainPosePriorConfig& c) {
   return emitYaml(c, describeTrainPosePrior);
@@ -317,20 +290,13 @@ void describeSkeletonMap(Section& s, SkeletonMapConfig& c) {
   s.require(!c.joints.empty(), "joints", expect);
 }
 
-SkeletonMapConfig readSkeletonMap(const YAML::Node& root, const std::string& origin) {
-  SkeletonMapConfig c;
-  Section s(root, origin, "");
-  describeSkeletonMap(s, c);
-  return c;
-}
-
 }  // namespace
 
 SkeletonMapConfig loadSkeletonMapConfig(const std::string& path) {
-  return readSkeletonMap(loadYamlFile(path), path);
+  return readYaml<SkeletonMapConfig>(loadYamlFile(path), path, describeSkeletonMap);
 }
 SkeletonMapConfig loadSkeletonMapConfigText(const std::string& text, const std::string& origin) {
-  return readSkeletonMap(parseYamlText(text, origin), origin);
+  return readYaml<SkeletonMapConfig>(parseYamlText(text, origin), origin, describeSkeletonMap);
 }
 std::string toYaml(const SkeletonMapConfig& c) {
   return emitYaml(c, describeSkeletonMap);

@@ -152,13 +152,6 @@ void describePolicy(Section& s, TrainPolicyConfig& c) {
   s.require(!c.output_dir.empty(), "output_dir", "a folder for checkpoints and logs");
 }
 
-TrainPolicyConfig parsePolicy(const YAML::Node& root, const std::string& path) {
-  TrainPolicyConfig c;
-  Section s(root, path, "");
-  describePolicy(s, c);
-  return c;
-}
-
 void describeGenerate(Section& s, GenerateConfig& c) {
   readBodyModel(s.sub("body"), c.body);
   readMarkers(s, c.markers, c.body);
@@ -244,30 +237,24 @@ void describeControl(Section& s, EvaluateControlConfig& c) {
 }  // namespace
 
 GenerateConfig loadGenerateConfig(const std::string& path) {
-  GenerateConfig c;
-  Section s(loadYamlFile(path), path, "");
-  describeGenerate(s, c);
-  return c;
+  return readYaml<GenerateConfig>(loadYamlFile(path), path, describeGenerate);
 }
 std::string toYaml(const GenerateConfig& c) {
   return emitYaml(c, describeGenerate);
 }
 
 EvaluateRealismConfig loadEvaluateRealismConfig(const std::string& path) {
-  EvaluateRealismConfig c;
-  Section s(loadYamlFile(path), path, "");
-  describeRealism(s, c);
-  return c;
+  return readYaml<EvaluateRealismConfig>(loadYamlFile(path), path, describeRealism);
 }
 std::string toYaml(const EvaluateRealismConfig& c) {
   return emitYaml(c, describeRealism);
 }
 
 TrainPolicyConfig loadTrainPolicyConfig(const std::string& path) {
-  return parsePolicy(loadYamlFile(path), path);
+  return readYaml<TrainPolicyConfig>(loadYamlFile(path), path, describePolicy);
 }
 TrainPolicyConfig loadTrainPolicyConfigText(const std::string& text, const std::string& origin) {
-  return parsePolicy(parseYamlText(text, origin), origin);
+  return readYaml<TrainPolicyConfig>(parseYamlText(text, origin), origin, describePolicy);
 }
 std::string toYaml(const TrainPolicyConfig& c) {
   return emitYaml(c, describePolicy);
@@ -276,9 +263,7 @@ std::string toYaml(const TrainPolicyConfig& c) {
 EvaluateControlConfig loadEvaluateControlConfig(const std::string& path) {
   EvaluateControlConfig c;
   c.env.episodes = 100;  // the paper's 100 character-goal pairs
-  Section s(loadYamlFile(path), path, "");
-  describeControl(s, c);
-  return c;
+  return readYaml(loadYamlFile(path), path, describeControl, c);
 }
 std::string toYaml(const EvaluateControlConfig& c) {
   return emitYaml(c, describeControl);
@@ -401,9 +386,7 @@ void describeEvaluateScene(Section& s, EvaluateSceneConfig& c) {
 PopulateConfig loadPopulateConfig(const std::string& path) {
   PopulateConfig c;
   c.search.children = 8;
-  Section s(loadYamlFile(path), path, "");
-  describePopulate(s, c);
-  return c;
+  return readYaml(loadYamlFile(path), path, describePopulate, c);
 }
 std::string toYaml(const PopulateConfig& c) {
   return emitYaml(c, describePopulate);
@@ -412,9 +395,7 @@ std::string toYaml(const PopulateConfig& c) {
 EvaluateSceneConfig loadEvaluateSceneConfig(const std::string& path) {
   EvaluateSceneConfig c;
   c.base.search.children = 8;
-  Section s(loadYamlFile(path), path, "");
-  describeEvaluateScene(s, c);
-  return c;
+  return readYaml(loadYamlFile(path), path, describeEvaluateScene, c);
 }
 std::string toYaml(const EvaluateSceneConfig& c) {
   return emitYaml(c, describeEvaluateScene);

@@ -229,12 +229,7 @@ class Section {
   void pairs(const std::string& key, std::vector<std::pair<std::string, std::string>>& out,
              const std::string& expect, const std::string& doc) {
     record(key, expect, out.empty() ? "{}" : "(see the shipped configs)", doc);
-    if (emitKey(key)) {
-      st_->e << YAML::BeginMap;
-      for (const auto& [k, v] : out) st_->e << YAML::Key << k << YAML::Value << v;
-      st_->e << YAML::EndMap;
-      return;
-    }
+    if (emitKey(key)) return emitMap(out);
     YAML::Node v = take(key);
     if (!v) return;
     if (!v.IsMap()) fail(full(key), expect);
@@ -251,12 +246,7 @@ class Section {
     const std::string expect =
         "a mapping of names to integers in [" + fmt(lo) + ", " + fmt(hi) + "]";
     record(key, expect, out.empty() ? "{}" : "(see the shipped configs)", doc);
-    if (emitKey(key)) {
-      st_->e << YAML::BeginMap;
-      for (const auto& [k, v] : out) st_->e << YAML::Key << k << YAML::Value << v;
-      st_->e << YAML::EndMap;
-      return;
-    }
+    if (emitKey(key)) return emitMap(out);
     YAML::Node v = take(key);
     if (!v) return;
     if (!v.IsMap()) fail(full(key), expect);
@@ -329,6 +319,12 @@ class Section {
     used_.insert(key);
     return node_ ? node_[key] : YAML::Node();
   }
+  template <typename Pairs>
+  void emitMap(const Pairs& out) {
+    st_->e << YAML::BeginMap;
+    for (const auto& [k, v] : out) st_->e << YAML::Key << k << YAML::Value << v;
+    st_->e << YAML::EndMap;
+  }
   // Emitting: writes `key:` and returns true; reading: false.
   bool emitKey(const std::string& key) const {
     if (reading()) return false;
@@ -362,6 +358,23 @@ class Section {
   EmitState* st_ = nullptr;  // set: emitting
   int depth_ = 0;
 };
+
+// A config read from `root` (a file's or a text's YAML; `origin` names it in errors and
+// anchors relative paths) through `describe`, starting from `c` (a command's own
+// defaults) or from the struct's.
+template <typename Config, typename Describe>
+Config readYaml(const YAML::Node& root, const std::string& origin, Describe describe, Config c) {
+  Section s(root, origin, "");
+  describe(s, c);
+  return c;
+}
+template <typename Config, typename Describe>
+Config readYaml(const YAML::Node& root, const std::string& origin, Describe describe) {
+  Config c;
+  Section s(root, origin, "");
+  describe(s, c);
+  return c;
+}
 
 // The resolved config of `describe(section, copy of c)` as YAML text.
 template <typename Config, typename Describe>
