@@ -29,19 +29,21 @@ int configResolveCmd(int argc, char** argv) {
   std::string names;
   for (const auto& n : configCommands()) names += (names.empty() ? "" : ", ") + n;
   cxxopts::Options o("gamma config resolve",
-                     "Check a config with every test its command makes before running and "
-                     "print the resolved config (defaults filled in, paths resolved) as the "
-                     "run writes it next to its outputs.");
+                     "Read a config with its command's loader (every key, type, range and "
+                     "cross-field check; files it names are checked only when a run opens "
+                     "them) and print the resolved config (defaults filled in, paths "
+                     "resolved) as the run writes it next to its outputs.");
   o.add_options()("config", "YAML config", cxxopts::value<std::string>())(
       "command", "whose config it is: " + names + " (default: guessed from its folder and name)",
       cxxopts::value<std::string>()->default_value(""))("h,help", "show help");
   o.parse_positional({"config"});
   o.positional_help("FILE");
   auto r = o.parse(argc, argv);
-  if (r.count("help") || !r.count("config")) {
+  if (r.count("help")) {
     std::cout << o.help() << "\n";
-    return r.count("help") ? 0 : 2;
+    return 0;
   }
+  if (!r.count("config")) throw CheckError("FILE (a YAML config) is required");
   const std::string path = r["config"].as<std::string>();
   std::string command = r["command"].as<std::string>();
   if (command.empty()) command = guessConfigCommand(path);

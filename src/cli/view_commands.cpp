@@ -29,8 +29,7 @@ int viewCmd(int argc, char** argv) {
     std::cout << o.help() << "\n";
     return 0;
   }
-  if (!r.count("path"))
-    throw CheckError("gamma view: PATH (a result folder or a .glb) is required");
+  if (!r.count("path")) throw CheckError("PATH (a result folder or a .glb) is required");
   ViewOptions v;
   v.path = r["path"].as<std::string>();
   v.port = r["port"].as<int>();

@@ -83,10 +83,7 @@ class Section {
                                " in [" + fmt(lo) + ", " + fmt(hi) + "]" +
                                (unit.empty() ? "" : " (" + unit + ")");
     record(key, expect, fmt(static_cast<double>(out)), doc);
-    if (emitKey(key)) {
-      st_->e << out;
-      return;
-    }
+    if (emitted(key, out)) return;
     YAML::Node v = take(key);
     if (!v) return;
     if (!v.IsScalar()) fail(full(key), expect);
@@ -103,10 +100,7 @@ class Section {
 
   void boolean(const std::string& key, bool& out, const std::string& doc) {
     record(key, "true or false", out ? "true" : "false", doc);
-    if (emitKey(key)) {
-      st_->e << out;
-      return;
-    }
+    if (emitted(key, out)) return;
     YAML::Node v = take(key);
     if (!v) return;
     try {
@@ -118,10 +112,7 @@ class Section {
 
   void string(const std::string& key, std::string& out, const std::string& doc) {
     record(key, "a string", out, doc);
-    if (emitKey(key)) {
-      st_->e << out;
-      return;
-    }
+    if (emitted(key, out)) return;
     readString(key, out);
   }
 
@@ -130,10 +121,7 @@ class Section {
     std::string all;
     for (const auto& o : options) all += (all.empty() ? "" : ", ") + o;
     record(key, "one of " + all, out, doc);
-    if (emitKey(key)) {
-      st_->e << out;
-      return;
-    }
+    if (emitted(key, out)) return;
     std::string v = out;
     readString(key, v);
     for (const auto& o : options)
@@ -147,10 +135,7 @@ class Section {
   // Read relative to this file (or $GAMMA_DATA); emitted resolved.
   void path(const std::string& key, std::string& out, const std::string& doc) {
     record(key, "a path (relative to this file, or under $GAMMA_DATA)", out, doc);
-    if (emitKey(key)) {
-      st_->e << out;
-      return;
-    }
+    if (emitted(key, out)) return;
     std::string v;
     readString(key, v);
     if (!v.empty()) out = resolveConfigPath(v, file_, full(key));
@@ -324,6 +309,13 @@ class Section {
     st_->e << YAML::BeginMap;
     for (const auto& [k, v] : out) st_->e << YAML::Key << k << YAML::Value << v;
     st_->e << YAML::EndMap;
+  }
+  // Emitting: writes `key: v` and returns true; reading: false.
+  template <typename T>
+  bool emitted(const std::string& key, const T& v) {
+    if (!emitKey(key)) return false;
+    st_->e << v;
+    return true;
   }
   // Emitting: writes `key:` and returns true; reading: false.
   bool emitKey(const std::string& key) const {

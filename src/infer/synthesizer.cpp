@@ -19,6 +19,11 @@ double since(Clock::time_point t0) {
   return std::chrono::duration<double>(Clock::now() - t0).count();
 }
 
+// The candidate rows of `bodies` when every body has m: [bodies.size() * m], body-major.
+at::Tensor candidateRows(const std::vector<int64_t>& bodies, int64_t m) {
+  return (at::tensor(bodies, at::kLong).unsqueeze(1) * m + at::arange(m, at::kLong)).reshape({-1});
+}
+
 // Hip-frame forward (y) axis from joints [N,3,3] (pelvis, left hip, right hip).
 at::Tensor facingOf(const at::Tensor& j) {
   return canonicalFrame(j).R.select(2, 1);  // [N,3]
@@ -133,7 +138,7 @@ Synthesizer::GroupRows Synthesizer::groupRows(const GenderGroup& g, int64_t m,
     local.push_back(static_cast<int64_t>(j));
   }
   if (pos.empty()) return r;
-  r.rows = (at::tensor(pos, at::kLong).unsqueeze(1) * m + at::arange(m, at::kLong)).reshape({-1});
+  r.rows = candidateRows(pos, m);
   if (bodies) r.local = at::tensor(local, at::kLong);
   return r;
 }
@@ -216,19 +221,10 @@ Synthesizer::Candidates Synthesizer::expand(LatentSource& latents, const RigidTr
   const int64_t m = x_all.size(0) / numBodies();
   const int t = t_his_, P = static_cast<int>(L) - t;
   // The rows of `bodies` only.
-  std::vector<int64_t> all_bodies;
-  if (!bodies) {
-    all_bodies.resize(numBodies());
-    std::iota(all_bodies.begin(), all_bodies.end(), 0);
-  }
-  const std::vector<int64_t>& who = bodies ? *bodies : all_bodies;
-  at::Tensor rows;
+  const at::Tensor rows = bodies ? candidateRows(*bodies, m) : at::Tensor();
   auto pick = [&](const at::Tensor& a) {
     return !bodies || !a.defined() ? a : a.index_select(0, rows);
   };
-  if (bodies)
-    rows =
-        (at::tensor(*bodies, at::kLong).unsqueeze(1) * m + at::arange(m, at::kLong)).reshape({-1});
   const RigidTransform cf{pick(cf_all.R), pick(cf_all.t)};
   const at::Tensor x = pick(x_all), seed_par_local = pick(par_all), goal_c = pick(goal_all),
                    goal_local = pick(goal_local_all), floor_c = pick(floor_all);
@@ -285,7 +281,14 @@ Synthesizer::Candidates Synthesizer::expand(LatentSource& latents, const RigidTr
     const auto& cm =
         search_.contact_markers == "feet" ? c.blended.index_select(2, feet_idx_) : c.blended;
     c.cost = searchCost(cm, floor_c, jl.select(1, 0), facingOf(jl), goal_c, search_, kFps).total;
-    if (hooks.cost) c.cost = c.cost + hooks.cost(body_w, c.joints, who);
+    if (hooks.cost) {
+      std::vector<int64_t> all;  // the hook is told whose rows these are
+      if (!bodies) {
+        all.resize(numBodies());
+        std::iota(all.begin(), all.end(), 0);
+      }
+      c.cost = c.cost + hooks.cost(body_w, c.joints, bodies ? *bodies : all);
+    }
   } else {
     c.cost = at::zeros({N});
   }
@@ -378,10 +381,6 @@ const PrimitiveLevel& Synthesizer::step(LatentSource& latents, const at::Tensor&
     auto idx = mask.nonzero().squeeze(1).contiguous();
     return std::vector<int64_t>(idx.data_ptr<int64_t>(), idx.data_ptr<int64_t>() + idx.numel());
   };
-  auto rowsOf = [&](const std::vector<int64_t>& bodies) {
-    return (at::tensor(bodies, at::kLong).unsqueeze(1) * m + at::arange(m, at::kLong))
-        .reshape({-1});
-  };
   auto scatter = [](Candidates& dst, const Candidates& src, const at::Tensor& rows) {
     for (auto f : {&Candidates::z, &Candidates::params, &Candidates::pred, &Candidates::blended,
                    &Candidates::joints, &Candidates::cost})
@@ -393,7 +392,7 @@ const PrimitiveLevel& Synthesizer::step(LatentSource& latents, const at::Tensor&
     const std::vector<int64_t> moving = bodiesWhere(~standing);
     if (!moving.empty())
       scatter(c, expand(latents, cf, x, par_c, goal_c, goal_local, floor_c, hooks, &moving),
-              rowsOf(moving));
+              candidateRows(moving, m));
   } else {
     c = expand(latents, cf, x, par_c, goal_c, goal_local, floor_c, hooks, nullptr);
   }
@@ -403,7 +402,8 @@ const PrimitiveLevel& Synthesizer::step(LatentSource& latents, const at::Tensor&
     if (!bad.any().item<bool>()) break;
     LatentSource& src = hooks.resample_latents ? *hooks.resample_latents : latents;
     const std::vector<int64_t> redo = bodiesWhere(bad);
-    scatter(c, expand(src, cf, x, par_c, goal_c, goal_local, floor_c, hooks, &redo), rowsOf(redo));
+    scatter(c, expand(src, cf, x, par_c, goal_c, goal_local, floor_c, hooks, &redo),
+            candidateRows(redo, m));
     redraws_ += static_cast<int64_t>(redo.size());
   }
   const auto& params = c.params;

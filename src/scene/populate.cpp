@@ -234,8 +234,9 @@ double simulateBatch(const PopulateConfig& c, InferenceModels& models, GammaPoli
         }
     }
     float* G = goal.data_ptr<float>();
+    const float* F = fl.data_ptr<float>();
     for (int64_t k = 0; k < B; ++k) {
-      const auto t = follow.target(static_cast<int>(k), cur, fl[k].item<float>(), H[k]);
+      const auto t = follow.target(static_cast<int>(k), cur, F[k], H[k]);
       std::copy(t.begin(), t.end(), G + 3 * k);
     }
     hooks.hold = hold.clone();
