@@ -10,6 +10,7 @@
 
 #include "body/body_model.h"
 #include "body/synth_body.h"
+#include "core/blas.h"
 #include "core/npy.h"
 
 namespace {
@@ -74,4 +75,12 @@ void BM_BodyMarkerOnly(benchmark::State& st) {
 
 BENCHMARK(BM_BodyFullMesh)->Arg(320)->Unit(benchmark::kMillisecond)->MinTime(2.0);
 BENCHMARK(BM_BodyMarkerOnly)->Arg(320)->Arg(2560)->Unit(benchmark::kMillisecond)->MinTime(2.0);
-BENCHMARK_MAIN();
+// BENCHMARK_MAIN, with the BLAS kernels named in the report's context.
+int main(int argc, char** argv) {
+  benchmark::AddCustomContext("blas_kernels", gm::blasCoreName());
+  benchmark::Initialize(&argc, argv);
+  if (benchmark::ReportUnrecognizedArguments(argc, argv)) return 1;
+  benchmark::RunSpecifiedBenchmarks();
+  benchmark::Shutdown();
+  return 0;
+}

@@ -177,6 +177,38 @@ TEST(Infer, SearchKeepsExactlyTheMinimumCostChildren) {
   EXPECT_TRUE(at::allclose(lv.cost, std::get<0>(lv.candidates_cost.min(1))));
 }
 
+// Workers split a level's candidates by body: the same latents give the same candidates
+// and the same choices as one thread (up to float rounding in the products), including
+// bodies of both genders in one share and a share of one body.
+TEST(Infer, WorkersGiveTheCandidatesOfOneThread) {
+  InferenceModels m = test::loadTiny();
+  StartBodies sb = makeStartBodies(m, StartConfig{}, 5, 0, 5);
+  SearchConfig sc;
+  sc.children = 4;
+  sc.keep = 2;
+  auto goal =
+      at::tensor({3.f, 0.f, 0.f, 0.f, 3.f, 0.f, -3.f, -3.f, 0.f, 1.f, 1.f, 0.f, 2.f, -2.f, 0.f})
+          .reshape({5, 3});
+  std::vector<std::vector<at::Tensor>> levels;
+  for (int workers : {1, 2, 4}) {
+    SynthesisConfig syn;
+    syn.workers = workers;
+    Synthesizer s(m, syn, sc);
+    s.start(sb);
+    GaussianLatent z(6);
+    std::vector<at::Tensor> out;
+    for (int d = 0; d < 2; ++d) {
+      const PrimitiveLevel& lv = s.step(z, goal);
+      out.push_back(lv.candidates_cost.clone());
+      out.push_back(lv.blended.clone());
+    }
+    levels.push_back(out);
+  }
+  for (size_t w = 1; w < levels.size(); ++w)
+    for (size_t i = 0; i < levels[0].size(); ++i)
+      EXPECT_TRUE(at::allclose(levels[w][i], levels[0][i], 1e-4, 1e-4)) << w << " " << i;
+}
+
 TEST(Infer, SearchCostTermsOnHandMadeMarkers) {
   // Two candidates of 10 frames, 2 markers. A: standing still 0.02 m above the floor;
   // B: 0.25 m above it, every marker moving at 0.5 m/s.

@@ -244,6 +244,37 @@ TEST(Train, ResumeEqualsAnUninterruptedRun) {
             valColumn(b.output_dir + "/log.csv", "val_loss").size());
 }
 
+// The decoder's GRU cell, written out with its constant input parts multiplied once,
+// against LibTorch's own cell on the same weights; and several latents per seed give the
+// rows of the seed repeated.
+TEST(Train, PredictorDecodeMatchesTheGruCellAndRunsOfLatents) {
+  torch::manual_seed(4);
+  TrainPredictorConfig pc = smokePredictor(test::scratchDir("decode_ref"));
+  auto p = buildPredictor(pc, 67, 10);
+  torch::NoGradGuard ng;
+  auto x = torch::randn({3, 1, 201}), z = torch::randn({6, pc.z_dim});
+  auto prm = p->named_parameters();
+  auto mods = p->named_children();
+  auto seq = [&](const std::string& n) { return mods[n]->as<torch::nn::Sequential>(); };
+  auto xr = x.repeat_interleave(2, 0);
+  // The reference: hx from the seed encoder, then at::gru_cell frame by frame.
+  auto hx = std::get<1>(mods["x_enc"]->as<torch::nn::GRU>()->forward(xr)).squeeze(0);
+  auto h = seq("drnn_mlp")->forward(hx);
+  auto prev = xr.select(1, 0);
+  std::vector<at::Tensor> frames;
+  for (int64_t t = 0; t < p->options.t_pred(); ++t) {
+    h = at::gru_cell(torch::cat({hx, z, prev}, -1), h, prm["d_rnn.weight_ih"],
+                     prm["d_rnn.weight_hh"], prm["d_rnn.bias_ih"], prm["d_rnn.bias_hh"]);
+    auto y = mods["d_out"]->as<torch::nn::Linear>()->forward(seq("d_mlp")->forward(h)) + prev;
+    frames.push_back(y);
+    prev = y;
+  }
+  auto ref = torch::stack(frames, 1);
+  EXPECT_TRUE(at::allclose(p->decode(xr, z), ref, 1e-5, 1e-5));
+  EXPECT_TRUE(at::allclose(p->decode(x, z), ref, 1e-5, 1e-5));  // 2 latents per seed
+  EXPECT_THROW(p->decode(torch::randn({4, 1, 201}), z), CheckError);
+}
+
 TEST(Train, SaveLoadGivesIdenticalForward) {
   const std::string dir = test::scratchDir("save_load");
   torch::manual_seed(1);

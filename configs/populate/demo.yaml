@@ -10,7 +10,8 @@ models:
   regressor_female: ../../models/default/regressor_female.pt
   pose_prior: ../../models/default/pose_prior.pt
 policy: ../../models/default/policy.pt
-synthesis: {reproj_factor: 0.5, blend_params: false, use_2frame: true, floor_anchor: true}
+synthesis: {reproj_factor: 0.5, blend_params: false, use_2frame: true, floor_anchor: true,
+            workers: 2}       # the candidates split over 2 threads, by body
 search:                 # tree search: 8 children of each of the 2 kept nodes per primitive
   children: 8           # (a beam of 2 gets past dead ends at walls that greedy search stalls in)
   keep: 2

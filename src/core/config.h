@@ -161,6 +161,7 @@ struct SynthesisConfig {
   bool blend_params = false;
   bool use_2frame = true;
   bool floor_anchor = false;
+  int workers = 1;
 };
 
 // Tree-based search (section `search:`; paper 3.3.2). children 1 = no search.

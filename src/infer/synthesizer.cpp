@@ -5,7 +5,9 @@
 #include <algorithm>
 #include <chrono>
 #include <numeric>
+#include <thread>
 
+#include "core/blas.h"
 #include "core/error.h"
 #include "infer/latent.h"
 #include "infer/models.h"
@@ -79,6 +81,9 @@ Synthesizer::Synthesizer(InferenceModels& models, const SynthesisConfig& synthes
     : models_(models), syn_(synthesis), search_(search), record_markers_(record_markers) {
   marker_ids_ = models_.markers().vertex_ids;
   feet_idx_ = at::tensor(models_.markers().footIndices(), at::kLong);
+  // Workers multiply side by side; OpenBLAS's own pool would make them take turns
+  // (measured: no faster than one worker, docs/benchmarks.md).
+  if (syn_.workers > 1) setBlasThreads(1);
 }
 
 void Synthesizer::start(const StartBodies& s) {
@@ -211,88 +216,173 @@ Synthesizer::Candidates Synthesizer::standCandidates(const RigidTransform& cf, c
   return c;
 }
 
+Synthesizer::Candidates Synthesizer::decodeRows(const std::vector<int64_t>& bodies,
+                                                const RowInputs& in, bool body_markers,
+                                                Timing& timing) const {
+  torch::NoGradGuard ng;  // (thread-local: workers run this too)
+  const int64_t K = marker_ids_.size(), L = kFrames, N = in.x.size(0);
+  const int64_t m = N / static_cast<int64_t>(bodies.size());
+  const int t = t_his_, P = static_cast<int>(L) - t;
+  Candidates c;
+  c.z = in.z;
+  auto t0 = Clock::now();
+  auto& predictor = models_.predictor(t);
+  // One seed per node (its children's rows are equal), decoded with each child's z.
+  const int64_t C = search_.children;
+  auto unique = [&](const at::Tensor& a) {
+    std::vector<int64_t> shape{N / C, C};
+    shape.insert(shape.end(), a.sizes().begin() + 1, a.sizes().end());
+    return a.reshape(shape).select(1, 0);
+  };
+  const at::Tensor x_node = unique(in.x);
+  at::Tensor goal_features;  // the g-CVAE baseline reads the Eq. 3 goal features too
+  if (predictor->options.goal_dim() > 0) {
+    GAMMA_CHECK(in.goal_local.defined(),
+                "a goal-conditioned predictor (g-CVAE) needs a goal: use it in evaluate control "
+                "or populate, not in random generation");
+    goal_features = goalFeatures(x_node, unique(in.goal_local));
+  }
+  auto y = predictor->decode(x_node, in.z, goal_features);  // [N,P,K*3]
+  timing.predictor += since(t0);
+
+  t0 = Clock::now();
+  c.params = at::cat({in.seed_par_local, regress(y, m, &bodies)}, 1);
+  if (syn_.blend_params) blendFirstFrameJump(c.params, t);
+  timing.regressor += since(t0);
+
+  t0 = Clock::now();
+  at::Tensor proj, joints;
+  forwardKinematics(c.params, m, proj, joints, &bodies);
+  timing.body += since(t0);
+
+  t0 = Clock::now();
+  c.pred = at::cat({in.x.reshape({N, t, K, 3}), y.reshape({N, P, K, 3})}, 1);
+  auto blended = c.pred.clone();
+  const double f = syn_.reproj_factor;
+  blended.narrow(1, t, P).mul_(1 - f).add_(proj.narrow(1, t, P), f);
+  c.blended = in.cf.toWorld(blended.reshape({N, L * K, 3})).reshape({N, L, K, 3});
+  // The scene hooks judge the body the output will show: the markers of the regressed
+  // parameters, not the blend that seeds the next primitive.
+  if (body_markers) c.body = in.cf.toWorld(proj.reshape({N, L * K, 3})).reshape({N, L, K, 3});
+  c.joints = in.cf.toWorld(joints.reshape({N, L * 3, 3})).reshape({N, L, 3, 3});
+  timing.blend += since(t0);
+
+  t0 = Clock::now();
+  if (m > search_.keep || in.goal_c.defined() || body_markers) {
+    auto jl = c.joints.select(1, L - 1);
+    const auto& cm =
+        search_.contact_markers == "feet" ? c.blended.index_select(2, feet_idx_) : c.blended;
+    c.cost =
+        searchCost(cm, in.floor_c, jl.select(1, 0), facingOf(jl), in.goal_c, search_, kFps).total;
+  } else {
+    c.cost = at::zeros({N});
+  }
+  timing.search += since(t0);
+  return c;
+}
+
+Synthesizer::Candidates Synthesizer::decodeSplit(const std::vector<int64_t>& bodies,
+                                                 const RowInputs& in, bool body_markers) {
+  const int64_t nb = static_cast<int64_t>(bodies.size());
+  const int64_t W = std::min<int64_t>(syn_.workers, nb),
+                m = in.x.size(0) / std::max<int64_t>(nb, 1);
+  if (W < 2) return decodeRows(bodies, in, body_markers, timing_);
+  // Contiguous shares of the bodies (rows are body-major), the first on this thread.
+  std::vector<std::vector<int64_t>> share(W);
+  std::vector<Candidates> out(W);
+  std::vector<Timing> times(W);
+  for (int64_t w = 0; w < W; ++w)
+    share[w].assign(bodies.begin() + nb * w / W, bodies.begin() + nb * (w + 1) / W);
+  auto rowsOf = [&](int64_t w) {
+    const int64_t from = (nb * w / W) * m, len = static_cast<int64_t>(share[w].size()) * m;
+    return in.slice(from, len);
+  };
+  const int intra = at::get_num_threads();
+  std::vector<std::thread> pool;
+  std::vector<std::exception_ptr> failed(W);
+  for (int64_t w = 1; w < W; ++w)
+    pool.emplace_back([&, w] {
+      try {
+        at::set_num_threads(intra);  // a new thread starts with OpenMP's default
+        out[w] = decodeRows(share[w], rowsOf(w), body_markers, times[w]);
+      } catch (...) {
+        failed[w] = std::current_exception();
+      }
+    });
+  try {
+    out[0] = decodeRows(share[0], rowsOf(0), body_markers, times[0]);
+  } catch (...) {
+    failed[0] = std::current_exception();
+  }
+  for (auto& th : pool) th.join();
+  for (auto& e : failed)
+    if (e) std::rethrow_exception(e);
+  // The stages' times are those of this thread's share (the others ran beside it).
+  timing_.predictor += times[0].predictor;
+  timing_.regressor += times[0].regressor;
+  timing_.body += times[0].body;
+  timing_.blend += times[0].blend;
+  timing_.search += times[0].search;
+  Candidates c;
+  for (auto f : {&Candidates::z, &Candidates::params, &Candidates::pred, &Candidates::blended,
+                 &Candidates::body, &Candidates::joints, &Candidates::cost}) {
+    if (!(out[0].*f).defined()) continue;
+    std::vector<at::Tensor> parts;
+    for (const auto& o : out) parts.push_back(o.*f);
+    c.*f = at::cat(parts);
+  }
+  return c;
+}
+
+Synthesizer::RowInputs Synthesizer::RowInputs::slice(int64_t from, int64_t len) const {
+  auto cut = [&](const at::Tensor& a) { return a.defined() ? a.narrow(0, from, len) : a; };
+  return {{cut(cf.R), cut(cf.t)}, cut(x),      cut(z), cut(seed_par_local), cut(goal_c),
+          cut(goal_local),        cut(floor_c)};
+}
+
 Synthesizer::Candidates Synthesizer::expand(LatentSource& latents, const RigidTransform& cf_all,
                                             const at::Tensor& x_all, const at::Tensor& par_all,
                                             const at::Tensor& goal_all,
                                             const at::Tensor& goal_local_all,
                                             const at::Tensor& floor_all, const StepHooks& hooks,
                                             const std::vector<int64_t>* bodies) {
-  const int64_t K = marker_ids_.size(), L = kFrames;
   const int64_t m = x_all.size(0) / numBodies();
-  const int t = t_his_, P = static_cast<int>(L) - t;
   // The rows of `bodies` only.
   const at::Tensor rows = bodies ? candidateRows(*bodies, m) : at::Tensor();
   auto pick = [&](const at::Tensor& a) {
     return !bodies || !a.defined() ? a : a.index_select(0, rows);
   };
-  const RigidTransform cf{pick(cf_all.R), pick(cf_all.t)};
-  const at::Tensor x = pick(x_all), seed_par_local = pick(par_all), goal_c = pick(goal_all),
-                   goal_local = pick(goal_local_all), floor_c = pick(floor_all);
-  const int64_t N = x.size(0);
-  Candidates c;
+  RowInputs in{{pick(cf_all.R), pick(cf_all.t)},
+               pick(x_all),
+               {},
+               pick(par_all),
+               pick(goal_all),
+               pick(goal_local_all),
+               pick(floor_all)};
   auto t0 = Clock::now();
   LatentRequest req;
-  req.t_his = t;
+  req.t_his = t_his_;
   req.depth = depth();
-  req.seed = x;
+  req.seed = in.x;
   req.z_dim = models_.zDim();
-  req.goal = goal_local;
-  c.z = latents.sample(req);
+  req.goal = in.goal_local;
+  req.repeat = search_.children;  // the children of a node share its seed and goal
+  in.z = latents.sample(req);
   timing_.blend += since(t0);
 
-  t0 = Clock::now();
-  auto& predictor = models_.predictor(t);
-  at::Tensor goal_features;  // the g-CVAE baseline reads the Eq. 3 goal features too
-  if (predictor->options.goal_dim() > 0) {
-    GAMMA_CHECK(req.goal.defined(),
-                "a goal-conditioned predictor (g-CVAE) needs a goal: use it in evaluate control "
-                "or populate, not in random generation");
-    goal_features = goalFeatures(x, req.goal);
+  std::vector<int64_t> all;  // the hook is told whose rows these are
+  if (!bodies) {
+    all.resize(numBodies());
+    std::iota(all.begin(), all.end(), 0);
   }
-  auto y = predictor->decode(x, c.z, goal_features);  // [N,P,K*3]
-  timing_.predictor += since(t0);
-
-  t0 = Clock::now();
-  c.params = at::cat({seed_par_local, regress(y, m, bodies)}, 1);
-  if (syn_.blend_params) blendFirstFrameJump(c.params, t);
-  timing_.regressor += since(t0);
-
-  t0 = Clock::now();
-  at::Tensor proj, joints;
-  forwardKinematics(c.params, m, proj, joints, bodies);
-  timing_.body += since(t0);
-
-  t0 = Clock::now();
-  c.pred = at::cat({x.reshape({N, t, K, 3}), y.reshape({N, P, K, 3})}, 1);
-  auto blended = c.pred.clone();
-  const double f = syn_.reproj_factor;
-  blended.narrow(1, t, P).mul_(1 - f).add_(proj.narrow(1, t, P), f);
-  c.blended = cf.toWorld(blended.reshape({N, L * K, 3})).reshape({N, L, K, 3});
-  // The scene hooks judge the body the output will show: the markers of the regressed
-  // parameters, not the blend that seeds the next primitive.
-  at::Tensor body_w;
-  if (hooks.cost) body_w = cf.toWorld(proj.reshape({N, L * K, 3})).reshape({N, L, K, 3});
-  c.joints = cf.toWorld(joints.reshape({N, L * 3, 3})).reshape({N, L, 3, 3});
-  timing_.blend += since(t0);
-
-  t0 = Clock::now();
-  if (m > search_.keep || goal_c.defined() || hooks.cost) {
-    auto jl = c.joints.select(1, L - 1);
-    const auto& cm =
-        search_.contact_markers == "feet" ? c.blended.index_select(2, feet_idx_) : c.blended;
-    c.cost = searchCost(cm, floor_c, jl.select(1, 0), facingOf(jl), goal_c, search_, kFps).total;
-    if (hooks.cost) {
-      std::vector<int64_t> all;  // the hook is told whose rows these are
-      if (!bodies) {
-        all.resize(numBodies());
-        std::iota(all.begin(), all.end(), 0);
-      }
-      c.cost = c.cost + hooks.cost(body_w, c.joints, bodies ? *bodies : all);
-    }
-  } else {
-    c.cost = at::zeros({N});
+  const std::vector<int64_t>& who = bodies ? *bodies : all;
+  Candidates c = decodeSplit(who, in, static_cast<bool>(hooks.cost));
+  if (hooks.cost) {
+    t0 = Clock::now();
+    c.cost = c.cost + hooks.cost(c.body, c.joints, who);
+    c.body = at::Tensor();
+    timing_.search += since(t0);
   }
-  timing_.search += since(t0);
   return c;
 }
 

@@ -143,6 +143,7 @@ class Synthesizer {
   // The m candidates of every body for one level (body-major, N rows).
   struct Candidates {
     at::Tensor z, params, pred, blended, joints, cost;  // [N,...]; world markers and joints
+    at::Tensor body;  // [N,L,K,3] the body model's markers in the world (for scene hooks)
   };
   // Candidates of `bodies` (ascending body indices; null: all), m rows each, in that order.
   // Inputs are the N rows of all bodies.
@@ -150,6 +151,20 @@ class Synthesizer {
                     const at::Tensor& seed_par_local, const at::Tensor& goal_c,
                     const at::Tensor& goal_local, const at::Tensor& floor_c, const StepHooks& hooks,
                     const std::vector<int64_t>* bodies);
+  // The per-row inputs of expand's rows.
+  struct RowInputs {
+    RigidTransform cf;
+    at::Tensor x, z, seed_par_local, goal_c, goal_local, floor_c;
+    RowInputs slice(int64_t from, int64_t len) const;
+  };
+  // Everything of the candidates that is row by row (networks, body model, blending, the
+  // search cost without the hooks) for the rows of `bodies`, in that order; `body_markers`:
+  // also the body model's markers in the world (Candidates::body, for the scene hooks).
+  Candidates decodeRows(const std::vector<int64_t>& bodies, const RowInputs& in, bool body_markers,
+                        Timing& timing) const;
+  // The same, the bodies split into SynthesisConfig::workers shares run side by side.
+  Candidates decodeSplit(const std::vector<int64_t>& bodies, const RowInputs& in,
+                         bool body_markers);
   // Every row standing: the seed's last frame repeated (what a standing body commits).
   Candidates standCandidates(const RigidTransform& cf, const at::Tensor& x,
                              const at::Tensor& seed_par_local) const;

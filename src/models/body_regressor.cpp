@@ -18,16 +18,22 @@ BodyRegressorImpl::BodyRegressorImpl(const BodyRegressorOptions& o) : options(o)
 }
 
 torch::Tensor BodyRegressorImpl::forward(const torch::Tensor& markers, const torch::Tensor& betas) {
-  const int64_t N = markers.size(0);
-  auto est = torch::zeros({N, kEstimate}, markers.options());
+  const int64_t N = markers.size(0), M = options.in_dim();
+  // fc_in reads [markers, estimate, betas]; markers and betas stay the same over the
+  // recursions, so their part is multiplied once, and the first estimate (zeros) not at all.
+  const auto& w = in_->weight;  // [H, M + kEstimate + num_betas]
+  auto fixed = torch::addmm(in_->bias, markers, w.narrow(1, 0, M).t())
+                   .addmm(betas, w.narrow(1, M + kEstimate, options.num_betas()).t());
+  const auto w_est = w.narrow(1, M, kEstimate).t();
+  torch::Tensor est;
   for (int64_t r = 0; r < options.n_recur(); ++r) {
-    auto h = in_->forward(torch::cat({markers, est, betas}, -1));
+    auto h = r == 0 ? fixed : torch::addmm(fixed, est, w_est);
     for (size_t b = 0; b < blocks_->size(); b += 2) {
       auto y = torch::relu(blocks_[b]->as<torch::nn::Linear>()->forward(h));
       y = torch::relu(blocks_[b + 1]->as<torch::nn::Linear>()->forward(y));
       h = h + y;  // residual block
     }
-    est = est + out_->forward(h);
+    est = r == 0 ? out_->forward(h) : est + out_->forward(h);
   }
   auto transl = est.narrow(1, 0, 3);
   auto rot6 = est.narrow(1, 3, 22 * 6).reshape({N, 22, 6});

@@ -69,17 +69,41 @@ PredictorOutput MarkerPredictorImpl::forward(const torch::Tensor& x, const torch
 
 torch::Tensor MarkerPredictorImpl::decode(const torch::Tensor& x, const torch::Tensor& z,
                                           const torch::Tensor& goal) {
+  GAMMA_CHECK(x.size(0) > 0 && z.size(0) % x.size(0) == 0, "decode: the latents (", z.size(0),
+              " rows) must be a whole number of runs per seed (", x.size(0), " seeds)");
   return decodeFrom(encodeSeed(x, goal), x, z);
 }
 
+// The decoder GRU cell written out (gates r, z, n as in torch::nn::GRUCell) so that the
+// parts of its input that do not change over the frames are multiplied once: the seed's
+// encoding (once per seed, shared by its runs of latents) and z (once per row); only the
+// previous frame's markers change from frame to frame. About a third of the decoder's
+// multiply-adds (docs/benchmarks.md, synthesis).
 torch::Tensor MarkerPredictorImpl::decodeFrom(const torch::Tensor& hx, const torch::Tensor& x,
                                               const torch::Tensor& z) {
-  auto h = drnn_mlp_->forward(hx);
-  auto prev = x.select(1, x.size(1) - 1);
+  const int64_t H = options.h_dim(), Z = options.z_dim(), D = options.in_dim();
+  const int64_t r = z.size(0) / hx.size(0);
+  auto perRow = [r](const torch::Tensor& a) { return r == 1 ? a : a.repeat_interleave(r, 0); };
+  const auto& w_ih = d_rnn_->weight_ih;  // [3H, H+Z+D]: seed encoding, z, previous frame
+  const auto& b_ih = d_rnn_->bias_ih;
+  auto gi_seed = torch::matmul(hx, w_ih.narrow(1, 0, H).t());
+  if (b_ih.defined()) gi_seed = gi_seed + b_ih;
+  auto gi_const = torch::addmm(perRow(gi_seed), z, w_ih.narrow(1, H, Z).t());
+  const auto w_prev = w_ih.narrow(1, H + Z, D).t(), w_hh = d_rnn_->weight_hh.t();
+  const auto& b_hh = d_rnn_->bias_hh;
+  auto h = perRow(drnn_mlp_->forward(hx));
+  auto prev = perRow(x.select(1, x.size(1) - 1));
   std::vector<torch::Tensor> frames;
   frames.reserve(options.t_pred());
   for (int64_t t = 0; t < options.t_pred(); ++t) {
-    h = d_rnn_->forward(torch::cat({hx, z, prev}, -1), h);
+    auto gi = torch::addmm(gi_const, prev, w_prev).chunk(3, 1);
+    auto gh_all = torch::matmul(h, w_hh);
+    if (b_hh.defined()) gh_all = gh_all + b_hh;
+    auto gh = gh_all.chunk(3, 1);
+    auto reset = torch::sigmoid(gi[0] + gh[0]);
+    auto update = torch::sigmoid(gi[1] + gh[1]);
+    auto cand = torch::tanh(gi[2] + reset * gh[2]);
+    h = cand + update * (h - cand);  // (1 - update) * cand + update * h
     auto y = d_out_->forward(d_mlp_->forward(h));
     if (options.residual()) y = y + prev;
     frames.push_back(y);

@@ -42,7 +42,9 @@ class MarkerPredictorImpl : public torch::nn::Module {
   // `goal` [B,t_his,goal_dim]: goal features, required iff options.goal_dim() > 0.
   PredictorOutput forward(const torch::Tensor& x, const torch::Tensor& y,
                           const torch::Tensor& goal = {});
-  // Inference: decode the future of seed X with latent z [B,z_dim] (N(0,I) or a policy).
+  // Inference: decode the future of seed X [B,t_his,in_dim] with latents z [B*r,z_dim]
+  // (N(0,I) or a policy): r rows of z per seed, seed b's at rows b*r .. b*r+r-1 (the
+  // children of one search node share their seed, which is then encoded once).
   torch::Tensor decode(const torch::Tensor& x, const torch::Tensor& z,
                        const torch::Tensor& goal = {});
 

@@ -22,7 +22,15 @@ at::Tensor PolicyLatent::sample(const LatentRequest& r) {
   GAMMA_CHECK(r.goal.defined(), "the policy needs a goal for every candidate");
   torch::NoGradGuard ng;
   auto s = policyState(r.seed, r.goal);
-  PolicyOutput o = policy_->forward(s);
+  // The policy acts once per run of equal states; each row draws its own z.
+  const int64_t N = s.size(0), k = r.repeat > 1 && N % r.repeat == 0 ? r.repeat : 1;
+  PolicyOutput o =
+      policy_->forward(k == 1 ? s : s.reshape({N / k, k, s.size(1), s.size(2)}).select(1, 0));
+  if (k > 1) {
+    o.mu = o.mu.repeat_interleave(k, 0);
+    o.logvar = o.logvar.repeat_interleave(k, 0);
+    o.value = o.value.repeat_interleave(k, 0);
+  }
   auto z = use_mean_ ? o.mu : o.mu + at::randn(o.mu.sizes(), gen_) * at::exp(0.5 * o.logvar);
   if (record_) {
     Step st;

@@ -1,0 +1,19 @@
+#include "core/blas.h"
+
+#include <dlfcn.h>
+
+namespace gm {
+
+std::string blasCoreName() {
+  // Looked up, not linked: LibTorch brings OpenBLAS in (Debian), another build may not.
+  auto corename = reinterpret_cast<char* (*)()>(dlsym(RTLD_DEFAULT, "openblas_get_corename"));
+  const char* n = corename ? corename() : nullptr;
+  return n ? n : "";
+}
+
+void setBlasThreads(int threads) {
+  auto set = reinterpret_cast<void (*)(int)>(dlsym(RTLD_DEFAULT, "openblas_set_num_threads"));
+  if (set) set(threads);
+}
+
+}  // namespace gm
