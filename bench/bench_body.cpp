@@ -10,8 +10,8 @@
 
 #include "body/body_model.h"
 #include "body/synth_body.h"
-#include "core/blas.h"
 #include "core/npy.h"
+#include "core/runtime.h"
 
 namespace {
 
@@ -77,6 +77,7 @@ BENCHMARK(BM_BodyFullMesh)->Arg(320)->Unit(benchmark::kMillisecond)->MinTime(2.0
 BENCHMARK(BM_BodyMarkerOnly)->Arg(320)->Arg(2560)->Unit(benchmark::kMillisecond)->MinTime(2.0);
 // BENCHMARK_MAIN, with the BLAS kernels named in the report's context.
 int main(int argc, char** argv) {
+  gm::keepFreedMemory();  // as gamma's main does
   benchmark::AddCustomContext("blas_kernels", gm::blasCoreName());
   benchmark::Initialize(&argc, argv);
   if (benchmark::ReportUnrecognizedArguments(argc, argv)) return 1;

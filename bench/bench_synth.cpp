@@ -67,14 +67,16 @@ gm::InferenceModels& models() {
   return *m;
 }
 
-// Arguments: bodies, children per node (1 = no search).
+// Arguments: bodies, children per node (1 = no search), synthesis workers.
 void BM_Synth(benchmark::State& st) {
   auto& m = models();
   const int64_t B = st.range(0);
   gm::SearchConfig search;
   search.children = static_cast<int>(st.range(1));
   gm::StartBodies sb = gm::makeStartBodies(m, gm::StartConfig{}, 0, 0, B);
-  gm::Synthesizer s(m, gm::SynthesisConfig{}, search, /*record_markers=*/false);
+  gm::SynthesisConfig syn;
+  syn.workers = static_cast<int>(st.range(2));
+  gm::Synthesizer s(m, syn, search, /*record_markers=*/false);
   s.start(sb);
   gm::GaussianLatent z(0);
   auto goal = at::zeros({B, 3});
@@ -102,8 +104,10 @@ void BM_Synth(benchmark::State& st) {
 }  // namespace
 
 BENCHMARK(BM_Synth)
-    ->ArgsProduct({{1, 8, 32, 128}, {1, 32}})
-    ->ArgNames({"bodies", "children"})
+    ->ArgsProduct({{1, 8, 32, 128}, {1, 32}, {1}})
+    ->Args({10, 32, 1})  // the scene population: 10 bodies, 16 children x 2 kept nodes
+    ->Args({10, 32, 2})
+    ->ArgNames({"bodies", "children", "workers"})
     ->Unit(benchmark::kMillisecond)
     ->UseRealTime()
     ->MinTime(2.0);

@@ -153,10 +153,24 @@ TEST(BodyModel, MarkerOnlyPathEqualsFullMesh) {
     auto idx = at::tensor(markers.vertex_ids, at::kLong);
     EXPECT_TRUE(at::allclose(fast.vertices, full.vertices.index_select(1, idx), 0, 1e-5));
     EXPECT_TRUE(at::allclose(fast.joints, full.joints, 0, 1e-5));
+    // Without gradients float bodies take the loop path (body_model_loops.cpp): the same.
+    {
+      at::NoGradGuard ng;
+      auto loops = m.forwardSelected(cache, p);
+      EXPECT_TRUE(at::allclose(loops.vertices, fast.vertices, 0, 1e-5)) << dtype;
+      EXPECT_TRUE(at::allclose(loops.joints, fast.joints, 0, 1e-5)) << dtype;
+      BodyPose no_transl = p;
+      no_transl.transl = at::Tensor();
+      auto moved = m.forwardSelected(cache, no_transl).joints + p.transl.unsqueeze(1);
+      EXPECT_TRUE(at::allclose(moved, fast.joints, 0, 1e-5));
+    }
     // The pose correctives actually contribute here.
     BodyModel plain = BodyModel::load(modelPath(), o);
     auto nopd = plain.forward(s_full, p).vertices.index_select(1, idx);
     EXPECT_GT((nopd - fast.vertices).abs().max().item<double>(), 1e-4);
+    at::NoGradGuard ng;  // the loop path without pose correctives
+    auto plain_loops = plain.forwardSelected(plain.prepare(s, markers.vertex_ids), p);
+    EXPECT_TRUE(at::allclose(plain_loops.vertices, nopd, 0, 1e-5));
   }
 }
 

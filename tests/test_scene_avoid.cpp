@@ -218,7 +218,7 @@ TEST(PathFollow, ABodyStuckForSomeLevelsDetoursToAFreePointThenPlansAgain) {
   NavPath path = b.nav.findPath(s, g);
   ASSERT_EQ(path.status, PathStatus::Ok);
   PathFollower f(c, b.nav, b.map, {path, path}, 7);
-  std::vector<float> cur = {1, 2, 2, 2};  // body 1 stands 1 m ahead of body 0
+  std::vector<float> cur = {1, 2, 4.5f, 3.4f};  // body 1 out of body 0's way
   auto t = f.target(0, cur, 0, false);
   EXPECT_NEAR(t[0], 5, 1e-4);  // straight to the goal
   for (int i = 0; i < PathFollower::kPatience; ++i) {
@@ -232,7 +232,7 @@ TEST(PathFollow, ABodyStuckForSomeLevelsDetoursToAFreePointThenPlansAgain) {
   const float r = std::hypot(t[0] - 1, t[1] - 2);
   EXPECT_GE(r, 0.6f);
   EXPECT_LE(r, 1.5f);
-  EXPECT_GE(std::hypot(t[0] - 2, t[1] - 2), c.avoid.min_separation + 0.3 - 1e-4);
+  EXPECT_GE(std::hypot(t[0] - 4.5f, t[1] - 3.4f), c.avoid.min_separation + 0.3 - 1e-4);
   EXPECT_GE(b.map.obstacleDistance(t[0], t[1]), 0.45f);
   // Reaching the detour point ends it: a new path from there, to the same goal.
   cur[0] = t[0], cur[1] = t[1];
@@ -257,6 +257,26 @@ TEST(PathFollow, ABodyStuckForSomeLevelsDetoursToAFreePointThenPlansAgain) {
   EXPECT_GT(std::hypot(a[0] - 1.2f, a[1] - 2), 1.6f)  // the farthest of the draws
       << a[0] << ", " << a[1];
   EXPECT_GE(b.map.obstacleDistance(a[0], a[1]), 0.45f);
+}
+
+// Standing, taking an escape step and standing again (two bodies face to face in a door)
+// is stuck too: kPatience stood levels of the last kWindow start a detour, fewer do not.
+TEST(PathFollow, StandingOnAndOffCountsAsStuck) {
+  Baked b = bake(test::roomObj("onoff", 6, 4, {}));
+  PopulateConfig c;
+  const float s0[3] = {1, 2, 0}, g0[3] = {5, 2, 0};
+  PathFollower f(c, b.nav, b.map, {b.nav.findPath(s0, g0)}, 3);
+  std::vector<float> cur = {2.6f, 2};
+  for (bool st : {true, false, false, false, false, false, false, true, false, true})
+    f.stood(0, st);
+  EXPECT_EQ(f.stoodRun(0), 2);  // the first fell out of the window
+  f.target(0, cur, 0, false);
+  EXPECT_FALSE(f.detouring(0));
+  for (bool st : {false, true}) f.stood(0, st);  // on and off: 3 of the last 6
+  EXPECT_EQ(f.stoodRun(0), PathFollower::kPatience);
+  f.target(0, cur, 0, false);
+  EXPECT_TRUE(f.detouring(0));
+  EXPECT_EQ(f.stoodRun(0), 0);
 }
 
 TEST(Synthesizer, StandingBodiesRepeatTheirLastFrameAndRejectedOnesRedraw) {

@@ -16,6 +16,7 @@
 #include "data/motion.h"
 #include "data/prepare.h"
 #include "data/procedural.h"
+#include "models/body_regressor.h"
 #include "models/marker_predictor.h"
 #include "test_util.h"
 #include "train/losses.h"
@@ -273,6 +274,21 @@ TEST(Train, PredictorDecodeMatchesTheGruCellAndRunsOfLatents) {
   EXPECT_TRUE(at::allclose(p->decode(xr, z), ref, 1e-5, 1e-5));
   EXPECT_TRUE(at::allclose(p->decode(x, z), ref, 1e-5, 1e-5));  // 2 latents per seed
   EXPECT_THROW(p->decode(torch::randn({4, 1, 201}), z), CheckError);
+}
+
+// The regressor runs its blocks in place without gradients (synthesis): same result as
+// the autograd path that training differentiates, and the inputs are left as they were.
+TEST(Train, RegressorInPlacePathMatchesTheAutogradOne) {
+  torch::manual_seed(5);
+  BodyRegressor r(BodyRegressorOptions().h_dim(32).n_blocks(3).n_recur(3));
+  auto x = torch::randn({7, 201}), b = torch::randn({7, 10});
+  const auto x0 = x.clone(), b0 = b.clone();
+  auto with_grad = r->forward(x, b);
+  ASSERT_TRUE(with_grad.requires_grad());
+  torch::NoGradGuard ng;
+  auto in_place = r->forward(x, b);
+  EXPECT_TRUE(at::allclose(in_place, with_grad.detach(), 1e-5, 1e-6));
+  EXPECT_TRUE(at::equal(x, x0) && at::equal(b, b0));
 }
 
 TEST(Train, SaveLoadGivesIdenticalForward) {

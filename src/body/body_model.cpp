@@ -342,6 +342,9 @@ ShapeCache BodyModel::prepare(const BodyShape& shape, const std::vector<int64_t>
 }
 
 BodyOutput BodyModel::forwardSelected(const ShapeCache& c, const BodyPose& pose) const {
+  // Without gradients (synthesis, data preparation) the same maths runs as loops (~2x).
+  if (!at::GradMode::is_enabled() && v_template_.scalar_type() == at::kFloat)
+    return forwardSelectedLoops(c, pose);
   const int64_t N = inferBatch(pose);
   auto J = expandToPoses(c.joints_rest, N);
   auto v = expandToPoses(c.verts_rest, N);

@@ -108,6 +108,8 @@ class BodyModel {
   Chain rigidChain(const at::Tensor& rotmats, const at::Tensor& joints_rest) const;
   at::Tensor skin(const at::Tensor& A, const at::Tensor& weights, const at::Tensor& v_posed) const;
   int64_t inferBatch(const BodyPose& pose) const;
+  // forwardSelected without gradients: plain loops per pose (body_model_loops.cpp).
+  BodyOutput forwardSelectedLoops(const ShapeCache& cache, const BodyPose& pose) const;
 
   BodyModelOptions opts_;
   std::string source_;

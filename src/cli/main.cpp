@@ -1,7 +1,6 @@
 // The `gamma` command line: a thin front end that parses options, builds library
 // objects and reports. User errors print one line on stderr and exit non-zero.
 #include <ATen/Parallel.h>
-#include <malloc.h>
 
 #include <cstdlib>
 #include <cxxopts.hpp>
@@ -13,6 +12,7 @@
 #include "cli/commands.h"
 #include "cli/launch.h"
 #include "core/error.h"
+#include "core/runtime.h"
 
 namespace {
 
@@ -82,12 +82,7 @@ void usage(std::ostream& os) {
 }  // namespace
 
 int main(int argc, char** argv) {
-  // Keep freed tensor memory in the heap: glibc's default hands blocks over its (adaptive)
-  // mmap threshold back to the kernel and faults them in afresh on the next allocation,
-  // and those page-table changes make threads wait for each other (synthesis workers:
-  // 1.0x -> 1.5x with 2; docs/benchmarks.md).
-  mallopt(M_MMAP_THRESHOLD, 256 << 20);
-  mallopt(M_TRIM_THRESHOLD, 1 << 30);
+  gm::keepFreedMemory();  // first: threads and page faults (core/runtime.h)
   std::vector<char*> args(argv, argv + argc);
   gm::cli::setOriginalArgs(argc, argv);
   if (args.size() < 2 || std::string(args[1]) == "--help" || std::string(args[1]) == "-h") {

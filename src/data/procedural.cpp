@@ -8,6 +8,7 @@
 #include <cmath>
 
 #include "core/error.h"
+#include "core/rotation_eigen.h"
 
 namespace gm {
 namespace {
@@ -24,11 +25,6 @@ Matrix3d rotY(double a) {
 }
 Matrix3d rotZ(double a) {
   return Eigen::AngleAxisd(a, Vector3d::UnitZ()).toRotationMatrix();
-}
-
-Vector3d toAa(const Matrix3d& R) {
-  Eigen::AngleAxisd a(R);
-  return a.axis() * a.angle();
 }
 
 // Rotation taking the orthonormal frame (a_r, b_r) to (a_w, b_w).
@@ -387,7 +383,7 @@ void poseFrames(const Measures& m, const Velocities& v, const RootPath& root, co
   seq.root_orient.resize(T * 3);
   seq.pose_body.assign(T * 63, 0.f);
   auto setLocal = [&](int64_t i, int joint, const Matrix3d& R) {
-    Vector3d a = toAa(R);
+    Vector3d a = rotationToAa(R);
     for (int k = 0; k < 3; ++k)
       seq.pose_body[i * 63 + 3 * (joint - 1) + k] = static_cast<float>(a[k]);
   };
@@ -401,7 +397,7 @@ void poseFrames(const Measures& m, const Velocities& v, const RootPath& root, co
   for (int64_t i = 0; i < T; ++i) {
     const Matrix3d& R0 = Rp[i];
     Vector3d transl = P[i] - J(kPelvis);
-    Vector3d ra = toAa(R0);
+    Vector3d ra = rotationToAa(R0);
     for (int k = 0; k < 3; ++k) {
       seq.transl[i * 3 + k] = static_cast<float>(transl[k]);
       seq.root_orient[i * 3 + k] = static_cast<float>(ra[k]);

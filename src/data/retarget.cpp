@@ -12,6 +12,7 @@
 
 #include "body/body_model.h"
 #include "core/error.h"
+#include "core/rotation_eigen.h"
 #include "data/resample.h"
 
 namespace gm {
@@ -163,11 +164,6 @@ Quat meanRotation(const Eigen::Matrix4d& M) {
 
 Eigen::Vector4d quatVec(const Quat& q) {
   return {q.w(), q.x(), q.y(), q.z()};
-}
-
-Vec3 toAa(const Mat3& R) {
-  Eigen::AngleAxisd a(R);
-  return a.axis() * a.angle();
 }
 
 // Rest joints of the target body for given betas, and d(joints)/d(beta_i) (exact:
@@ -474,13 +470,13 @@ Retargeted retargetBvh(const BvhClip& clip, const SkeletonMapConfig& map, const 
     const Mat3* G = &Gt[t * kJ];
     const Vec3 pelvis = rep.root_scale * Ps[t * S + src[0]];
     const Vec3 tr = pelvis - Jt[0];
-    const Vec3 ro = toAa(G[0]);
+    const Vec3 ro = rotationToAa(G[0]);
     for (int k = 0; k < 3; ++k) {
       seq.transl[t * 3 + k] = static_cast<float>(tr[k]);
       seq.root_orient[t * 3 + k] = static_cast<float>(ro[k]);
     }
     for (int j = 1; j < kJ; ++j) {
-      const Vec3 aa = toAa(G[kParent[j]].transpose() * G[j]);
+      const Vec3 aa = rotationToAa(G[kParent[j]].transpose() * G[j]);
       for (int k = 0; k < 3; ++k)
         seq.pose_body[t * 63 + (j - 1) * 3 + k] = static_cast<float>(aa[k]);
     }

@@ -7,7 +7,7 @@
 #include <numeric>
 #include <thread>
 
-#include "core/blas.h"
+#include "core/runtime.h"
 #include "core/error.h"
 #include "infer/latent.h"
 #include "infer/models.h"

@@ -25,13 +25,25 @@ torch::Tensor BodyRegressorImpl::forward(const torch::Tensor& markers, const tor
   auto fixed = torch::addmm(in_->bias, markers, w.narrow(1, 0, M).t())
                    .addmm(betas, w.narrow(1, M + kEstimate, options.num_betas()).t());
   const auto w_est = w.narrow(1, M, kEstimate).t();
-  torch::Tensor est;
+  // Without gradients (synthesis) the blocks run in place in two scratch buffers: the
+  // same products, without 60 allocations and copies per call.
+  const bool in_place = !torch::GradMode::is_enabled();
+  torch::Tensor est, y1, y2;
+  if (in_place) y1 = torch::empty_like(fixed), y2 = torch::empty_like(fixed);
   for (int64_t r = 0; r < options.n_recur(); ++r) {
-    auto h = r == 0 ? fixed : torch::addmm(fixed, est, w_est);
+    auto h = r == 0 ? (in_place ? fixed.clone() : fixed) : torch::addmm(fixed, est, w_est);
     for (size_t b = 0; b < blocks_->size(); b += 2) {
-      auto y = torch::relu(blocks_[b]->as<torch::nn::Linear>()->forward(h));
-      y = torch::relu(blocks_[b + 1]->as<torch::nn::Linear>()->forward(y));
-      h = h + y;  // residual block
+      const auto& l1 = blocks_[b]->as<torch::nn::Linear>();
+      const auto& l2 = blocks_[b + 1]->as<torch::nn::Linear>();
+      if (in_place) {
+        torch::addmm_out(y1, l1->bias, h, l1->weight.t()).relu_();
+        torch::addmm_out(y2, l2->bias, y1, l2->weight.t()).relu_();
+        h.add_(y2);
+      } else {
+        auto y = torch::relu(l1->forward(h));
+        y = torch::relu(l2->forward(y));
+        h = h + y;  // residual block
+      }
     }
     est = r == 0 ? out_->forward(h) : est + out_->forward(h);
   }

@@ -40,7 +40,7 @@ PathFollower::PathFollower(const PopulateConfig& c, const NavMesh& nav, const Sc
   const size_t B = paths_.size();
   wp_.assign(B, 1);
   stuck_.assign(B, 0);
-  stood_run_.assign(B, 0);
+  stood_.assign(B, 0);
   detour_left_.assign(B, 0);
   detour_.assign(2 * B, 0);
 }
@@ -60,10 +60,10 @@ std::array<float, 3> PathFollower::target(int k, const std::vector<float>& cur, 
       wp_[k] = 1;
     }
   }
-  if (detours && !arrived && detour_left_[k] == 0 && stood_run_[k] >= kPatience &&
+  if (detours && !arrived && detour_left_[k] == 0 && stoodRun(k) >= kPatience &&
       pickDetour(nav_, map_, cur, k, c_.avoid.min_separation, rng_, &detour_[2 * k])) {
     detour_left_[k] = kDetourLevels;
-    stood_run_[k] = 0;
+    stood_[k] = 0;
   }
   const NavPath& path = paths_[k];
   if (!arrived)
@@ -105,13 +105,13 @@ bool PathFollower::makeWay(int o, int k, const std::vector<float>& cur) {
   if (!pickDetour(nav_, map_, cur, o, c_.avoid.min_separation, rng_, &detour_[2 * o], k))
     return false;
   detour_left_[o] = kDetourLevels;
-  stood_run_[k] = 0;  // k waits for o instead of detouring itself
+  stood_[k] = 0;  // k waits for o instead of detouring itself
   return true;
 }
 
 void PathFollower::stood(int k, bool stood) {
   stuck_[k] = stood;
-  stood_run_[k] = stood ? stood_run_[k] + 1 : 0;
+  stood_[k] = ((stood_[k] << 1) | (stood ? 1u : 0u)) & ((1u << kWindow) - 1);
 }
 
 }  // namespace gm

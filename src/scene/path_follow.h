@@ -2,7 +2,7 @@
 // Where each body of a populate batch heads, level by level (not in the paper, which
 // walks one body in an empty world): the waypoints of its navmesh path (advanceWaypoint),
 // an escape step after a level it stood (every candidate rejected), and a detour out of
-// deadlocks: a body that stood kPatience levels in a row (two bodies face to face in a
+// deadlocks: a body that stood kPatience of its last kWindow levels (two bodies face to face in a
 // door, a body pressed against a corner) heads for a random free point near it for up to
 // kDetourLevels levels, then plans its path again from where it is. The random choice
 // breaks the symmetry that holds both bodies of a deadlock. A body standing at its goal
@@ -28,7 +28,9 @@ bool pickDetour(const NavMesh& nav, const SceneMap& map, const std::vector<float
 
 class PathFollower {
  public:
-  static constexpr int kPatience = 3, kDetourLevels = 10;
+  // A body is stuck when it stood kPatience of its last kWindow levels: a body that
+  // stands, takes an escape step and stands again (face to face in a door) counts too.
+  static constexpr int kPatience = 3, kWindow = 6, kDetourLevels = 10;
 
   PathFollower(const PopulateConfig& c, const NavMesh& nav, const SceneMap& map,
                std::vector<NavPath> paths, uint64_t seed);
@@ -43,7 +45,8 @@ class PathFollower {
   // in a passage blocks it): o steps aside to a free point away from k (a detour, then back
   // to its goal) and k waits for it instead of detouring. False when o finds no such point.
   bool makeWay(int o, int k, const std::vector<float>& cur);
-  int stoodRun(int k) const { return stood_run_[k]; }
+  // Levels body k stood among its last kWindow (since its last detour).
+  int stoodRun(int k) const { return __builtin_popcount(stood_[k]); }
 
   bool detouring(int k) const { return detour_left_[k] > 0; }
   const NavPath& path(int k) const { return paths_[k]; }
@@ -57,8 +60,9 @@ class PathFollower {
   const SceneMap& map_;
   std::vector<NavPath> paths_;
   std::vector<size_t> wp_;
-  std::vector<uint8_t> stuck_;  // stood last level
-  std::vector<int> stood_run_, detour_left_;
+  std::vector<uint8_t> stuck_;   // stood last level
+  std::vector<uint32_t> stood_;  // bit i: stood i levels ago (kWindow bits)
+  std::vector<int> detour_left_;
   std::vector<float> detour_;  // xy per body
   std::mt19937_64 rng_;
 };

@@ -1,4 +1,4 @@
-// Which BLAS kernels this process multiplies with (OpenBLAS, through LibTorch).
+// Process-wide settings of the runtime under LibTorch: OpenBLAS and glibc malloc.
 #pragma once
 
 #include <string>
@@ -13,5 +13,11 @@ std::string blasCoreName();
 // Sets OpenBLAS's own thread count (no-op without OpenBLAS): 1 where the caller runs its
 // own threads side by side, whose products would otherwise contend for one pool.
 void setBlasThreads(int threads);
+
+// Keep freed tensor memory in the heap: glibc's default hands blocks over its (adaptive)
+// mmap threshold back to the kernel and faults them in afresh on the next allocation,
+// and those page-table changes make threads wait for each other (synthesis workers:
+// 1.0x -> 1.5x with 2; docs/benchmarks.md). Call it first in main.
+void keepFreedMemory();
 
 }  // namespace gm

@@ -1,6 +1,7 @@
-#include "core/blas.h"
+#include "core/runtime.h"
 
 #include <dlfcn.h>
+#include <malloc.h>
 
 namespace gm {
 
@@ -14,6 +15,11 @@ std::string blasCoreName() {
 void setBlasThreads(int threads) {
   auto set = reinterpret_cast<void (*)(int)>(dlsym(RTLD_DEFAULT, "openblas_set_num_threads"));
   if (set) set(threads);
+}
+
+void keepFreedMemory() {
+  mallopt(M_MMAP_THRESHOLD, 256 << 20);  // larger blocks still come from mmap
+  mallopt(M_TRIM_THRESHOLD, 1 << 30);
 }
 
 }  // namespace gm
