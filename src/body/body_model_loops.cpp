@@ -5,6 +5,7 @@
 // one matrix product over the whole batch).
 #include <ATen/ATen.h>
 
+#include <algorithm>
 #include <vector>
 
 #include "body/body_model.h"
