@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 #include <torch/torch.h>
 
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
@@ -179,10 +180,13 @@ TEST(Infer, SearchKeepsExactlyTheMinimumCostChildren) {
 
 // Workers split a level's candidates by body: the same latents give the same candidates
 // and the same choices as one thread (up to float rounding in the products), including
-// bodies of both genders in one share and a share of one body.
+// bodies of both genders in one share (bodies 2-4 of 5, with 2 workers) and shares of one
+// body (4 workers).
 TEST(Infer, WorkersGiveTheCandidatesOfOneThread) {
   InferenceModels m = test::loadTiny();
   StartBodies sb = makeStartBodies(m, StartConfig{}, 5, 0, 5);
+  ASSERT_NE(std::count(sb.genders.begin() + 2, sb.genders.end(), Gender::Male), 0);
+  ASSERT_NE(std::count(sb.genders.begin() + 2, sb.genders.end(), Gender::Female), 0);
   SearchConfig sc;
   sc.children = 4;
   sc.keep = 2;

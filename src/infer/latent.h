@@ -20,6 +20,9 @@ struct LatentRequest {
   int64_t repeat = 1;
 };
 
+// The first row of each run of `k` consecutive rows of `a` [n*k,...] -> [n,...] (a view).
+at::Tensor firstOfRuns(const at::Tensor& a, int64_t k);
+
 class LatentSource {
  public:
   virtual ~LatentSource() = default;

@@ -8,8 +8,8 @@
 #include <numeric>
 #include <thread>
 
-#include "core/runtime.h"
 #include "core/error.h"
+#include "core/runtime.h"
 #include "infer/latent.h"
 #include "infer/models.h"
 
@@ -230,18 +230,13 @@ Synthesizer::Candidates Synthesizer::decodeRows(const std::vector<int64_t>& bodi
   auto& predictor = models_.predictor(t);
   // One seed per node (its children's rows are equal), decoded with each child's z.
   const int64_t C = search_.children;
-  auto unique = [&](const at::Tensor& a) {
-    std::vector<int64_t> shape{N / C, C};
-    shape.insert(shape.end(), a.sizes().begin() + 1, a.sizes().end());
-    return a.reshape(shape).select(1, 0);
-  };
-  const at::Tensor x_node = unique(in.x);
+  const at::Tensor x_node = firstOfRuns(in.x, C);
   at::Tensor goal_features;  // the g-CVAE baseline reads the Eq. 3 goal features too
   if (predictor->options.goal_dim() > 0) {
     GAMMA_CHECK(in.goal_local.defined(),
                 "a goal-conditioned predictor (g-CVAE) needs a goal: use it in evaluate control "
                 "or populate, not in random generation");
-    goal_features = goalFeatures(x_node, unique(in.goal_local));
+    goal_features = goalFeatures(x_node, firstOfRuns(in.goal_local, C));
   }
   auto y = predictor->decode(x_node, in.z, goal_features);  // [N,P,K*3]
   timing.predictor += since(t0);
@@ -318,15 +313,9 @@ Synthesizer::Candidates Synthesizer::decodeSplit(const std::vector<int64_t>& bod
   for (auto& th : pool) th.join();
   for (auto& e : failed)
     if (e) std::rethrow_exception(e);
-  // The stages' times are those of this thread's share (the others ran beside it).
-  timing_.predictor += times[0].predictor;
-  timing_.regressor += times[0].regressor;
-  timing_.body += times[0].body;
-  timing_.blend += times[0].blend;
-  timing_.search += times[0].search;
+  timing_ += times[0];  // this thread's share: the others ran beside it
   Candidates c;
-  for (auto f : {&Candidates::z, &Candidates::params, &Candidates::pred, &Candidates::blended,
-                 &Candidates::body, &Candidates::joints, &Candidates::cost}) {
+  for (auto f : Candidates::kFields) {
     if (!(out[0].*f).defined()) continue;
     std::vector<at::Tensor> parts;
     for (const auto& o : out) parts.push_back(o.*f);
@@ -473,9 +462,8 @@ const PrimitiveLevel& Synthesizer::step(LatentSource& latents, const at::Tensor&
     return std::vector<int64_t>(idx.data_ptr<int64_t>(), idx.data_ptr<int64_t>() + idx.numel());
   };
   auto scatter = [](Candidates& dst, const Candidates& src, const at::Tensor& rows) {
-    for (auto f : {&Candidates::z, &Candidates::params, &Candidates::pred, &Candidates::blended,
-                   &Candidates::joints, &Candidates::cost})
-      (dst.*f).index_copy_(0, rows, src.*f);
+    for (auto f : Candidates::kFields)
+      if ((src.*f).defined()) (dst.*f).index_copy_(0, rows, src.*f);
   };
   Candidates c;
   if (hooks.hold.defined() && standing.any().item<bool>()) {

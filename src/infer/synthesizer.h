@@ -134,6 +134,11 @@ class Synthesizer {
   // Timing of the stages, accumulated over all steps [s].
   struct Timing {
     double predictor = 0, regressor = 0, body = 0, blend = 0, search = 0;
+    Timing& operator+=(const Timing& o) {
+      predictor += o.predictor, regressor += o.regressor, body += o.body, blend += o.blend;
+      search += o.search;
+      return *this;
+    }
   };
   const Timing& timing() const { return timing_; }
   // Re-draws made for bodies whose every candidate was rejected (StepHooks::resample).
@@ -144,6 +149,9 @@ class Synthesizer {
   struct Candidates {
     at::Tensor z, params, pred, blended, joints, cost;  // [N,...]; world markers and joints
     at::Tensor body;  // [N,L,K,3] the body model's markers in the world (for scene hooks)
+    static constexpr at::Tensor Candidates::*kFields[] = {
+        &Candidates::z,      &Candidates::params, &Candidates::pred, &Candidates::blended,
+        &Candidates::joints, &Candidates::cost,   &Candidates::body};
   };
   // Candidates of `bodies` (ascending body indices; null: all), m rows each, in that order.
   // Inputs are the N rows of all bodies.

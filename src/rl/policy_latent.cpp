@@ -21,11 +21,10 @@ PolicyLatent::PolicyLatent(GammaPolicy policy, uint64_t seed, bool use_mean, boo
 at::Tensor PolicyLatent::sample(const LatentRequest& r) {
   GAMMA_CHECK(r.goal.defined(), "the policy needs a goal for every candidate");
   torch::NoGradGuard ng;
-  auto s = policyState(r.seed, r.goal);
   // The policy acts once per run of equal states; each row draws its own z.
-  const int64_t N = s.size(0), k = r.repeat > 1 && N % r.repeat == 0 ? r.repeat : 1;
-  PolicyOutput o =
-      policy_->forward(k == 1 ? s : s.reshape({N / k, k, s.size(1), s.size(2)}).select(1, 0));
+  const int64_t N = r.seed.size(0), k = r.repeat > 1 && N % r.repeat == 0 ? r.repeat : 1;
+  auto s = policyState(r.seed, r.goal);
+  PolicyOutput o = policy_->forward(firstOfRuns(s, k));
   if (k > 1) {
     o.mu = o.mu.repeat_interleave(k, 0);
     o.logvar = o.logvar.repeat_interleave(k, 0);
