@@ -174,6 +174,87 @@ TEST(BodyModel, MarkerOnlyPathEqualsFullMesh) {
   }
 }
 
+TEST(BodyModel, PrepareFromABasisEqualsPrepare) {
+  // The trainer's per-step prepare (joints linear in betas, regressor applied once)
+  // against the direct one: the same cache up to float rounding, expression included.
+  auto markers = loadMarkerSet(test::smallBodyDir() + "/markers_ssm2_67.json");
+  auto m = BodyModel::load(posedirsModelPath());
+  at::manual_seed(8);
+  BodyShape s{at::randn({3, 10}), {}};
+  if (m.numExpression() > 0) s.expression = at::randn({3, m.numExpression()});
+  const MarkerBasis basis = m.markerBasis(markers.vertex_ids);
+  for (const BodyShape& shape : {BodyShape{s.betas, {}}, s}) {
+    const ShapeCache a = m.prepare(shape, markers.vertex_ids), b = m.prepare(shape, basis);
+    EXPECT_TRUE(at::allclose(b.joints_rest, a.joints_rest, 0, 1e-5));
+    EXPECT_TRUE(at::allclose(b.verts_rest, a.verts_rest, 0, 1e-5));
+    EXPECT_TRUE(at::equal(b.posedirs, a.posedirs));
+    EXPECT_TRUE(at::equal(b.weights, a.weights));
+    // Shapes really move the joints (the basis is not just the template's).
+    EXPECT_GT((b.joints_rest - basis.joints.unsqueeze(0)).abs().max().item<double>(), 1e-3);
+  }
+  EXPECT_THROW(m.markerBasis({-1}), CheckError);
+  EXPECT_THROW(m.prepare(BodyShape{at::zeros({1, 4}), {}}, basis), CheckError);
+}
+
+TEST(BodyModel, FusedGradientPathMatchesTheTensorPath) {
+  // Float bodies whose cache needs no gradient take one autograd node of loops
+  // (body_model_grad.cpp); its values and pose gradients against the tensor path's in
+  // double, with and without pose correctives, with and without a translation, and with
+  // zero rotations (the eyes: the series branch of Rodrigues).
+  auto markers = loadMarkerSet(test::smallBodyDir() + "/markers_ssm2_67.json");
+  for (const std::string& path : {posedirsModelPath(), modelPath()}) {
+    auto mf = BodyModel::load(path);
+    auto md = BodyModel::load(path, doubleOpts());
+    at::manual_seed(12);
+    at::Tensor betas = at::randn({2, 10}, at::kDouble);
+    const BodyPose p0 = randomPose(6, 13, 0.8);  // 2 bodies x 3 frames
+    auto wv = at::randn({6, 67, 3}, at::kDouble), wj = at::randn({6, 55, 3}, at::kDouble);
+    for (bool transl : {true, false}) {
+      // (loss, gradients of transl, orient, body, hands, jaw) of one path.
+      auto run = [&](const BodyModel& m, at::ScalarType dt, bool* fused) {
+        std::vector<at::Tensor> leaves;
+        BodyPose p;
+        for (auto [dst, src] : {std::pair{&p.transl, &p0.transl},
+                                {&p.global_orient, &p0.global_orient},
+                                {&p.body_pose, &p0.body_pose},
+                                {&p.left_hand, &p0.left_hand},
+                                {&p.right_hand, &p0.right_hand},
+                                {&p.jaw, &p0.jaw}}) {
+          *dst = src->to(dt).detach().requires_grad_();
+          leaves.push_back(*dst);
+        }
+        if (!transl) p.transl = at::Tensor(), leaves[0] = at::Tensor();
+        ShapeCache c = m.prepare({betas.to(dt), {}}, markers.vertex_ids);
+        *fused = m.fusedGradAppliesForTest(c);
+        auto out = m.forwardSelected(c, p);
+        auto loss =
+            (out.vertices.to(at::kDouble) * wv).sum() + (out.joints.to(at::kDouble) * wj).sum();
+        std::vector<at::Tensor> in;
+        for (auto& l : leaves)
+          if (l.defined()) in.push_back(l);
+        auto g = torch::autograd::grad({loss}, in);
+        g.insert(g.begin(), loss.detach());
+        return g;
+      };
+      bool fused_f = false, fused_d = true;
+      auto gf = run(mf, at::kFloat, &fused_f), gd = run(md, at::kDouble, &fused_d);
+      ASSERT_TRUE(fused_f);
+      ASSERT_FALSE(fused_d);
+      ASSERT_EQ(gf.size(), gd.size());
+      for (size_t k = 0; k < gf.size(); ++k) {
+        const double scale = gd[k].abs().max().item<double>();
+        // Every gradient is exercised; the jaw moves markers only through the correctives.
+        const bool jaw = k + 1 == gf.size();
+        if (!jaw || path == posedirsModelPath()) {
+          EXPECT_GT(scale, 1e-3) << path << " transl " << transl << " output " << k;
+        }
+        EXPECT_LT((gf[k].to(at::kDouble) - gd[k]).abs().max().item<double>(), 2e-5 * scale + 1e-6)
+            << path << " transl " << transl << " output " << k;
+      }
+    }
+  }
+}
+
 TEST(BodyModel, GradientsMatchFiniteDifferencesInDouble) {
   auto m = BodyModel::load(posedirsModelPath(), doubleOpts());
   std::vector<int64_t> ids = {3, 100, 250, 500, 700};

@@ -220,11 +220,15 @@ at::Tensor BodyModel::fullPose(const BodyPose& p, int64_t B) const {
       .reshape({B, kJoints, 3});
 }
 
-at::Tensor BodyModel::shapedVertices(const BodyShape& shape, const at::Tensor* ids) const {
+void BodyModel::checkShape(const BodyShape& shape) const {
   GAMMA_CHECK(
       shape.betas.defined() && shape.betas.dim() == 2 && shape.betas.size(1) == opts_.num_betas,
       "body model: betas must be [B,", opts_.num_betas, "], got ",
       shape.betas.defined() ? shape.betas.sizes() : at::IntArrayRef{});
+}
+
+at::Tensor BodyModel::shapedVertices(const BodyShape& shape, const at::Tensor* ids) const {
+  checkShape(shape);
   auto vt = ids ? v_template_.index_select(0, *ids) : v_template_;
   auto sd = ids ? shapedirs_.index_select(0, *ids) : shapedirs_;
   auto betas = shape.betas.to(vt.scalar_type());
@@ -322,22 +326,61 @@ BodyOutput BodyModel::forward(const BodyShape& shape, const BodyPose& pose) cons
   return {at::cat(verts, 0), at::cat(joints, 0)};
 }
 
-ShapeCache BodyModel::prepare(const BodyShape& shape, const std::vector<int64_t>& ids) const {
+at::Tensor BodyModel::selection(const std::vector<int64_t>& ids) const {
   const int64_t V = numVertices();
   for (int64_t id : ids)
     GAMMA_CHECK(id >= 0 && id < V, "body model: vertex id ", id, " outside [0, ", V, ") of ",
                 source_);
-  auto idx = at::tensor(ids, at::kLong);
+  return at::tensor(ids, at::kLong);
+}
+
+void BodyModel::selectRows(const at::Tensor& idx, at::Tensor* posedirs, at::Tensor* weights) const {
+  // Columns of posedirs for vertex v are 3v, 3v+1, 3v+2.
+  auto cols = (idx.unsqueeze(1) * 3 + at::arange(3, at::kLong)).reshape({-1});
+  *posedirs = posedirs_.index_select(1, cols).contiguous();
+  // Bodies without pose correctives (our synthetic one) skip the largest matmul of the
+  // marker path; the result is identical.
+  if (!posedirs->any().item<bool>()) *posedirs = at::Tensor();
+  *weights = weights_.index_select(0, idx).contiguous();
+}
+
+ShapeCache BodyModel::prepare(const BodyShape& shape, const std::vector<int64_t>& ids) const {
+  auto idx = selection(ids);
   ShapeCache c;
   c.joints_rest = restJoints(shape);
   c.verts_rest = shapedVertices(shape, &idx);
-  // Columns of posedirs for vertex v are 3v, 3v+1, 3v+2.
-  auto cols = (idx.unsqueeze(1) * 3 + at::arange(3, at::kLong)).reshape({-1});
-  c.posedirs = posedirs_.index_select(1, cols).contiguous();
-  // Bodies without pose correctives (our synthetic one) skip the largest matmul of the
-  // marker path; the result is identical.
-  if (!c.posedirs.any().item<bool>()) c.posedirs = at::Tensor();
-  c.weights = weights_.index_select(0, idx).contiguous();
+  selectRows(idx, &c.posedirs, &c.weights);
+  return c;
+}
+
+MarkerBasis BodyModel::markerBasis(const std::vector<int64_t>& ids) const {
+  auto idx = selection(ids);
+  MarkerBasis b;
+  b.verts = v_template_.index_select(0, idx);
+  b.shapedirs = shapedirs_.index_select(0, idx);
+  b.joints = at::matmul(j_regressor_, v_template_);
+  b.joint_dirs = at::einsum("jv,vcl->jcl", {j_regressor_, shapedirs_});
+  if (num_expr_ > 0) {
+    b.exprdirs = exprdirs_.index_select(0, idx);
+    b.joint_exprdirs = at::einsum("jv,vcl->jcl", {j_regressor_, exprdirs_});
+  }
+  selectRows(idx, &b.posedirs, &b.weights);
+  return b;
+}
+
+ShapeCache BodyModel::prepare(const BodyShape& shape, const MarkerBasis& b) const {
+  checkShape(shape);
+  auto betas = shape.betas.to(b.verts.scalar_type());
+  ShapeCache c;
+  c.verts_rest = b.verts.unsqueeze(0) + at::einsum("bl,vcl->bvc", {betas, b.shapedirs});
+  c.joints_rest = b.joints.unsqueeze(0) + at::einsum("bl,jcl->bjc", {betas, b.joint_dirs});
+  if (shape.expression.defined() && b.exprdirs.defined()) {
+    auto e = shape.expression.to(betas.scalar_type()).narrow(1, 0, num_expr_);
+    c.verts_rest = c.verts_rest + at::einsum("bl,vcl->bvc", {e, b.exprdirs});
+    c.joints_rest = c.joints_rest + at::einsum("bl,jcl->bjc", {e, b.joint_exprdirs});
+  }
+  c.posedirs = b.posedirs;
+  c.weights = b.weights;
   return c;
 }
 
@@ -345,6 +388,7 @@ BodyOutput BodyModel::forwardSelected(const ShapeCache& c, const BodyPose& pose)
   // Without gradients (synthesis, data preparation) the same maths runs as loops (~2x).
   if (!at::GradMode::is_enabled() && v_template_.scalar_type() == at::kFloat)
     return forwardSelectedLoops(c, pose);
+  if (at::GradMode::is_enabled() && fusedGradApplies(c)) return forwardSelectedFused(c, pose);
   const int64_t N = inferBatch(pose);
   auto J = expandToPoses(c.joints_rest, N);
   auto v = expandToPoses(c.verts_rest, N);

@@ -64,6 +64,22 @@ struct ShapeCache {
   int64_t numBodies() const { return joints_rest.size(0); }
 };
 
+// The shape-independent part of prepare() for one vertex selection, for a caller that
+// prepares many shapes on the same selection (the regressor's trainer, every step): the
+// selected rows of the template, blend shapes, correctives and weights, and the joint
+// regressor already applied to the template and to each blend shape (joints are linear in
+// betas), so that a shape costs two small products instead of regressing the full mesh.
+struct MarkerBasis {
+  at::Tensor verts;           // [K,3] template at the selection
+  at::Tensor shapedirs;       // [K,3,L]
+  at::Tensor exprdirs;        // [K,3,E] or undefined (no expression space)
+  at::Tensor joints;          // [55,3] J_regressor . template
+  at::Tensor joint_dirs;      // [55,3,L] J_regressor . shapedirs
+  at::Tensor joint_exprdirs;  // [55,3,E] or undefined
+  at::Tensor posedirs;        // as ShapeCache::posedirs
+  at::Tensor weights;         // as ShapeCache::weights
+};
+
 class BodyModel {
  public:
   // Loads an SMPL-X npz; missing keys or wrong shapes are IoError naming file and key.
@@ -92,9 +108,16 @@ class BodyModel {
 
   // Marker-only path. vertex_ids: the selected vertices (e.g. the 67 markers).
   ShapeCache prepare(const BodyShape& shape, const std::vector<int64_t>& vertex_ids) const;
+  // The same from a basis built once (equal up to float rounding: the joints are summed
+  // in another order).
+  MarkerBasis markerBasis(const std::vector<int64_t>& vertex_ids) const;
+  ShapeCache prepare(const BodyShape& shape, const MarkerBasis& basis) const;
   // Pose batch N must be a multiple of cache.numBodies(); poses are body-major
   // (pose i belongs to body i / (N / S)). Equals forward() at the selection.
   BodyOutput forwardSelected(const ShapeCache& cache, const BodyPose& pose) const;
+
+  // Whether forwardSelected with gradients takes the fused loop path (for tests).
+  bool fusedGradAppliesForTest(const ShapeCache& cache) const { return fusedGradApplies(cache); }
 
   // The 55 per-joint rotations as axis-angle [B,55,3] (hand PCA expanded, mean added).
   at::Tensor fullPose(const BodyPose& pose, int64_t batch) const;
@@ -105,11 +128,19 @@ class BodyModel {
     at::Tensor A;       // [N,55,12] rest-relative transforms, rows of [R | t]
   };
   at::Tensor shapedVertices(const BodyShape& shape, const at::Tensor* ids) const;
+  void checkShape(const BodyShape& shape) const;
+  at::Tensor selection(const std::vector<int64_t>& vertex_ids) const;  // checked, as a tensor
+  // The selected correctives (undefined when all zero) and skinning weights.
+  void selectRows(const at::Tensor& idx, at::Tensor* posedirs, at::Tensor* weights) const;
   Chain rigidChain(const at::Tensor& rotmats, const at::Tensor& joints_rest) const;
   at::Tensor skin(const at::Tensor& A, const at::Tensor& weights, const at::Tensor& v_posed) const;
   int64_t inferBatch(const BodyPose& pose) const;
   // forwardSelected without gradients: plain loops per pose (body_model_loops.cpp).
   BodyOutput forwardSelectedLoops(const ShapeCache& cache, const BodyPose& pose) const;
+  // forwardSelected with gradients for the pose only: one autograd node of loops
+  // (body_model_grad.cpp); applies to float bodies whose cache needs no gradient.
+  bool fusedGradApplies(const ShapeCache& cache) const;
+  BodyOutput forwardSelectedFused(const ShapeCache& cache, const BodyPose& pose) const;
 
   BodyModelOptions opts_;
   std::string source_;

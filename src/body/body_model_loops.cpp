@@ -8,27 +8,12 @@
 #include <algorithm>
 #include <vector>
 
+#include "body/body_kernels.h"
 #include "body/body_model.h"
 #include "core/error.h"
 #include "core/rotation.h"
 
 namespace gm {
-
-namespace {
-
-// out = a (3x3, row-major) * b (3x3).
-inline void mul33(const float* a, const float* b, float* out) {
-  for (int r = 0; r < 3; ++r)
-    for (int c = 0; c < 3; ++c)
-      out[3 * r + c] = a[3 * r] * b[c] + a[3 * r + 1] * b[3 + c] + a[3 * r + 2] * b[6 + c];
-}
-
-// out = a (3x3) * v.
-inline void mul3(const float* a, const float* v, float* out) {
-  for (int r = 0; r < 3; ++r) out[r] = a[3 * r] * v[0] + a[3 * r + 1] * v[1] + a[3 * r + 2] * v[2];
-}
-
-}  // namespace
 
 BodyOutput BodyModel::forwardSelectedLoops(const ShapeCache& c, const BodyPose& pose) const {
   const int64_t N = inferBatch(pose), S = c.numBodies(), K = c.weights.size(0);
@@ -47,17 +32,9 @@ BodyOutput BodyModel::forwardSelectedLoops(const ShapeCache& c, const BodyPose& 
   }
   // Skinning weights as sparse rows (a marker hangs on a few joints).
   auto W = c.weights.to(at::kFloat).contiguous();
-  const float* w = W.data_ptr<float>();
-  std::vector<int> row(K + 1, 0), col;
-  std::vector<float> val;
-  for (int64_t k = 0; k < K; ++k) {
-    for (int64_t j = 0; j < J; ++j)
-      if (w[k * J + j] != 0.f) {
-        col.push_back(static_cast<int>(j));
-        val.push_back(w[k * J + j]);
-      }
-    row[k + 1] = static_cast<int>(col.size());
-  }
+  const kernels::SparseRows sw = kernels::sparseRows(W.data_ptr<float>(), K, J);
+  const std::vector<int>&row = sw.row, &col = sw.col;
+  const std::vector<float>& val = sw.val;
   auto Jr = c.joints_rest.to(at::kFloat).contiguous();
   auto tr = pose.transl.defined() ? pose.transl.to(at::kFloat).reshape({N, 3}).contiguous()
                                   : at::zeros({N, 3});
@@ -79,14 +56,14 @@ BodyOutput BodyModel::forwardSelectedLoops(const ShapeCache& c, const BodyPose& 
       const int64_t p = parents_[i];
       const float rel[3] = {Js[3 * i] - Js[3 * p], Js[3 * i + 1] - Js[3 * p + 1],
                             Js[3 * i + 2] - Js[3 * p + 2]};
-      mul33(&Rw[9 * p], Rn + 9 * i, &Rw[9 * i]);
-      mul3(&Rw[9 * p], rel, &tw[3 * i]);
+      kernels::mul33(&Rw[9 * p], Rn + 9 * i, &Rw[9 * i]);
+      kernels::mul3(&Rw[9 * p], rel, &tw[3 * i]);
       for (int d = 0; d < 3; ++d) tw[3 * i + d] += tw[3 * p + d];
     }
     // Rest-relative transforms x -> Rw (x - J_rest) + tw, and the posed joints.
     for (int64_t i = 0; i < J; ++i) {
       float rj[3];
-      mul3(&Rw[9 * i], Js + 3 * i, rj);
+      kernels::mul3(&Rw[9 * i], Js + 3 * i, rj);
       for (int r = 0; r < 3; ++r) {
         for (int q = 0; q < 3; ++q) A[12 * i + 4 * r + q] = Rw[9 * i + 3 * r + q];
         A[12 * i + 4 * r + 3] = tw[3 * i + r] - rj[r];

@@ -68,6 +68,13 @@ void report(const TrainResult& r) {
   for (const auto& [k, v] : r.last_val) std::printf(" %s %.5f", k.c_str(), v);
   std::printf("\ncheckpoint %s, log %s, plot %s\n", r.checkpoint.c_str(), r.log_csv.c_str(),
               r.plot_png.c_str());
+  if (r.steps > 0) {
+    const double k = 1e3 / r.steps;
+    std::printf(
+        "step (rank 0): data + forward %.2f ms, backward %.2f ms, gradient sum %.2f ms, "
+        "optimizer %.2f ms\n",
+        k * r.phase.forward, k * r.phase.backward, k * r.phase.reduce, k * r.phase.update);
+  }
   if (r.ranks > 1 && r.steps > 0)
     std::printf("data parallel: %d ranks; collectives %.2f ms and %.2f MB per step\n", r.ranks,
                 1e3 * r.collective_seconds / r.steps, r.collective_bytes / 1e6 / r.steps);

@@ -34,6 +34,7 @@ class RegressorTrainer : public DatasetTrainer {
     openData(c.data, o, c.optim.batch_size, c.gender + " primitives");
     ids_ = H5Reader(c.data.train).attrInts("/", "marker_vertex_ids");
     body_ = std::make_unique<BodyModel>(loadBodyModel(c.body, g));
+    basis_ = body_->markerBasis(ids_);  // what every step's prepare() shares
     model_ = buildRegressor(c, train_->numMarkers());
   }
   std::string kind() const override { return "regressor"; }
@@ -47,7 +48,7 @@ class RegressorTrainer : public DatasetTrainer {
     auto markers = b.markers.reshape({B * F, K * 3});
     auto betas = b.betas.repeat_interleave(F, 0);
     auto params = model_->forward(markers, betas);
-    ShapeCache cache = body_->prepare({b.betas, {}}, ids_);  // poses are body-major
+    ShapeCache cache = body_->prepare({b.betas, {}}, basis_);  // poses are body-major
     auto fk = body_->forwardSelected(cache, BodyPose::fromParams93(params)).vertices;
     auto gt = markers.reshape({B * F, K, 3});
     // This rank's shares of the batch means under data-parallel training (dist.h).
@@ -67,6 +68,7 @@ class RegressorTrainer : public DatasetTrainer {
   TrainRegressorConfig c_;
   std::unique_ptr<BodyModel> body_;
   std::vector<int64_t> ids_;
+  MarkerBasis basis_;
   BodyRegressor model_{nullptr};
 };
 

@@ -24,6 +24,11 @@ namespace gm {
 
 namespace {
 
+double secondsBetween(std::chrono::steady_clock::time_point a,
+                      std::chrono::steady_clock::time_point b) {
+  return std::chrono::duration<double>(b - a).count();
+}
+
 std::string hms(double s) {
   char b[32];
   const int t = static_cast<int>(s);
@@ -220,6 +225,7 @@ TrainResult runTraining(Trainer& tr, const TrainOptions& opt) {
     std::vector<std::pair<std::string, double>> sums;
     int64_t samples = 0, batches = 0;
     for (const auto& b : sampler.epoch()) {
+      auto ts0 = std::chrono::steady_clock::now();
       adam.zero_grad();
       // This rank's contiguous shard of the global batch; its loss terms are shares.
       const dist::Shard sh = dist::shardOf(static_cast<int64_t>(b.size()));
@@ -228,10 +234,13 @@ TrainResult runTraining(Trainer& tr, const TrainOptions& opt) {
           sh.size == sh.total
               ? tr.step(b)
               : tr.step(std::vector<int64_t>(b.begin() + sh.begin, b.begin() + sh.begin + sh.size));
+      auto ts1 = std::chrono::steady_clock::now();
       l.total.backward();
+      auto ts2 = std::chrono::steady_clock::now();
       // The per-rank losses are their shares of the global batch's: the sums over ranks of
       // the gradients and of the terms are the global batch's (one collective).
       sumGradientsOverRanks(tr.module(), grads, &l.terms);
+      auto ts3 = std::chrono::steady_clock::now();
       // Stop rather than train on (and checkpoint) garbage; earlier checkpoints stay.
       if (!std::isfinite(l.terms.at(0).second))
         throw CheckError(tr.kind() + ": non-finite loss in epoch " + std::to_string(epoch + 1) +
@@ -241,6 +250,11 @@ TrainResult runTraining(Trainer& tr, const TrainOptions& opt) {
       if (oc.grad_clip > 0)
         torch::nn::utils::clip_grad_norm_(tr.module().parameters(), oc.grad_clip);
       adam.step();
+      auto ts4 = std::chrono::steady_clock::now();
+      res.phase.forward += secondsBetween(ts0, ts1);
+      res.phase.backward += secondsBetween(ts1, ts2);
+      res.phase.reduce += secondsBetween(ts2, ts3);
+      res.phase.update += secondsBetween(ts3, ts4);
       if (sums.empty())
         sums = l.terms;
       else

@@ -72,6 +72,11 @@ struct TrainResult {
   int64_t steps = 0;
   double collective_seconds = 0;
   int64_t collective_bytes = 0;
+  // Where this rank's training steps spent their time, summed over the steps (seconds):
+  // data and forward, backward, the gradient sum over ranks, the optimizer.
+  struct Phases {
+    double forward = 0, backward = 0, reduce = 0, update = 0;
+  } phase;
 };
 
 TrainResult runTraining(Trainer& trainer, const TrainOptions& options);
