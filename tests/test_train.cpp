@@ -1,5 +1,7 @@
 #include <ATen/ATen.h>
 #include <gtest/gtest.h>
+#include <torch/nn/modules/container/sequential.h>
+#include <torch/nn/modules/linear.h>
 #include <torch/serialize/archive.h>
 
 #include <chrono>
@@ -19,6 +21,7 @@
 #include "models/body_regressor.h"
 #include "models/marker_predictor.h"
 #include "test_util.h"
+#include "train/grad_reducer.h"
 #include "train/losses.h"
 #include "train/trainers.h"
 
@@ -445,6 +448,62 @@ std::string env(int world, int rank, int port) {
 
 }  // namespace dp
 
+// A module with a parameter that the forward below never uses.
+struct TwoLayers : torch::nn::Module {
+  TwoLayers() {
+    a = register_module("a", torch::nn::Linear(8, 32));
+    b = register_module("b", torch::nn::Linear(32, 32));
+    c = register_module("c", torch::nn::Linear(32, 4));
+    unused = register_parameter("unused", torch::zeros({3}));
+  }
+  at::Tensor forward(const at::Tensor& x) { return c(torch::relu(b(torch::relu(a(x))))); }
+  torch::nn::Linear a{nullptr}, b{nullptr}, c{nullptr};
+  at::Tensor unused;
+};
+
+TEST(DataParallel, GradientReducerSlicesOneBufferAndStartsBucketsDuringBackward) {
+  // One process (the all-reduces are no-ops): the gradients through the reducer are
+  // autograd's, in one buffer, and buckets start from the hooks while backward runs.
+  torch::manual_seed(0);
+  TwoLayers net;
+  const auto x = torch::randn({5, 8});
+  net.forward(x).pow(2).sum().backward();
+  std::vector<at::Tensor> ref;
+  for (auto& p : net.parameters())
+    ref.push_back(p.grad().defined() ? p.grad().clone() : at::zeros_like(p));  // unused: 0
+  for (auto& p : net.parameters()) p.mutable_grad() = at::Tensor();
+  GradientReducer r(net, 2, 1024);  // 1 KiB: each 32x32 weight alone in its bucket
+  EXPECT_GE(r.numBuckets(), 4);
+  for (int step = 0; step < 2; ++step) {  // the second step must not add to the first
+    std::vector<std::pair<std::string, double>> v = {{"a", 1.5}, {"b", -2.0}};
+    r.begin(v);
+    net.forward(x).pow(2).sum().backward();
+    v[0].second = v[1].second = 0;
+    r.finish(&v);
+    EXPECT_EQ(v[0].second, 1.5);
+    EXPECT_EQ(v[1].second, -2.0);
+    const auto params = net.parameters();
+    for (size_t i = 0; i < params.size(); ++i) {
+      EXPECT_TRUE(at::equal(params[i].grad(), ref[i])) << i;
+      EXPECT_EQ(params[i].grad().storage().data(), params[0].grad().storage().data());
+    }
+    // A module's own parameters come before its children's: the unused one is last in
+    // the buffer, so every bucket but the last starts during backward, that one in finish().
+    EXPECT_EQ(r.startedDuringBackward(), r.numBuckets() - 1);
+  }
+  // Without the unused parameter in the first bucket, buckets start during backward.
+  TwoLayers used;
+  GradientReducer r2(*used.c, 0, 1024);
+  GradientReducer r3(*used.b, 0, 1024);
+  r2.begin();
+  r3.begin();
+  used.forward(x).sum().backward();
+  r2.finish();
+  r3.finish();
+  EXPECT_EQ(r2.startedDuringBackward(), r2.numBuckets());
+  EXPECT_EQ(r3.startedDuringBackward(), r3.numBuckets());
+}
+
 TEST(DataParallel, ShardsSplitTheGlobalBatchContiguously) {
   // One process is rank 0 of 1: the whole batch.
   auto s = dist::shardOf(17);
@@ -473,9 +532,10 @@ TEST(DataParallel, TwoRanksTrainTheWeightsOfOneAndResumeOnOne) {
                              &out),
             0)
       << out;
-  // The same global batch on two local ranks.
+  // The same global batch on two local ranks, the gradients in buckets of 4 KiB (many
+  // all-reduces started from backward's hooks; the runs below use the default size).
   ASSERT_EQ(
-      test::runCommand("OPENBLAS_NUM_THREADS=1 " + dp::kCli +
+      test::runCommand("OPENBLAS_NUM_THREADS=1 GAMMA_DIST_BUCKET_KB=4 " + dp::kCli +
                            " train predictor --quiet --nproc 2 --config " + dp::writeConfig(two),
                        &out),
       0)

@@ -6,6 +6,7 @@
 #include "cli/commands.h"
 #include "cli/launch.h"
 #include "core/config.h"
+#include "core/dist.h"
 #include "core/error.h"
 #include "rl/train_policy.h"
 #include "train/trainers.h"
@@ -71,9 +72,10 @@ void report(const TrainResult& r) {
   if (r.steps > 0) {
     const double k = 1e3 / r.steps;
     std::printf(
-        "step (rank 0): data + forward %.2f ms, backward %.2f ms, gradient sum %.2f ms, "
+        "step (rank %d): data + forward %.2f ms, backward %.2f ms, gradient sum %.2f ms, "
         "optimizer %.2f ms\n",
-        k * r.phase.forward, k * r.phase.backward, k * r.phase.reduce, k * r.phase.update);
+        dist::rank(), k * r.phase.forward, k * r.phase.backward, k * r.phase.reduce,
+        k * r.phase.update);
   }
   if (r.ranks > 1 && r.steps > 0)
     std::printf("data parallel: %d ranks; collectives %.2f ms and %.2f MB per step\n", r.ranks,

@@ -59,6 +59,14 @@ std::string where(const Env& e) {
   return e.master_addr + ":" + std::to_string(e.master_port);
 }
 
+[[noreturn]] void fail(const char* what, const std::exception& e) {
+  const State& s = state();
+  throw CheckError(std::string("distributed ") + what + " failed on rank " +
+                   std::to_string(s.env.rank) + " of " + std::to_string(s.env.world) +
+                   " (a rank died or did not answer within " +
+                   std::to_string(static_cast<int>(s.env.timeout_s)) + " s): " + brief(e));
+}
+
 // One collective, timed; rethrows Gloo's errors (a peer gone, a timeout) with context.
 void run(const char* what, const std::function<c10::intrusive_ptr<c10d::Work>()>& start,
          int64_t bytes) {
@@ -68,10 +76,7 @@ void run(const char* what, const std::function<c10::intrusive_ptr<c10d::Work>()>
     auto work = start();
     work->wait(std::chrono::milliseconds(static_cast<int64_t>(s.env.timeout_s * 1000)));
   } catch (const std::exception& e) {
-    throw CheckError(std::string("distributed ") + what + " failed on rank " +
-                     std::to_string(s.env.rank) + " of " + std::to_string(s.env.world) +
-                     " (a rank died or did not answer within " +
-                     std::to_string(static_cast<int>(s.env.timeout_s)) + " s): " + brief(e));
+    fail(what, e);
   }
   s.stats.calls++;
   s.stats.bytes += bytes;
@@ -193,6 +198,44 @@ void allreduceSum(at::Tensor& t) {
   std::vector<at::Tensor> v{t};
   run(
       "all-reduce", [&] { return state().pg->allreduce(v); }, t.nbytes());
+}
+
+struct Pending::Impl {
+  c10::intrusive_ptr<c10d::Work> work;
+};
+Pending::Pending() = default;
+Pending::~Pending() = default;
+Pending::Pending(Pending&&) noexcept = default;
+Pending& Pending::operator=(Pending&&) noexcept = default;
+
+Pending allreduceSumAsync(const at::Tensor& t) {
+  Pending p;
+  if (!active()) return p;
+  GAMMA_CHECK(t.is_contiguous(), "dist::allreduceSumAsync: a contiguous tensor");
+  std::vector<at::Tensor> v{t};
+  p.impl_ = std::make_unique<Pending::Impl>();
+  try {
+    p.impl_->work = state().pg->allreduce(v);
+  } catch (const std::exception& e) {
+    fail("all-reduce", e);
+  }
+  state().stats.calls++;
+  state().stats.bytes += t.nbytes();
+  return p;
+}
+
+void Pending::wait() {
+  if (!impl_) return;
+  State& s = state();
+  const auto t0 = std::chrono::steady_clock::now();
+  try {
+    impl_->work->wait(std::chrono::milliseconds(static_cast<int64_t>(s.env.timeout_s * 1000)));
+  } catch (const std::exception& e) {
+    impl_.reset();
+    fail("all-reduce", e);
+  }
+  impl_.reset();
+  s.stats.seconds += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
 }
 
 void allreduceMax(at::Tensor& t) {

@@ -17,6 +17,7 @@
 #include <ATen/core/Tensor.h>
 
 #include <cstdint>
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -49,6 +50,25 @@ int freeLoopbackPort();
 void allreduceSum(at::Tensor& t);
 void allreduceSum(std::vector<at::Tensor>& ts);
 void allreduceMax(at::Tensor& t);  // element-wise maximum over ranks, in place
+// An all-reduce (sum, in place) in flight, for overlapping communication with compute:
+// wait() returns when the sums are in the tensor (which must stay alive and untouched
+// until then) and throws as allreduceSum does. Every rank must start the same
+// collectives in the same order. Stats count the bytes at the start and, as seconds, the
+// time blocked in wait() (the communication not hidden behind compute).
+class Pending {
+ public:
+  Pending();
+  ~Pending();
+  Pending(Pending&&) noexcept;
+  Pending& operator=(Pending&&) noexcept;
+  void wait();
+
+ private:
+  friend Pending allreduceSumAsync(const at::Tensor& t);
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+Pending allreduceSumAsync(const at::Tensor& t);  // contiguous; a no-op when not active
 // Rank `root`'s values to every rank, in place (weights at start; one buffer for the list).
 void broadcast(std::vector<at::Tensor>& ts, int root = 0);
 // Rank `root`'s tensor (any shape, dtype, or undefined) on every rank; the others pass

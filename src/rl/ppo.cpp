@@ -8,6 +8,7 @@
 
 #include "core/dist.h"
 #include "core/error.h"
+#include "train/grad_reducer.h"
 #include "train/losses.h"
 #include "train/trainer.h"
 
@@ -124,7 +125,7 @@ PpoLoss ppoLoss(const PolicyOutput& out, const at::Tensor& z, const at::Tensor& 
 }
 
 PpoStats ppoUpdate(GammaPolicy& policy, torch::optim::Optimizer& opt, const PpoPool& pool,
-                   const PpoSettings& s, std::mt19937_64& rng) {
+                   const PpoSettings& s, std::mt19937_64& rng, GradientReducer* reducer) {
   PpoStats st;
   const int64_t n = pool.size();
   // Data parallel: every rank cuts its own pool into the number of minibatches one process
@@ -171,9 +172,15 @@ PpoStats ppoUpdate(GammaPolicy& policy, torch::optim::Optimizer& opt, const PpoP
                           none ? at::zeros({0}) : pool.logp.index_select(0, idx),
                           none ? at::zeros({0}) : pool.adv.index_select(0, idx),
                           none ? at::zeros({0}) : pool.returns.index_select(0, idx), s);
-      opt.zero_grad();
-      l.total.backward();
-      sumGradientsOverRanks(*policy, grads);
+      if (reducer) {
+        reducer->begin();
+        l.total.backward();
+        reducer->finish();
+      } else {
+        opt.zero_grad();
+        l.total.backward();
+        sumGradientsOverRanks(*policy, grads);
+      }
       opt.step();
       const double w = static_cast<double>(total) / N;
       pl += w * l.policy.item<double>();

@@ -21,6 +21,8 @@ class Optimizer;
 
 namespace gm {
 
+class GradientReducer;
+
 struct PpoPool {
   at::Tensor states;   // [n,t,402]
   at::Tensor z;        // [n,Z]
@@ -75,7 +77,9 @@ struct PpoLoss {
 PpoLoss ppoLoss(const PolicyOutput& out, const at::Tensor& z, const at::Tensor& logp_old,
                 const at::Tensor& adv, const at::Tensor& returns, const PpoSettings& s);
 
+// Data parallel: `reducer` (made once on the policy, train/grad_reducer.h) sums the
+// gradients over ranks while backward runs; without one they are summed after it.
 PpoStats ppoUpdate(GammaPolicy& policy, torch::optim::Optimizer& opt, const PpoPool& pool,
-                   const PpoSettings& s, std::mt19937_64& rng);
+                   const PpoSettings& s, std::mt19937_64& rng, GradientReducer* reducer = nullptr);
 
 }  // namespace gm

@@ -7,6 +7,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <memory>
 #include <random>
 #include <sstream>
 
@@ -19,6 +20,7 @@
 #include "rl/episodes.h"
 #include "rl/policy_latent.h"
 #include "rl/ppo.h"
+#include "train/grad_reducer.h"
 #include "train/trainer.h"
 
 namespace gm {
@@ -95,7 +97,7 @@ void summarizeRollout(const Rollout& ro_out, int64_t clones_here, PolicyEpochLog
 void updatePools(GammaPolicy& policy, torch::optim::Adam& opt, const PolicyLatent& latent,
                  const std::vector<at::Tensor>& returns, const Rollout& ro_out, int64_t episodes,
                  AdvantageNorm norm, const PpoSettings& ps, std::mt19937_64& rng,
-                 PolicyEpochLog& l) {
+                 GradientReducer* reducer, PolicyEpochLog& l) {
   for (int t : {1, 2}) {
     std::vector<at::Tensor> s, z, lp, v, R, al;
     for (size_t d = 0; d < latent.steps.size(); ++d) {
@@ -107,7 +109,8 @@ void updatePools(GammaPolicy& policy, torch::optim::Adam& opt, const PolicyLaten
       R.push_back(returns[d]);
       al.push_back(ro_out.alive[d]);
     }
-    PpoStats st = ppoUpdate(policy, opt, makePool(s, z, lp, v, R, al, episodes, norm), ps, rng);
+    PpoStats st =
+        ppoUpdate(policy, opt, makePool(s, z, lp, v, R, al, episodes, norm), ps, rng, reducer);
     if (t == 2 || st.samples > 0) {
       l.policy_loss = st.policy_loss;
       l.value_loss = st.value_loss;
@@ -166,6 +169,9 @@ PolicyTrainResult trainPolicy(const TrainPolicyConfig& c, const TrainFlags& f) {
     loadCheckpoint(f.init_from, *policy, nullptr, "policy");
   }
   broadcastModule(*policy);
+  // Data parallel: gradient sums overlapped with backward (one reducer for the run).
+  std::unique_ptr<GradientReducer> reducer;
+  if (dist::active()) reducer = std::make_unique<GradientReducer>(*policy);
   if (c.env.episodes < dist::world())
     throw ConfigError("env.episodes " + std::to_string(c.env.episodes) +
                       " are split across ranks: at least the number of ranks (" +
@@ -208,7 +214,7 @@ PolicyTrainResult trainPolicy(const TrainPolicyConfig& c, const TrainFlags& f) {
     t0 = Clock::now();
     policy->train();
     std::mt19937_64 rng(es + 99 + rank_seed);
-    updatePools(policy, opt, latent, returns, ro_out, ep.episodes, norm, ps, rng, l);
+    updatePools(policy, opt, latent, returns, ro_out, ep.episodes, norm, ps, rng, reducer.get(), l);
     l.update_s = std::chrono::duration<double>(Clock::now() - t0).count();
     if (!std::isfinite(l.policy_loss) || !std::isfinite(l.value_loss))
       throw CheckError("policy epoch " + std::to_string(l.epoch) +

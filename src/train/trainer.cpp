@@ -9,6 +9,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <memory>
 #include <sstream>
 
 #include "core/dist.h"
@@ -16,6 +17,7 @@
 #include "core/fs.h"
 #include "core/plot.h"
 #include "data/dataset.h"
+#include "train/grad_reducer.h"
 #include "train/losses.h"
 
 namespace fs = std::filesystem;
@@ -102,6 +104,38 @@ void plotLog(const std::string& path, const std::string& kind, const std::vector
   o.xlabel = "epoch";
   o.log_y = true;
   writeLinePlot(path, series, o);
+}
+
+// One step's gradients on this rank's contiguous shard of batch b (its loss terms are
+// shares of the global batch's): the sums over ranks of the gradients and of the terms
+// are the global batch's, summed in buckets while backward runs (grad_reducer.h; the
+// reducer is made at the first step, the terms travel in its last bucket). The time of
+// each part is added to `phase`.
+StepLoss gradientStep(Trainer& tr, const std::vector<int64_t>& b, torch::optim::Optimizer& opt,
+                      std::unique_ptr<GradientReducer>& reducer, TrainResult::Phases& phase,
+                      dist::Shard* shard) {
+  const auto t0 = std::chrono::steady_clock::now();
+  const dist::Shard sh = dist::shardOf(static_cast<int64_t>(b.size()));
+  *shard = sh;
+  dist::ShardScope scope(sh);
+  StepLoss l =
+      sh.size == sh.total
+          ? tr.step(b)
+          : tr.step(std::vector<int64_t>(b.begin() + sh.begin, b.begin() + sh.begin + sh.size));
+  if (dist::active() && !reducer)
+    reducer = std::make_unique<GradientReducer>(tr.module(), l.terms.size());
+  if (reducer)
+    reducer->begin(l.terms);
+  else
+    opt.zero_grad();
+  const auto t1 = std::chrono::steady_clock::now();
+  l.total.backward();
+  const auto t2 = std::chrono::steady_clock::now();
+  if (reducer) reducer->finish(&l.terms);
+  phase.forward += secondsBetween(t0, t1);
+  phase.backward += secondsBetween(t1, t2);
+  phase.reduce += secondsBetween(t2, std::chrono::steady_clock::now());
+  return l;
 }
 
 }  // namespace
@@ -208,7 +242,7 @@ TrainResult runTraining(Trainer& tr, const TrainOptions& opt) {
                       std::to_string(dist::world()) + ")");
   // Every rank starts from rank 0's weights (fresh, resumed or fine-tuned alike); the
   // identical summed gradients and Adam steps keep them equal afterwards.
-  std::vector<torch::Tensor> grads;
+  std::unique_ptr<GradientReducer> reducer;  // data parallel only (made at the first step)
   broadcastModule(tr.module());
   dist::resetStats();
   int64_t steps = 0;
@@ -225,22 +259,9 @@ TrainResult runTraining(Trainer& tr, const TrainOptions& opt) {
     std::vector<std::pair<std::string, double>> sums;
     int64_t samples = 0, batches = 0;
     for (const auto& b : sampler.epoch()) {
-      auto ts0 = std::chrono::steady_clock::now();
-      adam.zero_grad();
-      // This rank's contiguous shard of the global batch; its loss terms are shares.
-      const dist::Shard sh = dist::shardOf(static_cast<int64_t>(b.size()));
-      dist::ShardScope scope(sh);
-      StepLoss l =
-          sh.size == sh.total
-              ? tr.step(b)
-              : tr.step(std::vector<int64_t>(b.begin() + sh.begin, b.begin() + sh.begin + sh.size));
-      auto ts1 = std::chrono::steady_clock::now();
-      l.total.backward();
-      auto ts2 = std::chrono::steady_clock::now();
-      // The per-rank losses are their shares of the global batch's: the sums over ranks of
-      // the gradients and of the terms are the global batch's (one collective).
-      sumGradientsOverRanks(tr.module(), grads, &l.terms);
-      auto ts3 = std::chrono::steady_clock::now();
+      dist::Shard sh;
+      StepLoss l = gradientStep(tr, b, adam, reducer, res.phase, &sh);
+      auto t_update = std::chrono::steady_clock::now();
       // Stop rather than train on (and checkpoint) garbage; earlier checkpoints stay.
       if (!std::isfinite(l.terms.at(0).second))
         throw CheckError(tr.kind() + ": non-finite loss in epoch " + std::to_string(epoch + 1) +
@@ -250,11 +271,7 @@ TrainResult runTraining(Trainer& tr, const TrainOptions& opt) {
       if (oc.grad_clip > 0)
         torch::nn::utils::clip_grad_norm_(tr.module().parameters(), oc.grad_clip);
       adam.step();
-      auto ts4 = std::chrono::steady_clock::now();
-      res.phase.forward += secondsBetween(ts0, ts1);
-      res.phase.backward += secondsBetween(ts1, ts2);
-      res.phase.reduce += secondsBetween(ts2, ts3);
-      res.phase.update += secondsBetween(ts3, ts4);
+      res.phase.update += secondsBetween(t_update, std::chrono::steady_clock::now());
       if (sums.empty())
         sums = l.terms;
       else
