@@ -1,8 +1,11 @@
 #pragma once
 // Per-pose arithmetic shared by the body model's loop paths (body_model_loops.cpp without
 // gradients, body_model_grad.cpp with them): 3x3 products, Rodrigues' formula and its
-// derivative, skinning weights as sparse rows. Internal to src/body.
+// derivative, skinning weights as sparse rows, one pose's chain and skinning. Internal to
+// src/body.
+#include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <vector>
 
 namespace gm::kernels {
@@ -76,6 +79,60 @@ inline SparseRows sparseRows(const float* w, int64_t K, int64_t J) {
     s.row[k + 1] = static_cast<int>(s.col.size());
   }
   return s;
+}
+
+// Rest-relative transforms of joint i: A = [Rw | tw - Rw J].
+inline void transformOf(const float* Rw, const float* tw, const float* Js, float* A) {
+  float rj[3];
+  mul3(Rw, Js, rj);
+  for (int r = 0; r < 3; ++r) {
+    for (int q = 0; q < 3; ++q) A[4 * r + q] = Rw[3 * r + q];
+    A[4 * r + 3] = tw[r] - rj[r];
+  }
+}
+
+// One pose's chain: world rotations Rw [J,9] and positions tw [J,3] from R [J,9].
+inline void chain(const float* R, const float* Js, const std::vector<int64_t>& parents, int64_t J,
+                  float* Rw, float* tw) {
+  std::copy(R, R + 9, Rw);
+  std::copy(Js, Js + 3, tw);
+  for (int64_t i = 1; i < J; ++i) {
+    const int64_t p = parents[i];
+    const float rel[3] = {Js[3 * i] - Js[3 * p], Js[3 * i + 1] - Js[3 * p + 1],
+                          Js[3 * i + 2] - Js[3 * p + 2]};
+    mul33(Rw + 9 * p, R + 9 * i, Rw + 9 * i);
+    mul3(Rw + 9 * p, rel, tw + 3 * i);
+    for (int d = 0; d < 3; ++d) tw[3 * i + d] += tw[3 * p + d];
+  }
+}
+
+// Blend of the transforms at marker k: T = sum_e w_e A_col(e).
+inline void blend(const SparseRows& sw, int64_t k, const float* A, float* T) {
+  std::fill(T, T + 12, 0.f);
+  for (int e = sw.row[k]; e < sw.row[k + 1]; ++e) {
+    const float* a = A + 12 * sw.col[e];
+    for (int q = 0; q < 12; ++q) T[q] += sw.val[e] * a[q];
+  }
+}
+
+// One pose forward: the chain (Rw [J,9], tw [J,3]), the transforms A [J,12], the posed
+// joints [J,3] (tw + t) and the skinned markers [K,3] from the posed rest markers X [K,3].
+inline void posePass(const float* R, const float* Js, const float* t, const float* X,
+                     const SparseRows& sw, const std::vector<int64_t>& parents, int64_t J,
+                     int64_t K, float* Rw, float* tw, float* A, float* joints, float* verts) {
+  chain(R, Js, parents, J, Rw, tw);
+  for (int64_t i = 0; i < J; ++i) {
+    transformOf(Rw + 9 * i, tw + 3 * i, Js + 3 * i, A + 12 * i);
+    for (int r = 0; r < 3; ++r) joints[3 * i + r] = tw[3 * i + r] + t[r];
+  }
+  for (int64_t k = 0; k < K; ++k) {
+    float T[12];
+    blend(sw, k, A, T);
+    const float* x = X + 3 * k;
+    for (int r = 0; r < 3; ++r)
+      verts[3 * k + r] =
+          T[4 * r] * x[0] + T[4 * r + 1] * x[1] + T[4 * r + 2] * x[2] + T[4 * r + 3] + t[r];
+  }
 }
 
 }  // namespace gm::kernels

@@ -22,7 +22,7 @@ namespace {
 using torch::autograd::AutogradContext;
 using torch::autograd::variable_list;
 
-// What forward and backward share, as tensors (they live in the autograd node).
+// The sizes of one call: N poses of S bodies (per = N / S each), K markers, J joints.
 struct Shape {
   int64_t N, S, K, J, per;
 };
@@ -30,40 +30,6 @@ Shape shapeOf(const at::Tensor& aa, const at::Tensor& joints_rest, const at::Ten
   Shape s{aa.size(0), joints_rest.size(0), weights.size(0), aa.size(1), 0};
   s.per = s.N / s.S;
   return s;
-}
-
-// Rest-relative transforms of joint i: A = [Rw | tw - Rw J].
-inline void transformOf(const float* Rw, const float* tw, const float* Js, float* A) {
-  float rj[3];
-  kernels::mul3(Rw, Js, rj);
-  for (int r = 0; r < 3; ++r) {
-    for (int q = 0; q < 3; ++q) A[4 * r + q] = Rw[3 * r + q];
-    A[4 * r + 3] = tw[r] - rj[r];
-  }
-}
-
-// One pose's chain: world rotations Rw [J,9] and positions tw [J,3] from R [J,9].
-void chain(const float* R, const float* Js, const std::vector<int64_t>& parents, int64_t J,
-           float* Rw, float* tw) {
-  std::copy(R, R + 9, Rw);
-  std::copy(Js, Js + 3, tw);
-  for (int64_t i = 1; i < J; ++i) {
-    const int64_t p = parents[i];
-    const float rel[3] = {Js[3 * i] - Js[3 * p], Js[3 * i + 1] - Js[3 * p + 1],
-                          Js[3 * i + 2] - Js[3 * p + 2]};
-    kernels::mul33(Rw + 9 * p, R + 9 * i, Rw + 9 * i);
-    kernels::mul3(Rw + 9 * p, rel, tw + 3 * i);
-    for (int d = 0; d < 3; ++d) tw[3 * i + d] += tw[3 * p + d];
-  }
-}
-
-// Blend of the transforms at marker k: T = sum_e w_e A_col(e).
-inline void blend(const kernels::SparseRows& sw, int64_t k, const float* A, float* T) {
-  std::fill(T, T + 12, 0.f);
-  for (int e = sw.row[k]; e < sw.row[k + 1]; ++e) {
-    const float* a = A + 12 * sw.col[e];
-    for (int q = 0; q < 12; ++q) T[q] += sw.val[e] * a[q];
-  }
 }
 
 // Backward of one pose through skinning and the chain: gV [K,3] and gJo [J,3] (or null)
@@ -75,7 +41,8 @@ struct PoseGrad {
 void backwardPose(const PoseGrad& p, const kernels::SparseRows& sw,
                   const std::vector<int64_t>& parents, int64_t K, int64_t J, std::vector<float>& A,
                   std::vector<float>& gA, std::vector<float>& gRw, std::vector<float>& gtw) {
-  for (int64_t i = 0; i < J; ++i) transformOf(p.Rw + 9 * i, p.tw + 3 * i, p.Js + 3 * i, &A[12 * i]);
+  for (int64_t i = 0; i < J; ++i)
+    kernels::transformOf(p.Rw + 9 * i, p.tw + 3 * i, p.Js + 3 * i, &A[12 * i]);
   std::fill(gA.begin(), gA.end(), 0.f);
   std::fill(p.gt, p.gt + 3, 0.f);
   for (int64_t k = 0; k < K; ++k) {
@@ -93,7 +60,7 @@ void backwardPose(const PoseGrad& p, const kernels::SparseRows& sw,
     }
     if (p.gX) {
       float T[12];
-      blend(sw, k, A.data(), T);
+      kernels::blend(sw, k, A.data(), T);
       for (int q = 0; q < 3; ++q) p.gX[3 * k + q] = T[q] * g[0] + T[4 + q] * g[1] + T[8 + q] * g[2];
     }
   }
@@ -153,27 +120,13 @@ class MarkerPath : public torch::autograd::Function<MarkerPath> {
     auto Rw = at::empty({s.N, s.J, 9}), tw = at::empty({s.N, s.J, 3});
     auto V = at::empty({s.N, s.K, 3}), Jo = at::empty({s.N, s.J, 3});
     std::vector<float> A(s.J * 12);
-    for (int64_t n = 0; n < s.N; ++n) {
-      const float* Js = Jr.data_ptr<float>() + (n / s.per) * s.J * 3;
-      float *rw = Rw.data_ptr<float>() + n * s.J * 9, *tt = tw.data_ptr<float>() + n * s.J * 3;
-      chain(R.data_ptr<float>() + n * s.J * 9, Js, *parents, s.J, rw, tt);
-      const float* tn = t.data_ptr<float>() + 3 * n;
-      float* jo = Jo.data_ptr<float>() + n * s.J * 3;
-      for (int64_t i = 0; i < s.J; ++i) {
-        transformOf(rw + 9 * i, tt + 3 * i, Js + 3 * i, &A[12 * i]);
-        for (int r = 0; r < 3; ++r) jo[3 * i + r] = tt[3 * i + r] + tn[r];
-      }
-      const float* x = X.data_ptr<float>() + (x_per_pose ? n : n / s.per) * s.K * 3;
-      float* v = V.data_ptr<float>() + n * s.K * 3;
-      for (int64_t k = 0; k < s.K; ++k) {
-        float T[12];
-        blend(sw, k, A.data(), T);
-        const float* xk = x + 3 * k;
-        for (int r = 0; r < 3; ++r)
-          v[3 * k + r] =
-              T[4 * r] * xk[0] + T[4 * r + 1] * xk[1] + T[4 * r + 2] * xk[2] + T[4 * r + 3] + tn[r];
-      }
-    }
+    for (int64_t n = 0; n < s.N; ++n)
+      kernels::posePass(R.data_ptr<float>() + n * s.J * 9,
+                        Jr.data_ptr<float>() + (n / s.per) * s.J * 3, t.data_ptr<float>() + 3 * n,
+                        X.data_ptr<float>() + (x_per_pose ? n : n / s.per) * s.K * 3, sw, *parents,
+                        s.J, s.K, Rw.data_ptr<float>() + n * s.J * 9,
+                        tw.data_ptr<float>() + n * s.J * 3, A.data(),
+                        Jo.data_ptr<float>() + n * s.J * 3, V.data_ptr<float>() + n * s.K * 3);
     ctx->save_for_backward({aa, R, Rw, tw, X, Jr, W});
     ctx->saved_data["posedirs"] = c->posedirs.defined() ? c->posedirs : at::Tensor();
     ctx->saved_data["parents"] = at::tensor(*parents, at::kLong);

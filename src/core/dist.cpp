@@ -67,20 +67,37 @@ std::string where(const Env& e) {
                    std::to_string(static_cast<int>(s.env.timeout_s)) + " s): " + brief(e));
 }
 
-// One collective, timed; rethrows Gloo's errors (a peer gone, a timeout) with context.
-void run(const char* what, const std::function<c10::intrusive_ptr<c10d::Work>()>& start,
-         int64_t bytes) {
+// Starts a collective, counted in the stats; rethrows Gloo's errors with context.
+c10::intrusive_ptr<c10d::Work> launch(const char* what,
+                                      const std::function<c10::intrusive_ptr<c10d::Work>()>& start,
+                                      int64_t bytes) {
+  c10::intrusive_ptr<c10d::Work> work;
+  try {
+    work = start();
+  } catch (const std::exception& e) {
+    fail(what, e);
+  }
+  state().stats.calls++;
+  state().stats.bytes += bytes;
+  return work;
+}
+
+// Waits (at most the timeout) for a started collective; the time goes to the stats.
+void await(const char* what, const c10::intrusive_ptr<c10d::Work>& work) {
   State& s = state();
   const auto t0 = std::chrono::steady_clock::now();
   try {
-    auto work = start();
     work->wait(std::chrono::milliseconds(static_cast<int64_t>(s.env.timeout_s * 1000)));
   } catch (const std::exception& e) {
     fail(what, e);
   }
-  s.stats.calls++;
-  s.stats.bytes += bytes;
   s.stats.seconds += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+}
+
+// One collective, timed; rethrows Gloo's errors (a peer gone, a timeout) with context.
+void run(const char* what, const std::function<c10::intrusive_ptr<c10d::Work>()>& start,
+         int64_t bytes) {
+  await(what, launch(what, start, bytes));
 }
 
 // Flattens same-dtype tensors into buckets, applies `op` to each bucket, copies back.
@@ -214,28 +231,15 @@ Pending allreduceSumAsync(const at::Tensor& t) {
   GAMMA_CHECK(t.is_contiguous(), "dist::allreduceSumAsync: a contiguous tensor");
   std::vector<at::Tensor> v{t};
   p.impl_ = std::make_unique<Pending::Impl>();
-  try {
-    p.impl_->work = state().pg->allreduce(v);
-  } catch (const std::exception& e) {
-    fail("all-reduce", e);
-  }
-  state().stats.calls++;
-  state().stats.bytes += t.nbytes();
+  p.impl_->work = launch(
+      "all-reduce", [&] { return state().pg->allreduce(v); }, t.nbytes());
   return p;
 }
 
 void Pending::wait() {
   if (!impl_) return;
-  State& s = state();
-  const auto t0 = std::chrono::steady_clock::now();
-  try {
-    impl_->work->wait(std::chrono::milliseconds(static_cast<int64_t>(s.env.timeout_s * 1000)));
-  } catch (const std::exception& e) {
-    impl_.reset();
-    fail("all-reduce", e);
-  }
-  impl_.reset();
-  s.stats.seconds += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  const std::unique_ptr<Impl> done = std::move(impl_);
+  await("all-reduce", done->work);
 }
 
 void allreduceMax(at::Tensor& t) {

@@ -128,6 +128,8 @@ PpoStats ppoUpdate(GammaPolicy& policy, torch::optim::Optimizer& opt, const PpoP
                    const PpoSettings& s, std::mt19937_64& rng, GradientReducer* reducer) {
   PpoStats st;
   const int64_t n = pool.size();
+  GAMMA_CHECK(reducer || !dist::active(),
+              "ppoUpdate: data-parallel training sums the gradients through a GradientReducer");
   // Data parallel: every rank cuts its own pool into the number of minibatches one process
   // would cut the pools of all ranks into, so all ranks step together; each minibatch's
   // terms and gradients are those of the union of the ranks' parts.
@@ -139,7 +141,6 @@ PpoStats ppoUpdate(GammaPolicy& policy, torch::optim::Optimizer& opt, const PpoP
   }
   if (N == 0) return st;
   st.samples = N;
-  std::vector<at::Tensor> grads;
   for (int pass = 0; pass < s.passes; ++pass) {
     double pl = 0, vl = 0, kl = 0;
     std::vector<at::Tensor> parts;
@@ -179,7 +180,6 @@ PpoStats ppoUpdate(GammaPolicy& policy, torch::optim::Optimizer& opt, const PpoP
       } else {
         opt.zero_grad();
         l.total.backward();
-        sumGradientsOverRanks(*policy, grads);
       }
       opt.step();
       const double w = static_cast<double>(total) / N;

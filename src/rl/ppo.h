@@ -78,7 +78,7 @@ PpoLoss ppoLoss(const PolicyOutput& out, const at::Tensor& z, const at::Tensor& 
                 const at::Tensor& adv, const at::Tensor& returns, const PpoSettings& s);
 
 // Data parallel: `reducer` (made once on the policy, train/grad_reducer.h) sums the
-// gradients over ranks while backward runs; without one they are summed after it.
+// gradients over ranks while backward runs; required when dist::active().
 PpoStats ppoUpdate(GammaPolicy& policy, torch::optim::Optimizer& opt, const PpoPool& pool,
                    const PpoSettings& s, std::mt19937_64& rng, GradientReducer* reducer = nullptr);
 

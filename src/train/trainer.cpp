@@ -186,26 +186,6 @@ void broadcastModule(torch::nn::Module& m) {
   dist::broadcast(state);
 }
 
-void sumGradientsOverRanks(torch::nn::Module& m, std::vector<torch::Tensor>& grads,
-                           std::vector<std::pair<std::string, double>>* values) {
-  if (!dist::active()) return;
-  grads.clear();
-  for (auto& p : m.parameters()) {
-    if (!p.grad().defined()) p.mutable_grad() = torch::zeros_like(p);
-    grads.push_back(p.grad());
-  }
-  at::Tensor v;
-  if (values && !values->empty()) {
-    // Same dtype as the gradients, so that they travel in the same buffer.
-    v = torch::zeros({static_cast<int64_t>(values->size())}, grads.front().options());
-    for (size_t k = 0; k < values->size(); ++k) v[k] = (*values)[k].second;
-    grads.push_back(v);
-  }
-  dist::allreduceSum(grads);
-  if (v.defined())
-    for (size_t k = 0; k < values->size(); ++k) (*values)[k].second = v[k].item<double>();
-}
-
 TrainResult runTraining(Trainer& tr, const TrainOptions& opt) {
   const OptimConfig& oc = opt.optim;
   const std::string ckdir = (fs::path(opt.output_dir) / "checkpoints").string();

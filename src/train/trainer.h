@@ -81,12 +81,8 @@ struct TrainResult {
 
 TrainResult runTraining(Trainer& trainer, const TrainOptions& options);
 
-// Data parallel (core/dist.h; no-ops for one rank): rank 0's parameters and buffers to
-// every rank; the sum over ranks of every parameter's gradient (undefined ones as zeros),
-// in one flat buffer. `scratch` keeps the list between steps.
+// Data parallel (core/dist.h; a no-op for one rank): rank 0's parameters and buffers to
+// every rank. The gradients are summed by a GradientReducer (train/grad_reducer.h).
 void broadcastModule(torch::nn::Module& module);
-// `values` (e.g. loss-term shares) are summed in the same collective when given.
-void sumGradientsOverRanks(torch::nn::Module& module, std::vector<torch::Tensor>& scratch,
-                           std::vector<std::pair<std::string, double>>* values = nullptr);
 
 }  // namespace gm
