@@ -37,6 +37,8 @@ find_package(TinyGLTF REQUIRED)
 find_package(tinyobjloader REQUIRED)
 find_library(RECAST_LIBRARY Recast REQUIRED)
 find_library(DETOUR_LIBRARY Detour REQUIRED)
+# Populations are led by a DetourCrowd crowd (src/scene/crowd.h), also in librecast-dev.
+find_library(DETOUR_CROWD_LIBRARY DetourCrowd REQUIRED)
 # Data-parallel training: c10d's ProcessGroupGloo ships in libtorch; its Gloo headers and
 # library come with Debian's libgloo-dev (scripts/install-deps.sh).
 find_library(GLOO_LIBRARY gloo REQUIRED)
@@ -65,7 +67,7 @@ add_library(gamma_deps INTERFACE)
 target_include_directories(gamma_deps INTERFACE ${CMAKE_SOURCE_DIR}/src ${RECAST_INCLUDE_DIR})
 target_link_libraries(gamma_deps INTERFACE torch Eigen3::Eigen yaml-cpp
   nlohmann_json::nlohmann_json HDF5::HDF5 PNG::PNG ${MINIZIP_LIBRARY} ZLIB::ZLIB
-  TinyGLTF::TinyGLTF tinyobjloader::tinyobjloader ${RECAST_LIBRARY} ${DETOUR_LIBRARY}
+  TinyGLTF::TinyGLTF tinyobjloader::tinyobjloader ${RECAST_LIBRARY} ${DETOUR_CROWD_LIBRARY} ${DETOUR_LIBRARY}
   ${GLOO_LIBRARY} PkgConfig::HTTPLIB)
 # Precompiled headers by weight of LibTorch include (cmake/GammaSources.cmake).
 # GAMMA_NO_PCH=ON builds without them (to check that every source's includes are complete).

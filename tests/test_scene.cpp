@@ -6,9 +6,11 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <iterator>
 
 #include "core/config.h"
 #include "core/error.h"
+#include "scene/evaluate_scene.h"
 #include "scene/navmesh.h"
 #include "scene/populate.h"
 #include "scene/scene_mesh.h"
@@ -119,6 +121,15 @@ TEST(Scene, ValidationNamesTheProblem) {
   EXPECT_EQ(n.findPath(a, b).status, PathStatus::Ok);
 }
 
+// The small body and the tiny models, as config keys.
+std::string tinyModelsYaml() {
+  const ModelsConfig& m = test::tinyModels();
+  return "body: {model_dir: " + test::smallBodyDir() +
+         "}\nmodels: {predictor_1f: " + m.predictor_1f + ", predictor_2f: " + m.predictor_2f +
+         ", regressor_male: " + m.regressor_male + ", regressor_female: " + m.regressor_female +
+         ", pose_prior: " + m.pose_prior + "}\n";
+}
+
 TEST(Populate, WritesPerBodyAndSceneOutputs) {
   const std::string d = test::scratchDir("scene_pop");
   const std::string scene = room("pop", 6, 4);
@@ -153,6 +164,34 @@ TEST(Populate, WritesPerBodyAndSceneOutputs) {
   other.scene.bake.agent_radius = 0.3;
   EXPECT_GT(runPopulate(other, true).bake_seconds, 0);
   EXPECT_TRUE(NavMesh::load(d + "/nav.bin").bakedFor(other.scene.bake));
+}
+
+TEST(EvaluateScene, RowsPerSeedAndTheirTotalAndAStartOffTheNavmeshIsReported) {
+  const std::string d = test::scratchDir("scene_eval_seeds");
+  const std::string scene = room("evs", 6, 4);
+  std::ofstream(d + "/e.yaml") << tinyModelsYaml() << "scene: {mesh: " << scene << "}\n"
+                               << "num_bodies: 2\nstarts: [[1, 1], [3, 8]]\n"
+                                  "goals: [[5, 1], [5, 3]]\nmax_seconds: 1\n"
+                                  "search: {children: 2}\nseeds: [0, 3]\noutput_dir: out\n"
+                                  "write: {npz: false, details: false, glb: false}\n";
+  const std::vector<SceneRow> rows = runEvaluateScene(loadEvaluateSceneConfig(d + "/e.yaml"), true);
+  ASSERT_EQ(rows.size(), 3u);
+  EXPECT_EQ(rows[0].seed, "0");
+  EXPECT_EQ(rows[1].seed, "3");
+  EXPECT_EQ(rows[2].seed, "all");
+  EXPECT_EQ(rows[2].bodies, rows[0].bodies + rows[1].bodies);
+  EXPECT_EQ(rows[2].reached, rows[0].reached + rows[1].reached);
+  EXPECT_EQ(rows[2].unreachable, 2);  // the body starting 4 m off the navmesh, on each seed
+  for (const char* f : {"table.json", "table.csv", "table.md", "scene_aware/seed_0/summary.json",
+                        "scene_aware/seed_3/summary.json"})
+    EXPECT_TRUE(std::filesystem::exists(d + "/out/" + f)) << f;
+  std::ifstream js(d + "/out/scene_aware/seed_3/summary.json");
+  const std::string text((std::istreambuf_iterator<char>(js)), std::istreambuf_iterator<char>());
+  EXPECT_NE(text.find("off the navmesh"), std::string::npos);
+  // Every body's mesh was judged against the scene: fields present, shares in [0, 1].
+  EXPECT_NE(text.find("\"mesh_inside\""), std::string::npos);
+  EXPECT_GE(rows[2].mesh_inside, 0.0);
+  EXPECT_LE(rows[2].mesh_inside, 1.0);
 }
 
 TEST(Populate, TwoRanksWriteWhatOneProcessWrites) {

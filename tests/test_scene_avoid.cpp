@@ -1,24 +1,28 @@
 // Scene-aware search: the scene map (solid columns, obstacle and walkable distances)
 // against hand-built rooms, the candidate cost and the separation selection on
-// hand-made candidates, waypoint look-ahead, and standing bodies in the synthesizer.
+// hand-made candidates, the crowd that leads populations, and standing bodies in the
+// synthesizer.
 #include <gtest/gtest.h>
 #include <torch/torch.h>
 
 #include <array>
 #include <cmath>
 #include <fstream>
+#include <random>
 
 #include "core/config.h"
 #include "core/error.h"
 #include "infer/latent.h"
 #include "infer/start.h"
 #include "infer/synthesizer.h"
+#include "scene/crowd.h"
+#include "scene/crowd_plan.h"
 #include "scene/navmesh.h"
-#include "scene/path_follow.h"
 #include "scene/populate.h"
 #include "scene/scene_map.h"
 #include "scene/scene_mesh.h"
 #include "scene/scene_search.h"
+#include "scene/scene_solids.h"
 #include "test_models.h"
 #include "test_util.h"
 
@@ -182,101 +186,165 @@ TEST(SceneSearch, SeparationSelectKeepsBodiesApart) {
   EXPECT_EQ(sel[0].item<int64_t>(), 0);
 }
 
-TEST(Populate, WaypointsAdvanceAndLookAhead) {
-  NavPath p;
-  p.status = PathStatus::Ok;
-  p.points = {0, 0, 0, 2, 0, 0, 2, 2, 0, 4, 2, 0};
-  EXPECT_EQ(advanceWaypoint(p, 1, 0.5f, 0, 0.75, nullptr), 1u);
-  EXPECT_EQ(advanceWaypoint(p, 1, 1.5f, 0, 0.75, nullptr), 2u);
-  EXPECT_EQ(advanceWaypoint(p, 1, 2.0f, 0.5f, 2.5, nullptr), 3u);   // past two at once
-  EXPECT_EQ(advanceWaypoint(p, 3, 4.0f, 2.0f, 0.75, nullptr), 3u);  // never beyond the goal
-  // Look-ahead on a navmesh: a block from y = 0 to 3 between start and goal.
-  Baked b = bake(test::roomObj("lookahead", 6, 4, {{2.8f, 0, 0, 3.2f, 3, 1.5f}}));
-  const float s[3] = {1, 1, 0}, g[3] = {5, 1, 0};
-  NavPath q = b.nav.findPath(s, g);
-  ASSERT_EQ(q.status, PathStatus::Ok);
-  const size_t last = q.points.size() / 3 - 1;
-  ASSERT_GE(last, 2u);
-  EXPECT_LT(advanceWaypoint(q, 1, 1, 1, 0.3, &b.nav), last);         // the goal is behind the block
-  EXPECT_EQ(advanceWaypoint(q, 1, 3.45f, 3.4f, 0.3, &b.nav), last);  // over it: in sight
-  // With a scene map, the corner waypoint over the block (y < 3) is passed only once the
-  // way on to the goal behind it is clear.
-  NavPath corner;
-  corner.status = PathStatus::Ok;
-  corner.points = {1, 1, 0, 3, 3.45f, 0, 5, 1, 0};
-  EXPECT_EQ(advanceWaypoint(corner, 1, 2.5f, 2.9f, 0.75, nullptr, &b.map, 0.65), 1u);
-  EXPECT_EQ(advanceWaypoint(corner, 1, 2.5f, 2.9f, 0.75, nullptr), 2u);  // no map: as before
-  EXPECT_EQ(advanceWaypoint(corner, 1, 3.0f, 3.3f, 0.75, nullptr, &b.map, 0.65), 2u);
+TEST(Populate, FramesThroughAPrimitive) {
   EXPECT_EQ(framesThrough({1, 2, 2}, 0), 10);
   EXPECT_EQ(framesThrough({1, 2, 2}, 2), 26);
 }
 
-TEST(PathFollow, ABodyStuckForSomeLevelsDetoursToAFreePointThenPlansAgain) {
-  Baked b = bake(test::roomObj("follow", 6, 4, {}));
-  PopulateConfig c;
-  const float s[3] = {1, 2, 0}, g[3] = {5, 2, 0};
-  NavPath path = b.nav.findPath(s, g);
-  ASSERT_EQ(path.status, PathStatus::Ok);
-  PathFollower f(c, b.nav, b.map, {path, path}, 7);
-  std::vector<float> cur = {1, 2, 4.5f, 3.4f};  // body 1 out of body 0's way
-  auto t = f.target(0, cur, 0, false);
-  EXPECT_NEAR(t[0], 5, 1e-4);  // straight to the goal
-  for (int i = 0; i < PathFollower::kPatience; ++i) {
-    f.stood(0, true);
-    t = f.target(0, cur, 0, false);
-    if (i + 1 < PathFollower::kPatience) {
-      EXPECT_FALSE(f.detouring(0));
+// Runs the crowd alone (no bodies: the agents move as the crowd plans) for `seconds`;
+// each agent's distance to its goal at the end, and the closest two agents ever came.
+struct CrowdRun {
+  std::vector<float> left;
+  float closest = 1e9f;
+};
+CrowdRun crowdAlone(const NavMesh& nav, const std::vector<std::array<float, 3>>& starts,
+                    const std::vector<std::array<float, 3>>& goals, double seconds,
+                    float radius = 0.32f) {
+  CrowdConfig c;
+  Crowd crowd(nav, c, static_cast<int>(starts.size()), 0.6f);
+  for (size_t k = 0; k < starts.size(); ++k)
+    EXPECT_EQ(crowd.add(starts[k].data(), goals[k].data(), radius, 1.7f), static_cast<int>(k));
+  std::vector<bool> done(starts.size(), false);
+  CrowdRun run;
+  for (double t = 0; t < seconds; t += 0.2) {
+    crowd.advance(0.2);
+    for (size_t k = 0; k < starts.size(); ++k) {
+      const auto p = crowd.plan(static_cast<int>(k)).pos;
+      for (size_t o = k + 1; o < starts.size(); ++o) {
+        const auto q = crowd.plan(static_cast<int>(o)).pos;
+        run.closest = std::min(run.closest, std::hypot(p[0] - q[0], p[1] - q[1]));
+      }
+      if (!done[k] && std::hypot(p[0] - goals[k][0], p[1] - goals[k][1]) < 0.3f) {
+        done[k] = true;
+        crowd.arrive(static_cast<int>(k));
+      }
     }
   }
-  ASSERT_TRUE(f.detouring(0));
-  const float r = std::hypot(t[0] - 1, t[1] - 2);
-  EXPECT_GE(r, 0.6f);
-  EXPECT_LE(r, 1.5f);
-  EXPECT_GE(std::hypot(t[0] - 4.5f, t[1] - 3.4f), c.avoid.min_separation + 0.3 - 1e-4);
-  EXPECT_GE(b.map.obstacleDistance(t[0], t[1]), 0.45f);
-  // Reaching the detour point ends it: a new path from there, to the same goal.
-  cur[0] = t[0], cur[1] = t[1];
-  f.stood(0, false);
-  auto u = f.target(0, cur, 0, false);
-  EXPECT_FALSE(f.detouring(0));
-  EXPECT_NEAR(f.path(0).points[0], t[0], 0.05);
-  EXPECT_NEAR(f.path(0).points.end()[-3], 5, 1e-3);
-  EXPECT_NEAR(u[0], 5, 1e-3);
-  // A body at its goal never detours by itself ...
-  for (int i = 0; i < 2 * PathFollower::kPatience; ++i) f.stood(1, true);
-  f.target(1, cur, 0, true);
-  EXPECT_FALSE(f.detouring(1));
-  // ... but steps aside when it blocks a stuck one, away from it, which then waits.
-  cur = {1.2f, 2, 2, 2};
-  for (int i = 0; i < PathFollower::kPatience; ++i) f.stood(0, true);
-  ASSERT_TRUE(f.makeWay(1, 0, cur));
-  EXPECT_TRUE(f.detouring(1));
-  EXPECT_EQ(f.stoodRun(0), 0);
-  const auto a = f.target(1, cur, 0, false);
-  EXPECT_GE(std::hypot(a[0] - 1.2f, a[1] - 2), c.avoid.min_separation + 0.3 - 1e-4);
-  EXPECT_GT(std::hypot(a[0] - 1.2f, a[1] - 2), 1.6f)  // the farthest of the draws
-      << a[0] << ", " << a[1];
-  EXPECT_GE(b.map.obstacleDistance(a[0], a[1]), 0.45f);
+  for (size_t k = 0; k < starts.size(); ++k) {
+    const auto p = crowd.plan(static_cast<int>(k)).pos;
+    run.left.push_back(std::hypot(p[0] - goals[k][0], p[1] - goals[k][1]));
+  }
+  return run;
 }
 
-// Standing, taking an escape step and standing again (two bodies face to face in a door)
-// is stuck too: kPatience stood levels of the last kWindow start a detour, fewer do not.
-TEST(PathFollow, StandingOnAndOffCountsAsStuck) {
-  Baked b = bake(test::roomObj("onoff", 6, 4, {}));
-  PopulateConfig c;
-  const float s0[3] = {1, 2, 0}, g0[3] = {5, 2, 0};
-  PathFollower f(c, b.nav, b.map, {b.nav.findPath(s0, g0)}, 3);
-  std::vector<float> cur = {2.6f, 2};
-  for (bool st : {true, false, false, false, false, false, false, true, false, true})
-    f.stood(0, st);
-  EXPECT_EQ(f.stoodRun(0), 2);  // the first fell out of the window
-  f.target(0, cur, 0, false);
-  EXPECT_FALSE(f.detouring(0));
-  for (bool st : {false, true}) f.stood(0, st);  // on and off: 3 of the last 6
-  EXPECT_EQ(f.stoodRun(0), PathFollower::kPatience);
-  f.target(0, cur, 0, false);
-  EXPECT_TRUE(f.detouring(0));
-  EXPECT_EQ(f.stoodRun(0), 0);
+TEST(Crowd, TenAgentsSwapTheEndsOfANarrowCorridor) {
+  // A 1.5 m corridor (y in [1.25, 2.75]) 6 m long between two rooms; five agents at each
+  // end head for the other.
+  const std::string obj =
+      test::roomObj("crowd_corridor", 12, 4, {{3, 0, 0, 9, 1.25f, 2}, {3, 2.75f, 0, 9, 4, 2}});
+  Baked b = bake(obj);
+  std::vector<std::array<float, 3>> s, g;
+  for (int i = 0; i < 5; ++i) {
+    const float y = 0.8f + 0.6f * i;
+    s.push_back({1.0f + 0.3f * (i % 2), y, 0});
+    g.push_back({10.8f - 0.3f * (i % 2), y, 0});
+    s.push_back({10.8f - 0.3f * (i % 2), y, 0});
+    g.push_back({1.0f + 0.3f * (i % 2), y, 0});
+  }
+  const CrowdRun r = crowdAlone(b.nav, s, g, 40);
+  for (float d : r.left) EXPECT_LT(d, 0.3f);
+  EXPECT_GE(r.closest, 2 * 0.32f - 0.1f);
+}
+
+TEST(Crowd, TwoAgentsCrossANarrowDoorOneAfterTheOther) {
+  // A 1.0 m door: after the bake's erosion one agent wide.
+  const std::string obj = test::roomObj(
+      "crowd_door", 8, 4, {{3.95f, 0, 0, 4.05f, 1.5f, 2}, {3.95f, 2.5f, 0, 4.05f, 4, 2}});
+  Baked b = bake(obj);
+  const CrowdRun r =
+      crowdAlone(b.nav, {{{1.5f, 2, 0}}, {{6.5f, 2, 0}}}, {{{6.5f, 1, 0}}, {{1.5f, 3, 0}}}, 20);
+  for (float d : r.left) EXPECT_LT(d, 0.3f);
+  EXPECT_GE(r.closest, 2 * 0.32f - 0.1f);
+}
+
+TEST(SpaceTimePlanner, PlansKeepDiscsApartAtEveryStepAndAvoidParkedAgents) {
+  Baked b = bake(
+      test::roomObj("stp", 8, 4, {{3.95f, 0, 0, 4.05f, 1.5f, 2}, {3.95f, 2.5f, 0, 4.05f, 4, 2}}));
+  SpaceTimePlanner::Options o;
+  o.cell = 0.1;
+  o.window = 10;
+  SpaceTimePlanner p(b.nav, o);
+  ASSERT_GT(p.walkableCells(), 1000);
+  p.add(6.5f, 2.0f, 0.3f);  // through the door one way ...
+  p.add(1.5f, 2.0f, 0.3f);  // ... and the other
+  p.add(1.0f, 3.3f, 0.3f);  // already at its goal
+  const std::vector<float> pos = {1.5f, 2.0f, 6.5f, 2.0f, 1.0f, 3.3f};
+  p.plan(pos, {0, 0, 1});
+  EXPECT_TRUE(p.reaches(0));
+  EXPECT_TRUE(p.reaches(1));
+  for (double t = 0; t <= o.window; t += p.stepSeconds()) {
+    const auto a = p.at(0, t), c = p.at(1, t), s = p.at(2, t);
+    EXPECT_GE(std::hypot(a[0] - c[0], a[1] - c[1]), 0.6f - 1e-3f) << "t " << t;
+    EXPECT_GE(std::hypot(a[0] - s[0], a[1] - s[1]), 0.6f - 1e-3f) << "t " << t;
+    EXPECT_GE(std::hypot(c[0] - s[0], c[1] - s[1]), 0.6f - 1e-3f) << "t " << t;
+    EXPECT_NEAR(s[0], 1.0f, 0.06f);  // the parked one stays
+  }
+  // A straight step of one cell per time step: at most the planned speed (diagonals the
+  // grid's sqrt(2) more).
+  for (double t = 0; t + p.stepSeconds() <= o.window; t += p.stepSeconds()) {
+    const auto a = p.at(0, t), n = p.at(0, t + p.stepSeconds());
+    EXPECT_LE(std::hypot(n[0] - a[0], n[1] - a[1]), 1.415f * o.cell + 1e-4f);
+  }
+}
+
+TEST(SceneSolids, DepthInsideBoxesAndTheFloorIsNoObstacle) {
+  SceneMesh m = loadSceneObj(test::roomObj("solids", 6, 4, {{2, 1, 0, 3, 2, 0.75f}}));
+  const SceneSolids s = SceneSolids::build(m, 0, 0.2);
+  EXPECT_EQ(s.count(), 5);  // four walls and the table; the floor slab is floor
+  const float in_table[3] = {2.1f, 1.5f, 0.5f}, above[3] = {2.5f, 1.5f, 0.8f},
+              free_pt[3] = {1.5f, 1.5f, 0.5f}, floor_pt[3] = {1.5f, 1.5f, -0.05f},
+              in_wall[3] = {3.0f, 0.03f, 1.0f};
+  EXPECT_NEAR(s.depth(in_table), 0.1f, 1e-5);  // nearest face: x = 2
+  EXPECT_EQ(s.depth(above), 0.f);
+  EXPECT_EQ(s.depth(free_pt), 0.f);
+  EXPECT_EQ(s.depth(floor_pt), 0.f);
+  EXPECT_NEAR(s.depth(in_wall), 0.03f, 1e-5);  // the south wall is y in [0, 0.1]
+  // Point-triangle distance against a dense sampling of the triangle.
+  const float a[3] = {0, 0, 0}, b2[3] = {1, 0, 0}, c[3] = {0.2f, 0.8f, 0.3f};
+  std::mt19937 rng(3);
+  std::uniform_real_distribution<float> u(-1, 2);
+  for (int i = 0; i < 20; ++i) {
+    const float p[3] = {u(rng), u(rng), u(rng)};
+    float best = 1e9f;
+    for (int x = 0; x <= 200; ++x)
+      for (int y = 0; x + y <= 200; ++y) {
+        const float s1 = x / 200.f, s2 = y / 200.f;
+        const float q[3] = {a[0] + s1 * (b2[0] - a[0]) + s2 * (c[0] - a[0]),
+                            a[1] + s1 * (b2[1] - a[1]) + s2 * (c[1] - a[1]),
+                            a[2] + s1 * (b2[2] - a[2]) + s2 * (c[2] - a[2])};
+        best = std::min(best, std::hypot(p[0] - q[0], p[1] - q[1], p[2] - q[2]));
+      }
+    EXPECT_NEAR(pointTriangleDistance(p, a, b2, c), best, 6e-3f);
+    EXPECT_LE(pointTriangleDistance(p, a, b2, c), best + 1e-5f);
+  }
+}
+
+TEST(Crowd, FollowsTheBodyAndPlansFromWhereItIs) {
+  Baked b = bake(test::roomObj("crowd_sync", 6, 4));
+  CrowdConfig c;
+  Crowd crowd(b.nav, c, 2, 0.6f);
+  const float s0[3] = {1, 1, 0}, g0[3] = {5, 1, 0}, s1[3] = {1, 3, 0}, g1[3] = {5, 3, 0};
+  ASSERT_EQ(crowd.add(s0, g0, 0.35f, 1.7f), 0);
+  ASSERT_EQ(crowd.add(s1, g1, 0.35f, 1.7f), 1);
+  crowd.advance(0.2);
+  const Crowd::Plan p = crowd.plan(0);
+  EXPECT_GT(p.vel[0], 0.1f);  // heading for the goal (+x)
+  EXPECT_GT(p.pos[0], 1.0f);
+  EXPECT_LE(p.speed(), c.max_speed + 1e-4);
+  // The body went elsewhere: the agent moves there, and the correction is reported.
+  const float real[3] = {1.5f, 1.6f, 0}, vel[3] = {0.5f, 0, 0};
+  const float e = crowd.sync(0, real, vel);
+  EXPECT_NEAR(e, std::hypot(p.pos[0] - 1.5f, p.pos[1] - 1.6f), 1e-3);
+  const Crowd::Plan q = crowd.plan(0);
+  EXPECT_NEAR(q.pos[0], 1.5f, 1e-3);
+  EXPECT_NEAR(q.pos[1], 1.6f, 1e-3);
+  EXPECT_NEAR(q.vel[0], 0.5f, 1e-4);
+  // The next plan starts from there.
+  crowd.advance(0.2);
+  EXPECT_LT(std::hypot(crowd.plan(0).pos[0] - 1.5f, crowd.plan(0).pos[1] - 1.6f), 0.3f);
+  // No navmesh near: no agent.
+  const float far[3] = {20, 20, 0};
+  EXPECT_EQ(crowd.add(far, g0, 0.35f, 1.7f), -1);
 }
 
 TEST(Synthesizer, StandingBodiesRepeatTheirLastFrameAndRejectedOnesRedraw) {
@@ -368,6 +436,10 @@ PopulateResult populate(const std::string& name, const std::string& obj, const s
   return runPopulate(loadPopulateConfig(d + "/p.yaml"), true);
 }
 
+// The crowd leads (crowd.enabled) with the limb capsules and three re-draws, as the
+// `crowd` variant of configs/evaluate/scene.yaml.
+constexpr const char* kCrowd = "crowd: {enabled: true}\navoid: {limb_radius: 0.03, resample: 3}\n";
+
 void expectNoPenetration(const PopulatedBody& b) {
   SCOPED_TRACE("body " + std::to_string(b.index));
   EXPECT_EQ(b.pelvis_inside, 0);
@@ -387,21 +459,42 @@ TEST(PopulateScene, GoesAroundAWallBesideTheStraightLine) {
   EXPECT_GT(r.bodies[0].walked, 5.6);  // the goal radius is 0.5 m
 }
 
-TEST(PopulateScene, TwoBodiesCrossANarrowDoorWithoutOverlapping) {
+TEST(PopulateScene, TwoBodiesLedByTheCrowdCrossANarrowDoorWithoutOverlapping) {
   // Two rooms joined by a 1.0 m door (x = 4, y in [1.5, 2.5]); the bodies swap sides.
   const std::string obj =
       test::roomObj("door", 8, 4, {{3.95f, 0, 0, 4.05f, 1.5f, 2}, {3.95f, 2.5f, 0, 4.05f, 4, 2}});
   PopulateResult r = populate("door", obj,
                               "num_bodies: 2\nstarts: [[1.5, 2.0], [6.5, 2.0]]\n"
-                              "goals: [[6.5, 1.0], [1.5, 3.0]]\n",
+                              "goals: [[6.5, 1.0], [1.5, 3.0]]\n" +
+                                  std::string(kCrowd),
                               30);
   ASSERT_EQ(r.bodies.size(), 2u);
   for (const auto& b : r.bodies) {
     expectNoPenetration(b);
     EXPECT_EQ(b.overlap_frames, 0) << "body " << b.index;
     EXPECT_GE(b.min_distance, 0.6 - 0.01) << "body " << b.index;
+    EXPECT_TRUE(b.reached) << "body " << b.index;  // one waits while the other comes through
+    // The crowd's agent follows the body: re-synced after every primitive, a few cm off.
+    EXPECT_LT(b.correction_mean, 0.15) << "body " << b.index;
   }
-  EXPECT_GE(r.reached, 1);
+}
+
+TEST(PopulateScene, ABodyWhoseGoalIsTakenEndsBesideTheOneStandingThere) {
+  const std::string obj = test::roomObj("taken", 7, 4);
+  PopulateResult r = populate("taken", obj,
+                              "num_bodies: 2\nstarts: [[1.5, 2], [1.5, 3.2]]\n"
+                              "goals: [[4, 2], [4, 2]]\n" +
+                                  std::string(kCrowd),
+                              15);
+  ASSERT_EQ(r.bodies.size(), 2u);
+  const PopulatedBody& a = r.bodies[0];
+  const PopulatedBody& b = r.bodies[1];
+  EXPECT_TRUE(a.reached);
+  EXPECT_GE(b.min_distance, 0.6 - 0.01);  // never on the other ...
+  EXPECT_LT(b.final_dist, 1.0);           // ... but beside it
+  EXPECT_EQ(a.overlap_frames, 0);
+  expectNoPenetration(a);
+  expectNoPenetration(b);
 }
 
 TEST(PopulateScene, ReachesAGoalBehindATable) {
@@ -460,12 +553,15 @@ TEST(EvaluateSceneConfig, VariantsOverrideTheBaseAndBadOnesAreErrors) {
                            "avoid: {min_separation: 0.5}\nsearch: {children: 4}\n";
   std::ofstream(d + "/a.yaml") << base
                                << "variants:\n  - name: off\n    avoid: {enabled: false}\n"
-                                  "    lookahead: false\n  - name: on\n    search: {keep: 3}\n";
+                                  "    crowd: {lead: 2}\n  - name: on\n    search: {keep: 3}\n"
+                                  "seeds: [3, 4]\n";
   EvaluateSceneConfig c = loadEvaluateSceneConfig(d + "/a.yaml");
   ASSERT_EQ(c.variants.size(), 2u);
   EXPECT_FALSE(c.variants[0].avoid.enabled);
   EXPECT_DOUBLE_EQ(c.variants[0].avoid.min_separation, 0.5);  // from the base
-  EXPECT_FALSE(c.variants[0].lookahead);
+  EXPECT_DOUBLE_EQ(c.variants[0].crowd.lead, 2);
+  EXPECT_DOUBLE_EQ(c.variants[1].crowd.lead, 1);
+  EXPECT_EQ(c.seeds, (std::vector<uint64_t>{3, 4}));
   EXPECT_TRUE(c.variants[1].avoid.enabled);
   EXPECT_EQ(c.variants[1].search.keep, 3);
   EXPECT_EQ(c.variants[1].search.children, 4);
@@ -491,6 +587,13 @@ TEST(EvaluateSceneConfig, VariantsOverrideTheBaseAndBadOnesAreErrors) {
             std::string::npos);
   EXPECT_NE(err("variants:\n  - name: a\n    avoid: {clearance: 5}\n").find("clearance"),
             std::string::npos);
+  // Bad crowd settings name their key.
+  EXPECT_NE(err("crowd: {max_speed: 0}\n").find("crowd.max_speed"), std::string::npos);
+  EXPECT_NE(err("crowd: {radius_margin: -0.1}\n").find("crowd.radius_margin"), std::string::npos);
+  EXPECT_NE(err("crowd: {avoidance_quality: 4}\n").find("crowd.avoidance_quality"),
+            std::string::npos);
+  EXPECT_NE(err("seeds: [1, x]\n").find("seeds"), std::string::npos);
+  EXPECT_NE(err("seeds: []\n").find("seeds"), std::string::npos);
 }
 
 }  // namespace

@@ -1,7 +1,6 @@
 # `gamma evaluate scene` on the furnished apartment (`gamma scene demo --scene apartment`):
-# 10 bodies, paths >= 3 m, 40 s, seed 0,
-# before the scene terms (search without them, no look-ahead, the former 0.75 m goal
-# radius) and with them; the same plans in both. Shipped models, synthetic body.
+# 10 bodies, paths >= 3 m, 40 s, seeds 0-4, led by the crowd with the scene-aware search.
+# Shipped models, synthetic body.
 body:
   model_dir: ../../models/synthetic
 models:
@@ -37,6 +36,18 @@ max_seconds: 40         # [s] of motion per body at most
 waypoint_thresh: 0.75   # [m] advance to the next waypoint within this
 goal_thresh: 0.5        # [m] pelvis this close to the goal: reached; the body then stands
 lookahead: true         # head for the farthest waypoint in a straight walkable line
+crowd:                  # the crowd that leads the bodies (docs/inference.md)
+  enabled: false            # off: each body follows its navmesh waypoints
+  radius_margin: 0.08       # [m] added to half of avoid.min_separation: each agent's disc
+  max_speed: 1.2            # [m/s] fastest planned walk
+  max_acceleration: 3.0     # [m/s^2]
+  avoidance_quality: -1     # DetourCrowd's own avoidance on top of the plan: off
+  separation_weight: 0      # DetourCrowd's separation: off
+  lead: 1.0                 # [m] the policy's and search's goal, this far along the plan
+  stand_speed: 0.15         # [m/s] a slower plan makes the body wait standing
+  substep: 0.05             # [s] crowd update step
+  plan_cell: 0.1            # [m] grid of the cooperative space-time plan
+  plan_window: 6            # [s] planned ahead, again every primitive
 avoid:                  # scene terms of the search (docs/inference.md)
   enabled: true
   map_cell: 0.05            # [m] obstacle / walkable grid
@@ -47,13 +58,14 @@ avoid:                  # scene terms of the search (docs/inference.md)
   weight_clearance: 20      # [1/m] ... cost per metre nearer
   min_separation: 0.6       # [m] pelvis-to-pelvis distance kept between bodies
   resample: 1               # re-draws before a body whose candidates are all rejected stands
+  limb_radius: 0            # [m] capsules along the limbs between markers are judged too
 batch: 64
 seed: 0
 output_dir: ../../out/evaluate/scene_apartment
 write: {npz: false, details: false, glb: true}
-variants:
-  - name: before
-    avoid: {enabled: false}
-    lookahead: false
-    goal_thresh: 0.75
-  - name: scene_aware
+seeds: [0, 1, 2, 3, 4]  # one population per seed, rows per seed and in total
+variants:               # the same plans, led two ways
+  - name: waypoints     # the keys above: each body follows its navmesh waypoints
+  - name: crowd         # a DetourCrowd crowd with a cooperative plan leads (opt-in)
+    crowd: {enabled: true}
+    avoid: {limb_radius: 0.03, resample: 3}

@@ -9,12 +9,17 @@
 #include "cli/commands.h"
 #include "core/config.h"
 #include "core/error.h"
+#include "core/runtime.h"
 
 namespace gm::cli {
 
 void applyThreads(int threads) {
   if (threads < 1 || threads > 256) throw CheckError("--threads must be in [1, 256]");
   at::set_num_threads(threads);
+  // OpenBLAS's own pool too: left to OPENBLAS_NUM_THREADS (or its default of every core),
+  // another thread count rounds products differently, and a seeded search amplifies that
+  // into another population; --threads alone decides.
+  setBlasThreads(threads);
 }
 
 int bodySynth(int argc, char** argv) {

@@ -7,20 +7,21 @@
 #include "core/config.h"
 #include "core/dist.h"
 #include "core/error.h"
+#include "models/checkpoint.h"
 #include "scene/evaluate_scene.h"
 #include "scene/navmesh.h"
 #include "scene/populate.h"
 #include "scene/scene_mesh.h"
-#include "models/checkpoint.h"
 
 namespace gm::cli {
 
 int sceneDemoCmd(int argc, char** argv) {
   cxxopts::Options o("gamma scene demo",
                      "Write one of the project's scenes as a Z-up OBJ: rooms (the demo's rooms, "
-                     "corridor and obstacles) or apartment (a furnished flat with a terrace).");
+                     "corridor and obstacles), apartment (a furnished flat with a terrace) or "
+                     "hall (an open hall with columns and benches).");
   o.add_options()("out", "OBJ file to write", cxxopts::value<std::string>())(
-      "scene", "rooms | apartment", cxxopts::value<std::string>()->default_value("rooms"))(
+      "scene", "rooms | apartment | hall", cxxopts::value<std::string>()->default_value("rooms"))(
       "h,help", "show help");
   auto r = o.parse(argc, argv);
   if (r.count("help")) {
@@ -29,9 +30,11 @@ int sceneDemoCmd(int argc, char** argv) {
   }
   if (!r.count("out")) throw CheckError("--out FILE.obj is required");
   const std::string which = r["scene"].as<std::string>();
-  if (which != "rooms" && which != "apartment")
-    throw CheckError("--scene: expected rooms or apartment, got '" + which + "'");
-  SceneMesh m = which == "rooms" ? makeDemoScene() : makeApartmentScene();
+  if (which != "rooms" && which != "apartment" && which != "hall")
+    throw CheckError("--scene: expected rooms, apartment or hall, got '" + which + "'");
+  SceneMesh m = which == "rooms"       ? makeDemoScene()
+                : which == "apartment" ? makeApartmentScene()
+                                       : makeHallScene();
   writeSceneObj(r["out"].as<std::string>(), m);
   std::printf("wrote %s (%lld triangles)\n", r["out"].as<std::string>().c_str(),
               static_cast<long long>(m.numTriangles()));
@@ -64,8 +67,8 @@ int evaluateSceneCmd(int argc, char** argv) {
   int nproc = 1;
   const std::string cfg = parseConfigOnly(
       argc, argv, "gamma evaluate scene",
-      "Scene metrics per variant of the scene terms: reach rate, time to goal, path ratio, "
-      "markers in obstacles, feet off the walkable area, body-body distances.",
+      "Scene metrics per variant of the scene terms and per seed: reach rate, time to goal, "
+      "path ratio, body meshes in the scene, feet off the walkable area, body-body distances.",
       &quiet, &nproc);
   if (cfg.empty()) return 0;
   if (nproc > 1) return launchRanks(nproc, "evaluate scene");
@@ -73,15 +76,17 @@ int evaluateSceneCmd(int argc, char** argv) {
   joinGroup(c.base.output_dir);
   const std::vector<SceneRow> rows = runEvaluateScene(c, quiet);
   if (dist::rank() > 0) return 0;
-  std::printf("%-16s %9s %6s %6s %6s %8s %7s %8s %8s %7s %7s %8s\n", "variant", "reached", "rate",
-              "ttg_s", "ratio", "inside%", "pel_in", "offwalk%", "overlap", "min_d", "contact",
-              "skating");
+  std::printf("%-14s %5s %9s %6s %6s %6s %8s %7s %7s %8s %8s %7s %7s %8s %8s\n", "variant", "seed",
+              "reached", "rate", "ttg_s", "ratio", "mesh_in%", "deep_cm", "mark_in%", "offwalk%",
+              "overlap", "min_d", "contact", "skating", "body-s/s");
   for (const auto& r : rows)
-    std::printf("%-16s %5d/%-3d %6.2f %6.1f %6.2f %8.2f %7lld %8.2f %8lld %7.2f %7.3f %8.3f\n",
-                r.name.c_str(), r.reached, r.bodies, r.reach_rate, r.time_to_goal, r.path_ratio,
-                100 * r.marker_inside, static_cast<long long>(r.pelvis_inside),
-                100 * r.feet_off_walkable, static_cast<long long>(r.overlap_frames), r.min_distance,
-                r.contact, r.skating);
+    std::printf(
+        "%-14s %5s %5d/%-3d %6.2f %6.1f %6.2f %8.2f %7.1f %7.2f %8.2f %8lld %7.2f %7.3f "
+        "%8.3f %8.1f\n",
+        r.name.c_str(), r.seed.c_str(), r.reached, r.bodies, r.reach_rate, r.time_to_goal,
+        r.path_ratio, 100 * r.mesh_inside, 100 * r.mesh_depth, 100 * r.marker_inside,
+        100 * r.feet_off_walkable, static_cast<long long>(r.overlap_frames), r.min_distance,
+        r.contact, r.skating, r.body_seconds_per_second);
   std::printf("written: %s/table.{csv,json,md} and a folder per variant\n",
               c.base.output_dir.c_str());
   return 0;

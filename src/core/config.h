@@ -342,6 +342,26 @@ struct AvoidConfig {
   double weight_clearance = 20;
   double min_separation = 0.6;
   int resample = 1;
+  double limb_radius = 0;
+};
+
+// The crowd that leads the bodies (section `crowd:`, src/scene/crowd.h; opt-in): every
+// body is a DetourCrowd agent; the crowd plans each primitive for all agents together and
+// the policy and search follow each agent's plan. Off: the waypoint follower
+// (src/scene/path_follow.h).
+struct CrowdConfig {
+  bool enabled = false;
+  double radius_margin = 0.08;
+  bool radius_from_body = false;
+  double max_speed = 1.2;
+  double max_acceleration = 3.0;
+  int avoidance_quality = -1;
+  double separation_weight = 0;
+  double lead = 1.0;
+  double stand_speed = 0.15;
+  double substep = 0.05;
+  double plan_cell = 0.1;
+  double plan_window = 6.0;
 };
 
 // `gamma populate --config`: bodies walking navmesh paths with the policy and search.
@@ -360,6 +380,7 @@ struct PopulateConfig {
   double waypoint_thresh = 0.75;
   double goal_thresh = 0.5;
   bool lookahead = true;
+  CrowdConfig crowd;
   AvoidConfig avoid;
   double betas_std = 1.0;
   int batch = 64;
@@ -372,17 +393,19 @@ PopulateConfig loadPopulateConfig(const std::string& path);
 std::string toYaml(const PopulateConfig& c);
 
 // `gamma evaluate scene --config`: the populate keys at the top level (scene, models,
-// bodies, seeds) plus `variants:`, each a name and overrides of `avoid`, `search`,
-// `lookahead` and `goal_thresh`; every variant populates the same plans.
+// bodies) plus `seeds:` (every variant runs on each seed; default: the one `seed`) and
+// `variants:`, each a name and overrides of `avoid`, `crowd`, `search` and `goal_thresh`;
+// every variant populates the same plans of a seed.
 struct SceneVariant {
   std::string name;
   AvoidConfig avoid;
+  CrowdConfig crowd;
   SearchConfig search;
-  bool lookahead = true;
   double goal_thresh = 0.5;
 };
 struct EvaluateSceneConfig {
   PopulateConfig base;
+  std::vector<uint64_t> seeds;
   std::vector<SceneVariant> variants;
 };
 EvaluateSceneConfig loadEvaluateSceneConfig(const std::string& path);

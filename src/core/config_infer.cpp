@@ -279,7 +279,7 @@ namespace {
 void readAvoid(Section s, AvoidConfig& c) {
   s.boolean("enabled", c.enabled,
             "judge candidates against the scene map and the other bodies (off: only the "
-            "pelvis-off-navmesh cost, the search before #17)");
+            "pelvis-off-navmesh cost)");
   s.number("map_cell", c.map_cell, 0.01, 1, "m", "grid cell of the obstacle and walkable maps");
   s.number("penetration_slack", c.penetration_slack, 0, 1, "m",
            "a marker this far inside an obstacle rejects its candidate");
@@ -294,6 +294,39 @@ void readAvoid(Section s, AvoidConfig& c) {
            "pelvis distance kept between bodies (0: off)");
   s.number("resample", c.resample, 0, 100, "count",
            "re-draws before a body whose candidates are all rejected stands");
+  s.number("limb_radius", c.limb_radius, 0, 0.2, "m",
+           "capsules of this radius along the limbs between markers are judged too (0: the "
+           "markers only)");
+  s.finish();
+}
+
+void readCrowd(Section s, CrowdConfig& c) {
+  s.boolean("enabled", c.enabled,
+            "bodies follow a crowd of DetourCrowd agents with a cooperative plan (off: each "
+            "body follows its navmesh waypoints, src/scene/path_follow.h)");
+  s.number("radius_margin", c.radius_margin, 0, 1, "m",
+           "added to half of avoid.min_separation for each agent's disc");
+  s.boolean("radius_from_body", c.radius_from_body,
+            "the disc holds the body's start pose instead (its farthest marker from the "
+            "pelvis, plus radius_margin), when that is larger");
+  s.number("max_speed", c.max_speed, 0.1, 5, "m/s",
+           "fastest planned walk (the shipped models walk 1.0-1.3 m/s)");
+  s.number("max_acceleration", c.max_acceleration, 0.1, 50, "m/s^2",
+           "largest change of planned velocity");
+  s.number("avoidance_quality", c.avoidance_quality, -1, 3, "level",
+           "DetourCrowd's velocity-sampling avoidance on top of the plan: -1 off, 0 low .. 3 "
+           "high (Recast's presets)");
+  s.number("separation_weight", c.separation_weight, 0, 100, "",
+           "DetourCrowd's push away from neighbours closer than the agents' discs (0: off)");
+  s.number("lead", c.lead, 0.1, 10, "m",
+           "the goal of the policy and the search: the point of the agent's plan this far "
+           "(at max_speed) after the primitive's end");
+  s.number("stand_speed", c.stand_speed, 0, 5, "m/s",
+           "a planned speed below this makes the body stand for the primitive (it waits)");
+  s.number("substep", c.substep, 0.005, 0.25, "s", "crowd update step within a primitive");
+  s.number("plan_cell", c.plan_cell, 0.05, 1, "m", "grid cell of the cooperative plan");
+  s.number("plan_window", c.plan_window, 0.5, 60, "s",
+           "time the cooperative plan looks ahead (planned again every primitive)");
   s.finish();
 }
 
@@ -330,10 +363,12 @@ void readPopulate(Section& s, PopulateConfig& c) {
   s.number("min_path", c.min_path, 0, 1000, "m", "random start-goal pairs at least this far apart");
   s.number("max_seconds", c.max_seconds, 1, 36000, "s", "motion per body at most");
   s.number("waypoint_thresh", c.waypoint_thresh, 0.05, 10, "m",
-           "advance to the next waypoint within this");
+           "advance to the next waypoint within this (waypoint follower)");
   s.number("goal_thresh", c.goal_thresh, 0.05, 10, "m",
            "pelvis this close to the goal: reached, and the body stands");
-  s.boolean("lookahead", c.lookahead, "head for the farthest waypoint in a straight walkable line");
+  s.boolean("lookahead", c.lookahead,
+            "head for the farthest waypoint in a straight walkable line (waypoint follower)");
+  readCrowd(s.sub("crowd"), c.crowd);
   readAvoid(s.sub("avoid"), c.avoid);
   s.number("betas_std", c.betas_std, 0, 3, "std-devs", "spread of sampled betas");
   s.number("batch", c.batch, 1, 4096, "bodies", "simulated together");
@@ -355,13 +390,14 @@ void describePopulate(Section& s, PopulateConfig& c) {
 
 void describeEvaluateScene(Section& s, EvaluateSceneConfig& c) {
   readPopulate(s, c.base);
+  s.integers("seeds", c.seeds, 0, 1e18,
+             "seeds every variant runs on, one population each (default: [seed])");
   SceneVariant proto;
   proto.avoid = c.base.avoid;
+  proto.crowd = c.base.crowd;
   proto.search = c.base.search;
-  proto.lookahead = c.base.lookahead;
   proto.goal_thresh = c.base.goal_thresh;
-  const std::string expect =
-      "a list of variants, each {name, avoid, search, lookahead, goal_thresh}";
+  const std::string expect = "a list of variants, each {name, avoid, crowd, search, goal_thresh}";
   const bool given = s.items(
       "variants", c.variants, proto, ItemStyle{}, expect,
       "populations compared on the same plans: a name and overrides of the keys above "
@@ -373,8 +409,8 @@ void describeEvaluateScene(Section& s, EvaluateSceneConfig& c) {
         for (const auto& o : c.variants)
           v.require(o.name != sv.name, v.full("name"), "a name not used by another variant");
         readAvoid(v.sub("avoid"), sv.avoid);
+        readCrowd(v.sub("crowd"), sv.crowd);
         readSearch(v.sub("search"), sv.search);
-        v.boolean("lookahead", sv.lookahead, "overrides lookahead");
         v.number("goal_thresh", sv.goal_thresh, 0.05, 10, "m", "overrides goal_thresh");
         v.finish();
       });

@@ -210,6 +210,37 @@ class Section {
     }
   }
 
+  // A list of integers in [lo, hi] (omitted when empty).
+  template <typename T>
+  void integers(const std::string& key, std::vector<T>& out, double lo, double hi,
+                const std::string& doc) {
+    const std::string expect = "a list of integers in [" + fmt(lo) + ", " + fmt(hi) + "]";
+    record(key, expect, "[]", doc);
+    if (!reading()) {
+      if (out.empty()) return;
+      emitKey(key);
+      st_->e << YAML::Flow << YAML::BeginSeq;
+      for (const auto& x : out) st_->e << x;
+      st_->e << YAML::EndSeq;
+      return;
+    }
+    YAML::Node n = take(key);
+    if (!n) return;
+    if (!n.IsSequence() || n.size() == 0) fail(full(key), expect);
+    out.clear();
+    for (const auto& x : n) {
+      T v{};
+      try {
+        v = x.as<T>();
+      } catch (const YAML::Exception&) {
+        fail(full(key), expect + ", got '" + (x.IsScalar() ? x.Scalar() : "?") + "'");
+      }
+      if (static_cast<double>(v) < lo || static_cast<double>(v) > hi)
+        fail(full(key), expect + ", got " + x.Scalar());
+      out.push_back(v);
+    }
+  }
+
   // A mapping NAME -> string, in file order.
   void pairs(const std::string& key, std::vector<std::pair<std::string, std::string>>& out,
              const std::string& expect, const std::string& doc) {

@@ -19,16 +19,11 @@ namespace gm {
 
 namespace {
 
-// Z-up world <-> Recast's Y-up: (x, y, z) -> (x, z, -y), a proper rotation.
 void toRc(const float* w, float* r) {
-  r[0] = w[0];
-  r[1] = w[2];
-  r[2] = -w[1];
+  toDetour(w, r);
 }
 void fromRc(const float* r, float* w) {
-  w[0] = r[0];
-  w[1] = -r[2];
-  w[2] = r[1];
+  fromDetour(r, w);
 }
 
 constexpr char kMagic[8] = {'G', 'M', 'N', 'A', 'V', '0', '0', '1'};
@@ -39,6 +34,17 @@ float frand() {
 }
 
 }  // namespace
+
+void toDetour(const float* w, float* r) {
+  r[0] = w[0];
+  r[1] = w[2];
+  r[2] = -w[1];
+}
+void fromDetour(const float* r, float* w) {
+  w[0] = r[0];
+  w[1] = -r[2];
+  w[2] = r[1];
+}
 
 struct NavMesh::Impl {
   dtNavMesh* mesh = nullptr;
@@ -62,6 +68,10 @@ double NavPath::length() const {
                    std::pow(points[i + 1] - points[i - 2], 2) +
                    std::pow(points[i + 2] - points[i - 1], 2));
   return l;
+}
+
+dtNavMesh* NavMesh::detour() const {
+  return impl_->mesh;
 }
 
 NavMesh::NavMesh() : impl_(std::make_unique<Impl>()) {}

@@ -10,6 +10,8 @@
 
 #include "core/config.h"
 
+class dtNavMesh;
+
 namespace gm {
 
 struct SceneMesh;
@@ -23,6 +25,10 @@ struct NavPath {
   double length() const;      // [m]
   std::string message;        // why, for NoPath / Partial
 };
+
+// Z-up world <-> Detour's Y-up frame: (x, y, z) <-> (x, z, -y), a proper rotation.
+void toDetour(const float* world, float* detour);
+void fromDetour(const float* detour, float* world);
 
 class NavMesh {
  public:
@@ -49,6 +55,8 @@ class NavMesh {
   // Polygon outlines (xyz loops) for drawing.
   std::vector<std::vector<float>> polygonOutlines() const;
   double bakeSeconds() const { return bake_seconds_; }
+  // The Detour navmesh itself (Y up), for DetourCrowd (scene/crowd.cpp).
+  dtNavMesh* detour() const;
   // The agent this navmesh was baked for (from Detour's tile header) equals c's, so that a
   // saved navmesh is not reused after the bake settings changed.
   bool bakedFor(const NavmeshConfig& c) const;

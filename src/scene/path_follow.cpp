@@ -3,10 +3,37 @@
 #include <algorithm>
 #include <cmath>
 
-#include "scene/populate.h"
 #include "scene/scene_map.h"
 
 namespace gm {
+
+size_t advanceWaypoint(const NavPath& path, size_t next, float x, float y, double thresh,
+                       const NavMesh* lookahead, const SceneMap* map, double clearance) {
+  const size_t nw = path.points.size() / 3;
+  if (nw < 2) return 0;
+  next = std::min(std::max<size_t>(next, 1), nw - 1);
+  const float* p = path.points.data();
+  while (next + 1 < nw) {
+    const float d = std::hypot(x - p[3 * next], y - p[3 * next + 1]);
+    if (d >= thresh) break;
+    // Moving on before the waypoint (farther than 0.3 m) needs a straight way to the next
+    // one 0.25 m clear of obstacles: else the body cuts the corner into the door jamb or
+    // pillar the waypoint was moved off (3 seeds x 2 scenes: 26 -> 33 of 60 reached).
+    if (map && d > 0.3f &&
+        !map->clearLine(x, y, p[3 * next + 3], p[3 * next + 4],
+                        std::min(static_cast<float>(clearance), 0.25f)))
+      break;
+    ++next;
+  }
+  if (lookahead) {
+    const float from[3] = {x, y, p[3 * next + 2]};
+    for (size_t j = nw - 1; j > next; --j)
+      if (lookahead->lineOfWalk(from, &p[3 * j]) &&
+          (!map || map->clearLine(x, y, p[3 * j], p[3 * j + 1], static_cast<float>(clearance))))
+        return j;
+  }
+  return next;
+}
 
 bool pickDetour(const NavMesh& nav, const SceneMap& map, const std::vector<float>& xy, int k,
                 double sep, std::mt19937_64& rng, float out[2], int away) {
@@ -107,6 +134,28 @@ bool PathFollower::makeWay(int o, int k, const std::vector<float>& cur) {
   detour_left_[o] = kDetourLevels;
   stood_[k] = 0;  // k waits for o instead of detouring itself
   return true;
+}
+
+void PathFollower::level(const std::vector<float>& pelvis, const float* floor, bool* H,
+                         float* goal) {
+  const int B = static_cast<int>(paths_.size());
+  std::vector<float> cur(2 * B);
+  for (int k = 0; k < B; ++k) cur[2 * k] = pelvis[3 * k], cur[2 * k + 1] = pelvis[3 * k + 1];
+  for (int k = 0; k < B && c_.avoid.enabled; ++k) {
+    if (H[k] || stoodRun(k) < kPatience) continue;
+    for (int o = 0; o < B; ++o)
+      if (H[o] &&
+          std::hypot(cur[2 * k] - cur[2 * o], cur[2 * k + 1] - cur[2 * o + 1]) <
+              c_.avoid.min_separation + 0.5 &&
+          makeWay(o, k, cur)) {
+        H[o] = false;
+        break;
+      }
+  }
+  for (int k = 0; k < B; ++k) {
+    const auto t = target(k, cur, floor[k], H[k]);
+    std::copy(t.begin(), t.end(), goal + 3 * k);
+  }
 }
 
 void PathFollower::stood(int k, bool stood) {

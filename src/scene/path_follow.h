@@ -1,5 +1,6 @@
 #pragma once
-// Where each body of a populate batch heads, level by level (not in the paper, which
+// The waypoint follower (`crowd.enabled: false`, the default): where each body of a
+// populate batch heads, level by level (not in the paper, which
 // walks one body in an empty world): the waypoints of its navmesh path (advanceWaypoint),
 // an escape step after a level it stood (every candidate rejected), and a detour out of
 // deadlocks: a body that stood kPatience of its last kWindow levels (two bodies face to face in a
@@ -18,6 +19,17 @@
 namespace gm {
 
 class SceneMap;
+
+// Path following: the index of the waypoint a body with pelvis (x, y) heads for, from
+// `next` (>= 1; 0 is the start). It advances past waypoints within `thresh` (with a scene
+// map: farther than 0.3 m only when the straight line to the next one keeps 0.25 m, or
+// `clearance` if less, from obstacles) and, with a
+// navmesh for look-ahead, to the farthest later waypoint the body can walk to in a
+// straight line on the navmesh (and, with a scene map, `clearance` from obstacles along
+// it). Never beyond the last point.
+size_t advanceWaypoint(const NavPath& path, size_t next, float x, float y, double thresh,
+                       const NavMesh* lookahead, const SceneMap* map = nullptr,
+                       double clearance = 0);
 
 // A detour for body k (pelvis xy[2k..2k+1]): a random point 0.6-1.5 m away, on the
 // navmesh, 0.45 m from obstacles, in a clear line from the body (0.3 m) and `sep` + 0.3 m
@@ -45,6 +57,10 @@ class PathFollower {
   // in a passage blocks it): o steps aside to a free point away from k (a detour, then back
   // to its goal) and k waits for it instead of detouring. False when o finds no such point.
   bool makeWay(int o, int k, const std::vector<float>& cur);
+  // One level for every body: a body stuck kPatience levels beside one standing at its
+  // goal asks it to step aside (clearing its `arrived` flag), then each body's target
+  // [3B] into `goal`, from the pelvis positions `pelvis` [3B] and floor heights [B].
+  void level(const std::vector<float>& pelvis, const float* floor, bool* arrived, float* goal);
   // Levels body k stood among its last kWindow (since its last detour).
   int stoodRun(int k) const { return __builtin_popcount(stood_[k]); }
 

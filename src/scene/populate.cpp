@@ -7,6 +7,7 @@
 #include <cmath>
 #include <cstdio>
 #include <functional>
+#include <memory>
 #include <random>
 
 #include "core/dist.h"
@@ -20,6 +21,7 @@
 #include "infer/synthesizer.h"
 #include "models/load.h"
 #include "rl/policy_latent.h"
+#include "scene/crowd_lead.h"
 #include "scene/navmesh.h"
 #include "scene/path_follow.h"
 #include "scene/populate_detail.h"
@@ -29,47 +31,26 @@
 
 namespace gm {
 
-size_t advanceWaypoint(const NavPath& path, size_t next, float x, float y, double thresh,
-                       const NavMesh* lookahead, const SceneMap* map, double clearance) {
-  const size_t nw = path.points.size() / 3;
-  if (nw < 2) return 0;
-  next = std::min(std::max<size_t>(next, 1), nw - 1);
-  const float* p = path.points.data();
-  while (next + 1 < nw) {
-    const float d = std::hypot(x - p[3 * next], y - p[3 * next + 1]);
-    if (d >= thresh) break;
-    // Moving on before the waypoint (farther than 0.3 m) needs a straight way to the next
-    // one 0.25 m clear of obstacles: else the body cuts the corner into the door jamb or
-    // pillar the waypoint was moved off (3 seeds x 2 scenes: 26 -> 33 of 60 reached).
-    if (map && d > 0.3f &&
-        !map->clearLine(x, y, p[3 * next + 3], p[3 * next + 4],
-                        std::min(static_cast<float>(clearance), 0.25f)))
-      break;
-    ++next;
-  }
-  if (lookahead) {
-    const float from[3] = {x, y, p[3 * next + 2]};
-    for (size_t j = nw - 1; j > next; --j)
-      if (lookahead->lineOfWalk(from, &p[3 * j]) &&
-          (!map || map->clearLine(x, y, p[3 * j], p[3 * j + 1], static_cast<float>(clearance))))
-        return j;
-  }
-  return next;
-}
-
 std::string populateSummaryText(const PopulateResult& r) {
-  int path_end = 0, no_path = 0;
+  int path_end = 0, no_path = 0, walked = 0;
+  double inside = 0, deepest = 0;
   for (const auto& b : r.bodies) {
     path_end += b.reached_path_end;
     no_path += b.path_status == "no path";
+    if (b.seconds <= 0) continue;
+    ++walked;
+    inside += b.mesh_inside;
+    deepest = std::max(deepest, b.mesh_depth);
   }
-  char line[512];
+  char line[768];
   std::snprintf(line, sizeof(line),
                 "%d of %zu bodies reached their goals; %d goals unreachable (%d without any "
                 "navmesh path, %d partial paths, of which %d walked to the path's end); %.1f "
-                "body-seconds of walking in %.1f s\n",
+                "body-seconds of walking in %.1f s\nbody meshes against the scene mesh: %.2f %% "
+                "of frames with a vertex more than 2 cm inside, deepest %.1f cm\n",
                 r.reached, r.bodies.size(), r.unreachable, no_path, r.unreachable - no_path,
-                path_end, r.body_seconds, r.wall_seconds);
+                path_end, r.body_seconds, r.wall_seconds, walked > 0 ? 100 * inside / walked : 0.0,
+                100 * deepest);
   return line;
 }
 
@@ -134,12 +115,23 @@ std::vector<Plan> planBodies(const PopulateConfig& c, InferenceModels& models, c
       p.path = nav.findPath(p.start, p.goal);
       if (given || (p.path.status == PathStatus::Ok && p.path.length() >= c.min_path)) break;
     }
-    if (c.avoid.enabled) {
+    if (c.avoid.enabled && !c.crowd.enabled) {
       // Corners of the straight path lie on the navmesh edge, agent_radius from the
-      // geometry: too close for a swinging arm. Move them off the obstacles.
+      // geometry: too close for a swinging arm. Move them off the obstacles (the waypoint
+      // follower heads for them; the crowd plans its own way).
       const float want = static_cast<float>(c.scene.bake.agent_radius + c.avoid.clearance);
       for (size_t k = 3; k + 3 < p.path.points.size(); k += 3)
         map.pushAway(p.path.points[k], p.path.points[k + 1], want, 0.5f);
+    }
+    if (!c.starts.empty()) {
+      const float off = nav.distanceOff(p.start[0], p.start[1]);
+      if (off > c.scene.bake.agent_radius) {
+        char why[160];
+        std::snprintf(why, sizeof(why), "start (%.2f, %.2f) is %.2f m off the navmesh", p.start[0],
+                      p.start[1], off);
+        p.path = NavPath{};
+        p.path.message = why;
+      }
     }
     starts.push_back({p.start[0], p.start[1], p.start[2]});
     goals.push_back({p.goal[0], p.goal[1], p.goal[2]});
@@ -190,12 +182,13 @@ double simulateBatch(const PopulateConfig& c, InferenceModels& models, GammaPoli
   const std::vector<int64_t> feet = models.markers().footIndices();
   int first = 1;  // seed frames of the level being drawn
   auto hold = at::zeros({B}, at::kBool);
-  std::vector<float> cur(2 * B);  // pelvis xy of every body's best node now
   StepHooks hooks;
   ScenePenetration now;
+  const LimbCapsules limbs =
+      limbCapsules(models.markers(), c.avoid.enabled ? c.avoid.limb_radius : 0);
   hooks.cost = [&](const at::Tensor& mk, const at::Tensor& jt, const std::vector<int64_t>& who) {
     return sceneCandidateCost(map, mk, jt, first, feet, avoid, c.avoid.enabled ? &now : nullptr,
-                              &who);
+                              &who, &limbs);
   };
   GaussianLatent escape(batch_seed ^ 0x5eedull);
   if (c.avoid.enabled) {
@@ -208,64 +201,83 @@ double simulateBatch(const PopulateConfig& c, InferenceModels& models, GammaPoli
                                 c.avoid.min_separation);
       };
   }
-  auto goal = at::zeros({B, 3}), fl = at::tensor(floor);
-  std::vector<NavPath> paths;
-  for (int id : ids) paths.push_back(plans[id].path);
-  PathFollower follow(c, nav, map, std::move(paths), batch_seed ^ 0xde70u);
-  const int64_t P = primitivesFor(c.max_seconds, c.synthesis.use_2frame);
-  bool* H = hold.data_ptr<bool>();
-  for (int64_t d = 0; d < P; ++d) {
-    first = static_cast<int>(synth.seedMarkers().size(1));
+  std::vector<float> cur(3 * B), prev(3 * B), ends, starts;
+  auto readPelvis = [&](std::vector<float>& out) {
     auto pel = synth.pelvis().contiguous();
     const float* q = pel.data_ptr<float>();
     const int64_t npb = synth.nodesPerBody();
-    for (int64_t k = 0; k < B; ++k)
-      cur[2 * k] = q[3 * k * npb], cur[2 * k + 1] = q[3 * k * npb + 1];
-    // A body stuck beside one standing at its goal asks it to step aside.
-    for (int64_t k = 0; k < B && c.avoid.enabled; ++k) {
-      if (H[k] || follow.stoodRun(static_cast<int>(k)) < PathFollower::kPatience) continue;
-      for (int64_t o = 0; o < B; ++o)
-        if (H[o] &&
-            std::hypot(cur[2 * k] - cur[2 * o], cur[2 * k + 1] - cur[2 * o + 1]) <
-                c.avoid.min_separation + 0.5 &&
-            follow.makeWay(static_cast<int>(o), static_cast<int>(k), cur)) {
-          H[o] = false;
-          break;
-        }
+    for (int64_t k = 0; k < B; ++k) std::copy(q + 3 * k * npb, q + 3 * k * npb + 3, &out[3 * k]);
+  };
+  readPelvis(cur);
+  for (int id : ids) {
+    const auto& pts = plans[id].path.points;
+    ends.insert(ends.end(), pts.end() - 3, pts.end());
+    starts.insert(starts.end(), plans[id].start, plans[id].start + 3);
+  }
+  auto start_mk = synth.seedBodyMarkers().contiguous();  // [B,K,3]: one node per body yet
+  // Who leads: the crowd (crowd.enabled), or each body's navmesh waypoints.
+  std::unique_ptr<CrowdLead> lead;
+  std::unique_ptr<PathFollower> follow;
+  if (c.crowd.enabled) {
+    lead = std::make_unique<CrowdLead>(c, nav, map, starts, cur, start_mk.data_ptr<float>(),
+                                       start_mk.size(1), ends, ids);
+  } else {
+    std::vector<NavPath> paths;
+    for (int id : ids) paths.push_back(plans[id].path);
+    follow = std::make_unique<PathFollower>(c, nav, map, std::move(paths), batch_seed ^ 0xde70u);
+  }
+  auto goal = at::zeros({B, 3}), fl = at::tensor(floor);
+  const int64_t P = primitivesFor(c.max_seconds, c.synthesis.use_2frame);
+  bool* H = hold.data_ptr<bool>();
+  std::vector<uint8_t> wait(B, 0), stood(B, 0);
+  std::vector<float> corrections;
+  double last_dt = 0;
+  for (int64_t d = 0; d < P; ++d) {
+    first = static_cast<int>(synth.seedMarkers().size(1));
+    readPelvis(cur);
+    if (lead) lead->sync(cur, prev, last_dt, corrections);
+    for (int64_t k = 0; k < B && d > 0 && lead; ++k) {
+      BodyRun& r = runs[ids[k]];
+      if (r.arrive_prim >= 0) continue;
+      ++r.syncs;
+      r.correction_sum += corrections[k];
+      r.correction_max = std::max<double>(r.correction_max, corrections[k]);
+      r.big_corrections += corrections[k] > BodyRun::kBigCorrection;
     }
-    float* G = goal.data_ptr<float>();
-    const float* F = fl.data_ptr<float>();
-    for (int64_t k = 0; k < B; ++k) {
-      const auto t = follow.target(static_cast<int>(k), cur, F[k], H[k]);
-      std::copy(t.begin(), t.end(), G + 3 * k);
-    }
+    last_dt = static_cast<double>(Synthesizer::kFrames - first) / Synthesizer::kFps;
+    if (lead)
+      lead->plan(cur, last_dt, H, stood, goal.data_ptr<float>(), wait);
+    else
+      follow->level(cur, fl.data_ptr<float>(), H, goal.data_ptr<float>());
     hooks.hold = hold.clone();
+    bool* HH = hooks.hold.data_ptr<bool>();
+    for (int64_t k = 0; k < B; ++k) HH[k] = HH[k] || wait[k];
     if (c.avoid.enabled)
       now = scenePenetration(
           map,
           synth.seedBodyMarkers().index_select(0, at::arange(B, at::kLong) * synth.nodesPerBody()),
-          feet);
+          feet, &limbs);
     const PrimitiveLevel& lv = synth.step(lat, goal, fl, hooks);
     auto held = lv.held.contiguous();
-    pel = synth.pelvis().contiguous();
-    q = pel.data_ptr<float>();
+    prev = cur;
+    readPelvis(cur);
     bool all = true;
     for (int64_t k = 0; k < B; ++k) {
       BodyRun& r = runs[ids[k]];
       if (H[k]) continue;
-      const bool stood = held.data_ptr<bool>()[k];
-      if (r.arrive_prim < 0) r.stood += stood;
-      follow.stood(static_cast<int>(k), stood);
-      const float px = q[3 * k * synth.nodesPerBody()], py = q[3 * k * synth.nodesPerBody() + 1];
+      const bool still = held.data_ptr<bool>()[k];
+      stood[k] = still && !wait[k];
+      if (r.arrive_prim < 0) (wait[k] ? r.waited : r.stood) += still;
+      if (follow) follow->stood(static_cast<int>(k), still);
+      const float px = cur[3 * k], py = cur[3 * k + 1];
       float h;
       if (nav.heightAt(px, py, &h, 0.3f)) fl[k] = h;
-      const auto& pts = plans[ids[k]].path.points;
-      const float* end = &pts[pts.size() - 3];
       // (A body stepping aside for another comes back before it stands again.)
-      if (!follow.detouring(static_cast<int>(k)) &&
-          std::hypot(px - end[0], py - end[1]) < c.goal_thresh) {
+      if ((!follow || !follow->detouring(static_cast<int>(k))) &&
+          std::hypot(px - ends[3 * k], py - ends[3 * k + 1]) < c.goal_thresh) {
         if (r.arrive_prim < 0) r.arrive_prim = d;
         H[k] = true;
+        if (lead) lead->arrive(static_cast<int>(k));
       }
       all = all && H[k];
     }
@@ -309,22 +321,35 @@ void gatherBodies(const PopulateConfig& c, const std::vector<int>& active,
         &s.betas,    &s.params,   &s.markers, &s.prim_markers, &s.prim_blended, &s.prim_params,
         &s.transf_R, &s.transf_t, &s.z,       &s.cost};
     for (at::Tensor* f : fields) *f = dist::shareFrom(mine ? *f : at::Tensor(), owner);
-    auto small = at::zeros({4}, at::kLong);  // gender, arrival, primitives stood, redraws
+    // gender, arrival, primitives stood and waited, redraws, syncs, big corrections
+    auto small = at::zeros({7}, at::kLong);
+    auto corr = at::zeros({2}, at::kDouble);  // correction sum and largest
     if (mine) {
       small[0] = static_cast<int64_t>(s.gender);
       small[1] = r.arrive_prim;
       small[2] = r.stood;
       small[3] = r.redraws;
+      small[4] = r.waited;
+      small[5] = r.syncs;
+      small[6] = r.big_corrections;
+      corr[0] = r.correction_sum;
+      corr[1] = r.correction_max;
     }
     auto th = dist::shareFrom(
         mine ? at::tensor(std::vector<int64_t>(s.t_his.begin(), s.t_his.end()), at::kLong)
              : at::Tensor(),
         owner);
     small = dist::shareFrom(small, owner);
+    corr = dist::shareFrom(corr, owner);
     s.gender = static_cast<Gender>(small[0].item<int64_t>());
     r.arrive_prim = small[1].item<int64_t>();
     r.stood = small[2].item<int64_t>();
     r.redraws = small[3].item<int64_t>();
+    r.waited = small[4].item<int64_t>();
+    r.syncs = small[5].item<int64_t>();
+    r.big_corrections = small[6].item<int64_t>();
+    r.correction_sum = corr[0].item<double>();
+    r.correction_max = corr[1].item<double>();
     s.t_his.assign(th.data_ptr<int64_t>(), th.data_ptr<int64_t>() + th.numel());
   }
 }

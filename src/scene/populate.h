@@ -1,10 +1,11 @@
 #pragma once
 // Populating a scene (paper 5, Fig. 1): bodies of random gender and shape walk navmesh
 // paths between their starts and goals with the policy and the tree search. The command
-// reads as plan (shape, start, goal, path per body) -> simulate (batches of bodies, the
-// search judging every candidate against the scene and the other bodies, waypoints with
-// look-ahead, standing once at the goal) -> measure -> write: per body an npz and a
+// reads as plan (shape, start, goal, path per body) -> simulate (batches of bodies led by a
+// crowd of one DetourCrowd agent each, the search judging every candidate against the
+// scene and the other bodies, standing once at the goal) -> measure -> write: per body an npz and a
 // primitive HDF5, one scene GLB with every body, a top-down PNG, and a JSON/CSV summary.
+#include <array>
 #include <cstdint>
 #include <string>
 #include <vector>
@@ -12,10 +13,6 @@
 #include "core/config.h"
 
 namespace gm {
-
-struct NavPath;
-class NavMesh;
-class SceneMap;
 
 struct PopulatedBody {
   int index = 0;
@@ -32,11 +29,19 @@ struct PopulatedBody {
   double feet_off_walkable = 0;   // share of frames with a foot marker off the walkable area
   double feet_below = 0;          // share of frames with a foot marker below the floor
   double marker_inside = 0;       // share of frames with a marker inside an obstacle
-  int64_t pelvis_inside = 0;      // frames with the pelvis inside an obstacle
-  double min_distance = -1;       // [m] closest pelvis of another body (-1: alone)
-  int64_t overlap_frames = 0;     // frames closer than avoid.min_separation to another body
-  int64_t stood = 0;              // primitives stood before the goal (every candidate rejected)
-  double final_dist = 0;          // [m] to the goal
+  double mesh_inside = 0;         // share of frames with a body vertex > 2 cm in the scene mesh
+  double mesh_depth = 0;          // [m] deepest body vertex inside the scene mesh
+  std::array<float, 3> mesh_deepest{};  // where (world), when mesh_depth > 0
+  double mesh_deepest_s = 0;            // [s] ... and when
+  int64_t pelvis_inside = 0;            // frames with the pelvis inside an obstacle
+  double min_distance = -1;             // [m] closest pelvis of another body (-1: alone)
+  int64_t overlap_frames = 0;           // frames closer than avoid.min_separation to another body
+  int64_t stood = 0;            // primitives stood before the goal (every candidate rejected)
+  int64_t waited = 0;           // primitives stood before the goal as the crowd's plan stood
+  double correction_mean = 0;   // [m] crowd agent moved to the body after a primitive: mean
+  double correction_max = 0;    // [m] ... and largest
+  int64_t big_corrections = 0;  // ... primitives with more than 0.1 m
+  double final_dist = 0;        // [m] to the goal
 };
 
 struct PopulateResult {
@@ -53,17 +58,6 @@ struct PopulateResult {
 PopulateResult runPopulate(const PopulateConfig& c, bool quiet = false);
 // "R of N bodies reached their goals; U goals unreachable ..." (one or two lines).
 std::string populateSummaryText(const PopulateResult& r);
-
-// Path following: the index of the waypoint a body with pelvis (x, y) heads for, from
-// `next` (>= 1; 0 is the start). It advances past waypoints within `thresh` (with a scene
-// map: farther than 0.3 m only when the straight line to the next one keeps 0.25 m, or
-// `clearance` if less, from obstacles) and, with a
-// navmesh for look-ahead, to the farthest later waypoint the body can walk to in a
-// straight line on the navmesh (and, with a scene map, `clearance` from obstacles along
-// it). Never beyond the last point.
-size_t advanceWaypoint(const NavPath& path, size_t next, float x, float y, double thresh,
-                       const NavMesh* lookahead, const SceneMap* map = nullptr,
-                       double clearance = 0);
 
 // Frames of a stitched sequence up to the end of primitive `prim` (t_his per primitive:
 // the first keeps its 10 frames, later ones add 10 - t_his).

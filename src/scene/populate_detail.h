@@ -31,16 +31,25 @@ struct Plan {
 struct BodyRun {
   int64_t arrive_prim = -1;  // primitive that ended within goal_thresh of the path's end
   int64_t stood = 0;         // primitives stood before that (every candidate rejected)
+  int64_t waited = 0;        // primitives stood before that because the crowd's plan stood
   int64_t redraws = 0;       // the batch's re-draws (on its first body)
+  // Crowd re-syncs (Crowd::sync) before arrival: count, corrections above kBigCorrection,
+  // and the sum and largest of the corrections [m].
+  int64_t syncs = 0, big_corrections = 0;
+  double correction_sum = 0, correction_max = 0;
+  static constexpr double kBigCorrection = 0.1;  // [m]
 };
 
-// Shape, start pose, start, goal and navmesh path of every body (seeded per body).
-// With avoid.enabled, interior path corners are moved off the obstacles (SceneMap::pushAway).
+// Shape, start pose, start, goal and navmesh path of every body (seeded per body). A
+// given start farther off the navmesh than the bake's agent radius gets no path (its
+// note says how far off); a nearer one keeps its place (the crowd's agent starts at the
+// navmesh's nearest point).
 std::vector<Plan> planBodies(const PopulateConfig& c, InferenceModels& models, const NavMesh& nav,
                              const SceneMap& map);
 
-// One batch of bodies `ids` walking their paths; fills seqs[id] and runs[id]; returns
-// the wall time [s]. progress(units): primitives done in this batch, all bodies.
+// One batch of bodies `ids` walking to their goals, led by a crowd of one agent per body
+// (scene/crowd.h); fills seqs[id] and runs[id]; returns the wall time [s].
+// progress(units): primitives done in this batch, all bodies.
 double simulateBatch(const PopulateConfig& c, InferenceModels& models, GammaPolicy policy,
                      const NavMesh& nav, const SceneMap& map, const std::vector<Plan>& plans,
                      const std::vector<int>& ids, uint64_t batch_seed,

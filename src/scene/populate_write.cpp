@@ -1,11 +1,13 @@
 // The measure-and-write step of `gamma populate`: every body's motion is scored against
-// the scene (markers inside obstacles, feet off the walkable area and the navmesh) and
+// the scene (every vertex against the scene mesh, markers inside obstacles on the map,
+// feet off the walkable area and the navmesh) and
 // the other bodies (pelvis distances), then written.
 #include <torch/torch.h>
 
 #include <cmath>
 #include <cstdio>
 #include <nlohmann/json.hpp>
+#include <numeric>
 #include <sstream>
 
 #include "core/fs.h"
@@ -18,6 +20,7 @@
 #include "scene/populate_detail.h"
 #include "scene/scene_map.h"
 #include "scene/scene_mesh.h"
+#include "scene/scene_solids.h"
 
 namespace gm::populate_detail {
 
@@ -26,10 +29,46 @@ namespace {
 constexpr float kInsideTol = 0.02f;       // [m] a marker counts as inside beyond this depth
 constexpr double kSeparationTol = 0.005;  // [m] bodies overlap when this much closer than allowed
 
+constexpr float kMeshInsideTol = 0.02f;  // [m] a vertex this deep in the scene mesh counts
+
+// Every vertex of the posed body model, every frame, against the scene mesh's solids
+// (independent of the search, which sees markers on a grid map): the share of frames
+// with a vertex more than kMeshInsideTol inside, and the deepest vertex, where and when.
+void measureMeshPenetration(const BodyModel& bm, const SynthesizedSequence& s,
+                            const SceneSolids& solids, PopulatedBody& pb) {
+  std::vector<int64_t> all(bm.numVertices());
+  std::iota(all.begin(), all.end(), 0);
+  ShapeCache cache = bm.prepare({s.betas.reshape({1, -1}), {}}, all);
+  const int64_t T = s.params.size(0), V = bm.numVertices();
+  int64_t frames = 0;
+  for (int64_t t0 = 0; t0 < T; t0 += 64) {
+    const int64_t n = std::min<int64_t>(64, T - t0);
+    auto v = bm.forwardSelected(cache, BodyPose::fromParams93(s.params.narrow(0, t0, n)))
+                 .vertices.contiguous();  // [n,V,3]
+    const float* q = v.data_ptr<float>();
+    for (int64_t t = 0; t < n; ++t) {
+      bool in = false;
+      for (int64_t k = 0; k < V; ++k) {
+        const float* x = q + (t * V + k) * 3;
+        const float d = solids.depth(x);
+        in = in || d > kMeshInsideTol;
+        if (d > pb.mesh_depth) {
+          pb.mesh_depth = d;
+          pb.mesh_deepest = {x[0], x[1], x[2]};
+          pb.mesh_deepest_s = (t0 + t) / Synthesizer::kFps;
+        }
+      }
+      frames += in;
+    }
+  }
+  pb.mesh_inside = T > 0 ? static_cast<double>(frames) / T : 0;
+}
+
 // Scores one body; `pelvis` gets its pelvis xy per frame.
 PopulatedBody measureBody(const PopulateConfig& c, InferenceModels& models, const NavMesh& nav,
-                          const SceneMap& map, const Plan& p, const SynthesizedSequence& s,
-                          const BodyRun& r, std::vector<float>& pelvis) {
+                          const SceneMap& map, const SceneSolids& solids, const Plan& p,
+                          const SynthesizedSequence& s, const BodyRun& r,
+                          std::vector<float>& pelvis) {
   PopulatedBody pb;
   pb.gender = genderName(p.gender);
   pb.path_status = pathStatusName(p.path.status);
@@ -40,6 +79,10 @@ PopulatedBody measureBody(const PopulateConfig& c, InferenceModels& models, cons
   pb.reached = arrived && p.path.status == PathStatus::Ok;
   pb.reached_path_end = arrived && p.path.status == PathStatus::Partial;
   pb.stood = r.stood;
+  pb.waited = r.waited;
+  pb.correction_mean = r.syncs > 0 ? r.correction_sum / r.syncs : 0;
+  pb.correction_max = r.correction_max;
+  pb.big_corrections = r.big_corrections;
   const int64_t T = s.params.size(0);
   const int64_t walk_T = arrived ? std::min(T, framesThrough(s.t_his, r.arrive_prim)) : T;
   pb.seconds = T / Synthesizer::kFps;
@@ -90,6 +133,7 @@ PopulatedBody measureBody(const PopulateConfig& c, InferenceModels& models, cons
   pb.feet_off_walkable = off_walk / n;
   pb.feet_below = below / n;
   pb.marker_inside = inside / n;
+  measureMeshPenetration(bm, s, solids, pb);
   const float* last = pj + 3 * (T - 1);
   pb.final_dist = std::hypot(last[0] - p.goal[0], last[1] - p.goal[1]);
   return pb;
@@ -140,10 +184,18 @@ nlohmann::json bodyJson(const PopulatedBody& pb, const Plan& p) {
           {"feet_off_walkable", pb.feet_off_walkable},
           {"feet_below_floor", pb.feet_below},
           {"marker_inside_obstacle", pb.marker_inside},
+          {"mesh_inside", pb.mesh_inside},
+          {"mesh_depth_m", pb.mesh_depth},
+          {"mesh_deepest", {pb.mesh_deepest[0], pb.mesh_deepest[1], pb.mesh_deepest[2]}},
+          {"mesh_deepest_s", pb.mesh_deepest_s},
           {"pelvis_inside_frames", pb.pelvis_inside},
           {"min_distance_m", pb.min_distance},
           {"overlap_frames", pb.overlap_frames},
           {"primitives_stood", pb.stood},
+          {"primitives_waited", pb.waited},
+          {"crowd_correction_mean_m", pb.correction_mean},
+          {"crowd_correction_max_m", pb.correction_max},
+          {"crowd_big_corrections", pb.big_corrections},
           {"final_dist_m", pb.final_dist},
           {"start", {p.start[0], p.start[1], p.start[2]}},
           {"goal", {p.goal[0], p.goal[1], p.goal[2]}},
@@ -158,8 +210,10 @@ void writePopulation(const PopulateConfig& c, InferenceModels& models, const Sce
                      std::vector<SynthesizedSequence>& seqs, const std::vector<BodyRun>& runs,
                      const std::string& yaml, PopulateResult& res) {
   std::vector<std::vector<float>> pelvis(c.num_bodies);
+  const SceneSolids solids = SceneSolids::build(scene, nav.minHeight(), c.scene.bake.max_climb);
   for (int i = 0; i < c.num_bodies; ++i) {
-    res.bodies.push_back(measureBody(c, models, nav, map, plans[i], seqs[i], runs[i], pelvis[i]));
+    res.bodies.push_back(
+        measureBody(c, models, nav, map, solids, plans[i], seqs[i], runs[i], pelvis[i]));
     res.bodies.back().index = i;
     res.redraws += runs[i].redraws;
   }
@@ -181,8 +235,9 @@ void writePopulation(const PopulateConfig& c, InferenceModels& models, const Sce
   std::ostringstream csv;
   csv << "body,gender,path_status,reached,reached_path_end,seconds,time_to_goal_s,path_length_m,"
          "walked_m,contact_median,skating,feet_outside,feet_off_walkable,feet_below,"
-         "marker_inside,pelvis_inside_frames,min_distance_m,overlap_frames,primitives_stood,"
-         "final_dist_m,note\n";
+         "marker_inside,mesh_inside,mesh_depth_m,pelvis_inside_frames,min_distance_m,"
+         "overlap_frames,primitives_stood,primitives_waited,crowd_correction_mean_m,crowd_"
+         "correction_max_m,final_dist_m,note\n";
   nlohmann::json jb = nlohmann::json::array();
   for (int i = 0; i < c.num_bodies; ++i) {
     const Plan& p = plans[i];
@@ -204,15 +259,17 @@ void writePopulation(const PopulateConfig& c, InferenceModels& models, const Sce
       res.body_seconds += pb.time_to_goal >= 0 ? pb.time_to_goal : pb.seconds;
     }
     char line[768];
-    std::snprintf(line, sizeof(line),
-                  "%d,%s,%s,%d,%d,%.2f,%.2f,%.2f,%.2f,%.3f,%.3f,%.3f,%.3f,%.3f,%.4f,%lld,%.3f,"
-                  "%lld,%lld,%.2f,\"%s\"\n",
-                  i, pb.gender.c_str(), pb.path_status.c_str(), pb.reached ? 1 : 0,
-                  pb.reached_path_end ? 1 : 0, pb.seconds, pb.time_to_goal, pb.path_length,
-                  pb.walked, pb.contact, pb.skating, pb.feet_outside, pb.feet_off_walkable,
-                  pb.feet_below, pb.marker_inside, static_cast<long long>(pb.pelvis_inside),
-                  pb.min_distance, static_cast<long long>(pb.overlap_frames),
-                  static_cast<long long>(pb.stood), pb.final_dist, pb.note.c_str());
+    std::snprintf(
+        line, sizeof(line),
+        "%d,%s,%s,%d,%d,%.2f,%.2f,%.2f,%.2f,%.3f,%.3f,%.3f,%.3f,%.3f,%.4f,%.4f,%.4f,%lld,%.3f,"
+        "%lld,%lld,%lld,%.3f,%.3f,%.2f,\"%s\"\n",
+        i, pb.gender.c_str(), pb.path_status.c_str(), pb.reached ? 1 : 0,
+        pb.reached_path_end ? 1 : 0, pb.seconds, pb.time_to_goal, pb.path_length, pb.walked,
+        pb.contact, pb.skating, pb.feet_outside, pb.feet_off_walkable, pb.feet_below,
+        pb.marker_inside, pb.mesh_inside, pb.mesh_depth, static_cast<long long>(pb.pelvis_inside),
+        pb.min_distance, static_cast<long long>(pb.overlap_frames),
+        static_cast<long long>(pb.stood), static_cast<long long>(pb.waited), pb.correction_mean,
+        pb.correction_max, pb.final_dist, pb.note.c_str());
     csv << line;
     jb.push_back(bodyJson(pb, p));
     res.reached += pb.reached;

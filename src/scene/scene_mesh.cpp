@@ -111,17 +111,23 @@ void writeSceneObj(const std::string& path, const SceneMesh& m) {
   writeFileAtomic(path, os.str());
 }
 
-SceneMesh makeDemoScene() {
-  SceneMesh m;
-  m.source = "demo scene";
-  const float W = 16, H = 10, wall = 2.5f, t = 0.1f;
-  // Floor slab (its top face is the walkable floor at z = 0).
+namespace {
+// A W x H floor slab (its top face is the walkable floor at z = 0) and outer walls of
+// height `wall` and thickness `t`.
+void addShell(SceneMesh& m, float W, float H, float wall, float t) {
   addBox(m, 0, 0, -0.1f, W, H, 0);
-  // Outer walls.
   addBox(m, 0, 0, 0, W, t, wall);
   addBox(m, 0, H - t, 0, W, H, wall);
   addBox(m, 0, 0, 0, t, H, wall);
   addBox(m, W - t, 0, 0, W, H, wall);
+}
+}  // namespace
+
+SceneMesh makeDemoScene() {
+  SceneMesh m;
+  m.source = "demo scene";
+  const float W = 16, H = 10, wall = 2.5f, t = 0.1f;
+  addShell(m, W, H, wall, t);
   // A corridor along y in [4, 6]; rooms south (y < 4) and north (y > 6).
   // South wall of the corridor with two doors (x in [3,4.2] and [11,12.2]).
   addBox(m, 0, 4 - t, 0, 3, 4, wall);
@@ -141,6 +147,26 @@ SceneMesh makeDemoScene() {
   addBox(m, 9, 7, 0, 10, 9, 0.75f);
   addBox(m, 12.5f, 8, 0, 14.5f, 9.5f, 1.2f);
   addBox(m, 6, 4.7f, 0, 6.6f, 5.3f, 1.0f);  // a pillar in the corridor
+  computeBounds(m);
+  return m;
+}
+
+SceneMesh makeHallScene() {
+  SceneMesh m;
+  m.source = "hall scene";
+  const float W = 18, H = 12, wall = 3.0f, t = 0.1f;
+  addShell(m, W, H, wall, t);
+  // Columns (0.5 m square) on a 4 x 3 grid.
+  for (float x : {3.f, 7.f, 11.f, 15.f})
+    for (float y : {3.f, 6.f, 9.f}) addBox(m, x - 0.25f, y - 0.25f, 0, x + 0.25f, y + 0.25f, wall);
+  // Benches (1.8 x 0.45 m, 0.45 m high) between the columns of the two inner rows.
+  for (float x : {5.f, 9.f, 13.f})
+    for (float y : {4.5f, 7.5f}) addBox(m, x - 0.9f, y - 0.225f, 0, x + 0.9f, y + 0.225f, 0.45f);
+  // A reception desk in a corner, two planters and a row of lockers along the north wall.
+  addBox(m, 0.8f, 10.2f, 0, 3.2f, 11.0f, 1.1f);
+  addBox(m, 8.6f, 1.0f, 0, 9.4f, 1.8f, 0.9f);
+  addBox(m, 16.0f, 5.6f, 0, 16.8f, 6.4f, 0.9f);
+  addBox(m, 6.0f, H - t - 0.5f, 0, 12.0f, H - t, 1.9f);
   computeBounds(m);
   return m;
 }

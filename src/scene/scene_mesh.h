@@ -26,5 +26,8 @@ SceneMesh makeDemoScene();
 // A second scene: a 12 x 9 m flat (living room, kitchen, hall, bedroom, bathroom behind
 // a 0.8 m door) full of furniture, with a front door onto an open terrace.
 SceneMesh makeApartmentScene();
+// A third: an open 18 x 12 m hall with a 4 x 3 grid of columns, benches between them, a
+// reception desk, planters and lockers (open space with many small obstacles, no doors).
+SceneMesh makeHallScene();
 
 }  // namespace gm

@@ -7,6 +7,7 @@
 #include <limits>
 #include <numeric>
 
+#include "body/marker_set.h"
 #include "core/error.h"
 #include "scene/scene_map.h"
 
@@ -14,10 +15,66 @@ namespace gm {
 
 namespace {
 constexpr float kInf = std::numeric_limits<float>::infinity();
+
+// Deepest penetration [m] of the capsule samples of one frame's markers q [K,3]: the
+// capsule's radius less the sample's obstacle distance (<= 0: clear).
+float capsuleDepth(const SceneMap& map, const float* q, const LimbCapsules& l, float* closest) {
+  float deepest = -1e9f;
+  for (const auto& s : l.segments) {
+    const float* a = q + 3 * s[0];
+    const float* b = q + 3 * s[1];
+    for (int i = 1; i <= l.samples; ++i) {
+      const float t = static_cast<float>(i) / static_cast<float>(l.samples + 1);
+      const float d = map.obstacleDistance(a[0] + t * (b[0] - a[0]), a[1] + t * (b[1] - a[1]));
+      deepest = std::max(deepest, l.radius - d);
+      if (closest) *closest = std::min(*closest, d - l.radius);
+    }
+  }
+  // The finger and thumb tips beyond their markers, on the line from the wrist, and the
+  // face beyond the forehead markers, on the line from the back of the head.
+  for (const auto& s : l.tips) {
+    const float* a = q + 3 * s[0];
+    const float* b = q + 3 * s[1];
+    for (float t : {1.35f, 1.7f}) {
+      const float d = map.obstacleDistance(a[0] + t * (b[0] - a[0]), a[1] + t * (b[1] - a[1]));
+      deepest = std::max(deepest, l.radius - d);
+      if (closest) *closest = std::min(*closest, d - l.radius);
+    }
+  }
+  return deepest;
+}
+
+}  // namespace
+
+LimbCapsules limbCapsules(const MarkerSet& markers, double radius) {
+  LimbCapsules l;
+  l.radius = static_cast<float>(radius);
+  if (radius <= 0) return l;
+  static const char* kPairs[][2] = {
+      {"SHO", "BCEP"}, {"BCEP", "ELB"}, {"ELB", "FRM2"}, {"FRM2", "OWR"}, {"ELBIN", "IWR"},
+      {"OWR", "FIN"},  {"IWR", "THMB"}, {"FIN", "THMB"}, {"OWR", "IWR"},  {"SHO", "BSH"},
+      {"KNE", "TIB"},  {"TIB", "ANK"},  {"ANK", "TOE"},  {"HEE", "TOE"},  {"MT1", "MT5"},
+      {"HEE", "MT1"},  {"HEE", "MT5"},  {"MT5", "TOE"},  {"MT1", "TOE"},  {"FHD", "BHD"}};
+  for (const char* side : {"L", "R"})
+    for (const auto& p : kPairs) {
+      const int64_t a = markers.indexOf(std::string(side) + p[0]);
+      const int64_t b = markers.indexOf(std::string(side) + p[1]);
+      if (a >= 0 && b >= 0) l.segments.push_back({a, b});
+    }
+  // The deepest vertices of populations were finger and thumb tips, then the face
+  // (measured with the summary's mesh check), past the FIN, THMB and forehead markers.
+  for (const char* side : {"L", "R"})
+    for (const auto& p :
+         {std::array<const char*, 2>{"OWR", "FIN"}, {"IWR", "THMB"}, {"BHD", "FHD"}}) {
+      const int64_t a = markers.indexOf(std::string(side) + p[0]);
+      const int64_t b = markers.indexOf(std::string(side) + p[1]);
+      if (a >= 0 && b >= 0) l.tips.push_back({a, b});
+    }
+  return l;
 }
 
 ScenePenetration scenePenetration(const SceneMap& map, const at::Tensor& markers,
-                                  const std::vector<int64_t>& feet) {
+                                  const std::vector<int64_t>& feet, const LimbCapsules* limbs) {
   auto mk = markers.to(at::kFloat).contiguous();
   const int64_t B = mk.size(0), K = mk.size(1);
   const float* M = mk.data_ptr<float>();
@@ -28,6 +85,8 @@ ScenePenetration scenePenetration(const SceneMap& map, const at::Tensor& markers
     const float* q = M + b * K * 3;
     for (int64_t k = 0; k < K; ++k)
       p.depth[b] = std::max(p.depth[b], -map.obstacleDistance(q[3 * k], q[3 * k + 1]));
+    if (limbs && !limbs->segments.empty())
+      p.depth[b] = std::max(p.depth[b], capsuleDepth(map, q, *limbs, nullptr));
     for (int64_t k : feet)
       p.off_walkable[b] = std::max(p.off_walkable[b], map.walkableDistance(q[3 * k], q[3 * k + 1]));
   }
@@ -37,7 +96,7 @@ ScenePenetration scenePenetration(const SceneMap& map, const at::Tensor& markers
 at::Tensor sceneCandidateCost(const SceneMap& map, const at::Tensor& markers,
                               const at::Tensor& joints, int first, const std::vector<int64_t>& feet,
                               const AvoidConfig& c, const ScenePenetration* now,
-                              const std::vector<int64_t>* bodies) {
+                              const std::vector<int64_t>* bodies, const LimbCapsules* limbs) {
   auto mk = markers.to(at::kFloat).contiguous();
   auto jt = joints.to(at::kFloat).contiguous();
   const int64_t N = mk.size(0), L = mk.size(1), K = mk.size(2);
@@ -75,6 +134,9 @@ at::Tensor sceneCandidateCost(const SceneMap& map, const at::Tensor& markers,
       }
       for (int64_t k : feet)
         if (!reject && map.walkableDistance(q[3 * k], q[3 * k + 1]) > walk) reject = true;
+      if (!reject && limbs && !limbs->segments.empty() &&
+          capsuleDepth(map, q, *limbs, &closest) > pen)
+        reject = true;
     }
     const float* p = J + ((n * L + L - 1) * J3) * 3;
     o[n] = reject ? kInf

@@ -6,6 +6,7 @@
 // lets it stand for one primitive (StepHooks in infer/synthesizer.h).
 #include <ATen/core/Tensor.h>
 
+#include <array>
 #include <cstdint>
 #include <vector>
 
@@ -15,13 +16,31 @@ namespace gm {
 
 class SceneMap;
 
+struct MarkerSet;
+
+// Capsules along the limbs between markers (shoulder-elbow-wrist-hand, knee-ankle-toe,
+// heel-toe, across the hand, the foot and the head, and past the finger, thumb and
+// forehead markers to the tips and the face), sampled at a few points each: the 67 markers
+// alone leave the surface between them unchecked (a hand's back in a door jamb, toes
+// under a desk). A sample is in an obstacle when it is nearer to it than the capsule's
+// radius.
+struct LimbCapsules {
+  std::vector<std::array<int64_t, 2>> segments;  // marker pairs
+  std::vector<std::array<int64_t, 2>> tips;  // wrist -> finger, back -> front of the head: beyond
+  float radius = 0;                          // [m]
+  int samples = 3;                           // interior points per segment
+};
+// The capsules of the set's marker names that exist (radius 0: none).
+LimbCapsules limbCapsules(const MarkerSet& markers, double radius);
+
 // How deep each body already is in obstacles and off the walkable area [m] (from one
 // frame of markers [B,K,3]): a body placed or pushed into a wall may move out again.
 struct ScenePenetration {
   std::vector<float> depth, off_walkable;  // [B], 0 when clear
 };
 ScenePenetration scenePenetration(const SceneMap& map, const at::Tensor& markers,
-                                  const std::vector<int64_t>& feet);
+                                  const std::vector<int64_t>& feet,
+                                  const LimbCapsules* limbs = nullptr);
 
 // Cost [N] of candidates from their world markers [N,L,K,3] and joints [N,L,3,3]
 // (pelvis first), frames `first`..L-1 (the new ones): +inf when a marker lies more than
@@ -36,7 +55,8 @@ ScenePenetration scenePenetration(const SceneMap& map, const at::Tensor& markers
 at::Tensor sceneCandidateCost(const SceneMap& map, const at::Tensor& markers,
                               const at::Tensor& joints, int first, const std::vector<int64_t>& feet,
                               const AvoidConfig& c, const ScenePenetration* now = nullptr,
-                              const std::vector<int64_t>* bodies = nullptr);
+                              const std::vector<int64_t>* bodies = nullptr,
+                              const LimbCapsules* limbs = nullptr);
 
 // Selection that keeps bodies apart. Bodies in index order take their cheapest finite
 // candidates (up to `keep`) whose pelvis stays at least `min_separation` (horizontal)

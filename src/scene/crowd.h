@@ -1,0 +1,67 @@
+#pragma once
+// The crowd that leads a population (not in the paper, which walks one body in an empty
+// world): every body is an agent of Recast's DetourCrowd on the scene's navmesh. Each
+// primitive the crowd plans all agents together: a cooperative space-time plan of every
+// agent from where it is (scene/crowd_plan.h: nobody plans into another's disc, one waits
+// at a door while another comes through), which each DetourCrowd agent then walks over
+// the primitive's duration (kept on the navmesh, acceleration-limited, overlaps resolved).
+// The policy and the search follow each agent's plan (ahead()), and once the primitive is
+// chosen the agent is moved to where the body really is (sync): the animation drives the
+// agent, the root-motion pattern of game engines
+// (../shared/reference/crowd-and-animation.md). World frame Z up; Detour's Y-up frame
+// stays inside crowd.cpp and navmesh.cpp.
+#include <array>
+#include <memory>
+
+#include "core/config.h"
+
+namespace gm {
+
+class NavMesh;
+
+class Crowd {
+ public:
+  // Room for `max_agents` agents of radius at most `max_radius` [m].
+  Crowd(const NavMesh& nav, const CrowdConfig& c, int max_agents, float max_radius);
+  ~Crowd();
+  Crowd(const Crowd&) = delete;
+  Crowd& operator=(const Crowd&) = delete;
+
+  // Adds an agent of `radius` and `height` [m] at the navmesh point nearest to `pos`
+  // (world), heading for `goal`; its index, or -1 when no navmesh polygon lies within
+  // 2 radii of `pos` (horizontally) or the goal has none within that.
+  int add(const float pos[3], const float goal[3], float radius, float height);
+  // Agent k is at its goal: it keeps its disc (an obstacle the others avoid) and no target.
+  void arrive(int k);
+  // Advances every agent by `seconds` in sub-steps of CrowdConfig::substep.
+  void advance(double seconds);
+
+  // What the crowd planned for agent k after advance(): its position and velocity (world),
+  // the next corner of its straight path and whether that corner is the path's end.
+  struct Plan {
+    std::array<float, 3> pos{}, vel{}, corner{};
+    bool corner_is_end = false;
+    float speed() const;  // horizontal [m/s]
+  };
+  Plan plan(int k) const;
+
+  // Moves agent k to where its body is (pelvis `pos`, velocity `vel`, world), keeping its
+  // corridor valid (dtPathCorridor::movePosition); returns the horizontal distance [m]
+  // from the agent's planned position to where it now is (how far the body did not
+  // follow the plan).
+  float sync(int k, const float pos[3], const float vel[3]);
+
+  int size() const;
+  // Agent k's cooperative plan `seconds` after the end of the last advance() (world; the
+  // height is the agent's now), and whether that plan reaches its goal in the window.
+  std::array<float, 3> ahead(int k, double seconds) const;
+  bool reaches(int k) const;
+  // How fast agent k's plan moved over the last advance() [m/s] (0: it waits).
+  double plannedSpeed(int k) const;
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+}  // namespace gm

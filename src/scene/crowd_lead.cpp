@@ -1,0 +1,114 @@
+#include "scene/crowd_lead.h"
+
+#include <algorithm>
+#include <cmath>
+
+#include "core/error.h"
+#include "scene/navmesh.h"
+#include "scene/scene_map.h"
+
+namespace gm {
+
+namespace {
+// Largest crowd agent disc [m] (the crowd's neighbour grid is sized for it).
+constexpr float kMaxAgentRadius = 0.6f;
+}  // namespace
+
+CrowdLead::CrowdLead(const PopulateConfig& c, const NavMesh& nav, const SceneMap& map,
+                     const std::vector<float>& starts, const std::vector<float>& pelvis,
+                     const float* markers, int64_t K, std::vector<float> goals,
+                     const std::vector<int>& ids)
+    : c_(c),
+      nav_(nav),
+      map_(map),
+      crowd_(nav, c.crowd, static_cast<int>(goals.size() / 3), kMaxAgentRadius),
+      ends_(std::move(goals)) {
+  // One agent per body: its disc keeps half the separation (or holds the body's start
+  // pose, arms included, with crowd.radius_from_body); its height is the body's.
+  const int64_t B = static_cast<int64_t>(ends_.size() / 3);
+  for (int64_t k = 0; k < B; ++k) {
+    const float* q = markers + k * K * 3;
+    float reach = 0, lo = 1e9f, hi = -1e9f;
+    for (int64_t j = 0; j < K; ++j) {
+      reach =
+          std::max(reach, std::hypot(q[3 * j] - pelvis[3 * k], q[3 * j + 1] - pelvis[3 * k + 1]));
+      lo = std::min(lo, q[3 * j + 2]), hi = std::max(hi, q[3 * j + 2]);
+    }
+    float r = static_cast<float>(c.avoid.min_separation / 2 + c.crowd.radius_margin);
+    if (c.crowd.radius_from_body)
+      r = std::max(r, reach + static_cast<float>(c.crowd.radius_margin));
+    GAMMA_CHECK(crowd_.add(&starts[3 * k], &ends_[3 * k], std::min(r, kMaxAgentRadius), hi - lo) ==
+                    static_cast<int>(k),
+                c.scene.mesh + ": body " + std::to_string(ids[k]) +
+                    ": no navmesh polygon near its start or goal for its crowd agent");
+  }
+}
+
+void CrowdLead::sync(const std::vector<float>& cur, const std::vector<float>& prev, double dt,
+                     std::vector<float>& out) {
+  const int B = crowd_.size();
+  out.assign(B, -1.f);
+  if (dt <= 0) return;
+  for (int k = 0; k < B; ++k) {
+    float v[3];
+    for (int i = 0; i < 3; ++i) v[i] = static_cast<float>((cur[3 * k + i] - prev[3 * k + i]) / dt);
+    out[k] = crowd_.sync(k, &cur[3 * k], v);
+  }
+}
+
+std::array<float, 3> CrowdLead::escape(int k, const std::vector<float>& cur, double lead_s) const {
+  // Every candidate was rejected last primitive (an arm against a wall or a jamb, or
+  // another body as close as the separation allows): step 0.8 m away from the nearest
+  // obstacle, leaning towards the plan, and from bodies within 1.2 m, turned 60 degrees to
+  // the right, so that two bodies held face to face by the separation both keep right.
+  const float x = cur[3 * k], y = cur[3 * k + 1];
+  const auto p = crowd_.ahead(k, lead_s);
+  float ox, oy;
+  map_.obstacleChange(x, y, 0.1f, &ox, &oy);
+  const float on = std::hypot(ox, oy);
+  const float px = p[0] - x, py = p[1] - y, pn = std::max(std::hypot(px, py), 1e-3f);
+  float dx = (on > 1e-4f ? ox / on : 0) + 0.5f * px / pn;
+  float dy = (on > 1e-4f ? oy / on : 0) + 0.5f * py / pn;
+  for (int o = 0; o < crowd_.size(); ++o) {
+    const float rx = x - cur[3 * o], ry = y - cur[3 * o + 1], rn = std::hypot(rx, ry);
+    if (o == k || rn > 1.2f || rn < 1e-4f) continue;
+    const float ux = rx / rn, uy = ry / rn;
+    dx += 0.5f * ux + 0.866f * uy;
+    dy += -0.866f * ux + 0.5f * uy;
+  }
+  const float n = std::max(std::hypot(dx, dy), 1e-3f);
+  return {x + 0.8f * dx / n, y + 0.8f * dy / n, p[2]};
+}
+
+void CrowdLead::plan(const std::vector<float>& cur, double dt, const bool* arrived,
+                     const std::vector<uint8_t>& stood, float* goal, std::vector<uint8_t>& wait) {
+  crowd_.advance(dt);
+  const double lead_s = c_.crowd.lead / c_.crowd.max_speed;
+  const int B = crowd_.size();
+  wait.assign(B, 0);
+  for (int k = 0; k < B; ++k) {
+    std::array<float, 3> t = {ends_[3 * k], ends_[3 * k + 1], ends_[3 * k + 2]};
+    if (!arrived[k] && stood[k] && c_.avoid.enabled) {
+      t = escape(k, cur, lead_s);
+    } else if (!arrived[k]) {
+      // The farthest point of the plan within the lead that the body sees in a straight
+      // walkable line (the plan turns through doors: a point past the turn would steer the
+      // body into the jamb).
+      for (double s = lead_s; s >= 0; s -= 0.1) {
+        t = crowd_.ahead(k, s);
+        if (nav_.lineOfWalk(&cur[3 * k], t.data()) &&
+            (!c_.avoid.enabled || map_.clearLine(cur[3 * k], cur[3 * k + 1], t[0], t[1],
+                                                 static_cast<float>(c_.scene.bake.agent_radius))))
+          break;
+      }
+    }
+    std::copy(t.begin(), t.end(), goal + 3 * k);
+    // The crowd's plan holds this agent back (another comes through first): the body waits
+    // standing.
+    wait[k] =
+        !arrived[k] && crowd_.plannedSpeed(k) < c_.crowd.stand_speed &&
+        std::hypot(cur[3 * k] - ends_[3 * k], cur[3 * k + 1] - ends_[3 * k + 1]) > c_.goal_thresh;
+  }
+}
+
+}  // namespace gm

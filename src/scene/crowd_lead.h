@@ -1,0 +1,51 @@
+#pragma once
+// How the bodies of a populate batch follow the crowd (scene/crowd.h), primitive by
+// primitive: the agents are moved to where the bodies really are (root motion), the crowd
+// plans the primitive, and each body gets the point it heads for (the policy's goal and
+// the search's goal term) and whether it waits standing because its plan waits.
+#include <array>
+#include <cstdint>
+#include <vector>
+
+#include "core/config.h"
+#include "scene/crowd.h"
+
+namespace gm {
+
+class NavMesh;
+class SceneMap;
+
+class CrowdLead {
+ public:
+  // B bodies standing at `starts` [3B] (on the floor) with pelvis `pelvis` [3B] and
+  // start-pose markers `markers` [B,K,3] (world, row-major), heading for `goals` [3B] (the
+  // ends of their navmesh paths). Throws naming the body when the navmesh has no polygon
+  // near a start or goal.
+  CrowdLead(const PopulateConfig& c, const NavMesh& nav, const SceneMap& map,
+            const std::vector<float>& starts, const std::vector<float>& pelvis,
+            const float* markers, int64_t K, std::vector<float> goals, const std::vector<int>& ids);
+
+  // The crowd follows the bodies: every agent to its body's pelvis `cur` [3B], its
+  // velocity from `prev` over `dt` seconds (the primitive just made). Corrections [m] per
+  // body in `out` (-1 for bodies not re-synced: the first primitive).
+  void sync(const std::vector<float>& cur, const std::vector<float>& prev, double dt,
+            std::vector<float>& out);
+  // Plans the next primitive (`dt` seconds) and writes each body's target [3B] into
+  // `goal`; `arrived[k]`: body k stands at its goal; `stood[k]`: every candidate of body k
+  // was rejected last primitive (it steps away from what held it). `wait[k]` is set when
+  // body k's plan waits: the body stands this primitive.
+  void plan(const std::vector<float>& cur, double dt, const bool* arrived,
+            const std::vector<uint8_t>& stood, float* goal, std::vector<uint8_t>& wait);
+  void arrive(int k) { crowd_.arrive(k); }
+
+ private:
+  std::array<float, 3> escape(int k, const std::vector<float>& cur, double lead_s) const;
+
+  const PopulateConfig& c_;
+  const NavMesh& nav_;
+  const SceneMap& map_;
+  Crowd crowd_;
+  std::vector<float> ends_;
+};
+
+}  // namespace gm

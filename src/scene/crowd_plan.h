@@ -1,0 +1,78 @@
+#pragma once
+// Cooperative space-time planning for the crowd (windowed cooperative A*, Silver 2005,
+// "Cooperative Pathfinding"): on a grid over the navmesh, agents are planned one after the
+// other through (cell, time); each planned path is reserved, so that a later agent's path
+// keeps its disc clear of every earlier agent's disc at every time step, waiting where it
+// must. The window is short (a few seconds) and everything is planned again from where
+// the agents really are, so that the order matters little and nobody is planned into a
+// corner for long; beyond the window a static distance to the goal guides each agent.
+// This is what gets bodies through doors and corridors crossed both ways: two agents
+// never plan to meet face to face in a door, one waits (DetourCrowd's local avoidance
+// alone reacts only when they already meet, and jams there).
+#include <array>
+#include <cstdint>
+#include <vector>
+
+namespace gm {
+
+class NavMesh;
+
+class SpaceTimePlanner {
+ public:
+  struct Options {
+    double cell = 0.2;    // [m] grid cell
+    double speed = 1.2;   // [m/s] a straight step of one cell per time step
+    double window = 6.0;  // [s] planned ahead
+  };
+  SpaceTimePlanner(const NavMesh& nav, const Options& o);
+
+  // An agent of disc `radius` [m] heading for (gx, gy) (world); its index.
+  int add(float gx, float gy, float radius);
+  // Plans every agent from its position pos[2k..2k+1] (world xy), `elapsed` seconds after
+  // the last plan; agents with arrived[k] stay where they are and are planned first, then
+  // the others (see plan() for the order).
+  void plan(const std::vector<float>& pos, const std::vector<uint8_t>& arrived, double elapsed = 0);
+  // Agent k's planned position t seconds after the last plan (world xy, interpolated
+  // between time steps; the end of the plan after its last step).
+  std::array<float, 2> at(int k, double t) const;
+  // Whether agent k's last plan reaches its goal cell within the window.
+  bool reaches(int k) const { return agents_[k].reaches; }
+  double stepSeconds() const { return dt_; }
+  // Grid cells on the navmesh (for tests and reports).
+  int64_t walkableCells() const;
+
+ private:
+  struct Agent {
+    int goal = -1;  // cell
+    float radius = 0;
+    std::vector<float> dist;        // [cells] steps to the goal on the static grid (-1 unreachable)
+    std::vector<int32_t> path;      // cell per time step from the last plan
+    std::vector<int32_t> previous;  // the plan before
+    bool reaches = false;
+    int best_dist = 1 << 30;  // fewest steps to the goal seen so far
+    int stalled = 0;          // plans since that improved
+  };
+  int cellOf(float x, float y) const;  // nearest walkable cell, -1 when none near
+  std::array<float, 2> centre(int c) const;
+  void mark(int c, int t, float radius, int delta);  // reservation counts around c at step t
+  void planOne(int k, int start, bool stay);
+  float offPrevious(const Agent& a, int t, int e) const;  // cost of leaving the last plan
+  // Agent a's steps to its goal on the grid without the `blocked` cells (empty: none).
+  void distances(Agent& a, const std::vector<uint8_t>& blocked) const;
+  void parkedChanged(const std::vector<int>& start, const std::vector<uint8_t>& arrived);
+
+  double cell_, dt_;
+  int steps_;  // time steps in the window
+  double ox_ = 0, oy_ = 0;
+  int nx_ = 0, ny_ = 0;
+  std::vector<uint8_t> walk_;
+  std::vector<Agent> agents_;
+  float rmax_ = 0;
+  int shift_ = 0;                  // time steps from the last plan to this one
+  std::vector<uint8_t> parked_;    // the arrived flags the distance fields were made for
+  std::vector<uint8_t> reserved_;  // [(steps+1) * cells] agents whose disc blocks a cell
+  std::vector<float> best_;        // A* scratch [(steps+1) * cells]: cost so far
+  std::vector<int32_t> parent_;
+};
+
+}  // namespace gm
