@@ -201,13 +201,6 @@ Crowd::Plan Crowd::plan(int k) const {
   Plan p;
   fromDetour(a->npos, p.pos.data());
   fromDetour(a->vel, p.vel.data());
-  if (a->ncorners > 0) {
-    fromDetour(a->cornerVerts, p.corner.data());
-    p.corner_is_end = (a->cornerFlags[0] & DT_STRAIGHTPATH_END) != 0 || a->ncorners == 1;
-  } else {
-    p.corner = p.pos;
-    p.corner_is_end = true;
-  }
   return p;
 }
 

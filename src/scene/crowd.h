@@ -31,16 +31,14 @@ class Crowd {
   // (world), heading for `goal`; its index, or -1 when no navmesh polygon lies within
   // 2 radii of `pos` (horizontally) or the goal has none within that.
   int add(const float pos[3], const float goal[3], float radius, float height);
-  // Agent k is at its goal: it keeps its disc (an obstacle the others avoid) and no target.
+  // Agent k is at its goal: it stays there, and the others' plans go round its disc.
   void arrive(int k);
   // Advances every agent by `seconds` in sub-steps of CrowdConfig::substep.
   void advance(double seconds);
 
-  // What the crowd planned for agent k after advance(): its position and velocity (world),
-  // the next corner of its straight path and whether that corner is the path's end.
+  // Where agent k is after advance(), and its velocity (world).
   struct Plan {
-    std::array<float, 3> pos{}, vel{}, corner{};
-    bool corner_is_end = false;
+    std::array<float, 3> pos{}, vel{};
     float speed() const;  // horizontal [m/s]
   };
   Plan plan(int k) const;
