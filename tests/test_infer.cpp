@@ -403,6 +403,10 @@ TEST(Infer, GlbHoldsASkinnedAnimatedBody) {
   EXPECT_EQ(g.joints_per_skin[0], 55);
   EXPECT_EQ(g.vertices_per_mesh[1], m.body(s.gender).numVertices());
   EXPECT_NEAR(g.duration, (s.params.size(0) - 1) / 40.0, 1e-6);
+  // Vertices skinned to fewer than four joints leave slots without weight: they name joint
+  // 0, as glTF wants (the Khronos validator's ACCESSOR_JOINTS_USED_ZERO_WEIGHT).
+  EXPECT_GT(g.empty_slots, 0);
+  EXPECT_EQ(g.empty_slots_with_joint, 0);
 }
 
 TEST(Infer, GenerateWritesEveryOutputAndRecordsItsConfig) {

@@ -142,6 +142,10 @@ void addBody(tinygltf::Model& m, Packer& pk, const GlbBody& b, double fps, int r
   auto wv = toVector<float>(tw);
   auto jv = toVector<int64_t>(std::get<1>(top));
   std::vector<uint16_t> j16(jv.begin(), jv.end());
+  // A slot without weight names joint 0 (glTF: unused slots carry index 0; the Khronos
+  // validator warns ACCESSOR_JOINTS_USED_ZERO_WEIGHT otherwise).
+  for (size_t i = 0; i < j16.size(); ++i)
+    if (wv[i] == 0.f) j16[i] = 0;
 
   const float rgba[4] = {0.55f + 0.1f * (body_index % 4), 0.6f, 0.75f - 0.1f * (body_index % 3),
                          1.f};
@@ -279,6 +283,24 @@ GlbSummary readGlbSummary(const std::string& path) {
     for (const auto& smp : a.samplers)
       if (!m.accessors[smp.input].maxValues.empty())
         s.duration = std::max(s.duration, m.accessors[smp.input].maxValues[0]);
+  // Joint slots as written (unsigned shorts and floats, tightly packed, as writeGlb does).
+  auto bytes = [&](int accessor) {
+    const auto& ac = m.accessors[accessor];
+    const auto& bv = m.bufferViews[ac.bufferView];
+    return m.buffers[bv.buffer].data.data() + bv.byteOffset + ac.byteOffset;
+  };
+  for (const auto& me : m.meshes) {
+    const auto& at = me.primitives[0].attributes;
+    if (!at.count("JOINTS_0") || !at.count("WEIGHTS_0")) continue;
+    const int ja = at.at("JOINTS_0"), wa = at.at("WEIGHTS_0");
+    if (m.accessors[ja].componentType != TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT) continue;
+    const auto* j = reinterpret_cast<const uint16_t*>(bytes(ja));
+    const auto* w = reinterpret_cast<const float*>(bytes(wa));
+    for (size_t i = 0; i < 4 * m.accessors[wa].count; ++i) {
+      s.empty_slots += w[i] == 0.f;
+      s.empty_slots_with_joint += w[i] == 0.f && j[i] != 0;
+    }
+  }
   return s;
 }
 

@@ -8,6 +8,7 @@
 // (the synthetic body has none).
 #include <ATen/core/Tensor.h>
 
+#include <cstdint>
 #include <string>
 #include <vector>
 
@@ -39,6 +40,9 @@ struct GlbSummary {
   std::vector<int> joints_per_skin;
   std::vector<int> vertices_per_mesh;
   double duration = 0;  // longest animation input [s]
+  // Skinned vertices' joint slots without weight, and those of them naming a joint other
+  // than 0 (glTF wants 0 there).
+  int64_t empty_slots = 0, empty_slots_with_joint = 0;
 };
 GlbSummary readGlbSummary(const std::string& path);
 
