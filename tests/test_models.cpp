@@ -68,4 +68,11 @@ InferenceModels loadTiny() {
                                true);
 }
 
+std::string tinyModelsYaml() {
+  const ModelsConfig& m = tinyModels();
+  return "body: {model_dir: " + smallBodyDir() + "}\nmodels:\n  predictor_1f: " + m.predictor_1f +
+         "\n  predictor_2f: " + m.predictor_2f + "\n  regressor_male: " + m.regressor_male +
+         "\n  regressor_female: " + m.regressor_female + "\n  pose_prior: " + m.pose_prior + "\n";
+}
+
 }  // namespace gm::test

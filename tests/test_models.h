@@ -9,5 +9,7 @@ namespace gm::test {
 const ModelsConfig& tinyModels();  // written once per process
 BodyModelConfig smallBody();       // the small synthetic body of test_util
 InferenceModels loadTiny();
+// The small body and the tiny models as config keys (body: and models:).
+std::string tinyModelsYaml();
 
 }  // namespace gm::test

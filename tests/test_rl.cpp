@@ -330,17 +330,9 @@ TEST(Ppo, LogProbMatchesTheGaussianDensity) {
   EXPECT_NEAR(gaussianLogProb(z, mu, lv).item<double>(), want, 1e-12);
 }
 
-std::string modelsYaml() {
-  const ModelsConfig& m = test::tinyModels();
-  return "body: {model_dir: " + test::smallBodyDir() +
-         "}\nmodels:\n  predictor_1f: " + m.predictor_1f + "\n  predictor_2f: " + m.predictor_2f +
-         "\n  regressor_male: " + m.regressor_male + "\n  regressor_female: " + m.regressor_female +
-         "\n  pose_prior: " + m.pose_prior + "\n";
-}
-
 TEST(Policy, TrainingRunsResumesAndFeedsTheControlTable) {
   const std::string dir = test::scratchDir("rl_train");
-  std::ofstream(dir + "/p.yaml") << modelsYaml()
+  std::ofstream(dir + "/p.yaml") << test::tinyModelsYaml()
                                  << "env: {episodes: 2, clones: 4, max_depth: 5}\n"
                                     "model: {h_dim: 32, n_blocks: 1}\n"
                                     "ppo: {num_epochs: 3, save_every: 2, minibatch: 16}\n"
@@ -368,7 +360,7 @@ TEST(Policy, TrainingRunsResumesAndFeedsTheControlTable) {
   EXPECT_EQ(lines, 4);
 
   std::ofstream(dir + "/e.yaml")
-      << modelsYaml()
+      << test::tinyModelsYaml()
       << "env: {episodes: 3, clones: 4, max_depth: 4}\n"
          "rows:\n  - {name: random, latent: gaussian}\n"
          "  - {name: policy, policy: pol/checkpoints/last.pt}\n"
@@ -395,7 +387,7 @@ TEST(Policy, DataParallelPpoSplitsEpisodesAndIsDeterministic) {
   const std::string dir = test::scratchDir("rl_dp");
   for (const char* run : {"a", "b"}) {
     std::ofstream(dir + "/" + run + ".yaml")
-        << modelsYaml()
+        << test::tinyModelsYaml()
         << "env: {episodes: 4, clones: 4, max_depth: 4}\n"
            "model: {h_dim: 32, n_blocks: 1}\n"
            "ppo: {num_epochs: 2, save_every: 1, minibatch: 8, advantage_norm: pool}\n"
@@ -432,13 +424,13 @@ TEST(Policy, DataParallelEvaluationAndGenerationEqualOneProcess) {
   const std::string cli = "OPENBLAS_NUM_THREADS=1 " + std::string(GAMMA_CLI_PATH);
   for (const char* run : {"one", "two"}) {
     std::ofstream(dir + "/c_" + run + ".yaml")
-        << modelsYaml()
+        << test::tinyModelsYaml()
         << "env: {episodes: 5, clones: 3, max_depth: 4}\n"
            "rows:\n  - {name: random, latent: gaussian}\n  - {name: top, latent: gaussian, "
            "keep: 2}\nbatch_episodes: 2\noutput_dir: c_"
         << run << "\n";
     std::ofstream(dir + "/g_" + run + ".yaml")
-        << modelsYaml()
+        << test::tinyModelsYaml()
         << "num_sequences: 5\nbatch: 2\nduration: 1\nwrite: {npz: true, details: false, "
            "glb: false}\noutput_dir: g_"
         << run << "\n";
@@ -478,14 +470,15 @@ TEST(Policy, DataParallelEvaluationAndGenerationEqualOneProcess) {
 
 TEST(Policy, ConfigErrorsNameTheKey) {
   const std::string dir = test::scratchDir("rl_cfg");
-  std::ofstream(dir + "/e.yaml") << modelsYaml() << "rows:\n  - {name: x}\noutput_dir: o\n";
+  std::ofstream(dir + "/e.yaml") << test::tinyModelsYaml()
+                                 << "rows:\n  - {name: x}\noutput_dir: o\n";
   try {
     loadEvaluateControlConfig(dir + "/e.yaml");
     FAIL();
   } catch (const ConfigError& e) {
     EXPECT_NE(std::string(e.what()).find("rows[0].policy"), std::string::npos) << e.what();
   }
-  std::ofstream(dir + "/p.yaml") << modelsYaml() << "ppo: {clip: 3}\noutput_dir: o\n";
+  std::ofstream(dir + "/p.yaml") << test::tinyModelsYaml() << "ppo: {clip: 3}\noutput_dir: o\n";
   EXPECT_THROW(loadTrainPolicyConfig(dir + "/p.yaml"), ConfigError);
 }
 

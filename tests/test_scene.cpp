@@ -121,15 +121,6 @@ TEST(Scene, ValidationNamesTheProblem) {
   EXPECT_EQ(n.findPath(a, b).status, PathStatus::Ok);
 }
 
-// The small body and the tiny models, as config keys.
-std::string tinyModelsYaml() {
-  const ModelsConfig& m = test::tinyModels();
-  return "body: {model_dir: " + test::smallBodyDir() +
-         "}\nmodels: {predictor_1f: " + m.predictor_1f + ", predictor_2f: " + m.predictor_2f +
-         ", regressor_male: " + m.regressor_male + ", regressor_female: " + m.regressor_female +
-         ", pose_prior: " + m.pose_prior + "}\n";
-}
-
 TEST(Populate, WritesPerBodyAndSceneOutputs) {
   const std::string d = test::scratchDir("scene_pop");
   const std::string scene = room("pop", 6, 4);
@@ -169,7 +160,7 @@ TEST(Populate, WritesPerBodyAndSceneOutputs) {
 TEST(EvaluateScene, RowsPerSeedAndTheirTotalAndAStartOffTheNavmeshIsReported) {
   const std::string d = test::scratchDir("scene_eval_seeds");
   const std::string scene = room("evs", 6, 4);
-  std::ofstream(d + "/e.yaml") << tinyModelsYaml() << "scene: {mesh: " << scene << "}\n"
+  std::ofstream(d + "/e.yaml") << test::tinyModelsYaml() << "scene: {mesh: " << scene << "}\n"
                                << "num_bodies: 2\nstarts: [[1, 1], [3, 8]]\n"
                                   "goals: [[5, 1], [5, 3]]\nmax_seconds: 1\n"
                                   "search: {children: 2}\nseeds: [0, 3]\noutput_dir: out\n"

@@ -192,10 +192,6 @@ double Crowd::plannedSpeed(int k) const {
   return std::hypot(b[0] - a[0], b[1] - a[1]) / impl_->since_plan;
 }
 
-bool Crowd::reaches(int k) const {
-  return impl_->planner && impl_->planner->reaches(k);
-}
-
 Crowd::Plan Crowd::plan(int k) const {
   const dtCrowdAgent* a = impl_->crowd->getAgent(impl_->agents.at(k).id);
   Plan p;

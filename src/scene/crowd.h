@@ -51,9 +51,8 @@ class Crowd {
 
   int size() const;
   // Agent k's cooperative plan `seconds` after the end of the last advance() (world; the
-  // height is the agent's now), and whether that plan reaches its goal in the window.
+  // height is the agent's now).
   std::array<float, 3> ahead(int k, double seconds) const;
-  bool reaches(int k) const;
   // How fast agent k's plan moved over the last advance() [m/s] (0: it waits).
   double plannedSpeed(int k) const;
 

@@ -5,6 +5,7 @@
 
 #include "core/error.h"
 #include "scene/navmesh.h"
+#include "scene/path_follow.h"
 #include "scene/scene_map.h"
 
 namespace gm {
@@ -56,30 +57,6 @@ void CrowdLead::sync(const std::vector<float>& cur, const std::vector<float>& pr
   }
 }
 
-std::array<float, 3> CrowdLead::escape(int k, const std::vector<float>& cur, double lead_s) const {
-  // Every candidate was rejected last primitive (an arm against a wall or a jamb, or
-  // another body as close as the separation allows): step 0.8 m away from the nearest
-  // obstacle, leaning towards the plan, and from bodies within 1.2 m, turned 60 degrees to
-  // the right, so that two bodies held face to face by the separation both keep right.
-  const float x = cur[3 * k], y = cur[3 * k + 1];
-  const auto p = crowd_.ahead(k, lead_s);
-  float ox, oy;
-  map_.obstacleChange(x, y, 0.1f, &ox, &oy);
-  const float on = std::hypot(ox, oy);
-  const float px = p[0] - x, py = p[1] - y, pn = std::max(std::hypot(px, py), 1e-3f);
-  float dx = (on > 1e-4f ? ox / on : 0) + 0.5f * px / pn;
-  float dy = (on > 1e-4f ? oy / on : 0) + 0.5f * py / pn;
-  for (int o = 0; o < crowd_.size(); ++o) {
-    const float rx = x - cur[3 * o], ry = y - cur[3 * o + 1], rn = std::hypot(rx, ry);
-    if (o == k || rn > 1.2f || rn < 1e-4f) continue;
-    const float ux = rx / rn, uy = ry / rn;
-    dx += 0.5f * ux + 0.866f * uy;
-    dy += -0.866f * ux + 0.5f * uy;
-  }
-  const float n = std::max(std::hypot(dx, dy), 1e-3f);
-  return {x + 0.8f * dx / n, y + 0.8f * dy / n, p[2]};
-}
-
 void CrowdLead::plan(const std::vector<float>& cur, double dt, const bool* arrived,
                      const std::vector<uint8_t>& stood, float* goal, std::vector<uint8_t>& wait) {
   crowd_.advance(dt);
@@ -89,7 +66,11 @@ void CrowdLead::plan(const std::vector<float>& cur, double dt, const bool* arriv
   for (int k = 0; k < B; ++k) {
     std::array<float, 3> t = {ends_[3 * k], ends_[3 * k + 1], ends_[3 * k + 2]};
     if (!arrived[k] && stood[k] && c_.avoid.enabled) {
-      t = escape(k, cur, lead_s);
+      // Every candidate was rejected last primitive (an arm against a wall or a jamb, or
+      // another body as close as the separation allows): step out, leaning towards the plan.
+      const auto p = crowd_.ahead(k, lead_s);
+      const auto e = escapeStep(map_, cur.data(), 3, B, k, p[0], p[1]);
+      t = {e[0], e[1], p[2]};
     } else if (!arrived[k]) {
       // The farthest point of the plan within the lead that the body sees in a straight
       // walkable line (the plan turns through doors: a point past the turn would steer the

@@ -39,8 +39,6 @@ class CrowdLead {
   void arrive(int k) { crowd_.arrive(k); }
 
  private:
-  std::array<float, 3> escape(int k, const std::vector<float>& cur, double lead_s) const;
-
   const PopulateConfig& c_;
   const NavMesh& nav_;
   const SceneMap& map_;

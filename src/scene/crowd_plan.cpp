@@ -4,7 +4,6 @@
 #include <cmath>
 #include <deque>
 #include <queue>
-#include <tuple>
 
 #include "scene/navmesh.h"
 

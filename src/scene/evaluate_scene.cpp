@@ -14,10 +14,9 @@ namespace gm {
 
 namespace {
 
-template <typename F>
-double meanOf(const std::vector<double>& v, F f) {
+double mean(const std::vector<double>& v) {
   double s = 0;
-  for (double x : v) s += f(x);
+  for (double x : v) s += x;
   return v.empty() ? 0 : s / static_cast<double>(v.size());
 }
 
@@ -77,9 +76,8 @@ SceneRow summariseScene(const std::string& name, const std::string& seed,
   }
   row.correction = syncs > 0 ? corr / static_cast<double>(syncs) : 0;
   row.time_to_goal = ttg.empty() ? 0 : quartiles(ttg).median;
-  auto id = [](double x) { return x; };
-  row.path_ratio = meanOf(ratio, id);
-  row.path_speed = meanOf(speed, id);
+  row.path_ratio = mean(ratio);
+  row.path_speed = mean(speed);
   row.contact = contact.empty() ? 0 : quartiles(contact).median;
   row.body_seconds_per_second = wall > 0 ? body_s / wall : 0;
   return row;

@@ -18,7 +18,7 @@ size_t advanceWaypoint(const NavPath& path, size_t next, float x, float y, doubl
     if (d >= thresh) break;
     // Moving on before the waypoint (farther than 0.3 m) needs a straight way to the next
     // one 0.25 m clear of obstacles: else the body cuts the corner into the door jamb or
-    // pillar the waypoint was moved off (3 seeds x 2 scenes: 26 -> 33 of 60 reached).
+    // pillar the waypoint was moved off.
     if (map && d > 0.3f &&
         !map->clearLine(x, y, p[3 * next + 3], p[3 * next + 4],
                         std::min(static_cast<float>(clearance), 0.25f)))
@@ -100,32 +100,32 @@ std::array<float, 3> PathFollower::target(int k, const std::vector<float>& cur, 
   const float* w = &path.points[3 * wp_[k]];
   if (detour_left_[k] > 0) return {detour_[2 * k], detour_[2 * k + 1], w[2]};
   if (stuck_[k]) {
-    const auto e = escape(k, cur, w[0], w[1]);
+    const auto e = escapeStep(map_, cur.data(), 2, cur.size() / 2, k, w[0], w[1]);
     return {e[0], e[1], w[2]};
   }
   return {w[0], w[1], w[2]};
 }
 
-std::array<float, 2> PathFollower::escape(int k, const std::vector<float>& cur, float gx,
-                                          float gy) const {
+std::array<float, 2> escapeStep(const SceneMap& map, const float* xy, size_t stride, size_t n,
+                                size_t k, float gx, float gy) {
   // Stuck against a wall or another body: head 0.8 m away from the nearest obstacle (the
   // distance field's gradient) and from bodies within 1.2 m (turned 60 degrees to the
-  // right, so that two bodies face to face both keep right), leaning towards the waypoint.
-  const float px = cur[2 * k], py = cur[2 * k + 1];
+  // right, so that two bodies face to face both keep right), leaning towards (gx, gy).
+  const float px = xy[stride * k], py = xy[stride * k + 1];
   float ox, oy;
-  map_.obstacleChange(px, py, 0.1f, &ox, &oy);
+  map.obstacleChange(px, py, 0.1f, &ox, &oy);
   const float on = std::hypot(ox, oy), wn = std::max(std::hypot(gx - px, gy - py), 1e-3f);
   float dx = (on > 1e-4f ? ox / on : 0) + 0.5f * (gx - px) / wn;
   float dy = (on > 1e-4f ? oy / on : 0) + 0.5f * (gy - py) / wn;
-  for (size_t o = 0; o < cur.size() / 2; ++o) {
-    const float rx = px - cur[2 * o], ry = py - cur[2 * o + 1], rn = std::hypot(rx, ry);
-    if (static_cast<int>(o) == k || rn > 1.2f || rn < 1e-4f) continue;
+  for (size_t o = 0; o < n; ++o) {
+    const float rx = px - xy[stride * o], ry = py - xy[stride * o + 1], rn = std::hypot(rx, ry);
+    if (o == k || rn > 1.2f || rn < 1e-4f) continue;
     const float ux = rx / rn, uy = ry / rn;  // away; then 60 degrees clockwise
     dx += 0.5f * ux + 0.866f * uy;
     dy += -0.866f * ux + 0.5f * uy;
   }
-  const float n = std::max(std::hypot(dx, dy), 1e-3f);
-  return {px + 0.8f * dx / n, py + 0.8f * dy / n};
+  const float d = std::max(std::hypot(dx, dy), 1e-3f);
+  return {px + 0.8f * dx / d, py + 0.8f * dy / d};
 }
 
 bool PathFollower::makeWay(int o, int k, const std::vector<float>& cur) {

@@ -38,6 +38,12 @@ size_t advanceWaypoint(const NavPath& path, size_t next, float x, float y, doubl
 bool pickDetour(const NavMesh& nav, const SceneMap& map, const std::vector<float>& xy, int k,
                 double sep, std::mt19937_64& rng, float out[2], int away = -1);
 
+// The step out of a stand (every candidate rejected) for body k of n, whose xy positions are
+// xy[stride*i], xy[stride*i+1]: a point 0.8 m away from the nearest obstacle and from bodies
+// within 1.2 m (turned 60 degrees to the right), leaning towards (gx, gy).
+std::array<float, 2> escapeStep(const SceneMap& map, const float* xy, size_t stride, size_t n,
+                                size_t k, float gx, float gy);
+
 class PathFollower {
  public:
   // A body is stuck when it stood kPatience of its last kWindow levels: a body that
@@ -69,8 +75,6 @@ class PathFollower {
   size_t waypoint(int k) const { return wp_[k]; }
 
  private:
-  std::array<float, 2> escape(int k, const std::vector<float>& cur, float gx, float gy) const;
-
   const PopulateConfig& c_;
   const NavMesh& nav_;
   const SceneMap& map_;

@@ -20,27 +20,20 @@ constexpr float kInf = std::numeric_limits<float>::infinity();
 // capsule's radius less the sample's obstacle distance (<= 0: clear).
 float capsuleDepth(const SceneMap& map, const float* q, const LimbCapsules& l, float* closest) {
   float deepest = -1e9f;
-  for (const auto& s : l.segments) {
+  auto at = [&](const std::array<int64_t, 2>& s, float t) {
     const float* a = q + 3 * s[0];
     const float* b = q + 3 * s[1];
-    for (int i = 1; i <= l.samples; ++i) {
-      const float t = static_cast<float>(i) / static_cast<float>(l.samples + 1);
-      const float d = map.obstacleDistance(a[0] + t * (b[0] - a[0]), a[1] + t * (b[1] - a[1]));
-      deepest = std::max(deepest, l.radius - d);
-      if (closest) *closest = std::min(*closest, d - l.radius);
-    }
-  }
+    const float d = map.obstacleDistance(a[0] + t * (b[0] - a[0]), a[1] + t * (b[1] - a[1]));
+    deepest = std::max(deepest, l.radius - d);
+    if (closest) *closest = std::min(*closest, d - l.radius);
+  };
+  for (const auto& s : l.segments)
+    for (int i = 1; i <= l.samples; ++i)
+      at(s, static_cast<float>(i) / static_cast<float>(l.samples + 1));
   // The finger and thumb tips beyond their markers, on the line from the wrist, and the
   // face beyond the forehead markers, on the line from the back of the head.
-  for (const auto& s : l.tips) {
-    const float* a = q + 3 * s[0];
-    const float* b = q + 3 * s[1];
-    for (float t : {1.35f, 1.7f}) {
-      const float d = map.obstacleDistance(a[0] + t * (b[0] - a[0]), a[1] + t * (b[1] - a[1]));
-      deepest = std::max(deepest, l.radius - d);
-      if (closest) *closest = std::min(*closest, d - l.radius);
-    }
-  }
+  for (const auto& s : l.tips)
+    for (float t : {1.35f, 1.7f}) at(s, t);
   return deepest;
 }
 
@@ -55,21 +48,19 @@ LimbCapsules limbCapsules(const MarkerSet& markers, double radius) {
       {"OWR", "FIN"},  {"IWR", "THMB"}, {"FIN", "THMB"}, {"OWR", "IWR"},  {"SHO", "BSH"},
       {"KNE", "TIB"},  {"TIB", "ANK"},  {"ANK", "TOE"},  {"HEE", "TOE"},  {"MT1", "MT5"},
       {"HEE", "MT1"},  {"HEE", "MT5"},  {"MT5", "TOE"},  {"MT1", "TOE"},  {"FHD", "BHD"}};
-  for (const char* side : {"L", "R"})
-    for (const auto& p : kPairs) {
-      const int64_t a = markers.indexOf(std::string(side) + p[0]);
-      const int64_t b = markers.indexOf(std::string(side) + p[1]);
-      if (a >= 0 && b >= 0) l.segments.push_back({a, b});
-    }
-  // The deepest vertices of populations were finger and thumb tips, then the face
-  // (measured with the summary's mesh check), past the FIN, THMB and forehead markers.
-  for (const char* side : {"L", "R"})
-    for (const auto& p :
-         {std::array<const char*, 2>{"OWR", "FIN"}, {"IWR", "THMB"}, {"BHD", "FHD"}}) {
-      const int64_t a = markers.indexOf(std::string(side) + p[0]);
-      const int64_t b = markers.indexOf(std::string(side) + p[1]);
-      if (a >= 0 && b >= 0) l.tips.push_back({a, b});
-    }
+  // The same pairs on both sides; the finger and thumb tips and the face lie past their
+  // markers (FIN, THMB, FHD): sampled beyond them.
+  static const char* kTips[][2] = {{"OWR", "FIN"}, {"IWR", "THMB"}, {"BHD", "FHD"}};
+  auto add = [&](const auto& pairs, std::vector<std::array<int64_t, 2>>& out) {
+    for (const char* side : {"L", "R"})
+      for (const auto& p : pairs) {
+        const int64_t a = markers.indexOf(std::string(side) + p[0]);
+        const int64_t b = markers.indexOf(std::string(side) + p[1]);
+        if (a >= 0 && b >= 0) out.push_back({a, b});
+      }
+  };
+  add(kPairs, l.segments);
+  add(kTips, l.tips);
   return l;
 }
 
