@@ -48,6 +48,28 @@ find_path(RECAST_INCLUDE_DIR Recast.h PATH_SUFFIXES recastnavigation REQUIRED)
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(HTTPLIB REQUIRED IMPORTED_TARGET cpp-httplib)
 
+# ---- sanitizers and fuzzing (tests/fuzz/README.md) ---------------------------
+# GAMMA_SANITIZE=address,undefined builds everything instrumented (GCC or clang);
+# GAMMA_FUZZ=ON (clang only) builds the libFuzzer harness gamma_fuzz instead of the tests.
+set(GAMMA_SANITIZE "" CACHE STRING "sanitizers to build with, e.g. address,undefined")
+option(GAMMA_FUZZ "build the libFuzzer harnesses of tests/fuzz (clang)" OFF)
+if(GAMMA_FUZZ)
+  if(NOT CMAKE_CXX_COMPILER_ID MATCHES "Clang")
+    message(FATAL_ERROR "GAMMA_FUZZ needs clang (cmake -DCMAKE_CXX_COMPILER=clang++ "
+      "-DCMAKE_C_COMPILER=clang); this is ${CMAKE_CXX_COMPILER_ID}")
+  endif()
+  add_compile_options(-fsanitize=fuzzer-no-link)
+  if(NOT GAMMA_SANITIZE)
+    set(GAMMA_SANITIZE address,undefined)
+  endif()
+endif()
+if(GAMMA_SANITIZE)
+  # UBSan reports abort (no recovery), so a finding fails the test or keeps the fuzz input.
+  add_compile_options(-fsanitize=${GAMMA_SANITIZE} -fno-sanitize-recover=all
+    -fno-omit-frame-pointer)
+  add_link_options(-fsanitize=${GAMMA_SANITIZE})
+endif()
+
 # ---- the library everything links ------------------------------------------
 file(GLOB_RECURSE GAMMA_LIB_SOURCES CONFIGURE_DEPENDS
   ${CMAKE_SOURCE_DIR}/src/core/*.cpp
@@ -89,10 +111,21 @@ gamma_add_sources(gamma SOURCES ${GAMMA_CLI_SOURCES} LIBS gamma_deps cxxopts::cx
   OPTIONS ${GAMMA_WARNINGS} PCH_FROM gamma_lib)
 target_link_libraries(gamma PRIVATE gamma_lib cxxopts::cxxopts)
 
+if(GAMMA_FUZZ)
+  # One libFuzzer binary; GAMMA_FUZZ_TARGET names the format (tests/fuzz/targets.cpp).
+  add_executable(gamma_fuzz ${CMAKE_SOURCE_DIR}/tests/fuzz/fuzz_main.cpp
+    ${CMAKE_SOURCE_DIR}/tests/fuzz/targets.cpp)
+  target_link_libraries(gamma_fuzz PRIVATE gamma_lib gamma_deps)
+  target_link_options(gamma_fuzz PRIVATE -fsanitize=fuzzer)
+  return()
+endif()
+
 # ---- tests -----------------------------------------------------------------
 enable_testing()
 find_package(GTest REQUIRED)
 file(GLOB GAMMA_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/tests/*.cpp)
+# The fuzz targets, for the replay of their corpus (tests/test_fuzz_corpus.cpp).
+list(APPEND GAMMA_TEST_SOURCES ${CMAKE_SOURCE_DIR}/tests/fuzz/targets.cpp)
 add_executable(gamma_tests)
 gamma_add_sources(gamma_tests SOURCES ${GAMMA_TEST_SOURCES} LIBS gamma_deps GTest::gtest
   OPTIONS ${GAMMA_WARNINGS} PCH_FROM gamma_lib

@@ -13,14 +13,20 @@ PACKAGES=(
   python3-numpy python3-h5py          # tests check that numpy and h5py read what we write
   libcpp-httplib-dev chromium         # `gamma view`'s server; its test drives headless Chromium
 )
-# The viewer's three.js comes from npm (pinned in src/view/web/package-lock.json).
+# The viewer's three.js and the tests' Khronos glTF validator come from npm (pinned in
+# src/view/web/package-lock.json and tests/gltf/package-lock.json).
 command -v npm >/dev/null 2>&1 || PACKAGES+=(npm)
 ROOT="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 
-install_three() {
-  if [ -f "$ROOT/src/view/web/node_modules/three/build/three.module.js" ]; then return; fi
-  echo "install-deps: installing three.js (npm ci --prefix src/view/web)"
-  npm ci --prefix "$ROOT/src/view/web" --no-audit --no-fund
+install_npm() {
+  if [ ! -f "$ROOT/src/view/web/node_modules/three/build/three.module.js" ]; then
+    echo "install-deps: installing three.js (npm ci --prefix src/view/web)"
+    npm ci --prefix "$ROOT/src/view/web" --no-audit --no-fund
+  fi
+  if [ ! -f "$ROOT/tests/gltf/node_modules/gltf-validator/package.json" ]; then
+    echo "install-deps: installing the glTF validator (npm ci --prefix tests/gltf)"
+    npm ci --prefix "$ROOT/tests/gltf" --no-audit --no-fund
+  fi
 }
 
 missing=()
@@ -29,7 +35,7 @@ for p in "${PACKAGES[@]}"; do
 done
 if [ ${#missing[@]} -eq 0 ]; then
   echo "install-deps: all ${#PACKAGES[@]} packages already installed"
-  install_three
+  install_npm
   exit 0
 fi
 
@@ -38,4 +44,4 @@ if [ "$(id -u)" -ne 0 ]; then SUDO="sudo"; fi
 echo "install-deps: installing ${missing[*]}"
 $SUDO apt-get update -q
 DEBIAN_FRONTEND=noninteractive $SUDO apt-get install -y -q --no-install-recommends "${missing[@]}"
-install_three
+install_npm

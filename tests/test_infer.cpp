@@ -409,6 +409,52 @@ TEST(Infer, GlbHoldsASkinnedAnimatedBody) {
   EXPECT_EQ(g.empty_slots_with_joint, 0);
 }
 
+// The GLB, read back and skinned as a glTF viewer does (its own rest mesh, weights, inverse
+// bind matrices, node tree and animation channels), gives the body model's vertices for the
+// same frame (the world turned to Y-up: (x, y, z) -> (x, z, -y)).
+TEST(Infer, GlbPosedFromTheFileMatchesTheBodyModel) {
+  InferenceModels m = test::loadTiny();
+  auto s = run(m, 1, 2, 2)[0];
+  const BodyModel& bm = m.body(s.gender);
+  const std::string path = test::scratchDir("infer_glb_pose") + "/a.glb";
+  writeGlb(path, {GlbBody{&bm, s.betas, s.params, "body"}}, {}, 40);
+  // Four influences per vertex are what glTF's JOINTS_0 holds: the synthetic body has no more.
+  ASSERT_LE((bm.skinningWeights() > 0).sum(1).max().item<int64_t>(), 4);
+  const int64_t T = s.params.size(0);
+  auto ref = bm.forward({s.betas.reshape({1, -1}).expand({T, -1}).contiguous(), {}},
+                        BodyPose::fromParams93(s.params))
+                 .vertices;  // [T,V,3]
+  for (int64_t t : {int64_t{0}, T / 2, T - 1}) {
+    const auto v = poseGlbMesh(path, "body", t / 40.0);
+    ASSERT_EQ(static_cast<int64_t>(v.size()), 3 * bm.numVertices());
+    auto r = ref[t].to(at::kFloat).contiguous();
+    auto acc = r.accessor<float, 2>();
+    double worst = 0;
+    for (int64_t i = 0; i < bm.numVertices(); ++i) {
+      const double x = acc[i][0], y = acc[i][1], z = acc[i][2];
+      worst = std::max(
+          {worst, std::abs(v[3 * i] - x), std::abs(v[3 * i + 1] - z), std::abs(v[3 * i + 2] + y)});
+    }
+    EXPECT_LT(worst, 1e-4) << "frame " << t;
+  }
+  // Between two keys the file's tracks interpolate: for two frames a small step apart, the
+  // pose halfway is the mean of the two poses up to second order.
+  auto two = s.params.narrow(0, 0, 2).clone();
+  two[1] = two[0] + 0.01 * at::linspace(-1, 1, two.size(1), two.options());
+  const std::string path2 = path.substr(0, path.size() - 5) + "two.glb";
+  writeGlb(path2, {GlbBody{&bm, s.betas, two, "body"}}, {}, 40);
+  const auto a = poseGlbMesh(path2, "body", 0.0), b = poseGlbMesh(path2, "body", 1 / 40.0),
+             h = poseGlbMesh(path2, "body", 0.5 / 40.0);
+  double off = 0, step = 0;
+  for (size_t i = 0; i < a.size(); ++i) {
+    off = std::max(off, static_cast<double>(std::abs(h[i] - 0.5f * (a[i] + b[i]))));
+    step = std::max(step, static_cast<double>(std::abs(a[i] - b[i])));
+  }
+  EXPECT_GT(step, 5e-3);
+  EXPECT_LT(off, 0.05 * step);
+  EXPECT_THROW(poseGlbMesh(path2, "nobody", 0), CheckError);
+}
+
 TEST(Infer, GenerateWritesEveryOutputAndRecordsItsConfig) {
   const std::string dir = test::scratchDir("infer_generate");
   std::ofstream(dir + "/g.yaml") << "body: {model_dir: " << test::smallBodyDir() << "}\n"
@@ -425,6 +471,10 @@ TEST(Infer, GenerateWritesEveryOutputAndRecordsItsConfig) {
        {"seq_0000.npz", "seq_0002.glb", "seq_0001_primitives.h5", "summary.json", "config.yaml"})
     EXPECT_TRUE(fs::exists(dir + "/out/" + f)) << f;
   EXPECT_GE(g.run.sequences[0].params.size(0), 40);  // at least 1 s at 40 fps
+  const test::GltfValidation v = test::gltfValidate(dir + "/out/seq_0002.glb");
+  ASSERT_TRUE(v.ok) << v.report;
+  EXPECT_EQ(v.errors, 0) << v.report;
+  EXPECT_EQ(v.warnings, 0) << v.report;
   const std::string yaml = readTextFile(dir + "/out/config.yaml");
   EXPECT_NE(yaml.find("children: 4"), std::string::npos);
 }

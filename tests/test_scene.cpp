@@ -146,6 +146,11 @@ TEST(Populate, WritesPerBodyAndSceneOutputs) {
                         "body_000_primitives.h5", "config.yaml"})
     EXPECT_TRUE(std::filesystem::exists(d + "/out/" + f)) << f;
   EXPECT_TRUE(std::filesystem::exists(d + "/nav.bin"));
+  // The scene with its bodies passes the Khronos validator without a warning.
+  const test::GltfValidation v = test::gltfValidate(d + "/out/scene.glb");
+  ASSERT_TRUE(v.ok) << v.report;
+  EXPECT_EQ(v.errors, 0) << v.report;
+  EXPECT_EQ(v.warnings, 0) << v.report;
   // Second run loads the saved navmesh instead of baking.
   PopulateResult r2 = runPopulate(loadPopulateConfig(d + "/p.yaml"), true);
   EXPECT_EQ(r2.bake_seconds, 0);

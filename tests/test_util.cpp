@@ -6,6 +6,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <nlohmann/json.hpp>
 #include <stdexcept>
 
 #include "body/synth_body.h"
@@ -57,6 +58,30 @@ std::string fileSection(const std::string& path, const std::string& from, const 
 std::string numpyPython() {
   if (runCommand("/usr/bin/python3 -c 'import numpy'") == 0) return "/usr/bin/python3";
   return "";
+}
+
+GltfValidation gltfValidate(const std::string& glb) {
+  GltfValidation v;
+  const std::string dir = std::string(GAMMA_SOURCE_DIR) + "/tests/gltf";
+  if (!std::filesystem::exists(dir + "/node_modules/gltf-validator")) {
+    v.report = "gltf-validator not installed in " + dir + " (scripts/install-deps.sh)";
+    return v;
+  }
+  std::string out;
+  if (runCommand("node " + dir + "/validate.js " + glb + " 2>&1", &out) != 0) {
+    v.report = "validator failed: " + out;
+    return v;
+  }
+  v.report = out;
+  const nlohmann::json j = nlohmann::json::parse(out, nullptr, false);
+  if (j.is_discarded() || !j.contains("errors") || !j.contains("warnings")) {
+    v.report = "validator printed no counts: " + out;
+    return v;
+  }
+  v.errors = j["errors"].get<int>();
+  v.warnings = j["warnings"].get<int>();
+  v.ok = true;
+  return v;
 }
 
 namespace {

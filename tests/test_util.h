@@ -18,6 +18,15 @@ std::string fileSection(const std::string& path, const std::string& from, const 
 int runCommand(const std::string& cmd, std::string* output = nullptr);
 // Path of Debian's python3 with numpy, or "" when it is not installed.
 std::string numpyPython();
+// The Khronos glTF validator's verdict on a GLB (tests/gltf/validate.js, pinned in
+// tests/gltf/package-lock.json; scripts/install-deps.sh installs it). ok is false, with the
+// reason in `report`, when node or the validator is missing or the run failed.
+struct GltfValidation {
+  bool ok = false;
+  int errors = -1, warnings = -1;
+  std::string report;  // the validator's JSON line (codes and counts), or why there is none
+};
+GltfValidation gltfValidate(const std::string& glb);
 
 // A W x H room (floor slab, 2 m walls 0.1 m thick) as an OBJ under a scratch dir, with
 // extra closed boxes {x0, y0, z0, x1, y1, z1}.

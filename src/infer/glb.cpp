@@ -122,9 +122,9 @@ std::vector<T> toVector(const at::Tensor& t) {
   return std::vector<T>(c.data_ptr<T>(), c.data_ptr<T>() + c.numel());
 }
 
-// One animated body under `root`.
-void addBody(tinygltf::Model& m, Packer& pk, const GlbBody& b, double fps, int root,
-             int body_index) {
+// One animated body: its skeleton under `root`, its mesh node one of the scene's roots.
+void addBody(tinygltf::Model& m, Packer& pk, const GlbBody& b, double fps, int root, int body_index,
+             std::vector<int>& scene_roots) {
   torch::NoGradGuard ng;
   const BodyModel& bm = *b.model;
   const int64_t T = b.params.size(0), J = bm.numJoints();
@@ -188,12 +188,14 @@ void addBody(tinygltf::Model& m, Packer& pk, const GlbBody& b, double fps, int r
   skin.inverseBindMatrices =
       pk.add(ibm.data(), ibm.size() * 4, TINYGLTF_COMPONENT_TYPE_FLOAT, TINYGLTF_TYPE_MAT4, J, 0);
   m.skins.push_back(skin);
+  // A skinned mesh node's own transform is ignored (the joints place the vertices), so
+  // glTF wants it at the scene root: the Z-up turn reaches the body through its skeleton.
   tinygltf::Node mesh_node;
   mesh_node.name = b.name;
   mesh_node.mesh = mesh;
   mesh_node.skin = static_cast<int>(m.skins.size()) - 1;
   m.nodes.push_back(mesh_node);
-  m.nodes[root].children.push_back(static_cast<int>(m.nodes.size()) - 1);
+  scene_roots.push_back(static_cast<int>(m.nodes.size()) - 1);
 
   // Animation: per-joint local rotations, root translation = rest pelvis + transl.
   auto p = b.params.to(at::kFloat);
@@ -252,9 +254,10 @@ void writeGlb(const std::string& path, const std::vector<GlbBody>& bodies,
     m.nodes.push_back(n);
     m.nodes[0].children.push_back(static_cast<int>(m.nodes.size()) - 1);
   }
-  for (size_t i = 0; i < bodies.size(); ++i) addBody(m, pk, bodies[i], fps, 0, static_cast<int>(i));
   tinygltf::Scene scene;
   scene.nodes = {0};
+  for (size_t i = 0; i < bodies.size(); ++i)
+    addBody(m, pk, bodies[i], fps, 0, static_cast<int>(i), scene.nodes);
   m.scenes.push_back(scene);
   m.defaultScene = 0;
 
@@ -263,45 +266,6 @@ void writeGlb(const std::string& path, const std::vector<GlbBody>& bodies,
   if (!io.WriteGltfSceneToFile(&m, tmp, false, true, false, true))
     throw IoError(path + ": cannot write GLB");
   commitTemporary(tmp, path);
-}
-
-GlbSummary readGlbSummary(const std::string& path) {
-  tinygltf::Model m;
-  tinygltf::TinyGLTF io;
-  std::string err, warn;
-  if (!io.LoadBinaryFromFile(&m, &err, &warn, path)) throw IoError(path + ": not a GLB: " + err);
-  GlbSummary s;
-  s.meshes = static_cast<int>(m.meshes.size());
-  s.skins = static_cast<int>(m.skins.size());
-  s.animations = static_cast<int>(m.animations.size());
-  s.nodes = static_cast<int>(m.nodes.size());
-  for (const auto& sk : m.skins) s.joints_per_skin.push_back(static_cast<int>(sk.joints.size()));
-  for (const auto& me : m.meshes)
-    s.vertices_per_mesh.push_back(
-        static_cast<int>(m.accessors[me.primitives[0].attributes.at("POSITION")].count));
-  for (const auto& a : m.animations)
-    for (const auto& smp : a.samplers)
-      if (!m.accessors[smp.input].maxValues.empty())
-        s.duration = std::max(s.duration, m.accessors[smp.input].maxValues[0]);
-  // Joint slots as written (unsigned shorts and floats, tightly packed, as writeGlb does).
-  auto bytes = [&](int accessor) {
-    const auto& ac = m.accessors[accessor];
-    const auto& bv = m.bufferViews[ac.bufferView];
-    return m.buffers[bv.buffer].data.data() + bv.byteOffset + ac.byteOffset;
-  };
-  for (const auto& me : m.meshes) {
-    const auto& at = me.primitives[0].attributes;
-    if (!at.count("JOINTS_0") || !at.count("WEIGHTS_0")) continue;
-    const int ja = at.at("JOINTS_0"), wa = at.at("WEIGHTS_0");
-    if (m.accessors[ja].componentType != TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT) continue;
-    const auto* j = reinterpret_cast<const uint16_t*>(bytes(ja));
-    const auto* w = reinterpret_cast<const float*>(bytes(wa));
-    for (size_t i = 0; i < 4 * m.accessors[wa].count; ++i) {
-      s.empty_slots += w[i] == 0.f;
-      s.empty_slots_with_joint += w[i] == 0.f && j[i] != 0;
-    }
-  }
-  return s;
 }
 
 }  // namespace gm

@@ -46,4 +46,10 @@ struct GlbSummary {
 };
 GlbSummary readGlbSummary(const std::string& path);
 
+// One frame of the skinned mesh of node `node_name`, posed from the GLB alone (its rest
+// positions, JOINTS_0 / WEIGHTS_0, inverse bind matrices, node tree and every animation
+// channel sampled at `time` [s]): the linear blend skinning a glTF viewer computes, in the
+// file's world frame (Y-up), [V*3] floats. Tests hold the writer to the body model with it.
+std::vector<float> poseGlbMesh(const std::string& path, const std::string& node_name, double time);
+
 }  // namespace gm

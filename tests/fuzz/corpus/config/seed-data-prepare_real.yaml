@@ -1,0 +1,19 @@
+
+# Needs outputs of earlier commands (out/data): see docs/training.md.
+# gamma data prepare on the Bandai-Namco clips imported by scripts/prepare-real.sh
+# (datasets 1 and 2, real mocap retargeted onto the synthetic male and female bodies,
+# per-clip shapes; split by style, see the script). CC BY-NC 4.0 data.
+body:
+  model_dir: ../../models/synthetic
+markers: ../../models/synthetic/markers_ssm2_67.json
+input_dir: ../../out/data/real_amass
+output_dir: ../../out/data/prepared_real   # train.h5, val.h5, test.h5
+splits:
+  train: [RealTrainMale, RealTrainFemale]
+  val: [RealValMale, RealValFemale]
+  test: [RealTestMale, RealTestFemale]
+fps: 40                # [Hz] target rate (the clips are 30 fps)
+primitive_frames: 10   # [frames] per primitive
+clip_primitives: 10    # [count] primitives per rollout clip (100 frames)
+max_sequences: 0       # [count] per split, 0 = all
+workers: 2             # [threads]

@@ -1,0 +1,48 @@
+# Table 1 (paper 4.2): 100 fixed character-goal pairs, 32 clones each, stop when one
+# clone reaches the goal (0.75 m) or after 60 primitives.
+body:
+  model_dir: ../../models/synthetic
+models:                 # the shipped defaults (docs/training.md)
+  predictor_1f: ../../models/default/predictor_1f.pt
+  predictor_2f: ../../models/default/predictor_2f.pt
+  regressor_male: ../../models/default/regressor_male.pt
+  regressor_female: ../../models/default/regressor_female.pt
+  pose_prior: ../../models/default/pose_prior.pt
+env:
+  area: 20
+  goal_thresh: 0.75
+  max_depth: 60
+  clones: 32
+  episodes: 100       # character-goal pairs
+search:               # cost of the top-K rows: contact (floor, skating) and goal distance
+  weight_floor: 1.0
+  weight_skate: 1.0
+  weight_goal: 0.05
+  weight_facing: 0.1
+batch_episodes: 10
+seed: 0
+output_dir: ../../out/evaluate/control
+rows:
+  # After `gamma train predictor --config configs/train/predictor_{1f,2f}_gcvae.yaml`:
+  # - name: g-CVAE
+  #   latent: gaussian
+  #   predictor_1f: ../../out/train/predictor_1f_gcvae/checkpoints/last.pt
+  #   predictor_2f: ../../out/train/predictor_2f_gcvae/checkpoints/last.pt
+  - name: random z (no policy)
+    latent: gaussian
+  - name: policy (10)
+    policy: ../../models/default/policy.pt
+  # After `gamma train policy --config configs/policy/policy_alpha1.yaml`:
+  # - name: policy (1)
+  #   policy: ../../out/train/policy_alpha1/checkpoints/last.pt
+  # After `gamma train policy --config configs/policy/policy_fast.yaml` (and _alpha1):
+  # - name: policy (10) fast
+  #   policy: ../../out/train/policy_fast/checkpoints/last.pt
+  # - name: policy (1) fast
+  #   policy: ../../out/train/policy_fast_alpha1/checkpoints/last.pt
+  - name: policy (10) + top 1
+    policy: ../../models/default/policy.pt
+    keep: 1
+  - name: policy (10) + top 4
+    policy: ../../models/default/policy.pt
+    keep: 4

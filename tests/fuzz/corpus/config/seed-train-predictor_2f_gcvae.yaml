@@ -1,0 +1,31 @@
+# Needs outputs of earlier commands (out/data): see docs/training.md.
+# g-CVAE baseline of Table 1, 2-frame model: the marker predictor whose seed encoder also
+# reads the Eq. 3 goal features; training goals on the ray through the data's own future
+# pelvis (docs/training.md).
+data:
+  train: ../../out/data/prepared_synth/train.h5
+  val: ../../out/data/prepared_synth/val.h5
+output_dir: ../../out/train/predictor_2f_gcvae
+model:
+  t_his: 2          # [frames] seed length; t_pred = 10 - t_his
+  h_dim: 256
+  z_dim: 128
+  residual: true
+loss:
+  weight_rec: 1.0
+  weight_td: 3.0
+  weight_kld: 1.0
+  robust_kld: true
+rollout:
+  enabled: false
+goal:
+  enabled: true
+  max_distance: 10   # [m] goals at U(future pelvis distance, 10 m) along its ray
+optim:
+  learning_rate: 5.0e-4
+  batch_size: 64       # [primitives]
+  num_epochs: 300
+  num_epochs_fix: 60   # constant learning rate, then linear decay
+  grad_clip: 0         # 0 = off
+  save_every: 30
+  seed: 0
