@@ -15,12 +15,35 @@ if(CCACHE_PROGRAM)
     CCACHE_SLOPPINESS=pch_defines,time_macros,include_file_mtime,include_file_ctime
     ${CCACHE_PROGRAM})
 endif()
+# ---- sanitizers and fuzzing (tests/fuzz/README.md) ---------------------------
+# GAMMA_SANITIZE=address,undefined builds everything instrumented (GCC or clang);
+# GAMMA_FUZZ=ON (clang only) builds the libFuzzer harness gamma_fuzz instead of the tests.
+set(GAMMA_SANITIZE "" CACHE STRING "sanitizers to build with, e.g. address,undefined")
+option(GAMMA_FUZZ "build the libFuzzer harnesses of tests/fuzz (clang)" OFF)
+if(GAMMA_FUZZ)
+  if(NOT CMAKE_CXX_COMPILER_ID MATCHES "Clang")
+    message(FATAL_ERROR "GAMMA_FUZZ needs clang (cmake -DCMAKE_CXX_COMPILER=clang++ "
+      "-DCMAKE_C_COMPILER=clang); this is ${CMAKE_CXX_COMPILER_ID}")
+  endif()
+  add_compile_options(-fsanitize=fuzzer-no-link)
+  if(NOT GAMMA_SANITIZE)
+    set(GAMMA_SANITIZE address,undefined)
+  endif()
+endif()
+if(GAMMA_SANITIZE)
+  # UBSan reports abort (no recovery), so a finding fails the test or keeps the fuzz input.
+  add_compile_options(-fsanitize=${GAMMA_SANITIZE} -fno-sanitize-recover=all
+    -fno-omit-frame-pointer)
+  add_link_options(-fsanitize=${GAMMA_SANITIZE})
+endif()
+
 # gold links LibTorch binaries in a fraction of a second (see docs/toolchain notes).
 include(CheckCXXSourceCompiles)
 set(CMAKE_REQUIRED_LINK_OPTIONS "-fuse-ld=gold")
 check_cxx_source_compiles("int main(){return 0;}" GAMMA_HAS_GOLD)
 unset(CMAKE_REQUIRED_LINK_OPTIONS)
-if(GAMMA_HAS_GOLD)
+# (Not for sanitizer builds: gold cannot export the sanitizers' local symbols.)
+if(GAMMA_HAS_GOLD AND NOT GAMMA_SANITIZE)
   add_link_options(-fuse-ld=gold)
 endif()
 
@@ -47,28 +70,6 @@ find_path(RECAST_INCLUDE_DIR Recast.h PATH_SUFFIXES recastnavigation REQUIRED)
 # `gamma view`: Debian's cpp-httplib is a compiled library (its header declares only).
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(HTTPLIB REQUIRED IMPORTED_TARGET cpp-httplib)
-
-# ---- sanitizers and fuzzing (tests/fuzz/README.md) ---------------------------
-# GAMMA_SANITIZE=address,undefined builds everything instrumented (GCC or clang);
-# GAMMA_FUZZ=ON (clang only) builds the libFuzzer harness gamma_fuzz instead of the tests.
-set(GAMMA_SANITIZE "" CACHE STRING "sanitizers to build with, e.g. address,undefined")
-option(GAMMA_FUZZ "build the libFuzzer harnesses of tests/fuzz (clang)" OFF)
-if(GAMMA_FUZZ)
-  if(NOT CMAKE_CXX_COMPILER_ID MATCHES "Clang")
-    message(FATAL_ERROR "GAMMA_FUZZ needs clang (cmake -DCMAKE_CXX_COMPILER=clang++ "
-      "-DCMAKE_C_COMPILER=clang); this is ${CMAKE_CXX_COMPILER_ID}")
-  endif()
-  add_compile_options(-fsanitize=fuzzer-no-link)
-  if(NOT GAMMA_SANITIZE)
-    set(GAMMA_SANITIZE address,undefined)
-  endif()
-endif()
-if(GAMMA_SANITIZE)
-  # UBSan reports abort (no recovery), so a finding fails the test or keeps the fuzz input.
-  add_compile_options(-fsanitize=${GAMMA_SANITIZE} -fno-sanitize-recover=all
-    -fno-omit-frame-pointer)
-  add_link_options(-fsanitize=${GAMMA_SANITIZE})
-endif()
 
 # ---- the library everything links ------------------------------------------
 file(GLOB_RECURSE GAMMA_LIB_SOURCES CONFIGURE_DEPENDS

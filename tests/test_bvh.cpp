@@ -97,6 +97,10 @@ TEST(Bvh, MalformedFilesNameTheLine) {
   expectIoError(head + "MOTION\nFrames: 3\nFrame Time: 0.03\n1 2 3\n4 5 6\n",
                 {"expected 3 motion rows", "found 2"});
   expectIoError(head + "MOTION\nFrames: 1\nFrame Time: 0\n1 2 3\n", {"frame time"});
+  // A frame count the file cannot hold is refused before the motion is allocated (found by
+  // fuzzing: 'Frames: 99999999' asked for 9 GB).
+  expectIoError(head + "MOTION\nFrames: 99999999\nFrame Time: 0.03\n1 2 3\n",
+                {"Frames: 99999999", "cannot fit"});
   expectIoError("HIERARCHY\nROOT A\n{\n  OFFSET 0 0 0\n  CHANNELS 0\n  JOINT A\n",
                 {"bad.bvh:6:", "appears twice"});
   EXPECT_THROW(readBvh("/nonexistent/x.bvh"), IoError);

@@ -3,6 +3,7 @@
 #include <fstream>
 
 #include "core/error.h"
+#include "core/fs.h"
 #include "core/npy.h"
 #include "test_util.h"
 
@@ -110,6 +111,50 @@ TEST(Npy, BadInputsGiveClearErrors) {
   auto bytes = serializeNpy(NpyArray::fromDoubles({1, 2, 3}, {3}));
   bytes.resize(bytes.size() - 8);
   EXPECT_THROW(parseNpy(bytes, "truncated"), IoError);
+  // Header fields that are not integers, and shapes the data cannot hold (found by
+  // fuzzing: std::stoul escaped; a huge shape must not overflow or allocate).
+  auto header = [](const std::string& h) {
+    std::string text = "\x93NUMPY\x01";
+    text += '\0';
+    std::string dict = h;
+    while ((10 + dict.size() + 1) % 16) dict += ' ';
+    dict += '\n';
+    text += static_cast<char>(dict.size() & 0xff);
+    text += static_cast<char>(dict.size() >> 8);
+    text += dict + std::string(8, '\0');
+    return std::vector<uint8_t>(text.begin(), text.end());
+  };
+  auto refusedWith = [&](const std::string& h, const std::string& why) {
+    try {
+      parseNpy(header(h), "h.npy");
+      ADD_FAILURE() << "accepted " << h;
+    } catch (const IoError& e) {
+      EXPECT_NE(std::string(e.what()).find(why), std::string::npos) << e.what();
+    }
+  };
+  EXPECT_EQ(parseNpy(header("{'descr': '<f8', 'fortran_order': False, 'shape': (1,), }"), "ok")
+                .toDoubles()
+                .size(),
+            1u);
+  refusedWith("{'descr': '<fx', 'fortran_order': False, 'shape': (1,), }", "dtype size");
+  refusedWith("{'descr': '<f8', 'fortran_order': False, 'shape': (1, y), }", "dimension");
+  refusedWith("{'descr': '<f8', 'fortran_order': False, 'shape': (1099511627776, 1099511627776), }",
+              "data truncated");
+  refusedWith("{'descr': '|S0', 'fortran_order': False, 'shape': (1000000000,), }", "0 bytes");
+  // A zip member whose stated size its compressed bytes cannot hold is refused before
+  // anything is allocated.
+  writeNpz(dir + "/big.npz", {{"a", NpyArray::fromDoubles({1, 2, 3}, {3})}}, false);
+  std::string zip = readTextFile(dir + "/big.npz");
+  const size_t cd = zip.find("PK\x01\x02");
+  ASSERT_NE(cd, std::string::npos);
+  for (int k = 0; k < 4; ++k) zip[cd + 24 + k] = k == 3 ? '\x7f' : '\xff';  // uncompressed size
+  std::ofstream(dir + "/big.npz", std::ios::binary) << zip;
+  try {
+    NpzReader(dir + "/big.npz").get("a");
+    ADD_FAILURE() << "a member claiming 2 GB was read";
+  } catch (const IoError& e) {
+    EXPECT_NE(std::string(e.what()).find("claims"), std::string::npos) << e.what();
+  }
   NpzReader r(kData + "numpy_stored.npz");
   try {
     r.get("nope");

@@ -1,9 +1,12 @@
 // Scenes and navmeshes: OBJ loading and validation, Recast baking, Detour paths (around
 // obstacles, unreachable goals), save/load, and a small population run.
+#include <DetourNavMesh.h>
 #include <gtest/gtest.h>
 
 #include <array>
 #include <cmath>
+#include <cstddef>
+#include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <iterator>
@@ -91,6 +94,38 @@ TEST(Navmesh, UnreachableGoalsAreReportedNotCrashes) {
   EXPECT_EQ(q.status, PathStatus::NoPath);
   EXPECT_NE(q.message.find("goal"), std::string::npos) << q.message;
   EXPECT_THROW(NavMesh::load(test::scratchDir("scene_bad") + "/missing.navmesh"), IoError);
+}
+
+// Detour reads a tile's counts and indices unchecked: a damaged saved navmesh is refused
+// with the file's name before Detour sees it (found by fuzzing: a SEGV in findPath).
+TEST(Navmesh, DamagedFilesAreRefusedBeforeDetourReadsThem) {
+  const NavMesh n = NavMesh::bake(loadSceneObj(room("damaged", 4, 3)), fine());
+  const std::string d = test::scratchDir("scene_damaged");
+  n.save(d + "/good.bin");
+  const std::string good = readTextFile(d + "/good.bin");
+  auto refused = [&](std::string bytes, const std::string& why) {
+    std::ofstream(d + "/bad.bin", std::ios::binary) << bytes;
+    try {
+      NavMesh::load(d + "/bad.bin");
+      ADD_FAILURE() << "accepted: " << why;
+    } catch (const IoError& e) {
+      EXPECT_NE(std::string(e.what()).find("bad.bin"), std::string::npos) << e.what();
+      EXPECT_NE(std::string(e.what()).find(why), std::string::npos) << e.what();
+    }
+  };
+  refused(good.substr(0, good.size() - 4), "bytes of tile data");  // truncated
+  std::string more = good;
+  more[12 + offsetof(dtMeshHeader, maxLinkCount)]++;  // one link more than the data holds
+  refused(more, "do not add up");
+  std::string past = good;  // the first polygon's first vertex index: past the vertices
+  dtMeshHeader h;
+  std::memcpy(&h, &good[12], sizeof(h));
+  const size_t poly0 = 12 + ((sizeof(dtMeshHeader) + 3) & ~size_t{3}) +
+                       ((12 * static_cast<size_t>(h.vertCount) + 3) & ~size_t{3});
+  past[poly0 + offsetof(dtPoly, verts)] = '\xff';
+  past[poly0 + offsetof(dtPoly, verts) + 1] = '\xff';
+  refused(past, "missing vertex");
+  EXPECT_NO_THROW(NavMesh::load(d + "/good.bin"));
 }
 
 TEST(Scene, ValidationNamesTheProblem) {

@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <cstdio>
 #include <cstring>
+#include <filesystem>
 #include <fstream>
 #include <numeric>
 
@@ -104,6 +105,19 @@ std::string quotedValue(const std::string& h, const std::string& key, const std:
   return h.substr(q1 + 1, q2 - q1 - 1);
 }
 
+// A non-negative decimal integer of the header (a dtype size, a dimension), at most `max`.
+int64_t headerInt(const std::string& tok, int64_t max, const std::string& what, const char* field) {
+  if (tok.empty() || tok.size() > 18 ||
+      !std::all_of(tok.begin(), tok.end(), [](char c) { return c >= '0' && c <= '9'; }))
+    throw IoError(what + ": npy header: expected a non-negative integer " + field + ", got '" +
+                  tok.substr(0, 20) + "'");
+  const int64_t v = std::stoll(tok);
+  if (v > max)
+    throw IoError(what + ": npy header: " + field + " " + tok + " is larger than " +
+                  std::to_string(max));
+  return v;
+}
+
 Header parseHeader(const std::string& h, const std::string& what) {
   Header out;
   std::string descr = quotedValue(h, "descr", what);
@@ -116,7 +130,10 @@ Header parseHeader(const std::string& h, const std::string& what) {
     descr = "|" + descr;
   }
   out.big_endian = order == '>';
-  size_t size = descr.size() > 2 ? std::stoul(descr.substr(2)) : 0;
+  const size_t size =
+      descr.size() > 2
+          ? static_cast<size_t>(headerInt(descr.substr(2), 1 << 20, what, "dtype size"))
+          : 0;
   if (kind == 'O')
     throw IoError(what + ": object (pickled) array; not readable without pickle support");
   if (kind == 'f' && size == 4)
@@ -139,6 +156,7 @@ Header parseHeader(const std::string& h, const std::string& what) {
     throw IoError(what + ": unsupported dtype '" + descr +
                   "' (expected f4, f8, i4, i8, u1, b1, U or S)");
   out.itemsize = kind == 'U' ? 4 * size : (kind == 'S' ? size : baseItemsize(out.dtype));
+  if (out.itemsize == 0) throw IoError(what + ": dtype '" + descr + "' has items of 0 bytes");
 
   auto fk = h.find("'fortran_order'");
   if (fk == std::string::npos) throw IoError(what + ": npy header has no 'fortran_order'");
@@ -155,7 +173,7 @@ Header parseHeader(const std::string& h, const std::string& what) {
     auto next = dims.find(',', pos);
     std::string tok = dims.substr(pos, next == std::string::npos ? std::string::npos : next - pos);
     tok.erase(std::remove_if(tok.begin(), tok.end(), ::isspace), tok.end());
-    if (!tok.empty()) out.shape.push_back(std::stoll(tok));
+    if (!tok.empty()) out.shape.push_back(headerInt(tok, int64_t{1} << 40, what, "dimension"));
     if (next == std::string::npos) break;
     pos = next + 1;
   }
@@ -391,8 +409,20 @@ NpyArray parseNpy(const std::vector<uint8_t>& b, const std::string& what) {
   a.dtype = h.dtype;
   a.shape = h.shape;
   a.itemsize = h.itemsize;
-  const size_t nbytes = static_cast<size_t>(a.numel()) * a.itemsize;
   const size_t start = hstart + hlen;
+  // The element count, checked against the bytes present before it is multiplied out (a
+  // shape of huge dimensions must not overflow or allocate).
+  const size_t avail = (b.size() - start) / a.itemsize;
+  size_t numel = 1;
+  bool empty = false;
+  for (int64_t d : a.shape) empty = empty || d == 0;
+  for (int64_t d : a.shape)
+    if (!empty && numel > avail / static_cast<size_t>(d))
+      throw IoError(what + ": data truncated: the shape needs more than the " +
+                    std::to_string(b.size() - start) + " bytes present");
+    else
+      numel *= empty ? 1 : static_cast<size_t>(d);
+  const size_t nbytes = empty ? 0 : numel * a.itemsize;
   if (b.size() - start < nbytes)
     throw IoError(what + ": data truncated: expected " + std::to_string(nbytes) + " bytes, found " +
                   std::to_string(b.size() - start));
@@ -468,6 +498,17 @@ NpyArray NpzReader::get(const std::string& key) const {
   if (rc == UNZ_OK) {
     unz_file_info64 info;
     unzGetCurrentFileInfo64(uf, &info, nullptr, 0, nullptr, 0, nullptr, 0);
+    // The member's stated size, checked against what its compressed bytes can hold
+    // (deflate expands at most 1032:1) before anything is allocated.
+    const uint64_t file_bytes = std::filesystem::file_size(path_);
+    const uint64_t most =
+        info.compression_method == 0 ? info.compressed_size : 1032 * info.compressed_size + 1024;
+    if (info.compressed_size > file_bytes || info.uncompressed_size > most) {
+      unzClose(uf);
+      throw IoError(what + ": zip member claims " + std::to_string(info.uncompressed_size) +
+                    " bytes, more than its " + std::to_string(info.compressed_size) +
+                    " compressed bytes can hold");
+    }
     if (unzOpenCurrentFile(uf) == UNZ_OK) {
       bytes.resize(info.uncompressed_size);
       int64_t got = 0;

@@ -219,6 +219,11 @@ BvhClip parseBvh(const std::string& text, const std::string& source) {
   if (!(clip.frame_time > 0 && clip.frame_time < 10))
     tk.fail("expected a frame time in (0, 10) seconds");
   const int C = clip.num_channels;
+  // Every value takes at least two bytes of text (a digit and a separator): a frame count
+  // the file cannot hold is refused before the motion is allocated.
+  if (static_cast<double>(clip.frames) * C * 2 > static_cast<double>(text.size()))
+    tk.fail("'Frames: " + std::to_string(clip.frames) + "' rows of " + std::to_string(C) +
+            " values cannot fit in the file's " + std::to_string(text.size()) + " bytes");
   clip.motion.resize(static_cast<size_t>(clip.frames) * C);
   for (int64_t f = 0; f < clip.frames; ++f) {
     if (!tk.nextLine())

@@ -170,6 +170,17 @@ struct H5Reader::Impl {
   H5::H5File file;
 };
 
+// HDF5's C++ exceptions are not std::exceptions: every read turns them into an IoError
+// naming the file and the object, so a damaged file gets a clear message.
+template <typename F>
+static auto guarded(const std::string& path, const std::string& object, F&& fn) {
+  try {
+    return fn();
+  } catch (const H5::Exception& e) {
+    throw IoError(path + ": '" + object + "': unreadable (HDF5: " + e.getDetailMsg() + ")");
+  }
+}
+
 H5Reader::H5Reader(const std::string& path) : impl_(std::make_unique<Impl>()) {
   impl_->path = path;
   if (!fileExists(path)) throw IoError(path + ": file not found");
@@ -196,10 +207,12 @@ bool H5Reader::has(const std::string& name) const {
 
 std::vector<int64_t> H5Reader::shape(const std::string& name) const {
   if (!has(name)) throw IoError(impl_->path + ": dataset '" + name + "' is missing");
-  H5::DataSpace s = impl_->file.openDataSet(name).getSpace();
-  std::vector<hsize_t> d(s.getSimpleExtentNdims());
-  s.getSimpleExtentDims(d.data());
-  return std::vector<int64_t>(d.begin(), d.end());
+  return guarded(impl_->path, name, [&] {
+    H5::DataSpace s = impl_->file.openDataSet(name).getSpace();
+    std::vector<hsize_t> d(s.getSimpleExtentNdims());
+    s.getSimpleExtentDims(d.data());
+    return std::vector<int64_t>(d.begin(), d.end());
+  });
 }
 
 template <typename T>
@@ -216,6 +229,15 @@ static std::vector<T> readRows(const H5Reader& r, H5::H5File& f, const std::stri
   std::vector<hsize_t> st(shp.size(), 0), cnt(shp.begin(), shp.end());
   st[0] = start;
   cnt[0] = count;
+  // The block's size, checked against what the dataset stores (gzip expands at most
+  // 1032:1) before it is allocated: a damaged shape must not claim terabytes.
+  const double stored = static_cast<double>(ds.getStorageSize());
+  double want = sizeof(T);
+  for (auto c : cnt) want *= static_cast<double>(c);
+  if (want > 1032 * stored + (1 << 20))
+    throw IoError(r.path() + ": dataset '" + name + "': a block of " +
+                  std::to_string(static_cast<int64_t>(want)) + " bytes from " +
+                  std::to_string(static_cast<int64_t>(stored)) + " stored bytes");
   int64_t n = 1;
   for (auto c : cnt) n *= static_cast<int64_t>(c);
   std::vector<T> out(n);
@@ -228,60 +250,78 @@ static std::vector<T> readRows(const H5Reader& r, H5::H5File& f, const std::stri
 
 std::vector<float> H5Reader::readFloat(const std::string& name, int64_t start,
                                        int64_t count) const {
-  return readRows<float>(*this, impl_->file, name, start, count, H5::PredType::NATIVE_FLOAT);
+  return guarded(impl_->path, name, [&] {
+    return readRows<float>(*this, impl_->file, name, start, count, H5::PredType::NATIVE_FLOAT);
+  });
 }
 std::vector<int32_t> H5Reader::readInt(const std::string& name, int64_t start,
                                        int64_t count) const {
-  return readRows<int32_t>(*this, impl_->file, name, start, count, H5::PredType::NATIVE_INT32);
+  return guarded(impl_->path, name, [&] {
+    return readRows<int32_t>(*this, impl_->file, name, start, count, H5::PredType::NATIVE_INT32);
+  });
 }
 
 std::vector<std::string> H5Reader::readStrings(const std::string& name) const {
   auto shp = shape(name);
-  H5::DataSet ds = impl_->file.openDataSet(name);
-  H5::StrType st = ds.getStrType();
-  if (!st.isVariableStr())
-    throw IoError(impl_->path + ": dataset '" + name + "': expected variable-length strings");
-  std::vector<char*> ptrs(shp.empty() ? 1 : shp[0]);
-  if (!ptrs.empty()) ds.read(ptrs.data(), st);
-  std::vector<std::string> out;
-  for (char* p : ptrs) {
-    out.emplace_back(p ? p : "");
-    free(p);
-  }
-  return out;
+  return guarded(impl_->path, name, [&] {
+    H5::DataSet ds = impl_->file.openDataSet(name);
+    if (ds.getTypeClass() != H5T_STRING || shp.size() > 1)
+      throw IoError(impl_->path + ": dataset '" + name + "': expected a list of strings");
+    H5::StrType st = ds.getStrType();
+    if (!st.isVariableStr())
+      throw IoError(impl_->path + ": dataset '" + name + "': expected variable-length strings");
+    const int64_t n = shp.empty() ? 1 : shp[0];
+    if (static_cast<double>(n) * 16 > 1032.0 * ds.getStorageSize() + (1 << 20))
+      throw IoError(impl_->path + ": dataset '" + name + "': " + std::to_string(n) +
+                    " strings in " + std::to_string(ds.getStorageSize()) + " stored bytes");
+    std::vector<char*> ptrs(n, nullptr);
+    if (!ptrs.empty()) ds.read(ptrs.data(), st);
+    std::vector<std::string> out;
+    for (char* p : ptrs) {
+      out.emplace_back(p ? p : "");
+      free(p);
+    }
+    return out;
+  });
 }
 
 std::string H5Reader::attrString(const std::string& object, const std::string& key) const {
-  return withObject(impl_->file, object, [&](H5::H5Object& o) {
-    if (!o.attrExists(key))
-      throw IoError(impl_->path + ": attribute '" + key + "' of '" + object + "' is missing");
-    H5::Attribute a = o.openAttribute(key);
-    std::string s;
-    a.read(a.getStrType(), s);  // the stored type, so UTF-8 and ASCII both read
-    return s;
+  return guarded(impl_->path, object + "' attribute '" + key, [&] {
+    return withObject(impl_->file, object, [&](H5::H5Object& o) {
+      if (!o.attrExists(key))
+        throw IoError(impl_->path + ": attribute '" + key + "' of '" + object + "' is missing");
+      H5::Attribute a = o.openAttribute(key);
+      std::string s;
+      a.read(a.getStrType(), s);  // the stored type, so UTF-8 and ASCII both read
+      return s;
+    });
   });
 }
 
 double H5Reader::attrDouble(const std::string& object, const std::string& key) const {
-  return withObject(impl_->file, object, [&](H5::H5Object& o) {
-    if (!o.attrExists(key))
-      throw IoError(impl_->path + ": attribute '" + key + "' of '" + object + "' is missing");
-    double v = 0;
-    o.openAttribute(key).read(H5::PredType::NATIVE_DOUBLE, &v);
-    return v;
+  return guarded(impl_->path, object + "' attribute '" + key, [&] {
+    return withObject(impl_->file, object, [&](H5::H5Object& o) {
+      if (!o.attrExists(key))
+        throw IoError(impl_->path + ": attribute '" + key + "' of '" + object + "' is missing");
+      double v = 0;
+      o.openAttribute(key).read(H5::PredType::NATIVE_DOUBLE, &v);
+      return v;
+    });
   });
 }
 
 std::vector<int64_t> H5Reader::attrInts(const std::string& object, const std::string& key) const {
-  return withObject(impl_->file, object, [&](H5::H5Object& o) {
-    if (!o.attrExists(key))
-      throw IoError(impl_->path + ": attribute '" + key + "' of '" + object + "' is missing");
-    H5::Attribute a = o.openAttribute(key);
-    hsize_t n = 0;
-    a.getSpace().getSimpleExtentDims(&n);
-    std::vector<int64_t> v(n);
-    a.read(H5::PredType::NATIVE_INT64, v.data());
-    return v;
+  return guarded(impl_->path, object + "' attribute '" + key, [&] {
+    return withObject(impl_->file, object, [&](H5::H5Object& o) {
+      if (!o.attrExists(key))
+        throw IoError(impl_->path + ": attribute '" + key + "' of '" + object + "' is missing");
+      H5::Attribute a = o.openAttribute(key);
+      hsize_t n = 0;
+      a.getSpace().getSimpleExtentDims(&n);
+      std::vector<int64_t> v(n);
+      a.read(H5::PredType::NATIVE_INT64, v.data());
+      return v;
+    });
   });
 }
 

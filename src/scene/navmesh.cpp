@@ -33,6 +33,79 @@ float frand() {
   return std::uniform_real_distribution<float>(0.f, 1.f)(*g_rng);
 }
 
+// Detour trusts a tile's counts and indices (it reads them as offsets without a check), so
+// a saved tile is checked against the layout dtNavMesh::addTile reads before Detour sees
+// it: sizes that add up to the data, and every vertex, neighbour, detail and tree index
+// in range. gamma's tiles hold no off-mesh connections. Returns "" or what is wrong.
+std::string tileProblem(const unsigned char* data, int size) {
+  if (size < static_cast<int>(sizeof(dtMeshHeader))) return "shorter than a tile header";
+  dtMeshHeader h;
+  std::memcpy(&h, data, sizeof(h));
+  if (h.magic != DT_NAVMESH_MAGIC || h.version != DT_NAVMESH_VERSION)
+    return "not a Detour tile of version " + std::to_string(DT_NAVMESH_VERSION);
+  const int counts[] = {h.polyCount,       h.vertCount,      h.maxLinkCount, h.detailMeshCount,
+                        h.detailVertCount, h.detailTriCount, h.bvNodeCount};
+  for (int c : counts)
+    if (c < 0 || c > (1 << 24)) return "a count out of range";
+  if (h.polyCount < 1 || h.vertCount < 3 || h.maxLinkCount < 1) return "an empty tile";
+  if (h.offMeshConCount != 0 || h.offMeshBase != h.polyCount)
+    return "off-mesh connections (gamma writes none)";
+  if (h.detailMeshCount != h.polyCount) return "not one detail mesh per polygon";
+  for (int k = 0; k < 3; ++k)
+    if (!std::isfinite(h.bmin[k]) || !std::isfinite(h.bmax[k]) || !(h.bmax[k] >= h.bmin[k]) ||
+        h.bmax[k] - h.bmin[k] > 1e6f)
+      return "bounds that are not finite and ordered";
+  if (!(h.bmax[0] > h.bmin[0]) || !(h.bmax[2] > h.bmin[2])) return "a tile of no area";
+  if (!std::isfinite(h.bvQuantFactor) || h.bvQuantFactor <= 0) return "a bad tree quantisation";
+  auto a4 = [](int64_t n) { return (n + 3) & ~int64_t{3}; };
+  const int64_t header = a4(sizeof(dtMeshHeader)), verts = a4(12 * int64_t{h.vertCount}),
+                polys = a4(sizeof(dtPoly) * int64_t{h.polyCount}),
+                links = a4(sizeof(dtLink) * int64_t{h.maxLinkCount}),
+                dmeshes = a4(sizeof(dtPolyDetail) * int64_t{h.detailMeshCount}),
+                dverts = a4(12 * int64_t{h.detailVertCount}),
+                dtris = a4(4 * int64_t{h.detailTriCount}),
+                bv = a4(sizeof(dtBVNode) * int64_t{h.bvNodeCount});
+  if (header + verts + polys + links + dmeshes + dverts + dtris + bv != size)
+    return "sizes that do not add up to the " + std::to_string(size) + " bytes of data";
+  const unsigned char* p = data + header + verts;
+  for (int i = 0; i < h.polyCount; ++i) {
+    dtPoly poly;
+    std::memcpy(&poly, p + i * sizeof(dtPoly), sizeof(poly));
+    if (poly.vertCount < 3 || poly.vertCount > DT_VERTS_PER_POLYGON ||
+        poly.getType() != DT_POLYTYPE_GROUND)
+      return "polygon " + std::to_string(i) + " has a bad vertex count or type";
+    for (int j = 0; j < poly.vertCount; ++j) {
+      if (poly.verts[j] >= h.vertCount)
+        return "polygon " + std::to_string(i) + " names a missing vertex";
+      const unsigned short n = poly.neis[j];
+      if (n && !(n & DT_EXT_LINK) && n - 1 >= h.polyCount)
+        return "polygon " + std::to_string(i) + " names a missing neighbour";
+    }
+  }
+  p = data + header + verts + polys + links;
+  const unsigned char* tris = data + header + verts + polys + links + dmeshes + dverts;
+  for (int i = 0; i < h.detailMeshCount; ++i) {
+    dtPolyDetail d;
+    std::memcpy(&d, p + i * sizeof(dtPolyDetail), sizeof(d));
+    dtPoly poly;
+    std::memcpy(&poly, data + header + verts + i * sizeof(dtPoly), sizeof(poly));
+    if (int64_t{d.vertBase} + d.vertCount > h.detailVertCount ||
+        int64_t{d.triBase} + d.triCount > h.detailTriCount)
+      return "detail mesh " + std::to_string(i) + " reaches past the detail data";
+    for (int t = 0; t < d.triCount; ++t)
+      for (int k = 0; k < 3; ++k)
+        if (tris[4 * (int64_t{d.triBase} + t) + k] >= poly.vertCount + d.vertCount)
+          return "detail mesh " + std::to_string(i) + " names a missing vertex";
+  }
+  p = data + header + verts + polys + links + dmeshes + dverts + dtris;
+  for (int i = 0; i < h.bvNodeCount; ++i) {
+    dtBVNode n;
+    std::memcpy(&n, p + i * sizeof(dtBVNode), sizeof(n));
+    if (n.i >= h.polyCount || n.i < -h.bvNodeCount)
+      return "tree node " + std::to_string(i) + " names a missing polygon";
+  }
+  return "";
+}
 }  // namespace
 
 void toDetour(const float* w, float* r) {
@@ -214,11 +287,21 @@ NavMesh NavMesh::load(const std::string& path) {
   f.read(reinterpret_cast<char*>(&n), sizeof(n));
   if (!f || std::memcmp(magic, kMagic, 8) != 0 || n <= 0 || n > (1 << 30))
     throw IoError(path + ": not a gamma navmesh file (expected header GMNAV001)");
+  f.seekg(0, std::ios::end);
+  if (static_cast<int64_t>(f.tellg()) - 12 != n)
+    throw IoError(path + ": navmesh file holds " +
+                  std::to_string(static_cast<int64_t>(f.tellg()) - 12) +
+                  " bytes of tile data, its header says " + std::to_string(n));
+  f.seekg(12);
   auto* data = static_cast<unsigned char*>(dtAlloc(n, DT_ALLOC_PERM));
   f.read(reinterpret_cast<char*>(data), n);
   if (!f) {
     dtFree(data);
     throw IoError(path + ": navmesh file is truncated");
+  }
+  if (const std::string problem = tileProblem(data, n); !problem.empty()) {
+    dtFree(data);
+    throw IoError(path + ": damaged navmesh tile: " + problem);
   }
   NavMesh m;
   try {
