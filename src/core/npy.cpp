@@ -486,6 +486,45 @@ bool NpzReader::has(const std::string& key) const {
   return std::find(keys_.begin(), keys_.end(), key) != keys_.end();
 }
 
+void checkZipIntegrity(const std::string& path) {
+  unzFile uf = unzOpen64(path.c_str());
+  if (!uf) throw IoError(path + ": not a zip archive");
+  const uint64_t file_bytes = std::filesystem::file_size(path);
+  std::vector<char> buf(1 << 16);
+  std::string problem;
+  int members = 0;
+  for (int rc = unzGoToFirstFile(uf); rc == UNZ_OK && problem.empty();
+       rc = unzGoToNextFile(uf), ++members) {
+    unz_file_info64 info;
+    char name[512] = {0};
+    if (unzGetCurrentFileInfo64(uf, &info, name, sizeof(name) - 1, nullptr, 0, nullptr, 0) !=
+        UNZ_OK) {
+      problem = "an unreadable directory entry";
+      break;
+    }
+    if (info.compressed_size > file_bytes) {
+      problem = std::string("member ") + name + " claims more bytes than the file has";
+      break;
+    }
+    if (unzOpenCurrentFile(uf) != UNZ_OK) {
+      problem = std::string("member ") + name + " cannot be opened";
+      break;
+    }
+    uint64_t got = 0;
+    int r;
+    while ((r = unzReadCurrentFile(uf, buf.data(), static_cast<unsigned>(buf.size()))) > 0) {
+      got += static_cast<uint64_t>(r);
+      if (got > info.uncompressed_size) break;
+    }
+    const int closed = unzCloseCurrentFile(uf);  // UNZ_CRCERROR when the CRC-32 differs
+    if (r < 0 || closed != UNZ_OK || got != info.uncompressed_size)
+      problem = std::string("member ") + name + " is damaged (its data or CRC-32 does not check)";
+  }
+  unzClose(uf);
+  if (problem.empty() && members == 0) problem = "no members";
+  if (!problem.empty()) throw IoError(path + ": damaged zip archive: " + problem);
+}
+
 NpyArray NpzReader::get(const std::string& key) const {
   const std::string what = path_ + ": key '" + key + "'";
   if (!has(key)) throw IoError(what + " is missing");

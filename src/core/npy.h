@@ -82,6 +82,11 @@ struct NpzContents {
 // Reads every member; unreadable ones are listed in `skipped` instead of failing.
 NpzContents readNpz(const std::string& path);
 
+// Reads every member of a zip archive (an npz, a LibTorch checkpoint) and checks its CRC-32
+// and stated size; IoError naming `path` and the member when one is damaged or the file is
+// not a zip. For readers that trust the archive (LibTorch's crashes on some damaged ones).
+void checkZipIntegrity(const std::string& path);
+
 // Writes atomically (temporary name, then rename). compress=true uses deflate like
 // numpy.savez_compressed; false stores members like numpy.savez. Keys keep map order.
 void writeNpz(const std::string& path, const std::map<std::string, NpyArray>& arrays,

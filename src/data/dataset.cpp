@@ -30,8 +30,27 @@ PrimitiveDataset::PrimitiveDataset(const std::string& path, const PrimitiveDatas
     throw IoError(path + ": dataset '" + group_ + "/markers': expected (N, F, K, 3)");
   frames_ = shp[1];
   markers_ = shp[2];
-  betas_ = reader_->shape(group_ + "/betas")[1];
   const int64_t N = shp[0];
+  // Every per-row dataset has the markers' rows and its documented shape
+  // (docs/datasets.md): a damaged file is refused here, not read past its ends.
+  auto expect = [&](const std::string& name, std::vector<int64_t> want) {
+    const auto got = reader_->shape(group_ + "/" + name);
+    bool ok = got.size() == want.size();
+    for (size_t k = 0; ok && k < want.size(); ++k) ok = want[k] < 0 || got[k] == want[k];
+    if (!ok || got.empty() || got[0] != N) {
+      std::string w;
+      for (int64_t d : want) w += (w.empty() ? "" : ", ") + (d < 0 ? "L" : std::to_string(d));
+      throw IoError(path + ": dataset '" + group_ + "/" + name + "': expected shape (" + w +
+                    ") with the " + std::to_string(N) + " rows of 'markers'");
+    }
+    return got;
+  };
+  betas_ = expect("betas", {N, -1})[1];
+  expect("gender", {N});
+  expect("joints", {N, frames_, 22, 3});
+  expect("params", {N, frames_, 93});
+  expect("transf_rotmat", {N, 3, 3});
+  expect("transf_transl", {N, 3});
   g_ = reader_->readInt(group_ + "/gender");
   for (int64_t i = 0; i < N; ++i)
     if (o.gender < 0 || g_[i] == o.gender) rows_.push_back(i);

@@ -235,9 +235,8 @@ static std::vector<T> readRows(const H5Reader& r, H5::H5File& f, const std::stri
   double want = sizeof(T);
   for (auto c : cnt) want *= static_cast<double>(c);
   if (want > 1032 * stored + (1 << 20))
-    throw IoError(r.path() + ": dataset '" + name + "': a block of " +
-                  std::to_string(static_cast<int64_t>(want)) + " bytes from " +
-                  std::to_string(static_cast<int64_t>(stored)) + " stored bytes");
+    throw IoError(r.path() + ": dataset '" + name + "': a block of " + std::to_string(want) +
+                  " bytes from " + std::to_string(stored) + " stored bytes");
   int64_t n = 1;
   for (auto c : cnt) n *= static_cast<int64_t>(c);
   std::vector<T> out(n);

@@ -9,6 +9,7 @@
 
 #include "core/error.h"
 #include "core/fs.h"
+#include "core/npy.h"
 
 namespace fs = std::filesystem;
 
@@ -44,6 +45,9 @@ CheckpointInfo readInfo(torch::serialize::InputArchive& ar, const std::string& p
 template <typename F>
 CheckpointInfo withArchive(const std::string& path, const std::string& expect_kind, F&& body) {
   if (!fs::exists(path)) throw IoError(path + ": checkpoint not found");
+  // LibTorch's reader trusts the archive (a damaged one can crash it): every member's
+  // CRC-32 is checked first, so accidental damage is a clear error.
+  checkZipIntegrity(path);
   try {
     torch::serialize::InputArchive ar;
     ar.load_from(path);
