@@ -26,6 +26,8 @@ for t in $targets; do
   [ -d "tests/fuzz/corpus/$t" ] || { echo "fuzz: no target $t (see tests/fuzz/corpus/)" >&2; exit 2; }
 done
 export OPENBLAS_NUM_THREADS=1 OMP_NUM_THREADS=1
+# HDF5 and LibTorch leak on some damaged files inside their own code (tests/fuzz/README.md).
+export LSAN_OPTIONS=${LSAN_OPTIONS:-suppressions=$ROOT/tests/fuzz/lsan.supp:print_suppressions=0}
 for t in $targets; do
   mkdir -p "out/fuzz/$t" "out/fuzz/$t-findings"
   echo "fuzz: $t for $seconds s (corpus out/fuzz/$t, findings out/fuzz/$t-findings)"

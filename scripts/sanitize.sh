@@ -18,10 +18,13 @@ if [ ! -f build-asan/build.ninja ]; then
 fi
 cmake --build build-asan -j2 --target gamma_tests gamma
 export OPENBLAS_NUM_THREADS=1 OMP_NUM_THREADS=1
-# print_stacktrace: UBSan names the line; LibTorch's own allocations that live until exit
-# are not leaks of ours (LeakSanitizer then reports only what the tests leave behind).
+# print_stacktrace: UBSan names the line. Leaks inside HDF5 and LibTorch on the damaged
+# files of the fuzz corpus are theirs (tests/fuzz/lsan.supp); any other leak fails the run.
 export UBSAN_OPTIONS=${UBSAN_OPTIONS:-print_stacktrace=1:halt_on_error=1}
-export ASAN_OPTIONS=${ASAN_OPTIONS:-detect_leaks=1}
+# allocator_may_return_null: a C library (HDF5) may ask malloc for a size read from a damaged
+# file and handle the failure itself; a failed C++ new is still a fatal report.
+export ASAN_OPTIONS=${ASAN_OPTIONS:-detect_leaks=1:allocator_may_return_null=1}
+export LSAN_OPTIONS=${LSAN_OPTIONS:-suppressions=$ROOT/tests/fuzz/lsan.supp:print_suppressions=0}
 start=$(date +%s)
 build-asan/gamma_tests --gtest_filter="$filter" --gtest_brief=1
 echo "sanitize: passed in $(( $(date +%s) - start )) s (filter $filter)"
