@@ -4,6 +4,7 @@
 # browser and the data-parallel runs, which take minutes under the sanitizers), or those
 # of a gtest filter. Any sanitizer report aborts the run with the report on stderr.
 #   scripts/sanitize.sh                  # the fast subset
+#   scripts/sanitize.sh slow             # the rest (trainings, populations: minutes)
 #   scripts/sanitize.sh 'Npy.*:Bvh.*'    # a gtest filter
 set -euo pipefail
 ROOT="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
@@ -12,6 +13,7 @@ SLOW='Shipped.*:Train.*Smoke*:Train.ResumeEqualsAnUninterruptedRun:Train.Rollout
 SLOW+=':Train.GoalConditioned*:Train.MixedTraining*:PopulateScene.*:Populate.TwoRanks*'
 SLOW+=':View.HeadlessChromium*:DataParallel.*:Policy.DataParallel*'
 filter=${1:-"*-$SLOW"}
+[ "$filter" = slow ] && filter=$SLOW
 if [ ! -f build-asan/build.ninja ]; then
   cmake -S . -B build-asan -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo \
     -DGAMMA_SANITIZE=address,undefined
