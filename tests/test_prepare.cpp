@@ -1,4 +1,5 @@
 #include <ATen/ATen.h>
+#include <H5Cpp.h>
 #include <gtest/gtest.h>
 
 #include <filesystem>
@@ -276,6 +277,23 @@ TEST(H5, RoundTripOfDatasetsStringsAndAttributes) {
   // A writer that is not committed leaves nothing behind.
   { H5Writer w(path + ".2"); }
   EXPECT_FALSE(fs::exists(path + ".2"));
+  // Attributes that are missing or not a list of integers are IoErrors naming the key
+  // (HDF5 writes one size per dimension, so a 2-D one must not reach that call).
+  EXPECT_THROW(r.attrInts("/", "nope"), IoError);
+  {
+    H5::H5File f(path + ".3", H5F_ACC_TRUNC);
+    const hsize_t dims[2] = {2, 2};
+    const int64_t v[4] = {1, 2, 3, 4};
+    f.openGroup("/")
+        .createAttribute("grid", H5::PredType::NATIVE_INT64, H5::DataSpace(2, dims))
+        .write(H5::PredType::NATIVE_INT64, v);
+  }
+  try {
+    H5Reader(path + ".3").attrInts("/", "grid");
+    ADD_FAILURE() << "a 2-D attribute was read as a list";
+  } catch (const IoError& e) {
+    EXPECT_NE(std::string(e.what()).find("'grid'"), std::string::npos) << e.what();
+  }
 }
 
 }  // namespace

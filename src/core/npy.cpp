@@ -414,15 +414,14 @@ NpyArray parseNpy(const std::vector<uint8_t>& b, const std::string& what) {
   // shape of huge dimensions must not overflow or allocate).
   const size_t avail = (b.size() - start) / a.itemsize;
   size_t numel = 1;
-  bool empty = false;
-  for (int64_t d : a.shape) empty = empty || d == 0;
-  for (int64_t d : a.shape)
-    if (!empty && numel > avail / static_cast<size_t>(d))
+  if (std::find(a.shape.begin(), a.shape.end(), 0) != a.shape.end()) numel = 0;
+  for (int64_t d : a.shape) {
+    if (numel > 0 && numel > avail / static_cast<size_t>(d))
       throw IoError(what + ": data truncated: the shape needs more than the " +
                     std::to_string(b.size() - start) + " bytes present");
-    else
-      numel *= empty ? 1 : static_cast<size_t>(d);
-  const size_t nbytes = empty ? 0 : numel * a.itemsize;
+    numel *= static_cast<size_t>(d);
+  }
+  const size_t nbytes = numel * a.itemsize;
   if (b.size() - start < nbytes)
     throw IoError(what + ": data truncated: expected " + std::to_string(nbytes) + " bytes, found " +
                   std::to_string(b.size() - start));

@@ -284,43 +284,53 @@ std::vector<std::string> H5Reader::readStrings(const std::string& name) const {
   });
 }
 
-std::string H5Reader::attrString(const std::string& object, const std::string& key) const {
-  return guarded(impl_->path, object + "' attribute '" + key, [&] {
-    return withObject(impl_->file, object, [&](H5::H5Object& o) {
+// Calls fn with attribute `key` of `object`; a missing attribute and HDF5's errors are
+// IoErrors naming the file, the object and the key.
+template <typename F>
+static auto withAttribute(H5::H5File& f, const std::string& path, const std::string& object,
+                          const std::string& key, F fn) {
+  return guarded(path, object + "' attribute '" + key, [&] {
+    return withObject(f, object, [&](H5::H5Object& o) {
       if (!o.attrExists(key))
-        throw IoError(impl_->path + ": attribute '" + key + "' of '" + object + "' is missing");
+        throw IoError(path + ": attribute '" + key + "' of '" + object + "' is missing");
       H5::Attribute a = o.openAttribute(key);
-      std::string s;
-      a.read(a.getStrType(), s);  // the stored type, so UTF-8 and ASCII both read
-      return s;
+      return fn(a);
     });
+  });
+}
+
+std::string H5Reader::attrString(const std::string& object, const std::string& key) const {
+  return withAttribute(impl_->file, impl_->path, object, key, [](H5::Attribute& a) {
+    std::string s;
+    a.read(a.getStrType(), s);  // the stored type, so UTF-8 and ASCII both read
+    return s;
   });
 }
 
 double H5Reader::attrDouble(const std::string& object, const std::string& key) const {
-  return guarded(impl_->path, object + "' attribute '" + key, [&] {
-    return withObject(impl_->file, object, [&](H5::H5Object& o) {
-      if (!o.attrExists(key))
-        throw IoError(impl_->path + ": attribute '" + key + "' of '" + object + "' is missing");
-      double v = 0;
-      o.openAttribute(key).read(H5::PredType::NATIVE_DOUBLE, &v);
-      return v;
-    });
+  return withAttribute(impl_->file, impl_->path, object, key, [](H5::Attribute& a) {
+    double v = 0;
+    a.read(H5::PredType::NATIVE_DOUBLE, &v);
+    return v;
   });
 }
 
 std::vector<int64_t> H5Reader::attrInts(const std::string& object, const std::string& key) const {
-  return guarded(impl_->path, object + "' attribute '" + key, [&] {
-    return withObject(impl_->file, object, [&](H5::H5Object& o) {
-      if (!o.attrExists(key))
-        throw IoError(impl_->path + ": attribute '" + key + "' of '" + object + "' is missing");
-      H5::Attribute a = o.openAttribute(key);
-      hsize_t n = 0;
-      a.getSpace().getSimpleExtentDims(&n);
-      std::vector<int64_t> v(n);
-      a.read(H5::PredType::NATIVE_INT64, v.data());
-      return v;
-    });
+  return withAttribute(impl_->file, impl_->path, object, key, [&](H5::Attribute& a) {
+    // A list: rank 0 or 1 (getSimpleExtentDims writes one size per dimension).
+    H5::DataSpace space = a.getSpace();
+    if (space.getSimpleExtentNdims() > 1)
+      throw IoError(impl_->path + ": attribute '" + key + "' of '" + object +
+                    "': expected a list of integers");
+    hsize_t n = 1;
+    if (space.getSimpleExtentNdims() == 1) space.getSimpleExtentDims(&n);
+    if (n > a.getStorageSize())
+      throw IoError(impl_->path + ": attribute '" + key + "' of '" + object +
+                    "': " + std::to_string(n) + " integers in " +
+                    std::to_string(a.getStorageSize()) + " stored bytes");
+    std::vector<int64_t> v(n);
+    a.read(H5::PredType::NATIVE_INT64, v.data());
+    return v;
   });
 }
 

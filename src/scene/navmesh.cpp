@@ -1,6 +1,7 @@
 #include "scene/navmesh.h"
 
 #include <DetourAlloc.h>
+#include <DetourCommon.h>
 #include <DetourNavMesh.h>
 #include <DetourNavMeshBuilder.h>
 #include <DetourNavMeshQuery.h>
@@ -57,14 +58,14 @@ std::string tileProblem(const unsigned char* data, int size) {
       return "bounds that are not finite and ordered";
   if (!(h.bmax[0] > h.bmin[0]) || !(h.bmax[2] > h.bmin[2])) return "a tile of no area";
   if (!std::isfinite(h.bvQuantFactor) || h.bvQuantFactor <= 0) return "a bad tree quantisation";
-  auto a4 = [](int64_t n) { return (n + 3) & ~int64_t{3}; };
-  const int64_t header = a4(sizeof(dtMeshHeader)), verts = a4(12 * int64_t{h.vertCount}),
-                polys = a4(sizeof(dtPoly) * int64_t{h.polyCount}),
-                links = a4(sizeof(dtLink) * int64_t{h.maxLinkCount}),
-                dmeshes = a4(sizeof(dtPolyDetail) * int64_t{h.detailMeshCount}),
-                dverts = a4(12 * int64_t{h.detailVertCount}),
-                dtris = a4(4 * int64_t{h.detailTriCount}),
-                bv = a4(sizeof(dtBVNode) * int64_t{h.bvNodeCount});
+  // The layout of dtNavMesh::addTile (counts are at most 2^24, so every part fits an int).
+  auto part = [](size_t item, int count) { return dtAlign4(static_cast<int>(item) * count); };
+  const int64_t header = part(sizeof(dtMeshHeader), 1), verts = part(12, h.vertCount),
+                polys = part(sizeof(dtPoly), h.polyCount),
+                links = part(sizeof(dtLink), h.maxLinkCount),
+                dmeshes = part(sizeof(dtPolyDetail), h.detailMeshCount),
+                dverts = part(12, h.detailVertCount), dtris = part(4, h.detailTriCount),
+                bv = part(sizeof(dtBVNode), h.bvNodeCount);
   if (header + verts + polys + links + dmeshes + dverts + dtris + bv != size)
     return "sizes that do not add up to the " + std::to_string(size) + " bytes of data";
   const unsigned char* p = data + header + verts;
@@ -281,18 +282,19 @@ void NavMesh::save(const std::string& path) const {
 NavMesh NavMesh::load(const std::string& path) {
   std::ifstream f(path, std::ios::binary);
   if (!f) throw IoError(path + ": navmesh file not found");
-  char magic[8];
+  char magic[sizeof(kMagic)];
   int32_t n = 0;
-  f.read(magic, 8);
+  f.read(magic, sizeof(magic));
   f.read(reinterpret_cast<char*>(&n), sizeof(n));
-  if (!f || std::memcmp(magic, kMagic, 8) != 0 || n <= 0 || n > (1 << 30))
+  if (!f || std::memcmp(magic, kMagic, sizeof(kMagic)) != 0 || n <= 0 || n > (1 << 30))
     throw IoError(path + ": not a gamma navmesh file (expected header GMNAV001)");
+  const std::streamoff start = f.tellg();
   f.seekg(0, std::ios::end);
-  if (static_cast<int64_t>(f.tellg()) - 12 != n)
-    throw IoError(path + ": navmesh file holds " +
-                  std::to_string(static_cast<int64_t>(f.tellg()) - 12) +
+  const int64_t tile_bytes = static_cast<int64_t>(f.tellg() - start);
+  if (tile_bytes != n)
+    throw IoError(path + ": navmesh file holds " + std::to_string(tile_bytes) +
                   " bytes of tile data, its header says " + std::to_string(n));
-  f.seekg(12);
+  f.seekg(start);
   auto* data = static_cast<unsigned char*>(dtAlloc(n, DT_ALLOC_PERM));
   f.read(reinterpret_cast<char*>(data), n);
   if (!f) {

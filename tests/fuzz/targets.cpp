@@ -2,6 +2,7 @@
 
 #include <unistd.h>
 
+#include <exception>
 #include <filesystem>
 #include <fstream>
 #include <typeinfo>
@@ -25,15 +26,23 @@ namespace gm::fuzz {
 
 namespace {
 
-// One scratch folder per process (fuzzers run in parallel with -jobs).
+// One scratch folder per process (fuzzers run in parallel with -jobs), removed at exit.
 const std::string& scratch() {
-  static const std::string dir = [] {
-    const auto d = std::filesystem::temp_directory_path() /
-                   ("gamma_fuzz_" + std::to_string(static_cast<long>(getpid())));
-    std::filesystem::create_directories(d);
-    return d.string();
-  }();
-  return dir;
+  struct Dir {
+    std::string path;
+    Dir()
+        : path((std::filesystem::temp_directory_path() /
+                ("gamma_fuzz_" + std::to_string(static_cast<long>(getpid()))))
+                   .string()) {
+      std::filesystem::create_directories(path);
+    }
+    ~Dir() {
+      std::error_code ec;
+      std::filesystem::remove_all(path, ec);
+    }
+  };
+  static const Dir dir;
+  return dir.path;
 }
 
 void bvh(const std::string& f) {
@@ -68,7 +77,10 @@ void markers(const std::string& f) {
   loadMarkerSet(f, 10475);
 }
 
+// Both groups are read, each on its own (a damaged one does not hide the other from the
+// fuzzer); the first refusal is the answer.
 void h5(const std::string& f) {
+  std::exception_ptr refused;
   for (const char* group : {"primitives", "clips"}) {
     PrimitiveDatasetOptions o;
     o.group = group;
@@ -76,9 +88,12 @@ void h5(const std::string& f) {
       PrimitiveDataset d(f, o);
       (void)d.size();
     } catch (const IoError&) {
+      if (!refused) refused = std::current_exception();
     } catch (const CheckError&) {
+      if (!refused) refused = std::current_exception();
     }
   }
+  if (refused) std::rethrow_exception(refused);
 }
 
 void obj(const std::string& f) {
