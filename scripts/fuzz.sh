@@ -28,6 +28,9 @@ done
 export OPENBLAS_NUM_THREADS=1 OMP_NUM_THREADS=1
 # HDF5 and LibTorch leak on some damaged files inside their own code (tests/fuzz/README.md).
 export LSAN_OPTIONS=${LSAN_OPTIONS:-suppressions=$ROOT/tests/fuzz/lsan.supp:print_suppressions=0}
+# HDF5 asks malloc for sizes read from damaged headers and handles the failure; a failed
+# C++ new is still a fatal report (tests/fuzz/README.md).
+export ASAN_OPTIONS=${ASAN_OPTIONS:-allocator_may_return_null=1}
 for t in $targets; do
   mkdir -p "out/fuzz/$t" "out/fuzz/$t-findings"
   echo "fuzz: $t for $seconds s (corpus out/fuzz/$t, findings out/fuzz/$t-findings)"
