@@ -21,6 +21,8 @@ int trainPolicyCmd(int argc, char** argv);
 int sceneDemoCmd(int argc, char** argv);
 int populateCmd(int argc, char** argv);
 int modelsHalfCmd(int argc, char** argv);
+int modelsImportOfficialCmd(int argc, char** argv);
+int modelsForwardCmd(int argc, char** argv);
 int viewCmd(int argc, char** argv);
 int configReferenceCmd(int argc, char** argv);
 int configResolveCmd(int argc, char** argv);

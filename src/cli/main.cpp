@@ -2,6 +2,7 @@
 // objects and reports. User errors print one line on stderr and exit non-zero.
 #include <ATen/Parallel.h>
 
+#include <algorithm>
 #include <cstdlib>
 #include <cxxopts.hpp>
 #include <iostream>
@@ -52,6 +53,11 @@ const std::map<std::string, Command>& commands() {
        {"bodies walk navmesh paths in a scene with the policy and search", gm::cli::populateCmd}},
       {"models half",
        {"copy a checkpoint's weights in half precision (for shipping)", gm::cli::modelsHalfCmd}},
+      {"models import-official",
+       {"official GAMMA .ckp checkpoints to gamma checkpoints (docs/official-models.md)",
+        gm::cli::modelsImportOfficialCmd}},
+      {"models forward",
+       {"run one network of a checkpoint on the arrays of an npz", gm::cli::modelsForwardCmd}},
       {"generate",
        {"random long-term motion to npz, HDF5 and GLB from a YAML config", gm::cli::generateCmd}},
       {"evaluate scene",
@@ -74,8 +80,10 @@ void usage(std::ostream& os) {
   os << "gamma: generative motion primitives of 3D human bodies (GAMMA, CVPR 2022)\n\n"
         "usage: gamma <command> [options]    (gamma <command> --help for its options)\n\n"
         "commands:\n";
+  size_t width = 0;
+  for (const auto& entry : commands()) width = std::max(width, entry.first.size() + 2);
   for (const auto& [name, cmd] : commands())
-    os << "  " << name << std::string(18 - name.size(), ' ') << cmd.help << "\n";
+    os << "  " << name << std::string(width - name.size(), ' ') << cmd.help << "\n";
   os << "\nglobal option: --threads N (intra-op threads, default 1; see README)\n";
 }
 

@@ -7,7 +7,6 @@
 #include "core/config.h"
 #include "core/dist.h"
 #include "core/error.h"
-#include "models/checkpoint.h"
 #include "scene/evaluate_scene.h"
 #include "scene/navmesh.h"
 #include "scene/populate.h"
@@ -89,22 +88,6 @@ int evaluateSceneCmd(int argc, char** argv) {
         r.contact, r.skating, r.body_seconds_per_second);
   std::printf("written: %s/table.{csv,json,md} and a folder per variant\n",
               c.base.output_dir.c_str());
-  return 0;
-}
-
-int modelsHalfCmd(int argc, char** argv) {
-  cxxopts::Options o("gamma models half",
-                     "Copy checkpoints without optimizer state, weights in half precision.");
-  o.add_options()("in", "input checkpoint", cxxopts::value<std::string>())(
-      "out", "output checkpoint", cxxopts::value<std::string>())("h,help", "show help");
-  auto r = o.parse(argc, argv);
-  if (r.count("help")) {
-    std::cout << o.help() << "\n";
-    return 0;
-  }
-  if (!r.count("in") || !r.count("out")) throw CheckError("--in FILE and --out FILE are required");
-  const int64_t bytes = writeHalfCheckpoint(r["in"].as<std::string>(), r["out"].as<std::string>());
-  std::printf("wrote %s (%.2f MB)\n", r["out"].as<std::string>().c_str(), bytes / 1e6);
   return 0;
 }
 

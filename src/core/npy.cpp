@@ -524,47 +524,70 @@ void checkZipIntegrity(const std::string& path) {
   if (!problem.empty()) throw IoError(path + ": damaged zip archive: " + problem);
 }
 
+std::vector<std::string> zipMemberNames(const std::string& path) {
+  unzFile uf = unzOpen64(path.c_str());
+  if (!uf) throw IoError(path + ": cannot open as a zip archive");
+  std::vector<std::string> names;
+  for (int rc = unzGoToFirstFile(uf); rc == UNZ_OK; rc = unzGoToNextFile(uf)) {
+    unz_file_info64 info;
+    char name[1024] = {0};
+    if (unzGetCurrentFileInfo64(uf, &info, name, sizeof(name) - 1, nullptr, 0, nullptr, 0) !=
+        UNZ_OK)
+      break;
+    names.emplace_back(name);
+  }
+  unzClose(uf);
+  return names;
+}
+
+std::vector<uint8_t> readZipMember(const std::string& path, const std::string& member) {
+  const std::string what = path + ": zip member '" + member + "'";
+  unzFile uf = unzOpen64(path.c_str());
+  if (!uf) throw IoError(path + ": cannot open as a zip archive");
+  std::vector<uint8_t> bytes;
+  int rc = unzLocateFile(uf, member.c_str(), 1);
+  if (rc != UNZ_OK) {
+    unzClose(uf);
+    throw IoError(what + " is missing");
+  }
+  unz_file_info64 info;
+  unzGetCurrentFileInfo64(uf, &info, nullptr, 0, nullptr, 0, nullptr, 0);
+  // The member's stated size, checked against what its compressed bytes can hold
+  // (deflate expands at most 1032:1) before anything is allocated.
+  const uint64_t file_bytes = std::filesystem::file_size(path);
+  const uint64_t most =
+      info.compression_method == 0 ? info.compressed_size : 1032 * info.compressed_size + 1024;
+  if (info.compressed_size > file_bytes || info.uncompressed_size > most) {
+    unzClose(uf);
+    throw IoError(what + " claims " + std::to_string(info.uncompressed_size) +
+                  " bytes, more than its " + std::to_string(info.compressed_size) +
+                  " compressed bytes can hold");
+  }
+  if (unzOpenCurrentFile(uf) == UNZ_OK) {
+    bytes.resize(info.uncompressed_size);
+    int64_t got = 0;
+    while (got < static_cast<int64_t>(bytes.size())) {
+      int r =
+          unzReadCurrentFile(uf, bytes.data() + got,
+                             static_cast<unsigned>(std::min<int64_t>(bytes.size() - got, 1 << 30)));
+      if (r <= 0) break;
+      got += r;
+    }
+    if (unzCloseCurrentFile(uf) != UNZ_OK || got != static_cast<int64_t>(bytes.size())) rc = -1;
+  } else {
+    rc = -1;
+  }
+  unzClose(uf);
+  if (rc != UNZ_OK) throw IoError(what + " is corrupt or unreadable");
+  return bytes;
+}
+
 NpyArray NpzReader::get(const std::string& key) const {
   const std::string what = path_ + ": key '" + key + "'";
   if (!has(key)) throw IoError(what + " is missing");
-  unzFile uf = unzOpen64(path_.c_str());
-  if (!uf) throw IoError(path_ + ": cannot open as an npz (zip) archive");
-  std::vector<uint8_t> bytes;
-  std::string member = key + ".npy";
-  int rc = unzLocateFile(uf, member.c_str(), 1);
-  if (rc != UNZ_OK) rc = unzLocateFile(uf, key.c_str(), 1);
-  if (rc == UNZ_OK) {
-    unz_file_info64 info;
-    unzGetCurrentFileInfo64(uf, &info, nullptr, 0, nullptr, 0, nullptr, 0);
-    // The member's stated size, checked against what its compressed bytes can hold
-    // (deflate expands at most 1032:1) before anything is allocated.
-    const uint64_t file_bytes = std::filesystem::file_size(path_);
-    const uint64_t most =
-        info.compression_method == 0 ? info.compressed_size : 1032 * info.compressed_size + 1024;
-    if (info.compressed_size > file_bytes || info.uncompressed_size > most) {
-      unzClose(uf);
-      throw IoError(what + ": zip member claims " + std::to_string(info.uncompressed_size) +
-                    " bytes, more than its " + std::to_string(info.compressed_size) +
-                    " compressed bytes can hold");
-    }
-    if (unzOpenCurrentFile(uf) == UNZ_OK) {
-      bytes.resize(info.uncompressed_size);
-      int64_t got = 0;
-      while (got < static_cast<int64_t>(bytes.size())) {
-        int r = unzReadCurrentFile(
-            uf, bytes.data() + got,
-            static_cast<unsigned>(std::min<int64_t>(bytes.size() - got, 1 << 30)));
-        if (r <= 0) break;
-        got += r;
-      }
-      if (unzCloseCurrentFile(uf) != UNZ_OK || got != static_cast<int64_t>(bytes.size())) rc = -1;
-    } else {
-      rc = -1;
-    }
-  }
-  unzClose(uf);
-  if (rc != UNZ_OK) throw IoError(what + ": corrupt or unreadable zip member");
-  return parseNpy(bytes, what);
+  const auto names = zipMemberNames(path_);
+  const bool suffixed = std::find(names.begin(), names.end(), key + ".npy") != names.end();
+  return parseNpy(readZipMember(path_, suffixed ? key + ".npy" : key), what);
 }
 
 NpzContents readNpz(const std::string& path) {

@@ -87,6 +87,13 @@ NpzContents readNpz(const std::string& path);
 // not a zip. For readers that trust the archive (LibTorch's crashes on some damaged ones).
 void checkZipIntegrity(const std::string& path);
 
+// The member names of a zip archive, in archive order; IoError naming `path` if it is not one.
+std::vector<std::string> zipMemberNames(const std::string& path);
+// One member's bytes (stored or deflated). Its stated size is checked against what its
+// compressed bytes can hold before anything is allocated; IoError naming `path` and the
+// member when it is missing or damaged.
+std::vector<uint8_t> readZipMember(const std::string& path, const std::string& member);
+
 // Writes atomically (temporary name, then rename). compress=true uses deflate like
 // numpy.savez_compressed; false stores members like numpy.savez. Keys keep map order.
 void writeNpz(const std::string& path, const std::map<std::string, NpyArray>& arrays,
