@@ -236,6 +236,25 @@ def main():
           logvar_clamped=logvar.clamp(mc["min_logvar"], mc["max_logvar"]), value=val[:, 0])
     save_ckp(os.path.join(out, "policy.ckp"), net, 25)
 
+    if not args.full:  # the reader's own fixture: every storage type, views, shared storages
+        base = torch.arange(12, dtype=torch.float32)
+        torch.save({
+            "half": torch.tensor([1.5, -2.25, 65504.0, 2.0 ** -24], dtype=torch.float16),
+            "bf16": torch.tensor([1.0, -3.5], dtype=torch.bfloat16),
+            "f64": torch.tensor([0.1, -1e300], dtype=torch.float64),
+            "i64": torch.tensor([[1 << 40, -5]], dtype=torch.int64),
+            "i32": torch.tensor([-7], dtype=torch.int32),
+            "i16": torch.tensor([-300, 2], dtype=torch.int16),
+            "i8": torch.tensor([-100], dtype=torch.int8),
+            "u8": torch.tensor([255, 0], dtype=torch.uint8),
+            "bool": torch.tensor([True, False]),
+            "transposed": base.view(3, 4).t(),  # strides (1, 4) into base's storage
+            "slice": base[5:9],                  # storage offset 5, the same storage
+            "param": torch.nn.Parameter(torch.full((2,), 0.5)),
+            "ints": [0, 255, 256, 65535, 65536, -1, 1 << 40, -(1 << 62)],
+            "nested": {"list": [2.5, "text", None, True], "tuple": (1, (2, 3)), "bytes": b"\x00\x01"},
+        }, os.path.join(out, "reader_types.ckp"))
+
     total = sum(os.path.getsize(os.path.join(out, f)) for f in os.listdir(out)
                 if os.path.isfile(os.path.join(out, f)))
     print(f"wrote {out} ({total / 1e3:.0f} kB)")

@@ -128,6 +128,21 @@ TEST(Official, ParameterTableIsTheOfficialStateDict) {
   EXPECT_EQ(n, 398239);  // the official module's count (docs of the official code)
 }
 
+// docs/official-models.md lists the table `--table` prints for the official cfgs.
+TEST(Official, DocsHoldTheTableOfTheOfficialCfgs) {
+  const std::string cfg = kShared + "exp_GAMMAPrimitive/cfg";
+  if (!fs::exists(cfg)) GTEST_SKIP() << "no " << cfg;
+  const std::string doc = readTextFile(std::string(GAMMA_SOURCE_DIR) + "/docs/official-models.md");
+  const std::string from = "<!-- table: gamma models import-official --table",
+                    to = "<!-- end table -->";
+  const size_t a = doc.find(from), b = doc.find(to);
+  ASSERT_NE(a, std::string::npos);
+  ASSERT_NE(b, std::string::npos);
+  const size_t start = doc.find('\n', a) + 1;
+  EXPECT_EQ(doc.substr(start, b - start), officialParameterMarkdown(cfg))
+      << "regenerate the table: gamma models import-official --cfg-dir " << cfg << " --table";
+}
+
 // The reader walks the optimizer state (tuples, floats, bools, step counters) of a real
 // Adam step and keeps the values.
 TEST(Official, TorchSaveReaderKeepsThePickledValues) {
@@ -156,6 +171,49 @@ TEST(Official, TorchSaveReaderKeepsThePickledValues) {
   EXPECT_EQ(t.node(t.get(s0, "exp_avg")).tensor.shape,
             t.node(t.get(sd, "pnet.in_fc.weight")).tensor.shape);
   EXPECT_EQ(t.get(t.root(), "no such key"), -1);
+}
+
+// Every storage type, a transposed view, a slice with a storage offset sharing that
+// storage, a Parameter, ints of every pickle width, nested containers.
+TEST(Official, TorchSaveReaderReadsEveryStorageTypeAndView) {
+  const PickleTree t = readTorchSave(kFix + "reader_types.ckp");
+  const int r = t.root();
+  auto floats = [&](const char* k) { return t.node(t.get(r, k)).tensor.toFloats(); };
+  EXPECT_EQ(floats("half"), (std::vector<float>{1.5f, -2.25f, 65504.0f, std::ldexp(1.0f, -24)}));
+  EXPECT_EQ(floats("bf16"), (std::vector<float>{1.0f, -3.5f}));
+  const NpyArray& f64 = t.node(t.get(r, "f64")).tensor;
+  EXPECT_EQ(f64.dtype, DType::Float64);
+  EXPECT_EQ(f64.toDoubles(), (std::vector<double>{0.1, -1e300}));
+  const NpyArray& i64 = t.node(t.get(r, "i64")).tensor;
+  EXPECT_EQ(i64.shape, (std::vector<int64_t>{1, 2}));
+  EXPECT_EQ(i64.toInt64s(), (std::vector<int64_t>{int64_t{1} << 40, -5}));
+  EXPECT_EQ(t.node(t.get(r, "i32")).tensor.toInt64s(), (std::vector<int64_t>{-7}));
+  EXPECT_EQ(t.node(t.get(r, "i16")).tensor.toInt64s(), (std::vector<int64_t>{-300, 2}));
+  EXPECT_EQ(t.node(t.get(r, "i8")).tensor.toInt64s(), (std::vector<int64_t>{-100}));
+  EXPECT_EQ(t.node(t.get(r, "u8")).tensor.toInt64s(), (std::vector<int64_t>{255, 0}));
+  EXPECT_EQ(t.node(t.get(r, "bool")).tensor.toInt64s(), (std::vector<int64_t>{1, 0}));
+  // arange(12).view(3, 4).t(): element (i, j) is 4 j + i.
+  EXPECT_EQ(t.node(t.get(r, "transposed")).tensor.shape, (std::vector<int64_t>{4, 3}));
+  EXPECT_EQ(floats("transposed"), (std::vector<float>{0, 4, 8, 1, 5, 9, 2, 6, 10, 3, 7, 11}));
+  EXPECT_EQ(floats("slice"), (std::vector<float>{5, 6, 7, 8}));
+  EXPECT_EQ(floats("param"), (std::vector<float>{0.5f, 0.5f}));
+  std::vector<int64_t> ints;
+  for (int i : t.node(t.get(r, "ints")).items) ints.push_back(t.node(i).i);
+  EXPECT_EQ(ints, (std::vector<int64_t>{0, 255, 256, 65535, 65536, -1, int64_t{1} << 40,
+                                        -(int64_t{1} << 62)}));
+  const int nested = t.get(r, "nested");
+  const auto& list = t.node(t.get(nested, "list")).items;
+  ASSERT_EQ(list.size(), 4u);
+  EXPECT_DOUBLE_EQ(t.node(list[0]).f, 2.5);
+  EXPECT_EQ(t.node(list[1]).s, "text");
+  EXPECT_EQ(t.node(list[2]).kind, PickleTree::Kind::None);
+  EXPECT_TRUE(t.node(list[3]).b);
+  const auto& tup = t.node(t.get(nested, "tuple")).items;
+  ASSERT_EQ(tup.size(), 2u);
+  EXPECT_EQ(t.node(tup[1]).kind, PickleTree::Kind::Tuple);
+  EXPECT_EQ(t.node(t.node(tup[1]).items.at(1)).i, 3);
+  EXPECT_EQ(t.node(t.get(nested, "bytes")).kind, PickleTree::Kind::Bytes);
+  EXPECT_EQ(t.node(t.get(nested, "bytes")).s, std::string("\0\1", 2));
 }
 
 std::string importError(OfficialRole role, const std::string& ckp, const std::string& cfg) {
@@ -194,7 +252,8 @@ TEST(Official, WrongFilesKeysAndShapesAreClearErrors) {
                   put("n_blocks: 3", "n_blocks: 2"));
   expectHas(m, "'model_state_dict.pnet.layers.2.layers.0.bias' is not a parameter");
   // Cfg keys: missing, a variant gamma does not implement, the wrong gender or frames.
-  m = importError(OfficialRole::RegressorMale, kFix + "regressor_male.ckp", put("  h_dim: 16\n", ""));
+  m = importError(OfficialRole::RegressorMale, kFix + "regressor_male.ckp",
+                  put("  h_dim: 16\n", ""));
   expectHas(m, "key 'modelconfig.h_dim' is missing");
   m = importError(OfficialRole::RegressorMale, kFix + "regressor_male.ckp",
                   put("use_cont: true", "use_cont: false"));

@@ -344,6 +344,28 @@ class TorchSaveReader {
     }
   }
 
+  // _codecs.encode(text, 'latin1'): protocol 2 pickles bytes as the text whose code points
+  // are the bytes (held here as UTF-8).
+  int latin1Bytes(const std::vector<int>& args, size_t at) {
+    if (args.size() != 2 || t_.node(args[0]).kind != Kind::String ||
+        t_.node(args[1]).kind != Kind::String || t_.node(args[1]).s != "latin1")
+      fail(at, "_codecs.encode other than (text, 'latin1')");
+    const std::string& u = t_.node(args[0]).s;
+    std::string b;
+    for (size_t k = 0; k < u.size(); ++k) {
+      const auto c = static_cast<uint8_t>(u[k]);
+      if (c < 0x80) {
+        b += static_cast<char>(c);
+      } else if ((c & 0xfe) == 0xc2 && k + 1 < u.size() &&
+                 (static_cast<uint8_t>(u[k + 1]) & 0xc0) == 0x80) {
+        b += static_cast<char>(((c & 0x03) << 6) | (static_cast<uint8_t>(u[++k]) & 0x3f));
+      } else {
+        fail(at, "_codecs.encode of text that is not latin-1");
+      }
+    }
+    return addString(Kind::Bytes, reinterpret_cast<const uint8_t*>(b.data()), b.size());
+  }
+
   int reduce(int callable, int args, size_t at) {
     const auto& c = t_.node(callable);
     const auto& a = t_.node(args);
@@ -376,6 +398,8 @@ class TorchSaveReader {
         fail(at, c.s + " of something that is not a tensor");
       return a.items[0];
     }
+    if (c.kind == Kind::Global && c.s == "_codecs.encode")  // protocol 2's bytes
+      return latin1Bytes(a.items, at);
     PickleTree::Node o;  // kept, never called
     o.kind = Kind::Object;
     o.s = c.kind == Kind::Global ? c.s : "unknown";

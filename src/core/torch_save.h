@@ -4,10 +4,10 @@
 // of other implementations (the official GAMMA `.ckp` files, models/official.h).
 //
 // A restricted unpickler: the opcodes of pickle protocols 2-5 that torch.save writes, and
-// only three callables are understood (collections.OrderedDict, torch._utils.
-// _rebuild_tensor_v2 and _rebuild_parameter); any other global becomes an opaque object
-// that is never called. Values live in one table and refer to each other by index, so a
-// damaged or hostile file can neither run code nor build cycles that leak.
+// only four callables are understood (collections.OrderedDict, torch._utils.
+// _rebuild_tensor_v2, _rebuild_parameter and _codecs.encode, protocol 2's bytes); any other
+// global becomes an opaque object that is never called. Values live in one table and refer to each
+// other by index, so a damaged or hostile file can neither run code nor build cycles that leak.
 #include <cstdint>
 #include <string>
 #include <utility>

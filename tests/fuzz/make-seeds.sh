@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # Writes the seed inputs of the fuzz corpus (tests/fuzz/corpus/TARGET/seed-*) from the
 # project's own writers: a 500-vertex synthetic body, a 4-second procedural walk, its
-# prepared HDF5 primitives, a one-epoch regressor of width 8, a short population in a
+# prepared HDF5 primitives, a one-epoch regressor of width 8, two official-format
+# torch.save files (tests/data/official), a short population in a
 # 4 x 3 m room (its navmesh, GLB and AMASS npz), hand-written BVH, OBJ and npy files, and
 # every shipped config behind each config loader's selector byte. Needs build/gamma and
 # Debian's python3-numpy and python3-h5py. Inputs that once failed are kept beside the seeds (crash-*).
@@ -13,7 +14,7 @@ C="$ROOT/tests/fuzz/corpus"
 W="$(mktemp -d)"
 trap 'rm -rf "$W"' EXIT
 export OPENBLAS_NUM_THREADS=1
-mkdir -p "$C"/{bvh,npy,npz,amass,smplx,markers,h5,obj,navmesh,glb,checkpoint,config}
+mkdir -p "$C"/{bvh,npy,npz,amass,smplx,markers,h5,obj,navmesh,glb,checkpoint,torchsave,config}
 cd "$W"
 
 "$G" body synth --out body --vertices 500 > /dev/null
@@ -65,6 +66,9 @@ Y
 "$G" train regressor --config reg.yaml > /dev/null
 "$G" models half --in reg/checkpoints/last.pt --out "$C/checkpoint/seed-regressor-half.pt" > /dev/null
 cp reg/checkpoints/last.pt "$C/checkpoint/seed-regressor.pt"
+# torch.save files: the golden fixtures of scripts/official-fixtures.py (official modules).
+cp "$ROOT/tests/data/official/reader_types.ckp" "$C/torchsave/seed-types.ckp"
+cp "$ROOT/tests/data/official/policy.ckp" "$C/torchsave/seed-policy.ckp"
 
 cat > room.obj <<Y
 v 0 0 0

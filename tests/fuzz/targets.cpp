@@ -13,6 +13,7 @@
 #include "core/config.h"
 #include "core/error.h"
 #include "core/npy.h"
+#include "core/torch_save.h"
 #include "data/bvh.h"
 #include "data/dataset.h"
 #include "data/motion.h"
@@ -57,6 +58,11 @@ void npy(const std::string& f) {
 }
 void npz(const std::string& f) {
   readNpz(f);
+}
+// torch.save files (official GAMMA checkpoints): the reader, then every node described.
+void torchsave(const std::string& f) {
+  const PickleTree t = readTorchSave(f);
+  for (size_t i = 0; i < t.size(); ++i) t.describe(static_cast<int>(i));
 }
 void amass(const std::string& f) {
   readAmass(f);
@@ -187,6 +193,7 @@ const std::vector<Target>& targets() {
       {"navmesh", ".bin", navmesh},
       {"glb", ".glb", glb},
       {"checkpoint", ".pt", checkpoint},
+      {"torchsave", ".ckp", torchsave},
       {"config", ".bin", config},
   };
   return t;
