@@ -19,6 +19,7 @@ int evaluateControlCmd(int argc, char** argv);
 int evaluateSceneCmd(int argc, char** argv);
 int trainPolicyCmd(int argc, char** argv);
 int sceneDemoCmd(int argc, char** argv);
+int sceneRoomsCmd(int argc, char** argv);
 int populateCmd(int argc, char** argv);
 int modelsHalfCmd(int argc, char** argv);
 int modelsImportOfficialCmd(int argc, char** argv);

@@ -49,6 +49,8 @@ const std::map<std::string, Command>& commands() {
        {"Table 1: steps, success, distance, contact per method", gm::cli::evaluateControlCmd}},
       {"scene demo",
        {"write the project's demo scene OBJ (rooms and obstacles)", gm::cli::sceneDemoCmd}},
+      {"scene rooms",
+       {"random furnished rooms with navmeshes (DIMOS's protocol scenes)", gm::cli::sceneRoomsCmd}},
       {"populate",
        {"bodies walk navmesh paths in a scene with the policy and search", gm::cli::populateCmd}},
       {"models half",

@@ -10,6 +10,7 @@
 #include "scene/evaluate_scene.h"
 #include "scene/navmesh.h"
 #include "scene/populate.h"
+#include "scene/rooms.h"
 #include "scene/scene_mesh.h"
 
 namespace gm::cli {
@@ -37,6 +38,42 @@ int sceneDemoCmd(int argc, char** argv) {
   writeSceneObj(r["out"].as<std::string>(), m);
   std::printf("wrote %s (%lld triangles)\n", r["out"].as<std::string>().c_str(),
               static_cast<long long>(m.numTriangles()));
+  return 0;
+}
+
+int sceneRoomsCmd(int argc, char** argv) {
+  RoomsOptions d;
+  cxxopts::Options o("gamma scene rooms",
+                     "Write random furnished rooms (DIMOS's locomotion protocol): room_NNN.obj, "
+                     "its navmesh room_NNN.nav.bin and rooms.json (sizes, doors, furniture).");
+  auto num = [](auto v) { return cxxopts::value<decltype(v)>()->default_value(std::to_string(v)); };
+  o.add_options()("out", "folder to write", cxxopts::value<std::string>())(
+      "count", "rooms", num(d.count))("seed", "random seed; room r draws from (seed, r)",
+                                      num(d.seed))("side-min", "[m] shortest interior side",
+                                                   num(d.side_min))(
+      "side-max", "[m] longest interior side", num(d.side_max))(
+      "furniture-max", "pieces tried per room (between half of it and it)", num(d.furniture_max))(
+      "doors-min", "doors per room, at least", num(d.doors_min))(
+      "doors-max", "doors per room, at most", num(d.doors_max))(
+      "agent-radius", "[m] free-floor check and navmesh bake", num(d.agent_radius))("h,help",
+                                                                                    "show help");
+  auto r = o.parse(argc, argv);
+  if (r.count("help")) {
+    std::cout << o.help() << "\n";
+    return 0;
+  }
+  if (!r.count("out")) throw CheckError("--out DIR is required");
+  RoomsOptions ro;
+  ro.count = r["count"].as<int>();
+  ro.seed = r["seed"].as<uint64_t>();
+  ro.side_min = r["side-min"].as<double>();
+  ro.side_max = r["side-max"].as<double>();
+  ro.furniture_max = r["furniture-max"].as<int>();
+  ro.doors_min = r["doors-min"].as<int>();
+  ro.doors_max = r["doors-max"].as<int>();
+  ro.agent_radius = r["agent-radius"].as<double>();
+  const RoomsWritten w = writeRandomRooms(ro, r["out"].as<std::string>());
+  std::printf("wrote %zu rooms with their navmeshes; %s\n", w.objs.size(), w.json.c_str());
   return 0;
 }
 

@@ -11,8 +11,6 @@
 
 namespace gm {
 
-namespace {
-
 void computeBounds(SceneMesh& m) {
   for (int k = 0; k < 3; ++k) m.bmin[k] = 1e30f, m.bmax[k] = -1e30f;
   for (size_t i = 0; i < m.vertices.size(); ++i) {
@@ -21,8 +19,6 @@ void computeBounds(SceneMesh& m) {
   }
 }
 
-// A closed box [x0,x1] x [y0,y1] x [z0,z1], outward faces (counter-clockwise seen from
-// outside).
 void addBox(SceneMesh& m, float x0, float y0, float z0, float x1, float y1, float z1) {
   const int b = static_cast<int>(m.vertices.size() / 3);
   const float c[8][3] = {{x0, y0, z0}, {x1, y0, z0}, {x1, y1, z0}, {x0, y1, z0},
@@ -33,8 +29,6 @@ void addBox(SceneMesh& m, float x0, float y0, float z0, float x1, float y1, floa
   for (const auto& t : f)
     for (int k = 0; k < 3; ++k) m.triangles.push_back(b + t[k]);
 }
-
-}  // namespace
 
 SceneMesh loadSceneObj(const std::string& path, bool y_up) {
   if (!fileExists(path)) throw IoError(path + ": scene mesh not found");

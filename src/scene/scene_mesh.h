@@ -15,6 +15,11 @@ struct SceneMesh {
   int64_t numTriangles() const { return static_cast<int64_t>(triangles.size() / 3); }
 };
 
+// A closed box [x0,x1] x [y0,y1] x [z0,z1] with outward faces (counter-clockwise seen from
+// outside), appended; and the bounds, recomputed from the vertices.
+void addBox(SceneMesh& m, float x0, float y0, float z0, float x1, float y1, float z1);
+void computeBounds(SceneMesh& m);
+
 SceneMesh loadSceneObj(const std::string& path, bool y_up = false);
 // Throws IoError naming the source when the mesh is unusable for walking.
 void validateScene(const SceneMesh& m);
