@@ -159,6 +159,8 @@ TEST(Config, ShippedInferenceConfigsNameInputsAFreshCloneHasOrSaySo) {
       } else if (std::string(dir) == "populate" || name.rfind("scene", 0) == 0) {
         const PopulateConfig c = std::string(dir) == "populate" ? loadPopulateConfig(p)
                                                                 : loadEvaluateSceneConfig(p).base;
+        if (std::string(dir) != "populate")
+          for (const auto& sc : loadEvaluateSceneConfig(p).scenes) inputs.push_back(sc);
         models(c.models);
         inputs.push_back(c.policy);
         inputs.push_back(c.scene.mesh);

@@ -2,13 +2,18 @@
 #include <gtest/gtest.h>
 
 #include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
 #include <random>
 #include <set>
 
+#include "core/config.h"
 #include "core/error.h"
 #include "core/fs.h"
+#include "scene/evaluate_single.h"
 #include "scene/navmesh.h"
 #include "scene/rooms.h"
+#include "test_models.h"
 #include "test_util.h"
 
 namespace fs = std::filesystem;
@@ -117,6 +122,84 @@ TEST(Rooms, WritesObjNavmeshAndJsonTheSameForTheSameSeed) {
           std::string(GAMMA_CLI_PATH) + " scene rooms --out " + b + " --agent-radius 2", &out),
       0);
   EXPECT_NE(out.find("agent_radius"), std::string::npos) << out;
+}
+
+}  // namespace
+}  // namespace gm
+
+namespace gm {
+namespace {
+
+std::string singleYaml(const std::string& scenes, const std::string& extra = "") {
+  return test::tinyModelsYaml() + "protocol: single\nscenes: " + scenes +
+         "\npairs_per_scene: 3\nscene: {bake: {agent_radius: 0.2}}\nmin_path: 1\nmax_seconds: 1\n"
+         "goal_thresh: 0.2\nsearch: {children: 2}\nwrite: {npz: false, details: false, glb: "
+         "false}\noutput_dir: out\nvariants:\n  - {name: plain, search: {children: 1}, avoid: "
+         "{enabled: false}}\n  - {name: searched}\n" +
+         extra;
+}
+
+// DIMOS's protocol on two generated rooms: a row per variant and scene and one over all
+// scenes, the JSON rows hold exactly the protocol's keys, shares are shares, and the room's
+// own navmesh is used (the rooms folder is not written to).
+TEST(SingleProtocol, RowsPerSceneAndInTotalWithTheProtocolsKeys) {
+  const std::string d = test::scratchDir("single_protocol");
+  RoomsOptions o;
+  o.count = 2;
+  o.side_min = 3;
+  o.side_max = 4;
+  o.furniture_max = 4;
+  writeRandomRooms(o, d + "/rooms");
+  const auto nav_time = fs::last_write_time(d + "/rooms/room_000.nav.bin");
+  std::ofstream(d + "/e.yaml") << singleYaml("[rooms]");
+  const EvaluateSceneConfig c = loadEvaluateSceneConfig(d + "/e.yaml");
+  const std::vector<SingleRow> rows = runEvaluateSingle(c, true);
+  ASSERT_EQ(rows.size(), 6u);  // 2 variants x (2 rooms + all)
+  EXPECT_EQ(rows[0].scene, "room_000");
+  EXPECT_EQ(rows[2].scene, "all");
+  EXPECT_EQ(rows[3].variant, "searched");
+  for (const auto& r : rows) {
+    EXPECT_EQ(r.pairs, r.scene == "all" ? 6 : 3);
+    EXPECT_EQ(r.skipped, 0);  // a room's floor is one region: every pair has a path
+    for (double v : {r.success, r.feet_in_navmesh, r.marker_in_obstacle}) {
+      EXPECT_GE(v, 0);
+      EXPECT_LE(v, 1);
+    }
+    EXPECT_GT(r.contact, 0);
+    EXPECT_GT(r.final_dist_m, 0);
+  }
+  EXPECT_EQ(fs::last_write_time(d + "/rooms/room_000.nav.bin"), nav_time);
+  EXPECT_FALSE(fs::exists(d + "/out/navmesh/room_000.nav.bin"));
+  EXPECT_TRUE(fs::exists(d + "/out/plain/room_001/topdown.png"));
+  const auto j = nlohmann::json::parse(readTextFile(d + "/out/table.json"));
+  ASSERT_EQ(j.size(), 6u);
+  std::set<std::string> keys;
+  for (const auto& [k, v] : j[0].items()) keys.insert(k);
+  EXPECT_EQ(keys, (std::set<std::string>{"variant", "scene", "success", "time_s", "final_dist_m",
+                                         "contact", "feet_in_navmesh", "marker_in_obstacle",
+                                         "walked_over_path"}));
+  EXPECT_NE(readTextFile(d + "/out/table.md").find("| plain | all | 6 (0) |"), std::string::npos);
+}
+
+TEST(SingleProtocol, BadScenesAndSettingsAreClearErrors) {
+  const std::string d = test::scratchDir("single_bad");
+  fs::create_directories(d + "/empty");
+  auto err = [&](const std::string& yaml) {
+    std::ofstream(d + "/e.yaml") << yaml;
+    try {
+      runEvaluateSingle(loadEvaluateSceneConfig(d + "/e.yaml"), true);
+    } catch (const ConfigError& e) {
+      return std::string(e.what());
+    }
+    return std::string();
+  };
+  EXPECT_NE(err(singleYaml("[nowhere.obj]")).find("nowhere.obj"), std::string::npos);
+  EXPECT_NE(err(singleYaml("[empty]")).find("holds no .obj"), std::string::npos);
+  EXPECT_NE(err(singleYaml("[]")).find("scenes"), std::string::npos);
+  EXPECT_NE(err(singleYaml("[empty]", "crowd: {enabled: true}\n")).find("interact"),
+            std::string::npos);
+  EXPECT_NE(err(singleYaml("[empty]", "starts: [[1, 1], [1, 2], [1, 3]]\n")).find("starts"),
+            std::string::npos);
 }
 
 }  // namespace

@@ -8,6 +8,7 @@
 #include "core/dist.h"
 #include "core/error.h"
 #include "scene/evaluate_scene.h"
+#include "scene/evaluate_single.h"
 #include "scene/navmesh.h"
 #include "scene/populate.h"
 #include "scene/rooms.h"
@@ -110,6 +111,21 @@ int evaluateSceneCmd(int argc, char** argv) {
   if (nproc > 1) return launchRanks(nproc, "evaluate scene");
   const EvaluateSceneConfig c = loadEvaluateSceneConfig(cfg);
   joinGroup(c.base.output_dir);
+  if (c.protocol == "single") {
+    const std::vector<SingleRow> rows = runEvaluateSingle(c, quiet);
+    if (dist::rank() > 0) return 0;
+    std::printf("%-14s %-12s %11s %7s %7s %8s %7s %8s %8s %7s %8s\n", "variant", "scene",
+                "pairs(skip)", "success", "time_s", "dist_m", "contact", "feet_nav", "mark_obs",
+                "walk/pth", "body-s/s");
+    for (const auto& r : rows)
+      std::printf("%-14s %-12s %6d (%2d) %7.3f %7.2f %8.3f %7.3f %8.3f %8.4f %7.2f %8.1f\n",
+                  r.variant.c_str(), r.scene.c_str(), r.pairs, r.skipped, r.success, r.time_s,
+                  r.final_dist_m, r.contact, r.feet_in_navmesh, r.marker_in_obstacle,
+                  r.walked_over_path, r.body_seconds_per_second);
+    std::printf("written: %s/table.{csv,json,md} and a folder per variant and scene\n",
+                c.base.output_dir.c_str());
+    return 0;
+  }
   const std::vector<SceneRow> rows = runEvaluateScene(c, quiet);
   if (dist::rank() > 0) return 0;
   std::printf("%-14s %5s %9s %6s %6s %6s %8s %7s %7s %8s %8s %7s %7s %8s %8s\n", "variant", "seed",

@@ -385,6 +385,7 @@ struct PopulateConfig {
   double betas_std = 1.0;
   int batch = 64;
   uint64_t seed = 0;
+  bool interact = true;  // false: every body as if alone in the scene
   std::string output_dir;
   bool write_npz = true, write_details = true, write_glb = true;
 };
@@ -407,6 +408,11 @@ struct EvaluateSceneConfig {
   PopulateConfig base;
   std::vector<uint64_t> seeds;
   std::vector<SceneVariant> variants;
+  // protocol "single" (DIMOS's; scene/evaluate_single.h): pairs_per_scene bodies per scene,
+  // each as if alone, in every OBJ of `scenes` (files, or folders of OBJs).
+  std::string protocol = "population";
+  std::vector<std::string> scenes;
+  int pairs_per_scene = 100;
 };
 EvaluateSceneConfig loadEvaluateSceneConfig(const std::string& path);
 std::string toYaml(const EvaluateSceneConfig& c);

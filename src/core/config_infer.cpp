@@ -330,7 +330,7 @@ void readCrowd(Section s, CrowdConfig& c) {
   s.finish();
 }
 
-void readScene(Section sc, SceneConfig& c) {
+void readScene(Section sc, SceneConfig& c, bool mesh_required = true) {
   sc.path("mesh", c.mesh, "OBJ of the scene");
   sc.boolean("y_up", c.y_up, "the OBJ is Y-up (default: Z-up, as AMASS)");
   sc.path("navmesh", c.navmesh, "baked navmesh file; baked and saved here when missing");
@@ -345,18 +345,18 @@ void readScene(Section sc, SceneConfig& c) {
   b.number("min_region", n.min_region, 0, 1e4, "m^2", "smaller walkable islands are dropped");
   b.finish();
   sc.finish();
-  sc.require(!c.mesh.empty(), sc.full("mesh"), "a path to the scene OBJ");
+  sc.require(!c.mesh.empty() || !mesh_required, sc.full("mesh"), "a path to the scene OBJ");
 }
 
 // The populate keys of section s (the caller finishes s).
-void readPopulate(Section& s, PopulateConfig& c) {
+void readPopulate(Section& s, PopulateConfig& c, bool mesh_required = true) {
   readBodyModel(s.sub("body"), c.body);
   readMarkers(s, c.markers, c.body);
   readModels(s.sub("models"), c.models);
   s.path("policy", c.policy, "policy checkpoint (empty: z ~ N(0, I) with the search)");
   readSynthesis(s, c.synthesis);
   readSearch(s.sub("search"), c.search);
-  readScene(s.sub("scene"), c.scene);
+  readScene(s.sub("scene"), c.scene, mesh_required);
   s.number("num_bodies", c.num_bodies, 1, 10000, "count", "bodies in the scene");
   s.points("starts", c.starts, "start of each body, one per body (empty: random)");
   s.points("goals", c.goals, "goal of each body, one per body (empty: random)");
@@ -373,6 +373,8 @@ void readPopulate(Section& s, PopulateConfig& c) {
   s.number("betas_std", c.betas_std, 0, 3, "std-devs", "spread of sampled betas");
   s.number("batch", c.batch, 1, 4096, "bodies", "simulated together");
   s.number("seed", c.seed, 0, 1e18, "", "random seed of bodies, plans and latents");
+  s.boolean("interact", c.interact,
+            "bodies see each other (separation, stepping aside); false: each as if alone");
   s.path("output_dir", c.output_dir, "folder for the population");
   readWrite(s.sub("write"), c.write_npz, c.write_details, c.write_glb);
   const std::string n = std::to_string(c.num_bodies);
@@ -381,6 +383,8 @@ void readPopulate(Section& s, PopulateConfig& c) {
   s.require(c.goals.empty() || static_cast<int>(c.goals.size()) == c.num_bodies, "goals",
             "one point per body (num_bodies = " + n + ")");
   s.require(!c.output_dir.empty(), "output_dir", "a folder for the population");
+  s.require(c.interact || !c.crowd.enabled, "interact",
+            "true with crowd.enabled (a crowd's agents always see each other)");
 }
 
 void describePopulate(Section& s, PopulateConfig& c) {
@@ -389,7 +393,17 @@ void describePopulate(Section& s, PopulateConfig& c) {
 }
 
 void describeEvaluateScene(Section& s, EvaluateSceneConfig& c) {
-  readPopulate(s, c.base);
+  s.choice("protocol", c.protocol, {"population", "single"},
+           "population: num_bodies bodies together in scene.mesh; single: DIMOS's protocol, "
+           "pairs_per_scene start-goal pairs per scene of `scenes`, each body as if alone "
+           "(docs/inference.md)");
+  const bool single = c.protocol == "single";
+  readPopulate(s, c.base, !single);
+  s.pathList("scenes", c.scenes,
+             "protocol single: scene OBJs, or folders whose *.obj are scenes (e.g. `gamma scene "
+             "rooms` output); a navmesh NAME.nav.bin beside NAME.obj baked for scene.bake is used");
+  s.number("pairs_per_scene", c.pairs_per_scene, 1, 100000, "pairs",
+           "protocol single: random start-goal pairs (min_path apart) per scene");
   s.integers("seeds", c.seeds, 0, 1e18,
              "seeds every variant runs on, one population each (default: [seed])");
   SceneVariant proto;
@@ -416,6 +430,17 @@ void describeEvaluateScene(Section& s, EvaluateSceneConfig& c) {
       });
   s.finish();
   s.require(!given || !c.variants.empty(), "variants", expect);
+  s.require(!single || !c.scenes.empty(), "scenes", "at least one OBJ or folder (protocol single)");
+  s.require(!single || c.base.scene.mesh.empty(), "scene.mesh",
+            "no mesh with protocol single (its scenes are listed under scenes:)");
+  s.require(single || c.scenes.empty(), "scenes", "no scenes with protocol population");
+  s.require(!single || (c.base.starts.empty() && c.base.goals.empty()), "starts",
+            "no given starts or goals with protocol single (its pairs are random)");
+  s.require(!single || c.seeds.size() <= 1, "seeds",
+            "one seed with protocol single (the pairs of every scene come from it)");
+  for (const auto& v : c.variants)
+    s.require(!single || !v.crowd.enabled, "variants",
+              "no crowd with protocol single (its bodies do not interact): " + v.name);
   if (!given && s.reading()) {
     proto.name = "scene_aware";
     c.variants.push_back(proto);

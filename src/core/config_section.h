@@ -241,6 +241,27 @@ class Section {
     }
   }
 
+  // A list of paths, each read relative to this file (or $GAMMA_DATA); emitted resolved.
+  void pathList(const std::string& key, std::vector<std::string>& out, const std::string& doc) {
+    const std::string expect = "a list of paths (relative to this file, or under $GAMMA_DATA)";
+    record(key, expect, "[]", doc);
+    if (emitKey(key)) {
+      st_->e << YAML::BeginSeq;
+      for (const auto& p : out) st_->e << p;
+      st_->e << YAML::EndSeq;
+      return;
+    }
+    YAML::Node v = take(key);
+    if (!v) return;
+    if (!v.IsSequence()) fail(full(key), expect);
+    out.clear();
+    for (size_t i = 0; i < v.size(); ++i) {
+      const std::string k = full(key) + "[" + std::to_string(i) + "]";
+      if (!v[i].IsScalar() || v[i].Scalar().empty()) fail(k, "a path");
+      out.push_back(resolveConfigPath(v[i].Scalar(), file_, k));
+    }
+  }
+
   // A mapping NAME -> string, in file order.
   void pairs(const std::string& key, std::vector<std::pair<std::string, std::string>>& out,
              const std::string& expect, const std::string& doc) {

@@ -6,6 +6,7 @@
 #include <sstream>
 
 #include "core/dist.h"
+#include "core/error.h"
 #include "core/fs.h"
 #include "infer/realism.h"
 #include "scene/populate.h"
@@ -161,6 +162,9 @@ void writeTables(const std::string& dir, const std::vector<SceneRow>& rows) {
 }  // namespace
 
 std::vector<SceneRow> runEvaluateScene(const EvaluateSceneConfig& c, bool quiet) {
+  if (c.protocol != "population")
+    throw CheckError("runEvaluateScene: protocol " + c.protocol +
+                     " (protocol single is runEvaluateSingle)");
   ensureDirectory(c.base.output_dir);
   if (dist::rank() == 0) writeFileAtomic(c.base.output_dir + "/config.yaml", toYaml(c));
   const std::vector<uint64_t> seeds =

@@ -76,6 +76,10 @@ std::array<float, 3> PathFollower::target(int k, const std::vector<float>& cur, 
                                           bool arrived) {
   const float px = cur[2 * k], py = cur[2 * k + 1];
   const bool detours = c_.avoid.enabled;
+  // Alone (interact: false), a body's detours and escapes see no other body.
+  const std::vector<float> self = {px, py};
+  const std::vector<float>& xy = c_.interact ? cur : self;
+  const int me = c_.interact ? k : 0;
   if (!arrived && detour_left_[k] > 0 &&
       (--detour_left_[k] == 0 ||
        std::hypot(detour_[2 * k] - px, detour_[2 * k + 1] - py) < 0.35f)) {
@@ -88,7 +92,7 @@ std::array<float, 3> PathFollower::target(int k, const std::vector<float>& cur, 
     }
   }
   if (detours && !arrived && detour_left_[k] == 0 && stoodRun(k) >= kPatience &&
-      pickDetour(nav_, map_, cur, k, c_.avoid.min_separation, rng_, &detour_[2 * k])) {
+      pickDetour(nav_, map_, xy, me, c_.avoid.min_separation, rng_, &detour_[2 * k])) {
     detour_left_[k] = kDetourLevels;
     stood_[k] = 0;
   }
@@ -100,7 +104,7 @@ std::array<float, 3> PathFollower::target(int k, const std::vector<float>& cur, 
   const float* w = &path.points[3 * wp_[k]];
   if (detour_left_[k] > 0) return {detour_[2 * k], detour_[2 * k + 1], w[2]};
   if (stuck_[k]) {
-    const auto e = escapeStep(map_, cur.data(), 2, cur.size() / 2, k, w[0], w[1]);
+    const auto e = escapeStep(map_, xy.data(), 2, xy.size() / 2, me, w[0], w[1]);
     return {e[0], e[1], w[2]};
   }
   return {w[0], w[1], w[2]};
@@ -141,7 +145,7 @@ void PathFollower::level(const std::vector<float>& pelvis, const float* floor, b
   const int B = static_cast<int>(paths_.size());
   std::vector<float> cur(2 * B);
   for (int k = 0; k < B; ++k) cur[2 * k] = pelvis[3 * k], cur[2 * k + 1] = pelvis[3 * k + 1];
-  for (int k = 0; k < B && c_.avoid.enabled; ++k) {
+  for (int k = 0; k < B && c_.avoid.enabled && c_.interact; ++k) {
     if (H[k] || stoodRun(k) < kPatience) continue;
     for (int o = 0; o < B; ++o)
       if (H[o] &&

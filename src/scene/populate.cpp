@@ -85,7 +85,7 @@ std::vector<Plan> planBodies(const PopulateConfig& c, InferenceModels& models, c
                              const SceneMap& map) {
   const double max_h = c.scene.bake.max_climb + 0.05;
   // Random starts and goals keep clear of earlier bodies' (bodies stand at their goals).
-  const double gap = c.avoid.min_separation + 0.1;
+  const double gap = c.interact ? c.avoid.min_separation + 0.1 : 0;
   std::vector<std::array<float, 3>> starts, goals;
   std::vector<Plan> plans(c.num_bodies);
   const std::vector<Gender> have = randomGenders(models);
@@ -194,7 +194,7 @@ double simulateBatch(const PopulateConfig& c, InferenceModels& models, GammaPoli
   if (c.avoid.enabled) {
     hooks.resample = c.avoid.resample;
     hooks.resample_latents = &escape;
-    if (c.avoid.min_separation > 0 && B > 1)
+    if (c.avoid.min_separation > 0 && B > 1 && c.interact)
       hooks.select = [&](at::Tensor& cost, const at::Tensor& jt) {
         auto nodes = synth.pelvis().narrow(1, 0, 2).reshape({B, -1, 2});
         return separationSelect(cost, jt, nodes, hold, first, c.search.keep,

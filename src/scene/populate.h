@@ -24,11 +24,13 @@ struct PopulatedBody {
   double path_length = 0;         // [m] navmesh path
   double walked = 0;              // [m] pelvis path (xy) until reached, or in all
   double contact = 0;             // median Eq. 11 over primitives
+  double contact_feet = 0;        // ... of the foot markers only (DIMOS's contact)
   double skating = 0;             // foot-skating ratio (infer/realism.h) while walking
   double feet_outside = 0;        // share of frames with a foot marker off the navmesh
   double feet_off_walkable = 0;   // share of frames with a foot marker off the walkable area
   double feet_below = 0;          // share of frames with a foot marker below the floor
   double marker_inside = 0;       // share of frames with a marker inside an obstacle
+  double marker_in_solid = 0;     // ... judged against the scene mesh's solids, not the map
   double mesh_inside = 0;         // share of frames with a body vertex > 2 cm in the scene mesh
   double mesh_depth = 0;          // [m] deepest body vertex inside the scene mesh
   std::array<float, 3> mesh_deepest{};  // where (world), when mesh_depth > 0

@@ -99,20 +99,27 @@ PopulatedBody measureBody(const PopulateConfig& c, InferenceModels& models, cons
   const auto feet = models.markers().footIndices();
   auto fm = walking.index_select(1, at::tensor(feet, at::kLong)).contiguous();
   pb.skating = footSkatingRatio(fm, p.start[2], ContactOptions{});
+  auto contact_feet = contactScore(primitiveWindows(fm), p.start[2], ContactOptions{});
+  pb.contact_feet =
+      quartiles(std::vector<double>(contact_feet.data_ptr<float>(),
+                                    contact_feet.data_ptr<float>() + contact_feet.numel()))
+          .median;
   const int64_t K = mk.size(1);
   const float* m = mk.data_ptr<float>();
   auto pel = o.joints.select(1, 0).contiguous();
   const float* pj = pel.data_ptr<float>();
   pelvis.resize(2 * T);
-  int64_t outside = 0, off_walk = 0, below = 0, inside = 0;
+  int64_t outside = 0, off_walk = 0, below = 0, inside = 0, in_solid = 0;
   for (int64_t t = 0; t < T; ++t) {
     const float* q = m + t * K * 3;
     pelvis[2 * t] = pj[3 * t], pelvis[2 * t + 1] = pj[3 * t + 1];
     pb.pelvis_inside += map.insideObstacle(pj[3 * t], pj[3 * t + 1], pj[3 * t + 2], kInsideTol);
     if (t >= walk_T) continue;
-    bool any_inside = false;
+    bool any_inside = false, any_solid = false;
     for (int64_t k = 0; k < K && !any_inside; ++k)
       any_inside = map.insideObstacle(q[3 * k], q[3 * k + 1], q[3 * k + 2], kInsideTol);
+    for (int64_t k = 0; k < K && !any_solid; ++k) any_solid = solids.depth(q + 3 * k) > kInsideTol;
+    in_solid += any_solid;
     bool off = false, walk = false, under = false;
     for (int64_t k : feet) {
       const float* f = q + 3 * k;
@@ -133,6 +140,7 @@ PopulatedBody measureBody(const PopulateConfig& c, InferenceModels& models, cons
   pb.feet_off_walkable = off_walk / n;
   pb.feet_below = below / n;
   pb.marker_inside = inside / n;
+  pb.marker_in_solid = in_solid / n;
   measureMeshPenetration(bm, s, solids, pb);
   const float* last = pj + 3 * (T - 1);
   pb.final_dist = std::hypot(last[0] - p.goal[0], last[1] - p.goal[1]);
@@ -179,11 +187,13 @@ nlohmann::json bodyJson(const PopulatedBody& pb, const Plan& p) {
           {"path_length_m", pb.path_length},
           {"walked_m", pb.walked},
           {"contact_median", pb.contact},
+          {"contact_feet_median", pb.contact_feet},
           {"skating", pb.skating},
           {"feet_outside_navmesh", pb.feet_outside},
           {"feet_off_walkable", pb.feet_off_walkable},
           {"feet_below_floor", pb.feet_below},
           {"marker_inside_obstacle", pb.marker_inside},
+          {"marker_inside_scene_mesh", pb.marker_in_solid},
           {"mesh_inside", pb.mesh_inside},
           {"mesh_depth_m", pb.mesh_depth},
           {"mesh_deepest", {pb.mesh_deepest[0], pb.mesh_deepest[1], pb.mesh_deepest[2]}},
