@@ -134,7 +134,23 @@ gamma_add_sources(gamma_tests SOURCES ${GAMMA_TEST_SOURCES} LIBS gamma_deps GTes
 target_link_libraries(gamma_tests PRIVATE gamma_lib GTest::gtest_main PkgConfig::HTTPLIB PNG::PNG)
 add_dependencies(gamma_tests gamma)
 include(GoogleTest)
-gtest_discover_tests(gamma_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300)
+# Labels from tests/labels.txt (gtest filters, one line per label): slow, integration, and the
+# rest unit; `ctest -L unit` is the fast subset, plain ctest runs everything.
+file(STRINGS ${CMAKE_SOURCE_DIR}/tests/labels.txt GAMMA_TEST_LABEL_LINES REGEX "^(slow|integration):")
+foreach(line IN LISTS GAMMA_TEST_LABEL_LINES)
+  string(REGEX REPLACE "^([a-z]+): *(.*)$" "\\1" label "${line}")
+  string(REGEX REPLACE "^([a-z]+): *(.*)$" "\\2" filter "${line}")
+  set(GAMMA_TESTS_${label} "${filter}")
+endforeach()
+set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/tests/labels.txt)
+gtest_discover_tests(gamma_tests DISCOVERY_TIMEOUT 60 TEST_FILTER "${GAMMA_TESTS_slow}"
+  PROPERTIES TIMEOUT 300 LABELS slow)
+gtest_discover_tests(gamma_tests DISCOVERY_TIMEOUT 60
+  TEST_FILTER "${GAMMA_TESTS_integration}-${GAMMA_TESTS_slow}"
+  PROPERTIES TIMEOUT 300 LABELS integration)
+gtest_discover_tests(gamma_tests DISCOVERY_TIMEOUT 60
+  TEST_FILTER "*-${GAMMA_TESTS_slow}:${GAMMA_TESTS_integration}"
+  PROPERTIES TIMEOUT 300 LABELS unit)
 
 # ---- benchmarks (not tests: run by hand, figures go in notes) ---------------
 find_package(benchmark REQUIRED)

@@ -9,9 +9,8 @@
 set -euo pipefail
 ROOT="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 cd "$ROOT"
-SLOW='Shipped.*:Train.*Smoke*:Train.ResumeEqualsAnUninterruptedRun:Train.RolloutFineTuning*'
-SLOW+=':Train.GoalConditioned*:Train.MixedTraining*:PopulateScene.*:Populate.TwoRanks*'
-SLOW+=':View.HeadlessChromium*:DataParallel.*:Policy.DataParallel*'
+# The tests labelled slow in tests/labels.txt (as ctest labels them).
+SLOW=$(sed -n 's/^slow: *//p' tests/labels.txt)
 filter=${1:-"*-$SLOW"}
 [ "$filter" = slow ] && filter=$SLOW
 if [ ! -f build-asan/build.ninja ]; then

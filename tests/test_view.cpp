@@ -121,8 +121,11 @@ TEST(View, ServesThePageTheListTheFilesAndThreeButNothingOutside) {
   auto rep = cli.Post("/api/report", "{\"bodies\": 3}", "application/json");
   ASSERT_TRUE(rep);
   EXPECT_EQ(rep->status, 200);
-  std::this_thread::sleep_for(std::chrono::milliseconds(100));
-  EXPECT_NE(readTextFile(d + "/log.txt").find("view report: {\"bodies\": 3}"), std::string::npos);
+  // The server logs the report after answering: wait for the line (up to 10 s).
+  const std::string want = "view report: {\"bodies\": 3}";
+  for (int i = 0; i < 200 && readTextFile(d + "/log.txt").find(want) == std::string::npos; ++i)
+    std::this_thread::sleep_for(std::chrono::milliseconds(50));
+  EXPECT_NE(readTextFile(d + "/log.txt").find(want), std::string::npos);
 }
 
 TEST(View, TakenPortIsAClearError) {
