@@ -15,6 +15,9 @@ struct LatentRequest {
   at::Tensor seed;    // [N,t_his,K*3] candidate seeds, canonical frame
   at::Tensor goal;    // [N,3] goal in the candidate's canonical frame, or undefined
   int64_t z_dim = 0;
+  // Each candidate's canonical frame in the world (columns of frame_R: its axes; frame_t
+  // [N,1,3]: its origin, the pelvis), for a source that looks at the scene.
+  at::Tensor frame_R, frame_t;
   // Rows come in runs of `repeat` equal seeds and goals (the children of one search node):
   // a source may look at the first row of each run only.
   int64_t repeat = 1;

@@ -356,6 +356,8 @@ Synthesizer::Candidates Synthesizer::expand(LatentSource& latents, const RigidTr
   req.seed = in.x;
   req.z_dim = models_.zDim();
   req.goal = in.goal_local;
+  req.frame_R = in.cf.R;
+  req.frame_t = in.cf.t;
   req.repeat = search_.children;  // the children of a node share its seed and goal
   in.z = latents.sample(req);
   timing_.blend += since(t0);

@@ -65,6 +65,9 @@ class OptionsYaml {
   void field(const char* key, bool& v);
   void field(const char* key, std::string& v);
   void field(const char* key, std::vector<int64_t>& v);
+  // A key that files written before it existed lack: reading, whether the text has it
+  // (call field() only then, else the option keeps its default); writing, always true.
+  bool has(const char* key) const { return !reading_ || in_.count(key) > 0; }
   // Reading: throws if the text had keys no field() asked for.
   void finish() const;
   const std::string& text() const { return out_; }

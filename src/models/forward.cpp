@@ -88,8 +88,8 @@ ForwardResult runForward(const std::string& ckpt, const std::map<std::string, Np
       z_dim = o.z_dim();
     }
     auto net = loadGammaPolicy(ckpt, s.size(2) / 6, z_dim);
-    x.expect(s.size(2) == net->options.state_dim(), "states",
-             "must have " + std::to_string(net->options.state_dim()) + " numbers per frame");
+    x.expect(s.size(2) == net->options.inputDim(), "states",
+             "must have " + std::to_string(net->options.inputDim()) + " numbers per frame");
     auto out = net->forward(s);
     r.outputs["mu"] = tensorToNpy(out.mu);
     r.outputs["logvar"] = tensorToNpy(out.logvar_raw);

@@ -11,7 +11,7 @@ GammaPolicyImpl::GammaPolicyImpl(const GammaPolicyOptions& o) : options(o) {
   const int64_t H = o.h_dim();
   gru_ = register_module(
       "gru",
-      torch::nn::GRU(torch::nn::GRUOptions(o.state_dim(), H).num_layers(1).batch_first(true)));
+      torch::nn::GRU(torch::nn::GRUOptions(o.inputDim(), H).num_layers(1).batch_first(true)));
   actor_ = register_module("actor", torch::nn::ModuleList());
   critic_ = register_module("critic", torch::nn::ModuleList());
   // Each residual block: two Linear(H, H) + LeakyReLU, with a skip (official MLPBlock).

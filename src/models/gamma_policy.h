@@ -18,6 +18,15 @@ struct GammaPolicyOptions {
   TORCH_ARG(int64_t, n_blocks) = 2;
   TORCH_ARG(double, min_logvar) = -2.5;
   TORCH_ARG(double, max_logvar) = 2.5;
+  // DIMOS's local walkability map (scene/walkability.h): map_cells x map_cells cells over
+  // map_extent x map_extent metres around the pelvis in the body's canonical frame, +1
+  // walkable / -1 blocked, appended to every frame of the state. 0: blind (GAMMA's policy).
+  TORCH_ARG(int64_t, map_cells) = 0;
+  TORCH_ARG(double, map_extent) = 1.6;  // [m]
+
+ public:
+  // The GRU's input per frame: the Eq. 3 state and the map.
+  int64_t inputDim() const { return state_dim() + map_cells() * map_cells(); }
 };
 
 struct PolicyOutput {
@@ -31,7 +40,7 @@ struct PolicyOutput {
 class GammaPolicyImpl : public torch::nn::Module {
  public:
   explicit GammaPolicyImpl(const GammaPolicyOptions& options = {});
-  PolicyOutput forward(const torch::Tensor& states);  // states [N,t,state_dim], t = 1 or 2
+  PolicyOutput forward(const torch::Tensor& states);  // states [N,t,inputDim()], t = 1 or 2
 
   GammaPolicyOptions options;
 

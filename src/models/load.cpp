@@ -41,6 +41,8 @@ void visitOptions(OptionsYaml& y, GammaPolicyOptions& o) {
   y.field("n_blocks", o.n_blocks());
   y.field("min_logvar", o.min_logvar());
   y.field("max_logvar", o.max_logvar());
+  if (y.has("map_cells")) y.field("map_cells", o.map_cells());
+  if (y.has("map_extent")) y.field("map_extent", o.map_extent());
 }
 
 template <typename Options>

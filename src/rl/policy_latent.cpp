@@ -3,6 +3,8 @@
 #include <ATen/CPUGeneratorImpl.h>
 #include <torch/torch.h>
 
+#include <cmath>
+
 #include "core/error.h"
 #include "models/marker_predictor.h"
 
@@ -12,11 +14,20 @@ at::Tensor policyState(const at::Tensor& seed, const at::Tensor& goal) {
   return at::cat({seed, goalFeatures(seed, goal)}, 2);
 }
 
-PolicyLatent::PolicyLatent(GammaPolicy policy, uint64_t seed, bool use_mean, bool record)
+PolicyLatent::PolicyLatent(GammaPolicy policy, uint64_t seed, bool use_mean, bool record,
+                           const FloorMapSource* floor)
     : policy_(std::move(policy)),
       gen_(at::make_generator<at::CPUGeneratorImpl>(seed)),
       use_mean_(use_mean),
-      record_(record) {}
+      record_(record),
+      floor_(floor) {
+  const auto& o = policy_->options;
+  GAMMA_CHECK(o.map_cells() == 0 || floor_, "this policy sees a walkability map (map_cells ",
+              o.map_cells(), "): it needs the scene's floor");
+  GAMMA_CHECK(o.map_cells() == 0 || (floor_->cells() == o.map_cells() &&
+                                     std::abs(floor_->extent() - o.map_extent()) < 1e-9),
+              "the floor map's cells and extent differ from the policy's");
+}
 
 at::Tensor PolicyLatent::sample(const LatentRequest& r) {
   GAMMA_CHECK(r.goal.defined(), "the policy needs a goal for every candidate");
@@ -24,6 +35,13 @@ at::Tensor PolicyLatent::sample(const LatentRequest& r) {
   // The policy acts once per run of equal states; each row draws its own z.
   const int64_t N = r.seed.size(0), k = r.repeat > 1 && N % r.repeat == 0 ? r.repeat : 1;
   auto s = policyState(r.seed, r.goal);
+  if (policy_->options.map_cells() > 0) {
+    GAMMA_CHECK(r.frame_R.defined() && r.frame_t.defined(),
+                "a policy with a walkability map needs each candidate's frame");
+    auto m = floor_->sample(firstOfRuns(r.frame_R, k), firstOfRuns(r.frame_t, k));
+    if (k > 1) m = m.repeat_interleave(k, 0);
+    s = at::cat({s, m.unsqueeze(1).expand({-1, s.size(1), -1}).to(s.dtype())}, 2);
+  }
   PolicyOutput o = policy_->forward(firstOfRuns(s, k));
   if (k > 1) {
     o.mu = o.mu.repeat_interleave(k, 0);

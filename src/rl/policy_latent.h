@@ -14,9 +14,22 @@ namespace gm {
 // Eq. 3: [seed markers | unit vectors from each marker to the goal], [N,t,2*K*3].
 at::Tensor policyState(const at::Tensor& seed, const at::Tensor& goal);
 
+// The floor around each candidate, for a policy with a walkability map (its options'
+// map_cells > 0): scene/walkability.h implements it from a scene map.
+class FloorMapSource {
+ public:
+  virtual ~FloorMapSource() = default;
+  // [N, cells * cells] from the candidates' canonical frames (LatentRequest::frame_R, frame_t).
+  virtual at::Tensor sample(const at::Tensor& frame_R, const at::Tensor& frame_t) const = 0;
+  virtual int64_t cells() const = 0;
+  virtual double extent() const = 0;
+};
+
 class PolicyLatent : public LatentSource {
  public:
-  PolicyLatent(GammaPolicy policy, uint64_t seed, bool use_mean = false, bool record = false);
+  // `floor`: required when the policy sees a map (kept by the caller).
+  PolicyLatent(GammaPolicy policy, uint64_t seed, bool use_mean = false, bool record = false,
+               const FloorMapSource* floor = nullptr);
   at::Tensor sample(const LatentRequest& request) override;
 
   struct Step {
@@ -29,6 +42,7 @@ class PolicyLatent : public LatentSource {
   GammaPolicy policy_;
   at::Generator gen_;
   bool use_mean_, record_;
+  const FloorMapSource* floor_;
 };
 
 }  // namespace gm

@@ -167,7 +167,7 @@ PpoStats ppoUpdate(GammaPolicy& policy, torch::optim::Optimizer& opt, const PpoP
       // A rank whose pool is empty still takes part, with zero rows.
       const auto& o = policy->options;
       const bool none = pool.size() == 0;
-      auto out = policy->forward(none ? at::zeros({0, 1, o.state_dim()})
+      auto out = policy->forward(none ? at::zeros({0, 1, o.inputDim()})
                                       : pool.states.index_select(0, idx));
       PpoLoss l = ppoLoss(out, none ? at::zeros({0, o.z_dim()}) : pool.z.index_select(0, idx),
                           none ? at::zeros({0}) : pool.logp.index_select(0, idx),

@@ -28,6 +28,7 @@
 #include "scene/scene_map.h"
 #include "scene/scene_mesh.h"
 #include "scene/scene_search.h"
+#include "scene/walkability.h"
 
 namespace gm {
 
@@ -142,15 +143,15 @@ std::vector<Plan> planBodies(const PopulateConfig& c, InferenceModels& models, c
   return plans;
 }
 
-double simulateBatch(const PopulateConfig& c, InferenceModels& models, GammaPolicy policy,
-                     const NavMesh& nav, const SceneMap& map, const std::vector<Plan>& plans,
-                     const std::vector<int>& ids, uint64_t batch_seed,
-                     std::vector<SynthesizedSequence>& seqs, std::vector<BodyRun>& runs,
-                     const std::function<void(int64_t)>& progress) {
+namespace {
+
+// The bodies of plans `ids` at their starts, facing along their paths.
+StartBodies startBodiesOf(InferenceModels& models, const std::vector<Plan>& plans,
+                          const std::vector<int>& ids, std::vector<float>& floor) {
   const int64_t B = static_cast<int64_t>(ids.size());
   const int nb = models.body(plans[ids[0]].gender).options().num_betas;
   std::vector<Gender> g;
-  std::vector<float> betas, params, xy, facing, floor;
+  std::vector<float> betas, params, xy, facing;
   for (int id : ids) {
     const Plan& p = plans[id];
     g.push_back(p.gender);
@@ -165,12 +166,30 @@ double simulateBatch(const PopulateConfig& c, InferenceModels& models, GammaPoli
   sb.betas = at::tensor(betas).reshape({B, nb});
   sb.params = placeBodies(models, g, sb.betas, at::tensor(params).reshape({B, 93}),
                           at::tensor(xy).reshape({B, 2}), at::tensor(facing), at::tensor(floor));
+  return sb;
+}
+
+}  // namespace
+
+double simulateBatch(const PopulateConfig& c, InferenceModels& models, GammaPolicy policy,
+                     const NavMesh& nav, const SceneMap& map, const std::vector<Plan>& plans,
+                     const std::vector<int>& ids, uint64_t batch_seed,
+                     std::vector<SynthesizedSequence>& seqs, std::vector<BodyRun>& runs,
+                     const std::function<void(int64_t)>& progress) {
+  const int64_t B = static_cast<int64_t>(ids.size());
+  std::vector<float> floor;  // the start's floor height per body, then the current one
+  const StartBodies sb = startBodiesOf(models, plans, ids, floor);
   const auto t0 = Clock::now();
   Synthesizer synth(models, c.synthesis, c.search, true);
   synth.start(sb);
   GaussianLatent gauss(batch_seed);
   std::unique_ptr<PolicyLatent> pl;
-  if (!policy.is_empty()) pl = std::make_unique<PolicyLatent>(policy, batch_seed);
+  std::unique_ptr<WalkabilityMap> floor_map;  // for a policy that sees the floor
+  if (!policy.is_empty() && policy->options.map_cells() > 0)
+    floor_map = std::make_unique<WalkabilityMap>(map, policy->options.map_cells(),
+                                                 policy->options.map_extent());
+  if (!policy.is_empty())
+    pl = std::make_unique<PolicyLatent>(policy, batch_seed, false, false, floor_map.get());
   LatentSource& lat = pl ? static_cast<LatentSource&>(*pl) : gauss;
 
   // Scene terms: without `avoid`, only the pelvis-off-navmesh cost (no rejection).
