@@ -181,6 +181,18 @@ TEST(SingleProtocol, RowsPerSceneAndInTotalWithTheProtocolsKeys) {
   EXPECT_NE(readTextFile(d + "/out/table.md").find("| plain | all | 6 (0) |"), std::string::npos);
 }
 
+// A variant may run another policy; the others keep the one above.
+TEST(SingleProtocol, VariantsOverrideThePolicy) {
+  const std::string d = test::scratchDir("single_policy");
+  std::ofstream(d + "/e.yaml") << test::tinyModelsYaml()
+                               << "protocol: single\nscenes: [rooms]\npolicy: a.pt\noutput_dir: o\n"
+                                  "variants:\n  - {name: base}\n  - {name: other, policy: b.pt}\n";
+  const EvaluateSceneConfig c = loadEvaluateSceneConfig(d + "/e.yaml");
+  ASSERT_EQ(c.variants.size(), 2u);
+  EXPECT_EQ(c.variants[0].policy, d + "/a.pt");
+  EXPECT_EQ(c.variants[1].policy, d + "/b.pt");
+}
+
 TEST(SingleProtocol, BadScenesAndSettingsAreClearErrors) {
   const std::string d = test::scratchDir("single_bad");
   fs::create_directories(d + "/empty");

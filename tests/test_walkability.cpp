@@ -119,3 +119,111 @@ TEST(Walkability, MapOptionsTravelInTheCheckpointAndOldFilesReadAsBlind) {
 
 }  // namespace
 }  // namespace gm
+
+#include <fstream>
+
+#include "core/config.h"
+#include "infer/models.h"
+#include "models/gamma_policy.h"
+#include "rl/train_policy.h"
+#include "scene/evaluate_single.h"
+#include "scene/room_world.h"
+#include "scene/rooms.h"
+#include "test_models.h"
+
+namespace gm {
+namespace {
+
+std::vector<std::string> twoRooms(const std::string& dir) {
+  RoomsOptions o;
+  o.count = 2;
+  o.side_min = 3.5;
+  o.side_max = 4.5;
+  o.furniture_max = 4;
+  return writeRandomRooms(o, dir).objs;
+}
+
+// Episodes in rooms: starts and goals on the floor with a path; each body heads for the next
+// corner of its path and moves on within waypoint_thresh; the collision term is 1 on free
+// floor and below 1 with the feet over furniture.
+TEST(RoomWorld, PlacesEpisodesLeadsAlongWaypointsAndPaysCollisions) {
+  const std::string d = test::scratchDir("room_world");
+  PolicyRoomsConfig rc;
+  rc.min_path = 1.5;
+  RoomWorld w(twoRooms(d), rc, 16, 1.6);
+  ASSERT_EQ(w.rooms(), 2);
+  ASSERT_NE(w.floor(), nullptr);
+  const EpisodePlacement p = w.place(5, 0, 3, 2);
+  ASSERT_EQ(p.start.size(), 6u);
+  ASSERT_EQ(p.goal.size(), 9u);
+  for (int e = 0; e < 3; ++e)
+    EXPECT_GE(std::hypot(p.goal[3 * e] - p.start[2 * e], p.goal[3 * e + 1] - p.start[2 * e + 1]),
+              1.5);
+  EXPECT_EQ(w.place(5, 0, 3, 2).goal, p.goal);  // the same draw again
+  // Six bodies at the starts: each heads for a corner within reach of its path.
+  std::vector<float> pel;
+  for (int b = 0; b < 6; ++b)
+    pel.insert(pel.end(), {p.start[2 * (b / 2)], p.start[2 * (b / 2) + 1], 0.9f});
+  auto h0 = w.heading(at::tensor(pel).reshape({6, 3}));
+  ASSERT_EQ(h0.sizes(), (at::IntArrayRef{6, 3}));
+  EXPECT_TRUE(at::equal(h0[0], h0[1]));  // clones share the path
+  // Standing on the corner moves the body on (or keeps the goal when it is the last).
+  auto at_corner = h0.clone();
+  auto h1 = w.heading(at_corner);
+  for (int b = 0; b < 6; ++b) {
+    const bool is_goal = std::abs(h0[b][0].item<float>() - p.goal[3 * (b / 2)]) < 1e-5 &&
+                         std::abs(h0[b][1].item<float>() - p.goal[3 * (b / 2) + 1]) < 1e-5;
+    EXPECT_EQ(at::equal(h1[b], h0[b]), is_goal) << b;
+  }
+  // Feet on free floor at a start vs. over the first piece of furniture of the room.
+  auto feet_free = at::zeros({1, 2, 2, 3});
+  for (int l = 0; l < 2; ++l) {
+    feet_free[0][l][0][0] = p.start[0] - 0.05f, feet_free[0][l][0][1] = p.start[1];
+    feet_free[0][l][1][0] = p.start[0] + 0.05f, feet_free[0][l][1][1] = p.start[1];
+  }
+  EXPECT_NEAR(w.collision(feet_free)[0].item<float>(), 1.f, 1e-6);
+  auto feet_in = at::full({1, 2, 2, 3}, 0.f);
+  const auto box = loadSceneObj(d + "/room_00" + std::to_string(w.current()) + ".obj");
+  // The room's box furniture: rooms.json lists it; take the middle of the scene's last box.
+  const float* v = &box.vertices[box.vertices.size() - 24];
+  const float cx = 0.5f * (v[0] + v[18]), cy = 0.5f * (v[1] + v[19]);
+  for (int l = 0; l < 2; ++l) {
+    feet_in[0][l][0][0] = cx - 0.15f, feet_in[0][l][0][1] = cy - 0.1f;
+    feet_in[0][l][1][0] = cx + 0.15f, feet_in[0][l][1][1] = cy + 0.1f;
+  }
+  EXPECT_LT(w.collision(feet_in)[0].item<float>(), std::exp(-2.0f) + 1e-6f);
+}
+
+// A policy that sees the floor trains in rooms (a smoke run: two epochs) and keeps its map
+// options in the checkpoint; without the rooms' world the config is refused.
+TEST(RoomWorld, MapPolicyTrainsInRooms) {
+  const std::string d = test::scratchDir("room_train");
+  twoRooms(d + "/rooms");
+  std::ofstream(d + "/p.yaml") << test::tinyModelsYaml()
+                               << "env: {episodes: 2, clones: 2, max_depth: 3}\n"
+                                  "rooms: {scenes: [rooms], min_path: 1}\n"
+                                  "reward: {weight_collision: 1}\n"
+                                  "model: {h_dim: 16, n_blocks: 1, map_cells: 4, map_extent: 1.6}\n"
+                                  "ppo: {num_epochs: 2, save_every: 1, minibatch: 8}\n"
+                                  "output_dir: pol\n";
+  const TrainPolicyConfig c = loadTrainPolicyConfig(d + "/p.yaml");
+  TrainFlags f;
+  f.quiet = true;
+  EXPECT_THROW(trainPolicy(c, f), ConfigError);
+  RoomWorld w(expandScenes(c.rooms.scenes), c.rooms, c.map_cells, c.map_extent);
+  const PolicyTrainResult r = trainPolicy(c, f, &w);
+  EXPECT_EQ(r.epochs_run, 2);
+  for (const auto& l : r.log) {
+    EXPECT_TRUE(std::isfinite(l.policy_loss));
+    EXPECT_TRUE(std::isfinite(l.mean_reward));
+  }
+  const GammaPolicy back = loadGammaPolicy(r.checkpoint, 67, test::loadTiny().zDim());
+  EXPECT_EQ(back->options.map_cells(), 4);
+  // A map without rooms is a config error.
+  std::ofstream(d + "/bad.yaml") << test::tinyModelsYaml()
+                                 << "model: {map_cells: 4}\noutput_dir: x\n";
+  EXPECT_THROW(loadTrainPolicyConfig(d + "/bad.yaml"), ConfigError);
+}
+
+}  // namespace
+}  // namespace gm

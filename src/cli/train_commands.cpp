@@ -2,6 +2,7 @@
 #include <cstdlib>
 #include <cxxopts.hpp>
 #include <iostream>
+#include <memory>
 
 #include "cli/commands.h"
 #include "cli/launch.h"
@@ -9,6 +10,8 @@
 #include "core/dist.h"
 #include "core/error.h"
 #include "rl/train_policy.h"
+#include "scene/evaluate_single.h"
+#include "scene/room_world.h"
 #include "train/trainers.h"
 
 namespace gm::cli {
@@ -118,13 +121,19 @@ int trainPosePriorCmd(int argc, char** argv) {
 }
 
 int trainPolicyCmd(int argc, char** argv) {
-  Parsed p = parseTrain(argc, argv, "gamma train policy",
-                        "PPO of the latent policy in the simulated 20 x 20 m world (Eq. 10).");
+  Parsed p = parseTrain(
+      argc, argv, "gamma train policy",
+      "PPO of the latent policy in the simulated 20 x 20 m world (Eq. 10), or in furnished "
+      "rooms (section rooms:).");
   if (p.help) return 0;
   if (p.nproc > 1) return launchRanks(p.nproc, "train policy");
   const auto c = loadTrainPolicyConfig(p.config);
   joinGroup(c.output_dir);
-  PolicyTrainResult res = trainPolicy(c, p.flags);
+  std::unique_ptr<RoomWorld> rooms;  // episodes in furnished rooms (section rooms:)
+  if (!c.rooms.scenes.empty())
+    rooms = std::make_unique<RoomWorld>(expandScenes(c.rooms.scenes), c.rooms, c.map_cells,
+                                        c.map_extent);
+  PolicyTrainResult res = trainPolicy(c, p.flags, rooms.get());
   if (!res.log.empty()) {
     const auto& l = res.log.back();
     std::printf("done: %d epochs; last success %.3f, mean reward %.3f, mean dist %.2f m\n",

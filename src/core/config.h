@@ -238,6 +238,7 @@ struct RewardConfig {
   double weight_contact = 1.0;
   double weight_vposer = 1.0;
   double weight_goal = 1.0;
+  double weight_collision = 0;  // DIMOS's exp(-2 N), training in rooms
 };
 
 // The simulated ground world (section `env:`).
@@ -253,6 +254,15 @@ struct PolicyEnvConfig {
   double bonus_range = 10;
 };
 
+// Training in furnished rooms (section `rooms:`; scene/room_world.h): each epoch's episodes
+// in one room of `scenes`, starts and goals on its navmesh, the goal the next waypoint.
+struct PolicyRoomsConfig {
+  std::vector<std::string> scenes;  // OBJs or folders of them (empty: the open ground)
+  double min_path = 1.0;            // [m]
+  double waypoint_thresh = 0.5;     // [m]
+  double agent_radius = 0.2;        // [m] of the navmesh bake
+};
+
 // `gamma train policy --config`: PPO in the CVAE latent space (Eq. 10).
 struct TrainPolicyConfig {
   BodyModelConfig body;
@@ -261,8 +271,11 @@ struct TrainPolicyConfig {
   SynthesisConfig synthesis;
   PolicyEnvConfig env;
   RewardConfig reward;
+  PolicyRoomsConfig rooms;
   int h_dim = 512;
   int n_blocks = 2;
+  int map_cells = 0;        // DIMOS's walkability map input (0: blind)
+  double map_extent = 1.6;  // [m]
   double min_logvar = -2.5;
   double max_logvar = 2.5;
   double discount = 0.99;
@@ -395,7 +408,7 @@ std::string toYaml(const PopulateConfig& c);
 
 // `gamma evaluate scene --config`: the populate keys at the top level (scene, models,
 // bodies) plus `seeds:` (every variant runs on each seed; default: the one `seed`) and
-// `variants:`, each a name and overrides of `avoid`, `crowd`, `search` and `goal_thresh`;
+// `variants:`, each a name and overrides of `avoid`, `crowd`, `search`, `goal_thresh` and `policy`;
 // every variant populates the same plans of a seed.
 struct SceneVariant {
   std::string name;
@@ -403,6 +416,7 @@ struct SceneVariant {
   CrowdConfig crowd;
   SearchConfig search;
   double goal_thresh = 0.5;
+  std::string policy;
 };
 struct EvaluateSceneConfig {
   PopulateConfig base;

@@ -110,6 +110,8 @@ void readReward(Section s, RewardConfig& c) {
   s.number("weight_contact", c.weight_contact, 0, 100, "", "Eq. 7");
   s.number("weight_vposer", c.weight_vposer, 0, 100, "", "Eq. 8 (needs models.pose_prior)");
   s.number("weight_goal", c.weight_goal, 0, 100, "", "Eq. 9, added to every step of an episode");
+  s.number("weight_collision", c.weight_collision, 0, 100, "",
+           "DIMOS's exp(-2 N), N blocked floor cells (0.1 m) under the feet (training in rooms)");
   s.finish();
 }
 
@@ -127,9 +129,21 @@ void describePolicy(Section& s, TrainPolicyConfig& c) {
   readSynthesis(s, c.synthesis);
   readEnv(s.sub("env"), c.env);
   readReward(s.sub("reward"), c.reward);
+  Section rm = s.sub("rooms");
+  rm.pathList("scenes", c.rooms.scenes,
+              "episodes in these rooms (OBJs, or folders as `gamma scene rooms` writes); empty: "
+              "the open ground of env.area");
+  rm.number("min_path", c.rooms.min_path, 0, 100, "m", "start-goal pairs at least this far apart");
+  rm.number("waypoint_thresh", c.rooms.waypoint_thresh, 0.05, 10, "m",
+            "the policy's goal moves to the next navmesh waypoint within this");
+  rm.number("agent_radius", c.rooms.agent_radius, 0.05, 1, "m", "the rooms' navmesh bake");
+  rm.finish();
   Section m = s.sub("model");
   m.number("h_dim", c.h_dim, 8, 4096, "", "hidden width of actor and critic");
   m.number("n_blocks", c.n_blocks, 1, 20, "count", "residual blocks");
+  m.number("map_cells", c.map_cells, 0, 64, "cells",
+           "side of DIMOS's walkability map in the state (0: blind; 16 in DIMOS; needs rooms)");
+  m.number("map_extent", c.map_extent, 0.2, 10, "m", "side of the map, centred on the pelvis");
   m.number("min_logvar", c.min_logvar, -20, 0, "", "lower clamp of the action log-variance");
   m.number("max_logvar", c.max_logvar, 0, 20, "", "upper clamp of the action log-variance");
   m.finish();
@@ -155,6 +169,8 @@ void describePolicy(Section& s, TrainPolicyConfig& c) {
   s.path("output_dir", c.output_dir, "checkpoints, log.csv, plots and config.yaml go here");
   s.finish();
   s.require(!c.output_dir.empty(), "output_dir", "a folder for checkpoints and logs");
+  s.require(c.map_cells == 0 || !c.rooms.scenes.empty(), "model.map_cells",
+            "0 without rooms.scenes (a map needs a floor to see)");
 }
 
 void describeGenerate(Section& s, GenerateConfig& c) {
@@ -411,7 +427,8 @@ void describeEvaluateScene(Section& s, EvaluateSceneConfig& c) {
   proto.crowd = c.base.crowd;
   proto.search = c.base.search;
   proto.goal_thresh = c.base.goal_thresh;
-  const std::string expect = "a list of variants, each {name, avoid, crowd, search, goal_thresh}";
+  const std::string expect =
+      "a list of variants, each {name, avoid, crowd, search, goal_thresh, policy}";
   const bool given = s.items(
       "variants", c.variants, proto, ItemStyle{}, expect,
       "populations compared on the same plans: a name and overrides of the keys above "
@@ -426,6 +443,8 @@ void describeEvaluateScene(Section& s, EvaluateSceneConfig& c) {
         readCrowd(v.sub("crowd"), sv.crowd);
         readSearch(v.sub("search"), sv.search);
         v.number("goal_thresh", sv.goal_thresh, 0.05, 10, "m", "overrides goal_thresh");
+        v.path("policy", sv.policy, "overrides policy (empty: the policy above)");
+        if (sv.policy.empty()) sv.policy = c.base.policy;
         v.finish();
       });
   s.finish();

@@ -82,6 +82,7 @@ GammaPolicyOptions policyOptionsFor(const TrainPolicyConfig& c, int64_t K, int64
   GammaPolicyOptions o;
   o.state_dim(2 * K * 3).h_dim(c.h_dim).z_dim(z_dim).n_blocks(c.n_blocks);
   o.min_logvar(c.min_logvar).max_logvar(c.max_logvar);
+  o.map_cells(c.map_cells).map_extent(c.map_extent);
   return o;
 }
 

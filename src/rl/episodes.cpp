@@ -5,22 +5,26 @@
 #include <cmath>
 #include <random>
 
+#include "core/error.h"
 #include "infer/latent.h"
 #include "infer/models.h"
 #include "infer/realism.h"
 #include "infer/start.h"
+#include "rl/episode_world.h"
 #include "rl/rewards.h"
 
 namespace gm {
 
 Episodes makeEpisodes(InferenceModels& models, const PolicyEnvConfig& env, uint64_t seed,
-                      int64_t first, int64_t E) {
+                      int64_t first, int64_t E, EpisodeWorld* world) {
   torch::NoGradGuard ng;
   Episodes ep;
   ep.episodes = E;
   ep.clones = env.clones;
   std::vector<Gender> genders;
-  std::vector<float> betas, params, facing, goals;
+  std::vector<float> betas, params, facing, goals, xy, floor;
+  const EpisodePlacement where =
+      world ? world->place(seed, first, E, env.clones) : EpisodePlacement{};
   const std::vector<Gender> have = randomGenders(models);
   const int nb = models.body(have[0]).options().num_betas;
   for (int64_t e = first; e < first + E; ++e) {
@@ -40,13 +44,21 @@ Episodes makeEpisodes(InferenceModels& models, const PolicyEnvConfig& env, uint6
       if (d > env.goal_thresh && d >= env.goal_min && (env.goal_max <= 0 || d <= env.goal_max))
         break;
     }
-    const float f = ang(rng);
+    float f = ang(rng), sx = 0, sy = 0, sz = 0, gz = 0;
+    if (world) {
+      const size_t i = static_cast<size_t>(e - first);
+      sx = where.start[2 * i], sy = where.start[2 * i + 1], sz = where.floor[i];
+      f = where.facing[i];
+      gx = where.goal[3 * i], gy = where.goal[3 * i + 1], gz = where.goal[3 * i + 2];
+    }
     for (int c = 0; c < env.clones; ++c) {
       genders.push_back(g);
       betas.insert(betas.end(), b.begin(), b.end());
       params.insert(params.end(), p.begin(), p.end());
       facing.push_back(f);
-      goals.insert(goals.end(), {gx, gy, 0.f});
+      xy.insert(xy.end(), {sx, sy});
+      floor.push_back(sz);
+      goals.insert(goals.end(), {gx, gy, gz});
     }
   }
   const int64_t n = static_cast<int64_t>(genders.size());
@@ -54,7 +66,7 @@ Episodes makeEpisodes(InferenceModels& models, const PolicyEnvConfig& env, uint6
   ep.bodies.betas = at::tensor(betas).reshape({n, nb});
   ep.bodies.params =
       placeBodies(models, genders, ep.bodies.betas, at::tensor(params).reshape({n, 93}),
-                  at::zeros({n, 2}), at::tensor(facing), at::zeros({n}));
+                  at::tensor(xy).reshape({n, 2}), at::tensor(facing), at::tensor(floor));
   ep.goals = at::tensor(goals).reshape({n, 3});
   return ep;
 }
@@ -79,11 +91,25 @@ Rollout runEpisodes(Synthesizer& synth, LatentSource& latents, const Episodes& e
   const int64_t bodies_per_episode = B / E;
   at::Tensor alive, min_dist, reached, done_ep = at::zeros({E}, at::kBool);
   std::vector<at::Tensor> bonus_dist;  // min distance per node, reindexed each step
+  GAMMA_CHECK(!o.world || synth.nodesPerBody() == 1,
+              "episodes in rooms run without search (one node per body)");
   for (int d = 0; d < o.max_depth; ++d) {
-    const PrimitiveLevel& lv = synth.step(latents, ep.goals);
+    // In rooms the policy heads for each body's next waypoint; else for the goal.
+    const at::Tensor heading = o.world ? o.world->heading(synth.pelvis()) : ep.goals;
+    const PrimitiveLevel& lv = synth.step(latents, heading);
     const int64_t NB = lv.params.size(0), npb = NB / B;
-    auto goal = ep.goals.repeat_interleave(npb, 0);
-    StepRewards sr = stepRewards(lv, goal, o.reward, prior, Synthesizer::kFps);
+    StepRewards sr =
+        stepRewards(lv, heading.repeat_interleave(npb, 0), o.reward, prior, Synthesizer::kFps);
+    if (o.world) {
+      // Reaching is judged at the final goal; the collision term is DIMOS's.
+      auto goal = ep.goals.repeat_interleave(npb, 0);
+      auto last = lv.joints.select(1, lv.joints.size(1) - 1).select(1, 0);  // pelvis [NB,3]
+      sr.dist = (last.narrow(1, 0, 2) - goal.narrow(1, 0, 2)).norm(2, 1);
+      if (o.reward.weight_collision > 0) {
+        auto feet = lv.blended.index_select(2, at::tensor(o.feet, at::kLong));
+        sr.total = sr.total + o.reward.weight_collision * o.world->collision(feet);
+      }
+    }
     auto node_ep = at::arange(NB, at::kLong).div(npb * bodies_per_episode, "floor");
     if (d == 0) {
       alive = at::ones({NB}, at::kBool);

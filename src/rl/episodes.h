@@ -15,6 +15,7 @@ namespace gm {
 
 class InferenceModels;
 class LatentSource;
+class EpisodeWorld;
 
 struct Episodes {
   StartBodies bodies;  // E * clones bodies, episode-major
@@ -22,9 +23,10 @@ struct Episodes {
   int64_t episodes = 0, clones = 0;
 };
 
-// Episodes first..first+E-1: the same (seed, index) gives the same body and goal.
+// Episodes first..first+E-1: the same (seed, index) gives the same body and goal. With a
+// world, its placement (start, facing, floor, goal) instead of the open ground's.
 Episodes makeEpisodes(InferenceModels& models, const PolicyEnvConfig& env, uint64_t seed,
-                      int64_t first, int64_t E);
+                      int64_t first, int64_t E, EpisodeWorld* world = nullptr);
 
 struct RolloutOptions {
   RewardConfig reward;
@@ -35,6 +37,11 @@ struct RolloutOptions {
   // Stop a clone once it reached the goal (training), or the whole episode once any
   // clone did (Table-1 protocol); otherwise run max_depth primitives.
   enum class Stop { Never, CloneAtGoal, EpisodeAtGoal } stop = Stop::CloneAtGoal;
+  // Rooms (rl/episode_world.h): the policy heads for the world's waypoints, the path and
+  // orientation rewards follow them, reaching is judged at the final goal, and
+  // reward.weight_collision pays the world's collision term on the `feet` markers.
+  EpisodeWorld* world = nullptr;
+  std::vector<int64_t> feet;
 };
 
 // The rollout settings of an environment config (threshold, area, bonus range, horizon).

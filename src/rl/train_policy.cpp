@@ -17,6 +17,7 @@
 #include "core/plot.h"
 #include "infer/models.h"
 #include "models/load.h"
+#include "rl/episode_world.h"
 #include "rl/episodes.h"
 #include "rl/policy_latent.h"
 #include "rl/ppo.h"
@@ -136,7 +137,12 @@ std::vector<PolicyEpochLog> readCurves(const std::string& csv) {
 
 }  // namespace
 
-PolicyTrainResult trainPolicy(const TrainPolicyConfig& c, const TrainFlags& f) {
+PolicyTrainResult trainPolicy(const TrainPolicyConfig& c, const TrainFlags& f,
+                              EpisodeWorld* world) {
+  if (!c.rooms.scenes.empty() && !world)
+    throw ConfigError(
+        "rooms.scenes: training in rooms needs their world (gamma train policy "
+        "builds it; scene/room_world.h)");
   InferenceModels models = InferenceModels::load(c.models, c.body, c.markers, true);
   const int64_t K = models.numMarkers();
   torch::manual_seed(c.seed);
@@ -187,9 +193,11 @@ PolicyTrainResult trainPolicy(const TrainPolicyConfig& c, const TrainFlags& f) {
   ps.passes = c.passes;
   ps.minibatch = c.minibatch;
   // Official: every clone runs the whole horizon; reaching pays through the bonus.
-  const RolloutOptions ro = rolloutOptions(
+  RolloutOptions ro = rolloutOptions(
       c.env, c.stop_at_goal ? RolloutOptions::Stop::CloneAtGoal : RolloutOptions::Stop::Never,
       c.reward);
+  ro.world = world;
+  ro.feet = models.markers().footIndices();
   const AdvantageNorm norm =
       c.advantage_norm == "pool" ? AdvantageNorm::Pool : AdvantageNorm::PerStep;
   PosePrior* prior = &models.posePrior();
@@ -199,11 +207,11 @@ PolicyTrainResult trainPolicy(const TrainPolicyConfig& c, const TrainFlags& f) {
     // Collect.
     auto t0 = Clock::now();
     const uint64_t es = c.seed * 1000003ull + static_cast<uint64_t>(epoch);
-    Episodes ep = makeEpisodes(models, c.env, es, share.begin, share.size);
+    Episodes ep = makeEpisodes(models, c.env, es, share.begin, share.size, world);
     policy->eval();
     Synthesizer synth(models, c.synthesis, SearchConfig{}, false);
     synth.start(ep.bodies);
-    PolicyLatent latent(policy, es + 17 + rank_seed, false, true);
+    PolicyLatent latent(policy, es + 17 + rank_seed, false, true, world ? world->floor() : nullptr);
     Rollout ro_out = runEpisodes(synth, latent, ep, ro, prior);
     auto returns = discountedReturns(ro_out.reward, ro_out.alive, c.discount);
     PolicyEpochLog l;

@@ -32,6 +32,10 @@ struct PolicyTrainResult {
   int64_t collective_bytes = 0;
 };
 
-PolicyTrainResult trainPolicy(const TrainPolicyConfig& c, const TrainFlags& f = {});
+class EpisodeWorld;
+// `world`: the rooms of c.rooms (scene/room_world.h builds it; required when c.rooms.scenes
+// is set, ConfigError otherwise).
+PolicyTrainResult trainPolicy(const TrainPolicyConfig& c, const TrainFlags& f = {},
+                              EpisodeWorld* world = nullptr);
 
 }  // namespace gm

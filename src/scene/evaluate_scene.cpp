@@ -178,6 +178,7 @@ std::vector<SceneRow> runEvaluateScene(const EvaluateSceneConfig& c, bool quiet)
       p.crowd = v.crowd;
       p.search = v.search;
       p.goal_thresh = v.goal_thresh;
+      p.policy = v.policy;
       p.seed = seed;
       p.output_dir = c.base.output_dir + "/" + v.name + "/seed_" + std::to_string(seed);
       if (!quiet && dist::rank() == 0)

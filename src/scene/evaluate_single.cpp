@@ -173,6 +173,7 @@ std::vector<SingleRow> runEvaluateSingle(const EvaluateSceneConfig& c, bool quie
       p.crowd = v.crowd;
       p.search = v.search;
       p.goal_thresh = v.goal_thresh;
+      p.policy = v.policy;
       p.seed = c.seeds.empty() ? c.base.seed : c.seeds[0];
       p.interact = false;
       p.num_bodies = c.pairs_per_scene;
