@@ -1,0 +1,63 @@
+# Needs outputs of earlier commands (out/rooms, out/train): gamma scene rooms --out out/rooms/seed0 --seed 0, and the policy of configs/policy/policy_scene.yaml
+# DIMOS's single-body protocol as configs/evaluate/scene_rooms.yaml, the blind shipped policy
+# beside the policy that sees the floor (configs/policy/policy_scene.yaml), each alone and
+# with the scene-aware search.
+protocol: single
+scenes: [../../out/rooms/seed0]   # OBJs, or folders of them (each NAME.nav.bin beside is used)
+pairs_per_scene: 100
+body:
+  model_dir: ../../models/synthetic
+models:
+  predictor_1f: ../../models/default/predictor_1f.pt
+  predictor_2f: ../../models/default/predictor_2f.pt
+  regressor_male: ../../models/default/regressor_male.pt
+  regressor_female: ../../models/default/regressor_female.pt
+  pose_prior: ../../models/default/pose_prior.pt
+policy: ../../models/default/policy.pt
+synthesis: {reproj_factor: 0.5, blend_params: false, use_2frame: true, floor_anchor: true,
+            workers: 2}       # the candidates split over 2 threads, by body
+search:                 # tree search: 8 children of each of the 2 kept nodes per primitive
+  children: 8           # (a beam of 2 gets past dead ends at walls that greedy search stalls in)
+  keep: 2
+  weight_floor: 1.0     # [1/m] lowest marker away from the floor (0.05 m slack)
+  weight_skate: 1.0     # [s/m] slowest marker moving (0.075 m/s slack)
+  weight_goal: 1.0      # [1/m] distance to the current waypoint
+  weight_facing: 0.5    # facing away from the waypoint
+  contact_markers: feet # floor and skate terms on the foot markers, per frame (docs/inference.md)
+scene:
+  bake:                 # DIMOS's navmeshes: agent radius 0.2 m (`gamma scene rooms` bakes the same)
+    cell_size: 0.05     # [m]
+    cell_height: 0.02   # [m]
+    agent_radius: 0.2   # [m]
+    agent_height: 1.8   # [m]
+    max_climb: 0.2      # [m]
+    max_slope: 45       # [deg]
+min_path: 1             # [m] random start-goal pairs at least this far apart
+max_seconds: 20         # [s] time limit of a pair
+waypoint_thresh: 0.5    # [m] advance to the next waypoint within this
+goal_thresh: 0.2        # [m] DIMOS's success: pelvis this close to the goal (horizontal)
+lookahead: true         # head for the farthest waypoint in a straight walkable line
+avoid:                  # scene terms of the search (docs/inference.md)
+  enabled: true
+  map_cell: 0.05            # [m] obstacle / walkable grid
+  penetration_slack: 0.02   # [m] a marker deeper inside an obstacle rejects its candidate
+  walkable_slack: 0.05      # [m] a foot marker farther off the walkable area rejects
+  weight_off_navmesh: 10    # [1/m] pelvis ending a primitive off the navmesh
+  clearance: 0.35           # [m] marker distance to obstacles wanted ...
+  weight_clearance: 20      # [1/m] ... cost per metre nearer
+  resample: 1               # re-draws before a body whose candidates are all rejected stands
+batch: 100
+seed: 0
+output_dir: ../../out/evaluate/single_rooms_map
+write: {npz: false, details: false, glb: false}
+variants:
+  - name: blind             # the shipped policy's sample alone: no search, no scene terms
+    search: {children: 1, keep: 1}
+    avoid: {enabled: false}
+  - name: map               # the policy that sees the floor, alone
+    policy: ../../out/train/policy_scene/checkpoints/last.pt
+    search: {children: 1, keep: 1}
+    avoid: {enabled: false}
+  - name: blind_search      # the shipped policy with the scene-aware tree search above
+  - name: map_search        # the policy that sees the floor with the same search
+    policy: ../../out/train/policy_scene/checkpoints/last.pt
