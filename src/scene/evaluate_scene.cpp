@@ -23,6 +23,16 @@ double mean(const std::vector<double>& v) {
 
 }  // namespace
 
+PopulateConfig variantConfig(const PopulateConfig& base, const SceneVariant& v) {
+  PopulateConfig p = base;
+  p.avoid = v.avoid;
+  p.crowd = v.crowd;
+  p.search = v.search;
+  p.goal_thresh = v.goal_thresh;
+  p.policy = v.policy;
+  return p;
+}
+
 SceneRow summariseScene(const std::string& name, const std::string& seed,
                         const std::vector<const PopulateResult*>& runs) {
   SceneRow row;
@@ -173,12 +183,7 @@ std::vector<SceneRow> runEvaluateScene(const EvaluateSceneConfig& c, bool quiet)
   for (const auto& v : c.variants) {
     std::vector<PopulateResult> results;
     for (uint64_t seed : seeds) {
-      PopulateConfig p = c.base;
-      p.avoid = v.avoid;
-      p.crowd = v.crowd;
-      p.search = v.search;
-      p.goal_thresh = v.goal_thresh;
-      p.policy = v.policy;
+      PopulateConfig p = variantConfig(c.base, v);
       p.seed = seed;
       p.output_dir = c.base.output_dir + "/" + v.name + "/seed_" + std::to_string(seed);
       if (!quiet && dist::rank() == 0)

@@ -41,6 +41,9 @@ struct SceneRow {
   std::string png;  // the population's top-down PNG (empty for "all")
 };
 
+// The population config of a variant: the base with the variant's overrides.
+PopulateConfig variantConfig(const PopulateConfig& base, const SceneVariant& v);
+
 // One row over the populations `runs` (one per seed of a variant).
 SceneRow summariseScene(const std::string& name, const std::string& seed,
                         const std::vector<const PopulateResult*>& runs);

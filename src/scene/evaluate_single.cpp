@@ -11,6 +11,7 @@
 #include "core/dist.h"
 #include "core/error.h"
 #include "core/fs.h"
+#include "scene/evaluate_scene.h"
 #include "scene/navmesh.h"
 #include "scene/populate.h"
 
@@ -168,12 +169,7 @@ std::vector<SingleRow> runEvaluateSingle(const EvaluateSceneConfig& c, bool quie
     Sums all;
     for (const auto& obj : objs) {
       const std::string stem = fs::path(obj).stem().string();
-      PopulateConfig p = c.base;
-      p.avoid = v.avoid;
-      p.crowd = v.crowd;
-      p.search = v.search;
-      p.goal_thresh = v.goal_thresh;
-      p.policy = v.policy;
+      PopulateConfig p = variantConfig(c.base, v);
       p.seed = c.seeds.empty() ? c.base.seed : c.seeds[0];
       p.interact = false;
       p.num_bodies = c.pairs_per_scene;
