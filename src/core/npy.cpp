@@ -465,20 +465,10 @@ void writeNpy(const std::string& path, const NpyArray& a) {
 }
 
 // --- npz ---------------------------------------------------------------------
-NpzReader::NpzReader(const std::string& path) : path_(path) {
-  unzFile uf = unzOpen64(path.c_str());
-  if (!uf) throw IoError(path + ": cannot open as an npz (zip) archive");
-  int rc = unzGoToFirstFile(uf);
-  while (rc == UNZ_OK) {
-    unz_file_info64 info;
-    char name[1024];
-    unzGetCurrentFileInfo64(uf, &info, name, sizeof(name), nullptr, 0, nullptr, 0);
-    std::string n(name);
-    if (n.size() > 4 && n.substr(n.size() - 4) == ".npy") n = n.substr(0, n.size() - 4);
-    keys_.push_back(n);
-    rc = unzGoToNextFile(uf);
-  }
-  unzClose(uf);
+NpzReader::NpzReader(const std::string& path) : path_(path), members_(zipMemberNames(path)) {
+  for (const std::string& n : members_)
+    keys_.push_back(n.size() > 4 && n.substr(n.size() - 4) == ".npy" ? n.substr(0, n.size() - 4)
+                                                                     : n);
 }
 
 bool NpzReader::has(const std::string& key) const {
@@ -584,10 +574,9 @@ std::vector<uint8_t> readZipMember(const std::string& path, const std::string& m
 
 NpyArray NpzReader::get(const std::string& key) const {
   const std::string what = path_ + ": key '" + key + "'";
-  if (!has(key)) throw IoError(what + " is missing");
-  const auto names = zipMemberNames(path_);
-  const bool suffixed = std::find(names.begin(), names.end(), key + ".npy") != names.end();
-  return parseNpy(readZipMember(path_, suffixed ? key + ".npy" : key), what);
+  const auto it = std::find(keys_.begin(), keys_.end(), key);
+  if (it == keys_.end()) throw IoError(what + " is missing");
+  return parseNpy(readZipMember(path_, members_[static_cast<size_t>(it - keys_.begin())]), what);
 }
 
 NpzContents readNpz(const std::string& path) {

@@ -70,6 +70,7 @@ class NpzReader {
 
  private:
   std::string path_;
+  std::vector<std::string> members_;  // the zip's member names, keys_ with their suffix
   std::vector<std::string> keys_;
 };
 

@@ -37,7 +37,7 @@ Episodes makeEpisodes(InferenceModels& models, const PolicyEnvConfig& env, uint6
     // Goal uniform over the area (or over the configured distance band), not already
     // reached at the start.
     float gx = 0, gy = 0;
-    for (int tries = 0; tries < 10000; ++tries) {
+    for (int tries = 0; !world && tries < 10000; ++tries) {
       gx = static_cast<float>(env.area) * uni(rng);
       gy = static_cast<float>(env.area) * uni(rng);
       const double d = std::hypot(gx, gy);

@@ -14,6 +14,7 @@
 #include "scene/evaluate_scene.h"
 #include "scene/navmesh.h"
 #include "scene/populate.h"
+#include "scene/rooms.h"
 
 namespace fs = std::filesystem;
 
@@ -145,16 +146,8 @@ void writeTables(const std::string& dir, const std::vector<SingleRow>& rows, dou
 // for these settings; otherwise one baked into the output folder (the scene's folder is
 // never written).
 std::string navmeshFor(const std::string& obj, const NavmeshConfig& bake, const std::string& out) {
-  const fs::path p(obj);
-  const std::string beside = (p.parent_path() / (p.stem().string() + ".nav.bin")).string();
-  if (fs::exists(beside)) {
-    try {
-      if (NavMesh::load(beside).bakedFor(bake)) return beside;
-    } catch (const IoError&) {
-      // unreadable: baked again below
-    }
-  }
-  return (fs::path(out) / "navmesh" / (p.stem().string() + ".nav.bin")).string();
+  if (navmeshBeside(obj, bake)) return navmeshBesidePath(obj);
+  return (fs::path(out) / "navmesh" / (fs::path(obj).stem().string() + ".nav.bin")).string();
 }
 
 }  // namespace

@@ -92,18 +92,17 @@ PopulatedBody measureBody(const PopulateConfig& c, InferenceModels& models, cons
   BodyOutput o = bm.forwardSelected(cache, BodyPose::fromParams93(s.params));
   auto mk = o.vertices.contiguous();  // [T,K,3]
   auto walking = mk.narrow(0, 0, std::max<int64_t>(walk_T, 3));
-  auto contact = contactScore(primitiveWindows(walking), p.start[2], ContactOptions{});
-  pb.contact = quartiles(std::vector<double>(contact.data_ptr<float>(),
-                                             contact.data_ptr<float>() + contact.numel()))
-                   .median;
+  // The median over the primitives of Eq. 11 on the given markers [T,K',3].
+  auto contactMedian = [&](const at::Tensor& markers) {
+    auto s = contactScore(primitiveWindows(markers), p.start[2], ContactOptions{}).contiguous();
+    return quartiles(std::vector<double>(s.data_ptr<float>(), s.data_ptr<float>() + s.numel()))
+        .median;
+  };
+  pb.contact = contactMedian(walking);
   const auto feet = models.markers().footIndices();
   auto fm = walking.index_select(1, at::tensor(feet, at::kLong)).contiguous();
   pb.skating = footSkatingRatio(fm, p.start[2], ContactOptions{});
-  auto contact_feet = contactScore(primitiveWindows(fm), p.start[2], ContactOptions{});
-  pb.contact_feet =
-      quartiles(std::vector<double>(contact_feet.data_ptr<float>(),
-                                    contact_feet.data_ptr<float>() + contact_feet.numel()))
-          .median;
+  pb.contact_feet = contactMedian(fm);
   const int64_t K = mk.size(1);
   const float* m = mk.data_ptr<float>();
   auto pel = o.joints.select(1, 0).contiguous();

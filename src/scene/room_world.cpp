@@ -3,16 +3,15 @@
 #include <ATen/ATen.h>
 
 #include <cmath>
-#include <filesystem>
+#include <optional>
 #include <random>
 
 #include "core/error.h"
 #include "scene/navmesh.h"
+#include "scene/rooms.h"
 #include "scene/scene_map.h"
 #include "scene/scene_mesh.h"
 #include "scene/walkability.h"
-
-namespace fs = std::filesystem;
 
 namespace gm {
 
@@ -26,13 +25,8 @@ struct RoomWorld::Room {
 namespace {
 
 NavMesh navmeshOf(const std::string& obj, const SceneMesh& mesh, const NavmeshConfig& bake) {
-  const fs::path p(obj);
-  const std::string beside = (p.parent_path() / (p.stem().string() + ".nav.bin")).string();
-  if (fs::exists(beside)) {
-    NavMesh n = NavMesh::load(beside);
-    if (n.bakedFor(bake)) return n;
-  }
-  return NavMesh::bake(mesh, bake);
+  std::optional<NavMesh> beside = navmeshBeside(obj, bake);
+  return beside ? std::move(*beside) : NavMesh::bake(mesh, bake);
 }
 
 }  // namespace

@@ -321,6 +321,19 @@ RandomRoom makeRandomRoom(const RoomsOptions& o, int index) {
   return room;
 }
 
+std::string navmeshBesidePath(const std::string& obj) {
+  const std::filesystem::path p(obj);
+  return (p.parent_path() / (p.stem().string() + ".nav.bin")).string();
+}
+
+std::optional<NavMesh> navmeshBeside(const std::string& obj, const NavmeshConfig& bake) {
+  const std::string path = navmeshBesidePath(obj);
+  if (!std::filesystem::exists(path)) return std::nullopt;
+  NavMesh n = NavMesh::load(path);  // a damaged file is an error naming it, as in populate
+  if (n.bakedFor(bake)) return n;
+  return std::nullopt;
+}
+
 RoomsWritten writeRandomRooms(const RoomsOptions& o, const std::string& dir) {
   checkRoomsOptions(o);
   std::filesystem::create_directories(dir);
@@ -344,15 +357,14 @@ RoomsWritten writeRandomRooms(const RoomsOptions& o, const std::string& dir) {
     char stem[32];
     std::snprintf(stem, sizeof(stem), "room_%03d", i);
     const std::string obj = (std::filesystem::path(dir) / (std::string(stem) + ".obj")).string();
-    const std::string nav =
-        (std::filesystem::path(dir) / (std::string(stem) + ".nav.bin")).string();
+    const std::string nav = navmeshBesidePath(obj);
     writeSceneObj(obj, room.mesh);
     const NavMesh nm = NavMesh::bake(room.mesh, bake);
     if (nm.numPolygons() == 0) throw IoError(obj + ": the floor yields no navmesh");
     nm.save(nav);
     nlohmann::ordered_json r;
     r["obj"] = std::string(stem) + ".obj";
-    r["navmesh"] = std::string(stem) + ".nav.bin";
+    r["navmesh"] = std::filesystem::path(nav).filename().string();
     r["width_m"] = room.width;
     r["depth_m"] = room.depth;
     r["free_area_m2"] = room.free_area;

@@ -7,9 +7,11 @@
 // every door, with at least `min_reachable` of it (default all: no pockets) reachable; so
 // every start-goal pair on the floor's navmesh has a path.
 #include <cstdint>
+#include <optional>
 #include <string>
 #include <vector>
 
+#include "scene/navmesh.h"
 #include "scene/scene_mesh.h"
 
 namespace gm {
@@ -54,6 +56,13 @@ struct RoomsWritten {
   std::vector<std::string> objs, navmeshes;
   std::string json;
 };
+// The navmesh file beside a scene OBJ, as writeRandomRooms names it: DIR/NAME.nav.bin for
+// DIR/NAME.obj.
+std::string navmeshBesidePath(const std::string& obj);
+// That navmesh, when it is there and baked for `bake`; otherwise nothing. IoError naming the
+// file when it is there but damaged.
+std::optional<NavMesh> navmeshBeside(const std::string& obj, const NavmeshConfig& bake);
+
 // DIR/room_NNN.obj, DIR/room_NNN.nav.bin (baked for agent_radius) and DIR/rooms.json (sizes,
 // doors, furniture, free area; the options). IoError when a room's floor yields no navmesh.
 RoomsWritten writeRandomRooms(const RoomsOptions& o, const std::string& dir);
