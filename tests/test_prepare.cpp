@@ -2,9 +2,11 @@
 #include <H5Cpp.h>
 #include <gtest/gtest.h>
 
+#include <chrono>
 #include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
+#include <thread>
 
 #include "body/marker_set.h"
 #include "core/canonical.h"
@@ -241,6 +243,26 @@ TEST(Prepare, ConfigRejectsOverlappingSplits) {
   } catch (const ConfigError& e) {
     EXPECT_NE(std::string(e.what()).find("ACCAD"), std::string::npos) << e.what();
   }
+}
+
+// Same contents, same bytes: no modification times in the file (HDF5 records them in
+// seconds by default, so the second file is written more than a second later).
+TEST(H5, SameContentsGiveSameBytes) {
+  const std::string dir = test::scratchDir("h5_bytes");
+  auto write = [&](const std::string& path) {
+    H5Writer w(path);
+    w.createGroup("/g");
+    w.createFloat("/g/a", {2});
+    const float a[4] = {1, 2, 3, 4};
+    w.append("/g/a", a, 2);
+    w.writeStrings("/names", {"a", "b"});
+    w.attr("/g", "x", 2.5);
+    w.commit();
+  };
+  write(dir + "/a.h5");
+  std::this_thread::sleep_for(std::chrono::milliseconds(1100));
+  write(dir + "/b.h5");
+  EXPECT_EQ(readTextFile(dir + "/a.h5"), readTextFile(dir + "/b.h5"));
 }
 
 TEST(H5, RoundTripOfDatasetsStringsAndAttributes) {

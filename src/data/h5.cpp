@@ -32,6 +32,13 @@ auto withObject(H5::H5File& f, const std::string& name, F fn) {
   return fn(static_cast<H5::H5Object&>(g));
 }
 
+// Objects are created without modification times: HDF5 records them by default, and a
+// file written twice from the same inputs would then differ in a few bytes.
+hid_t untimedObjects(hid_t plist) {
+  H5Pset_obj_track_times(plist, false);
+  return plist;
+}
+
 }  // namespace
 
 struct H5Writer::Impl {
@@ -63,7 +70,11 @@ H5Writer::~H5Writer() {
 }
 
 void H5Writer::createGroup(const std::string& name) {
-  impl_->file.createGroup(name);
+  const hid_t gcpl = untimedObjects(H5Pcreate(H5P_GROUP_CREATE));
+  const hid_t g = H5Gcreate2(impl_->file.getId(), name.c_str(), H5P_DEFAULT, gcpl, H5P_DEFAULT);
+  H5Pclose(gcpl);
+  if (g < 0) throw IoError(impl_->path + ": cannot create HDF5 group " + name);
+  H5Gclose(g);
 }
 
 static void createExtendible(H5::H5File& f, const std::string& name,
@@ -79,6 +90,7 @@ static void createExtendible(H5::H5File& f, const std::string& name,
   p.setChunk(static_cast<int>(chunk.size()), chunk.data());
   p.setShuffle();  // byte shuffle: floats compress better and faster
   p.setDeflate(1);
+  untimedObjects(p.getId());
   f.createDataSet(name, type, space, p);
 }
 
@@ -125,7 +137,9 @@ void H5Writer::writeStrings(const std::string& name, const std::vector<std::stri
   st.setCset(H5T_CSET_UTF8);
   hsize_t n = values.size();
   H5::DataSpace space(1, &n);
-  H5::DataSet ds = impl_->file.createDataSet(name, st, space);
+  H5::DSetCreatPropList p;
+  untimedObjects(p.getId());
+  H5::DataSet ds = impl_->file.createDataSet(name, st, space, p);
   std::vector<const char*> ptrs;
   for (const auto& v : values) ptrs.push_back(v.c_str());
   if (n) ds.write(ptrs.data(), st);
