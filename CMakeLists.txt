@@ -105,12 +105,19 @@ target_include_directories(gamma_lib PUBLIC ${CMAKE_SOURCE_DIR}/src)
 target_link_libraries(gamma_lib PUBLIC torch Eigen3::Eigen yaml-cpp nlohmann_json::nlohmann_json
   PRIVATE gamma_deps)
 
-# ---- thin command-line front end -------------------------------------------
+# ---- the application layer: commands over the domain folders -----------------
+# src/cli: each command family's options, registration and run (cli/registry.h), and the
+# config reference; a library so that the tests reach it. main.cpp is the executable.
 file(GLOB GAMMA_CLI_SOURCES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/src/cli/*.cpp)
-add_executable(gamma)
-gamma_add_sources(gamma SOURCES ${GAMMA_CLI_SOURCES} LIBS gamma_deps cxxopts::cxxopts
+list(REMOVE_ITEM GAMMA_CLI_SOURCES ${CMAKE_SOURCE_DIR}/src/cli/main.cpp)
+add_library(gamma_cli STATIC)
+gamma_add_sources(gamma_cli SOURCES ${GAMMA_CLI_SOURCES} LIBS gamma_deps cxxopts::cxxopts
   OPTIONS ${GAMMA_WARNINGS} PCH_FROM gamma_lib)
-target_link_libraries(gamma PRIVATE gamma_lib cxxopts::cxxopts)
+target_link_libraries(gamma_cli PUBLIC gamma_lib cxxopts::cxxopts PRIVATE gamma_deps)
+add_executable(gamma)
+gamma_add_sources(gamma SOURCES ${CMAKE_SOURCE_DIR}/src/cli/main.cpp LIBS gamma_deps
+  cxxopts::cxxopts OPTIONS ${GAMMA_WARNINGS} PCH_FROM gamma_lib)
+target_link_libraries(gamma PRIVATE gamma_cli)
 
 if(GAMMA_FUZZ)
   # One libFuzzer binary; GAMMA_FUZZ_TARGET names the format (tests/fuzz/targets.cpp).
@@ -131,7 +138,7 @@ add_executable(gamma_tests)
 gamma_add_sources(gamma_tests SOURCES ${GAMMA_TEST_SOURCES} LIBS gamma_deps GTest::gtest
   OPTIONS ${GAMMA_WARNINGS} PCH_FROM gamma_lib
   DEFINITIONS GAMMA_SOURCE_DIR="${CMAKE_SOURCE_DIR}" GAMMA_CLI_PATH="$<TARGET_FILE:gamma>")
-target_link_libraries(gamma_tests PRIVATE gamma_lib GTest::gtest_main PkgConfig::HTTPLIB PNG::PNG)
+target_link_libraries(gamma_tests PRIVATE gamma_cli gamma_lib GTest::gtest_main PkgConfig::HTTPLIB PNG::PNG)
 add_dependencies(gamma_tests gamma)
 include(GoogleTest)
 # Labels from tests/labels.txt (gtest filters, one line per label): slow, integration, and the

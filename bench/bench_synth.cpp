@@ -10,14 +10,16 @@
 #include <filesystem>
 #include <memory>
 
+#include "body/body_config.h"
 #include "body/marker_set.h"
 #include "body/synth_body.h"
-#include "core/config.h"
 #include "core/npy.h"
+#include "infer/infer_config.h"
 #include "infer/latent.h"
 #include "infer/models.h"
 #include "infer/start.h"
 #include "infer/synthesizer.h"
+#include "train/train_config.h"
 #include "train/trainers.h"
 
 namespace {

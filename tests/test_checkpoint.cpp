@@ -9,6 +9,7 @@
 #include <cctype>
 #include <filesystem>
 #include <fstream>
+#include <map>
 #include <regex>
 #include <set>
 
@@ -182,6 +183,31 @@ TEST(Layers, InferenceEvaluationAndPopulationIncludeNothingFromTheTrainers) {
       EXPECT_NE(h, "rl/train_policy.h") << f;
     }
   }
+}
+
+// Each folder of src/ includes only its own headers and those of lower layers: core knows
+// no domain; body, models and view build on core; data on body; infer and train on data and
+// models; rl on both; scene on rl; cli, the commands, on everything.
+TEST(Layers, EachFolderIncludesOnlyLowerLayers) {
+  const std::map<std::string, int> layer = {{"core", 0},  {"body", 1},  {"models", 1}, {"view", 1},
+                                            {"data", 2},  {"infer", 3}, {"train", 3},  {"rl", 4},
+                                            {"scene", 5}, {"cli", 6}};
+  const fs::path src = fs::path(GAMMA_SOURCE_DIR) / "src";
+  const std::regex inc("^\\s*#\\s*include\\s+\"([a-z_]+)/[^\"]+\"");
+  size_t checked = 0;
+  for (const auto& [dir, level] : layer)
+    for (const auto& e : fs::directory_iterator(src / dir)) {
+      std::ifstream in(e.path());
+      std::smatch m;
+      for (std::string line; std::getline(in, line);) {
+        if (!std::regex_search(line, m, inc)) continue;
+        const auto it = layer.find(m[1].str());
+        if (it == layer.end()) continue;
+        ++checked;
+        EXPECT_TRUE(it->first == dir || it->second < level) << e.path() << ": " << line;
+      }
+    }
+  EXPECT_GT(checked, 500u);  // the scan saw the sources' includes
 }
 
 // The functions defined at the top level of a source, as {first line, length in lines}:

@@ -3,13 +3,19 @@
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <set>
 #include <sstream>
 
+#include "body/body_config.h"
+#include "cli/config_reference.h"
+#include "cli/registry.h"
 #include "core/config.h"
-#include "core/config_reference.h"
 #include "core/config_section.h"
 #include "core/error.h"
 #include "core/fs.h"
+#include "infer/infer_config.h"
+#include "rl/rl_config.h"
+#include "scene/scene_config.h"
 #include "test_util.h"
 
 namespace gm {
@@ -98,6 +104,43 @@ TEST(Config, MissingFileIsAnError) {
 
 namespace gm {
 namespace {
+
+// The command records (cli/registry.h): unique names, a run function each, every config
+// command's example shipped and its own, and each command name written once in src/ (in
+// its record in the application layer, src/cli, and nowhere in core; the dispatcher,
+// --help, the reference and the WORLD_SIZE check read it).
+TEST(Registry, OneRecordPerCommandAndNamesWrittenOnce) {
+  std::set<std::string> names;
+  int with_config = 0, parallel = 0;
+  for (const auto& c : cli::commands()) {
+    SCOPED_TRACE(c.name);
+    EXPECT_TRUE(names.insert(c.name).second);
+    EXPECT_NE(c.run, nullptr);
+    EXPECT_FALSE(c.help.empty());
+    parallel += c.data_parallel;
+    if (!c.config) continue;
+    ++with_config;
+    const std::string example = std::string(GAMMA_SOURCE_DIR) + "/configs/" + c.config->example;
+    EXPECT_EQ(guessConfigCommand(example), c.name);
+    EXPECT_NO_THROW(resolveConfigYaml(c.name, example));
+  }
+  EXPECT_EQ(names.size(), 23u);
+  EXPECT_EQ(with_config, 13);
+  EXPECT_EQ(parallel,
+            8);  // the four trainers, generate, evaluate control, populate, evaluate scene
+  EXPECT_EQ(cli::findCommand("populate")->name, "populate");
+  EXPECT_EQ(cli::findCommand("train everything"), nullptr);
+  // Each name as a string literal: once in src/cli and src/core.
+  std::string all;
+  for (const char* dir : {"/src/cli", "/src/core"})
+    for (const auto& e : std::filesystem::directory_iterator(std::string(GAMMA_SOURCE_DIR) + dir))
+      all += readTextFile(e.path().string());
+  for (const auto& n : names) {
+    size_t count = 0;
+    for (size_t i = 0; (i = all.find("\"" + n + "\"", i)) != std::string::npos; ++i) ++count;
+    EXPECT_EQ(count, 1u) << "\"" << n << "\" in src/cli and src/core";
+  }
+}
 
 // Every config the project ships must load (guards against drift between code and YAML),
 // and its resolved config, as runs write it, reads back to the same text: emission and
@@ -224,8 +267,9 @@ TEST(ConfigReference, DocsConfigsMdIsInSyncWithTheLoaders) {
                     "a number in "),
             std::string::npos);
   EXPECT_NE(md.find("| one of all, feet | all |"), std::string::npos);
-  EXPECT_NE(md.find("| a list of variants, each {name, avoid, crowd, search, goal_thresh, policy} |"),
-            std::string::npos);
+  EXPECT_NE(
+      md.find("| a list of variants, each {name, avoid, crowd, search, goal_thresh, policy} |"),
+      std::string::npos);
   EXPECT_NE(md.find("| `variants[].name` | variant label; names its folder |"), std::string::npos);
   EXPECT_EQ(md.find("variants[].search."), std::string::npos);  // sections listed once above
   // Every field has a meaning: the second cell of every table row is filled in.

@@ -12,7 +12,6 @@
 
 #include "body/marker_set.h"
 #include "core/canonical.h"
-#include "core/config.h"
 #include "core/error.h"
 #include "core/fs.h"
 #include "data/motion.h"
@@ -20,6 +19,7 @@
 #include "infer/export.h"
 #include "infer/generate.h"
 #include "infer/glb.h"
+#include "infer/infer_config.h"
 #include "infer/latent.h"
 #include "infer/models.h"
 #include "infer/realism.h"

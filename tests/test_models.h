@@ -1,7 +1,8 @@
 #pragma once
 // Checkpoints of small, randomly initialised networks (fixed seeds) for the inference
 // and policy tests: they exercise the mechanics, which do not depend on training.
-#include "core/config.h"
+#include "body/body_config.h"
+#include "infer/infer_config.h"
 #include "infer/models.h"
 
 namespace gm::test {

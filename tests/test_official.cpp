@@ -9,16 +9,18 @@
 #include <fstream>
 #include <set>
 
-#include "core/config.h"
 #include "core/error.h"
 #include "core/fs.h"
 #include "core/npy.h"
 #include "core/torch_save.h"
 #include "infer/generate.h"
+#include "infer/infer_config.h"
 #include "models/forward.h"
 #include "models/official.h"
 #include "rl/evaluate_control.h"
+#include "rl/rl_config.h"
 #include "scene/populate.h"
+#include "scene/scene_config.h"
 #include "test_models.h"
 #include "test_util.h"
 

@@ -10,10 +10,10 @@
 
 #include "body/marker_set.h"
 #include "core/canonical.h"
-#include "core/config.h"
 #include "core/error.h"
 #include "core/fs.h"
 #include "core/npy.h"
+#include "data/data_config.h"
 #include "data/dataset.h"
 #include "data/h5.h"
 #include "data/inspect.h"

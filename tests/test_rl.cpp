@@ -10,9 +10,9 @@
 #include <fstream>
 #include <random>
 
-#include "core/config.h"
 #include "core/error.h"
 #include "core/fs.h"
+#include "infer/infer_config.h"
 #include "infer/latent.h"
 #include "infer/models.h"
 #include "infer/synthesizer.h"
@@ -23,6 +23,7 @@
 #include "rl/policy_latent.h"
 #include "rl/ppo.h"
 #include "rl/rewards.h"
+#include "rl/rl_config.h"
 #include "rl/train_policy.h"
 #include "test_models.h"
 #include "test_util.h"

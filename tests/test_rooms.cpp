@@ -7,12 +7,12 @@
 #include <random>
 #include <set>
 
-#include "core/config.h"
 #include "core/error.h"
 #include "core/fs.h"
 #include "scene/evaluate_single.h"
 #include "scene/navmesh.h"
 #include "scene/rooms.h"
+#include "scene/scene_config.h"
 #include "test_models.h"
 #include "test_util.h"
 

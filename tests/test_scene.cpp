@@ -11,12 +11,13 @@
 #include <fstream>
 #include <iterator>
 
-#include "core/config.h"
 #include "core/error.h"
 #include "core/fs.h"
+#include "infer/infer_config.h"
 #include "scene/evaluate_scene.h"
 #include "scene/navmesh.h"
 #include "scene/populate.h"
+#include "scene/scene_config.h"
 #include "scene/scene_mesh.h"
 #include "test_models.h"
 #include "test_util.h"

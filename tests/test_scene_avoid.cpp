@@ -10,8 +10,8 @@
 #include <fstream>
 #include <random>
 
-#include "core/config.h"
 #include "core/error.h"
+#include "infer/infer_config.h"
 #include "infer/latent.h"
 #include "infer/start.h"
 #include "infer/synthesizer.h"
@@ -19,6 +19,7 @@
 #include "scene/crowd_plan.h"
 #include "scene/navmesh.h"
 #include "scene/populate.h"
+#include "scene/scene_config.h"
 #include "scene/scene_map.h"
 #include "scene/scene_mesh.h"
 #include "scene/scene_search.h"

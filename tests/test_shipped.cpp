@@ -7,14 +7,16 @@
 #include <filesystem>
 #include <fstream>
 
-#include "core/config.h"
+#include "infer/infer_config.h"
 #include "infer/models.h"
 #include "infer/synthesizer.h"
 #include "models/load.h"
 #include "rl/episodes.h"
 #include "rl/policy_latent.h"
+#include "rl/rl_config.h"
 #include "rl/train_policy.h"
 #include "scene/populate.h"
+#include "scene/scene_config.h"
 #include "test_util.h"
 
 namespace gm {

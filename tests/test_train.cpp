@@ -10,10 +10,10 @@
 #include <fstream>
 #include <numeric>
 
-#include "core/config.h"
 #include "core/dist.h"
 #include "core/error.h"
 #include "core/fs.h"
+#include "data/data_config.h"
 #include "data/dataset.h"
 #include "data/motion.h"
 #include "data/prepare.h"
@@ -23,6 +23,7 @@
 #include "test_util.h"
 #include "train/grad_reducer.h"
 #include "train/losses.h"
+#include "train/train_config.h"
 #include "train/trainers.h"
 
 namespace fs = std::filesystem;

@@ -14,10 +14,10 @@
 #include <set>
 #include <thread>
 
-#include "core/config.h"
 #include "core/error.h"
 #include "core/fs.h"
 #include "scene/populate.h"
+#include "scene/scene_config.h"
 #include "test_util.h"
 #include "view/viewer.h"
 

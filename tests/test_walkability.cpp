@@ -122,13 +122,14 @@ TEST(Walkability, MapOptionsTravelInTheCheckpointAndOldFilesReadAsBlind) {
 
 #include <fstream>
 
-#include "core/config.h"
 #include "infer/models.h"
 #include "models/gamma_policy.h"
+#include "rl/rl_config.h"
 #include "rl/train_policy.h"
 #include "scene/evaluate_single.h"
 #include "scene/room_world.h"
 #include "scene/rooms.h"
+#include "scene/scene_config.h"
 #include "test_models.h"
 
 namespace gm {

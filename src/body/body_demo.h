@@ -4,7 +4,7 @@
 #include <string>
 #include <vector>
 
-#include "core/config.h"
+#include "body/body_config.h"
 
 namespace gm {
 

@@ -1,7 +1,7 @@
 #pragma once
 // Loading the gender's SMPL-X-format model named by a config's `body:` section.
+#include "body/body_config.h"
 #include "body/body_model.h"
-#include "core/config.h"
 
 namespace gm {
 

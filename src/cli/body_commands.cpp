@@ -4,10 +4,11 @@
 #include <cxxopts.hpp>
 #include <iostream>
 
+#include "body/body_config.h"
 #include "body/body_demo.h"
 #include "body/synth_body.h"
 #include "cli/commands.h"
-#include "core/config.h"
+#include "cli/registry.h"
 #include "core/error.h"
 #include "core/runtime.h"
 
@@ -76,6 +77,15 @@ int bodyDemo(int argc, char** argv) {
   std::printf("wrote %s, %s and the resolved config %s\n", res.mesh_obj.c_str(),
               res.markers_obj.c_str(), res.config_yaml.c_str());
   return 0;
+}
+
+std::vector<Command> bodyCommands() {
+  return {
+      {"body synth", "write the synthetic SMPL-X-format body model and its 67 markers", bodySynth,
+       false, std::nullopt},
+      {"body demo", "write an OBJ of a few random bodies from a model folder", bodyDemo, false,
+       ConfigSpec{"body/demo.yaml", "", resolveWith(loadBodyDemoConfig)}},
+  };
 }
 
 }  // namespace gm::cli

@@ -5,7 +5,8 @@
 #include <iostream>
 
 #include "cli/commands.h"
-#include "core/config_reference.h"
+#include "cli/config_reference.h"
+#include "cli/registry.h"
 #include "core/error.h"
 
 namespace gm::cli {
@@ -27,7 +28,7 @@ int configReferenceCmd(int argc, char** argv) {
 
 int configResolveCmd(int argc, char** argv) {
   std::string names;
-  for (const auto& n : configCommands()) names += (names.empty() ? "" : ", ") + n;
+  for (const auto& n : configCommandNames()) names += (names.empty() ? "" : ", ") + n;
   cxxopts::Options o("gamma config resolve",
                      "Read a config with its command's loader (every key, type, range and "
                      "cross-field check; files it names are checked only when a run opens "
@@ -54,6 +55,16 @@ int configResolveCmd(int argc, char** argv) {
                       names + ")");
   std::cout << resolveConfigYaml(command, path);
   return 0;
+}
+
+std::vector<Command> configCommands() {
+  return {
+      {"config reference",
+       "print every config key, what it expects and its default (docs/configs.md)",
+       configReferenceCmd, false, std::nullopt},
+      {"config resolve", "check a config and print it resolved, as a run records it",
+       configResolveCmd, false, std::nullopt},
+  };
 }
 
 }  // namespace gm::cli

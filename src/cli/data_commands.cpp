@@ -4,8 +4,9 @@
 #include <iostream>
 
 #include "cli/commands.h"
-#include "core/config.h"
+#include "cli/registry.h"
 #include "core/error.h"
+#include "data/data_config.h"
 #include "data/import_bvh.h"
 #include "data/inspect.h"
 #include "data/prepare.h"
@@ -118,6 +119,22 @@ int dataImportBvh(int argc, char** argv) {
       rep.clips.size(), opt.output_dir.c_str(), rep.seconds, mean, worst, scale_lo, scale_hi,
       rep.report_json.c_str(), rep.skeleton_yaml.c_str());
   return 0;
+}
+
+std::vector<Command> dataCommands() {
+  return {
+      {"data synth", "write procedural locomotion as AMASS-format SMPL-X npz", dataSynth, false,
+       ConfigSpec{"data/synth.yaml", "synth", resolveWith(loadDataSynthConfig)}},
+      {"data prepare", "resample to 40 fps and cut canonical primitives into HDF5", dataPrepare,
+       false, ConfigSpec{"data/prepare_synth.yaml", "prepare", resolveWith(loadDataPrepareConfig)}},
+      {"data import-bvh", "retarget BVH mocap (Bandai-Namco, CMU, any map) to AMASS SMPL-X npz",
+       dataImportBvh, false,
+       ConfigSpec{"skeletons/lafan1.yaml", "",
+                  resolveWith([](const std::string& p) { return loadSkeletonMapConfig(p); }),
+                  "--skeleton"}},
+      {"data inspect", "print counts, shapes and statistics of a prepared file", dataInspect, false,
+       std::nullopt},
+  };
 }
 
 }  // namespace gm::cli

@@ -4,11 +4,13 @@
 
 #include "cli/commands.h"
 #include "cli/launch.h"
-#include "core/config.h"
+#include "cli/registry.h"
 #include "core/error.h"
 #include "infer/evaluate_realism.h"
 #include "infer/generate.h"
+#include "infer/infer_config.h"
 #include "rl/evaluate_control.h"
+#include "rl/rl_config.h"
 
 namespace gm::cli {
 // --config FILE [--threads N] [--quiet]; returns "" after printing help.
@@ -42,7 +44,7 @@ int generateCmd(int argc, char** argv) {
       "Random long-term motion: npz (AMASS SMPL-X), primitive HDF5 and GLB per sequence.", &quiet,
       &nproc);
   if (cfg.empty()) return 0;
-  if (nproc > 1) return launchRanks(nproc, "generate");
+  if (nproc > 1) return launchRanks(nproc);
   const GenerateConfig c = loadGenerateConfig(cfg);
   joinGroup(c.output_dir);
   GenerateResult g = runGenerate(c, quiet);
@@ -81,12 +83,25 @@ int evaluateControlCmd(int argc, char** argv) {
       "Table 1: steps, success rate, average distance and contact score per method.", &quiet,
       &nproc);
   if (cfg.empty()) return 0;
-  if (nproc > 1) return launchRanks(nproc, "evaluate control");
+  if (nproc > 1) return launchRanks(nproc);
   const EvaluateControlConfig c = loadEvaluateControlConfig(cfg);
   joinGroup(c.output_dir);
   ControlResult r = runEvaluateControl(c, quiet);
   std::printf("%s\nwritten: %s, %s\n", r.markdown.c_str(), r.md_path.c_str(), r.csv_path.c_str());
   return 0;
+}
+
+std::vector<Command> inferCommands() {
+  return {
+      {"generate", "random long-term motion to npz, HDF5 and GLB from a YAML config", generateCmd,
+       true, ConfigSpec{"generate/random.yaml", "", resolveWith(loadGenerateConfig)}},
+      {"evaluate realism", "contact score (Eq. 11) and realism metrics per variant",
+       evaluateRealismCmd, false,
+       ConfigSpec{"evaluate/realism.yaml", "realism", resolveWith(loadEvaluateRealismConfig)}},
+      {"evaluate control", "Table 1: steps, success, distance, contact per method",
+       evaluateControlCmd, true,
+       ConfigSpec{"evaluate/control.yaml", "control", resolveWith(loadEvaluateControlConfig)}},
+  };
 }
 
 }  // namespace gm::cli

@@ -37,13 +37,23 @@ std::string describe(int status) {
   return "status " + std::to_string(status);
 }
 
+std::string& commandName() {
+  static std::string name;
+  return name;
+}
+
 }  // namespace
+
+void setCommandName(const std::string& name) {
+  commandName() = name;
+}
 
 void setOriginalArgs(int argc, char** argv) {
   original().assign(argv, argv + argc);
 }
 
-int launchRanks(int nproc, const std::string& command) {
+int launchRanks(int nproc) {
+  const std::string& command = commandName();
   if (nproc < 1 || nproc > 256) throw CheckError("--nproc must be in [1, 256]");
   if (std::getenv("WORLD_SIZE"))
     throw CheckError("--nproc " + std::to_string(nproc) +

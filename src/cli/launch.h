@@ -5,12 +5,14 @@
 
 namespace gm::cli {
 
-// The whole command line, kept by main() so that --nproc can start the ranks with it.
+// The whole command line and the command's name, kept by main() so that --nproc can start
+// the ranks with it and name the command in its messages.
 void setOriginalArgs(int argc, char** argv);
+void setCommandName(const std::string& name);
 
 // Runs the command line (less --nproc) as `nproc` child ranks on 127.0.0.1 and waits for
 // them; returns the exit code (1 when a rank failed; the others are stopped).
-int launchRanks(int nproc, const std::string& command);
+int launchRanks(int nproc);
 
 // Joins the job this process belongs to (nothing without WORLD_SIZE > 1). Ranks other
 // than 0 first send their output to <output_dir>/rank-<r>.log.

@@ -7,6 +7,7 @@
 #include <iostream>
 
 #include "cli/commands.h"
+#include "cli/registry.h"
 #include "core/error.h"
 #include "core/fs.h"
 #include "core/npy.h"
@@ -115,6 +116,18 @@ int modelsForwardCmd(int argc, char** argv) {
   for (const auto& [k, v] : res.outputs) std::printf(" %s", k.c_str());
   std::printf(" to %s\n", out.c_str());
   return 0;
+}
+
+std::vector<Command> modelsCommands() {
+  return {
+      {"models half", "copy a checkpoint's weights in half precision (for shipping)", modelsHalfCmd,
+       false, std::nullopt},
+      {"models import-official",
+       "official GAMMA .ckp checkpoints to gamma checkpoints (docs/official-models.md)",
+       modelsImportOfficialCmd, false, std::nullopt},
+      {"models forward", "run one network of a checkpoint on the arrays of an npz",
+       modelsForwardCmd, false, std::nullopt},
+  };
 }
 
 }  // namespace gm::cli

@@ -4,7 +4,7 @@
 
 #include "cli/commands.h"
 #include "cli/launch.h"
-#include "core/config.h"
+#include "cli/registry.h"
 #include "core/dist.h"
 #include "core/error.h"
 #include "scene/evaluate_scene.h"
@@ -12,6 +12,7 @@
 #include "scene/navmesh.h"
 #include "scene/populate.h"
 #include "scene/rooms.h"
+#include "scene/scene_config.h"
 #include "scene/scene_mesh.h"
 
 namespace gm::cli {
@@ -85,7 +86,7 @@ int populateCmd(int argc, char** argv) {
       argc, argv, "gamma populate",
       "Bodies of random shape walk navmesh paths in a scene (policy + search).", &quiet, &nproc);
   if (cfg.empty()) return 0;
-  if (nproc > 1) return launchRanks(nproc, "populate");
+  if (nproc > 1) return launchRanks(nproc);
   const PopulateConfig c = loadPopulateConfig(cfg);
   joinGroup(c.output_dir);
   PopulateResult res = runPopulate(c, quiet);
@@ -108,7 +109,7 @@ int evaluateSceneCmd(int argc, char** argv) {
       "path ratio, body meshes in the scene, feet off the walkable area, body-body distances.",
       &quiet, &nproc);
   if (cfg.empty()) return 0;
-  if (nproc > 1) return launchRanks(nproc, "evaluate scene");
+  if (nproc > 1) return launchRanks(nproc);
   const EvaluateSceneConfig c = loadEvaluateSceneConfig(cfg);
   joinGroup(c.base.output_dir);
   if (c.protocol == "single") {
@@ -142,6 +143,21 @@ int evaluateSceneCmd(int argc, char** argv) {
   std::printf("written: %s/table.{csv,json,md} and a folder per variant\n",
               c.base.output_dir.c_str());
   return 0;
+}
+
+std::vector<Command> sceneCommands() {
+  return {
+      {"populate", "bodies walk navmesh paths in a scene with the policy and search", populateCmd,
+       true, ConfigSpec{"populate/demo.yaml", "", resolveWith(loadPopulateConfig)}},
+      {"evaluate scene",
+       "scene metrics of populations: reach, penetration, feet off, body distances",
+       evaluateSceneCmd, true,
+       ConfigSpec{"evaluate/scene.yaml", "scene", resolveWith(loadEvaluateSceneConfig)}},
+      {"scene demo", "write the project's demo scene OBJ (rooms and obstacles)", sceneDemoCmd,
+       false, std::nullopt},
+      {"scene rooms", "random furnished rooms with navmeshes (DIMOS's protocol scenes)",
+       sceneRoomsCmd, false, std::nullopt},
+  };
 }
 
 }  // namespace gm::cli

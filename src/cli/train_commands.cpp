@@ -6,12 +6,14 @@
 
 #include "cli/commands.h"
 #include "cli/launch.h"
-#include "core/config.h"
+#include "cli/registry.h"
 #include "core/dist.h"
 #include "core/error.h"
+#include "rl/rl_config.h"
 #include "rl/train_policy.h"
 #include "scene/evaluate_single.h"
 #include "scene/room_world.h"
+#include "train/train_config.h"
 #include "train/trainers.h"
 
 namespace gm::cli {
@@ -91,7 +93,7 @@ int trainPredictorCmd(int argc, char** argv) {
   Parsed p = parseTrain(argc, argv, "gamma train predictor",
                         "Train the marker-predictor CVAE (1- or 2-frame; optional rollout).");
   if (p.help) return 0;
-  if (p.nproc > 1) return launchRanks(p.nproc, "train predictor");
+  if (p.nproc > 1) return launchRanks(p.nproc);
   const auto c = loadTrainPredictorConfig(p.config);
   joinGroup(c.output_dir);
   report(trainPredictor(c, p.flags));
@@ -102,7 +104,7 @@ int trainRegressorCmd(int argc, char** argv) {
   Parsed p = parseTrain(argc, argv, "gamma train regressor",
                         "Train the body regressor of one gender with the FK marker loss.");
   if (p.help) return 0;
-  if (p.nproc > 1) return launchRanks(p.nproc, "train regressor");
+  if (p.nproc > 1) return launchRanks(p.nproc);
   const auto c = loadTrainRegressorConfig(p.config);
   joinGroup(c.output_dir);
   report(trainRegressor(c, p.flags));
@@ -113,7 +115,7 @@ int trainPosePriorCmd(int argc, char** argv) {
   Parsed p = parseTrain(argc, argv, "gamma train poseprior",
                         "Train the pose prior (a VAE over body poses).");
   if (p.help) return 0;
-  if (p.nproc > 1) return launchRanks(p.nproc, "train poseprior");
+  if (p.nproc > 1) return launchRanks(p.nproc);
   const auto c = loadTrainPosePriorConfig(p.config);
   joinGroup(c.output_dir);
   report(trainPosePrior(c, p.flags));
@@ -126,7 +128,7 @@ int trainPolicyCmd(int argc, char** argv) {
       "PPO of the latent policy in the simulated 20 x 20 m world (Eq. 10), or in furnished "
       "rooms (section rooms:).");
   if (p.help) return 0;
-  if (p.nproc > 1) return launchRanks(p.nproc, "train policy");
+  if (p.nproc > 1) return launchRanks(p.nproc);
   const auto c = loadTrainPolicyConfig(p.config);
   joinGroup(c.output_dir);
   std::unique_ptr<RoomWorld> rooms;  // episodes in furnished rooms (section rooms:)
@@ -146,6 +148,26 @@ int trainPolicyCmd(int argc, char** argv) {
                 1e3 * res.collective_seconds / res.epochs_run,
                 res.collective_bytes / 1e6 / res.epochs_run);
   return 0;
+}
+
+std::vector<Command> trainCommands() {
+  return {
+      {"train predictor", "train the marker-predictor CVAE from a YAML config", trainPredictorCmd,
+       true,
+       ConfigSpec{"train/predictor_1f.yaml", "predictor",
+                  resolveWith([](const std::string& p) { return loadTrainPredictorConfig(p); })}},
+      {"train regressor", "train the body regressor (one gender) from a YAML config",
+       trainRegressorCmd, true,
+       ConfigSpec{"train/regressor_male.yaml", "regressor",
+                  resolveWith([](const std::string& p) { return loadTrainRegressorConfig(p); })}},
+      {"train poseprior", "train the pose prior VAE from a YAML config", trainPosePriorCmd, true,
+       ConfigSpec{"train/poseprior.yaml", "poseprior",
+                  resolveWith([](const std::string& p) { return loadTrainPosePriorConfig(p); })}},
+      {"train policy", "train the goal-reaching latent policy with PPO from a YAML config",
+       trainPolicyCmd, true,
+       ConfigSpec{"policy/policy.yaml", "",
+                  resolveWith([](const std::string& p) { return loadTrainPolicyConfig(p); })}},
+  };
 }
 
 }  // namespace gm::cli

@@ -4,6 +4,7 @@
 #include <iostream>
 
 #include "cli/commands.h"
+#include "cli/registry.h"
 #include "core/error.h"
 #include "view/viewer.h"
 
@@ -41,6 +42,13 @@ int viewCmd(int argc, char** argv) {
   v.web_dir = r["web"].as<std::string>();
   serveViewer(v);
   return 0;
+}
+
+std::vector<Command> viewCommands() {
+  return {
+      {"view", "play a result folder or GLB in the browser (local page, three.js)", viewCmd, false,
+       std::nullopt},
+  };
 }
 
 }  // namespace gm::cli

@@ -1,5 +1,5 @@
 #pragma once
-// Internal to the config loaders (config.cpp, config_infer.cpp): the section through
+// Internal to the config loaders (the *_config.cpp of each folder): the section through
 // which each config field is described once, and read, emitted and documented from it.
 #include <yaml-cpp/yaml.h>
 
@@ -438,17 +438,6 @@ inline YAML::Node loadYamlFile(const std::string& path) {
   } catch (const YAML::Exception& e) {
     throw ConfigError(path + ": invalid YAML: " + e.what());
   }
-}
-
-inline void readBodyModel(Section s, BodyModelConfig& c) {
-  s.path("model_dir", c.model_dir, "folder holding SMPLX_{MALE,FEMALE,NEUTRAL}.npz");
-  s.number("num_betas", c.num_betas, 1, 300, "count", "shape components used (GAMMA: 10)");
-  s.number("num_pca_comps", c.num_pca_comps, 1, 45, "count per hand",
-           "hand PCA coefficients per hand (GAMMA: 12)");
-  s.boolean("flat_hand_mean", c.flat_hand_mean,
-            "false adds the model's mean hand pose (the smplx default)");
-  s.finish();
-  s.require(!c.model_dir.empty(), s.full("model_dir"), "a path to a folder of SMPLX_*.npz files");
 }
 
 inline YAML::Node parseYamlText(const std::string& text, const std::string& origin) {

@@ -4,7 +4,7 @@
 #include <string>
 #include <vector>
 
-#include "core/config.h"
+#include "data/data_config.h"
 #include "data/motion.h"
 
 namespace gm {

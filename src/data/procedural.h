@@ -12,7 +12,7 @@
 
 #include "body/body_model.h"
 #include "body/marker_set.h"
-#include "core/config.h"
+#include "data/data_config.h"
 #include "data/motion.h"
 
 namespace gm {

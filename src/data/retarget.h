@@ -19,8 +19,8 @@
 #include <string>
 #include <vector>
 
-#include "core/config.h"
 #include "data/bvh.h"
+#include "data/data_config.h"
 #include "data/motion.h"
 
 namespace gm {

@@ -6,7 +6,7 @@
 #include <string>
 #include <vector>
 
-#include "core/config.h"
+#include "infer/infer_config.h"
 #include "infer/realism.h"
 
 namespace gm {

@@ -4,7 +4,7 @@
 #include <string>
 #include <vector>
 
-#include "core/config.h"
+#include "infer/infer_config.h"
 #include "infer/synthesizer.h"
 
 namespace gm {

@@ -6,9 +6,10 @@
 #include <string>
 #include <vector>
 
+#include "body/body_config.h"
 #include "body/body_model.h"
 #include "body/marker_set.h"
-#include "core/config.h"
+#include "infer/infer_config.h"
 #include "models/body_regressor.h"
 #include "models/marker_predictor.h"
 #include "models/pose_prior.h"

@@ -5,7 +5,7 @@
 #include <random>
 #include <vector>
 
-#include "core/config.h"
+#include "infer/infer_config.h"
 #include "infer/synthesizer.h"
 
 namespace gm {

@@ -14,7 +14,7 @@
 
 #include "body/body_model.h"
 #include "core/canonical.h"
-#include "core/config.h"
+#include "infer/infer_config.h"
 
 namespace gm {
 

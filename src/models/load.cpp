@@ -1,8 +1,10 @@
 #include "models/load.h"
 
 #include <torch/types.h>
+#include <yaml-cpp/yaml.h>
 
-#include "core/config.h"
+#include <optional>
+
 #include "core/error.h"
 #include "models/checkpoint.h"
 
@@ -56,40 +58,75 @@ template std::string optionsYaml(BodyRegressorOptions);
 template std::string optionsYaml(PosePriorOptions);
 template std::string optionsYaml(GammaPolicyOptions);
 
-MarkerPredictorOptions predictorOptionsFor(const TrainPredictorConfig& c, int64_t K,
-                                           int64_t frames) {
-  MarkerPredictorOptions o;
-  o.in_dim(K * 3).h_dim(c.h_dim).z_dim(c.z_dim).t_his(c.t_his).t_pred(frames - c.t_his);
-  o.residual(c.residual);
-  if (c.goal_cond) o.goal_dim(K * 3);
-  return o;
-}
-
-BodyRegressorOptions regressorOptionsFor(const TrainRegressorConfig& c, int64_t K) {
-  BodyRegressorOptions o;
-  o.in_dim(K * 3).num_betas(c.body.num_betas).h_dim(c.h_dim).n_blocks(c.n_blocks);
-  o.n_recur(c.n_recur).gender(c.gender);
-  return o;
-}
-
-PosePriorOptions posePriorOptionsFor(const TrainPosePriorConfig& c) {
-  PosePriorOptions o;
-  o.h_dim(c.h_dim).z_dim(c.z_dim);
-  return o;
-}
-
-GammaPolicyOptions policyOptionsFor(const TrainPolicyConfig& c, int64_t K, int64_t z_dim) {
-  GammaPolicyOptions o;
-  o.state_dim(2 * K * 3).h_dim(c.h_dim).z_dim(z_dim).n_blocks(c.n_blocks);
-  o.min_logvar(c.min_logvar).max_logvar(c.max_logvar);
-  o.map_cells(c.map_cells).map_extent(c.map_extent);
-  return o;
-}
-
 namespace {
 
 // GAMMA's primitives are 10 frames at 40 fps; older predictor files imply it.
 constexpr int64_t kPrimitiveFrames = 10;
+
+// Files written before the `network` key: the options from the resolved training config
+// stored beside the weights (`config`), read as the trainers built them from it. Those
+// configs are emitted whole, so every key is there (the policy's map keys came later).
+class StoredConfig {
+ public:
+  StoredConfig(const std::string& text, const std::string& path) : path_(path) {
+    try {
+      root_ = YAML::Load(text);
+    } catch (const YAML::Exception& e) {
+      throw IoError(path + ": the stored training config is not valid YAML: " + e.what());
+    }
+  }
+  // `key` with a dot: "model.h_dim"; `absent` when given and the key is missing.
+  template <typename T>
+  T get(const std::string& key, std::optional<T> absent = std::nullopt) const {
+    const size_t dot = key.find('.');
+    const YAML::Node v =
+        dot == std::string::npos ? root_[key] : root_[key.substr(0, dot)][key.substr(dot + 1)];
+    if (!v && absent) return *absent;
+    if (!v) throw IoError(path_ + ": no key 'network', and its config has no '" + key + "'");
+    try {
+      return v.as<T>();
+    } catch (const YAML::Exception&) {
+      throw IoError(path_ + ": key 'config." + key + "' has the wrong type");
+    }
+  }
+
+ private:
+  std::string path_;
+  YAML::Node root_;
+};
+
+MarkerPredictorOptions legacyPredictor(const StoredConfig& c, int64_t K) {
+  const auto t_his = c.get<int64_t>("model.t_his");
+  MarkerPredictorOptions o;
+  o.in_dim(K * 3).h_dim(c.get<int64_t>("model.h_dim")).z_dim(c.get<int64_t>("model.z_dim"));
+  o.t_his(t_his).t_pred(kPrimitiveFrames - t_his).residual(c.get<bool>("model.residual"));
+  if (c.get<bool>("goal.enabled")) o.goal_dim(K * 3);
+  return o;
+}
+
+BodyRegressorOptions legacyRegressor(const StoredConfig& c, int64_t K) {
+  BodyRegressorOptions o;
+  o.in_dim(K * 3).num_betas(c.get<int64_t>("body.num_betas"));
+  o.h_dim(c.get<int64_t>("model.h_dim")).n_blocks(c.get<int64_t>("model.n_blocks"));
+  o.n_recur(c.get<int64_t>("model.n_recur")).gender(c.get<std::string>("gender"));
+  return o;
+}
+
+PosePriorOptions legacyPosePrior(const StoredConfig& c) {
+  PosePriorOptions o;
+  o.h_dim(c.get<int64_t>("model.h_dim")).z_dim(c.get<int64_t>("model.z_dim"));
+  return o;
+}
+
+GammaPolicyOptions legacyPolicy(const StoredConfig& c, int64_t K, int64_t z_dim) {
+  GammaPolicyOptions o;
+  o.state_dim(2 * K * 3).h_dim(c.get<int64_t>("model.h_dim")).z_dim(z_dim);
+  o.n_blocks(c.get<int64_t>("model.n_blocks"));
+  o.min_logvar(c.get<double>("model.min_logvar")).max_logvar(c.get<double>("model.max_logvar"));
+  o.map_cells(c.get<int64_t>("model.map_cells", 0))
+      .map_extent(c.get<double>("model.map_extent", 1.6));
+  return o;
+}
 
 // The options stored in the file, or `legacy()` of its training config.
 template <typename Options, typename Legacy>
@@ -122,18 +159,16 @@ void expectSize(int64_t got, int64_t want, const std::string& path, const char* 
 
 MarkerPredictor loadMarkerPredictor(const std::string& path, int64_t K) {
   const CheckpointInfo info = readCheckpointInfo(path, "predictor");
-  const auto o = storedOptions<MarkerPredictorOptions>(info, path, [&](const std::string& t) {
-    return predictorOptionsFor(loadTrainPredictorConfigText(t, path), K, kPrimitiveFrames);
-  });
+  const auto o = storedOptions<MarkerPredictorOptions>(
+      info, path, [&](const std::string& t) { return legacyPredictor(StoredConfig(t, path), K); });
   expectSize(o.in_dim(), K * 3, path, "in_dim", "the marker set (3 per marker)");
   return forInference(MarkerPredictor(o), path, "predictor");
 }
 
 BodyRegressor loadBodyRegressor(const std::string& path, int64_t K, std::string* gender) {
   const CheckpointInfo info = readCheckpointInfo(path, "regressor");
-  const auto o = storedOptions<BodyRegressorOptions>(info, path, [&](const std::string& t) {
-    return regressorOptionsFor(loadTrainRegressorConfigText(t, path), K);
-  });
+  const auto o = storedOptions<BodyRegressorOptions>(
+      info, path, [&](const std::string& t) { return legacyRegressor(StoredConfig(t, path), K); });
   expectSize(o.in_dim(), K * 3, path, "in_dim", "the marker set (3 per marker)");
   if (gender) *gender = o.gender();
   return forInference(BodyRegressor(o), path, "regressor");
@@ -141,16 +176,15 @@ BodyRegressor loadBodyRegressor(const std::string& path, int64_t K, std::string*
 
 PosePrior loadPosePrior(const std::string& path) {
   const CheckpointInfo info = readCheckpointInfo(path, "poseprior");
-  const auto o = storedOptions<PosePriorOptions>(info, path, [&](const std::string& t) {
-    return posePriorOptionsFor(loadTrainPosePriorConfigText(t, path));
-  });
+  const auto o = storedOptions<PosePriorOptions>(
+      info, path, [&](const std::string& t) { return legacyPosePrior(StoredConfig(t, path)); });
   return forInference(PosePrior(o), path, "poseprior");
 }
 
 GammaPolicy loadGammaPolicy(const std::string& path, int64_t K, int64_t z_dim) {
   const CheckpointInfo info = readCheckpointInfo(path, "policy");
   const auto o = storedOptions<GammaPolicyOptions>(info, path, [&](const std::string& t) {
-    return policyOptionsFor(loadTrainPolicyConfigText(t, path), K, z_dim);
+    return legacyPolicy(StoredConfig(t, path), K, z_dim);
   });
   expectSize(o.state_dim(), 2 * K * 3, path, "state_dim", "the marker set (6 per marker)");
   expectSize(o.z_dim(), z_dim, path, "z_dim", "the marker predictor's latent");

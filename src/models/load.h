@@ -2,9 +2,8 @@
 // Networks from checkpoints (models/checkpoint.h), ready for inference: float weights,
 // eval mode, no gradients. Options come from the file's `network` key; files written
 // before that key existed (e.g. the shipped models/default) carry only the training
-// config, from which the options follow as the trainers build them (the *OptionsFor
-// functions, which the trainers use too). Sizes that must match the caller's marker set or
-// predictor are checked, with an error naming the file.
+// config, from which the options are read as the trainers built them. Sizes that must match the
+// caller's marker set or predictor are checked, with an error naming the file.
 #include <cstdint>
 #include <string>
 
@@ -16,10 +15,6 @@
 namespace gm {
 
 class OptionsYaml;
-struct TrainPredictorConfig;
-struct TrainRegressorConfig;
-struct TrainPosePriorConfig;
-struct TrainPolicyConfig;
 
 // Every option of each network, in a fixed order (checkpoint `network` key).
 void visitOptions(OptionsYaml& y, MarkerPredictorOptions& o);
@@ -28,13 +23,6 @@ void visitOptions(OptionsYaml& y, PosePriorOptions& o);
 void visitOptions(OptionsYaml& y, GammaPolicyOptions& o);
 template <typename Options>
 std::string optionsYaml(Options o);
-
-// The options a training config gives (marker count and frames from the data).
-MarkerPredictorOptions predictorOptionsFor(const TrainPredictorConfig& c, int64_t num_markers,
-                                           int64_t primitive_frames);
-BodyRegressorOptions regressorOptionsFor(const TrainRegressorConfig& c, int64_t num_markers);
-PosePriorOptions posePriorOptionsFor(const TrainPosePriorConfig& c);
-GammaPolicyOptions policyOptionsFor(const TrainPolicyConfig& c, int64_t num_markers, int64_t z_dim);
 
 MarkerPredictor loadMarkerPredictor(const std::string& path, int64_t num_markers);
 // `gender`: the body the regressor was trained for (male | female | neutral).

@@ -7,9 +7,9 @@
 
 #include <vector>
 
-#include "core/config.h"
 #include "infer/synthesizer.h"
 #include "models/pose_prior.h"
+#include "rl/rl_config.h"
 
 namespace gm {
 

@@ -7,7 +7,7 @@
 #include <string>
 #include <vector>
 
-#include "core/config.h"
+#include "rl/rl_config.h"
 
 namespace gm {
 

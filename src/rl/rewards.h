@@ -4,8 +4,8 @@
 // world frame (the terms are invariant to the canonical frame the official code uses).
 #include <ATen/core/Tensor.h>
 
-#include "core/config.h"
 #include "models/pose_prior.h"
+#include "rl/rl_config.h"
 
 namespace gm {
 

@@ -7,8 +7,8 @@
 #include <string>
 #include <vector>
 
-#include "core/config.h"
 #include "models/gamma_policy.h"
+#include "rl/rl_config.h"
 #include "train/trainer.h"
 
 namespace gm {

@@ -13,7 +13,7 @@
 #include <array>
 #include <memory>
 
-#include "core/config.h"
+#include "scene/scene_config.h"
 
 namespace gm {
 

@@ -7,8 +7,8 @@
 #include <cstdint>
 #include <vector>
 
-#include "core/config.h"
 #include "scene/crowd.h"
+#include "scene/scene_config.h"
 
 namespace gm {
 

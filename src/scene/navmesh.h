@@ -8,7 +8,7 @@
 #include <string>
 #include <vector>
 
-#include "core/config.h"
+#include "scene/scene_config.h"
 
 class dtNavMesh;
 

@@ -13,8 +13,8 @@
 #include <random>
 #include <vector>
 
-#include "core/config.h"
 #include "scene/navmesh.h"
+#include "scene/scene_config.h"
 
 namespace gm {
 

@@ -10,7 +10,7 @@
 #include <string>
 #include <vector>
 
-#include "core/config.h"
+#include "scene/scene_config.h"
 
 namespace gm {
 

@@ -5,10 +5,10 @@
 #include <string>
 #include <vector>
 
-#include "core/config.h"
 #include "infer/synthesizer.h"
 #include "models/gamma_policy.h"
 #include "scene/navmesh.h"
+#include "scene/scene_config.h"
 
 namespace gm {
 

@@ -9,8 +9,8 @@
 #include <string>
 #include <vector>
 
-#include "core/config.h"
 #include "rl/episode_world.h"
+#include "rl/rl_config.h"
 
 namespace gm {
 

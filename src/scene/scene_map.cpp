@@ -4,9 +4,9 @@
 #include <cmath>
 #include <limits>
 
-#include "core/config.h"
 #include "core/error.h"
 #include "scene/navmesh.h"
+#include "scene/scene_config.h"
 #include "scene/scene_mesh.h"
 
 namespace gm {

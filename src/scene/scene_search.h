@@ -10,7 +10,7 @@
 #include <cstdint>
 #include <vector>
 
-#include "core/config.h"
+#include "scene/scene_config.h"
 
 namespace gm {
 

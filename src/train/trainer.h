@@ -11,8 +11,8 @@
 #include <string>
 #include <vector>
 
-#include "core/config.h"
 #include "models/checkpoint.h"  // the file format the loop writes
+#include "train/train_config.h"
 
 namespace torch::optim {
 class Optimizer;

@@ -3,11 +3,11 @@
 // it to the prepared datasets, and run the shared training loop.
 #include <string>
 
-#include "core/config.h"
 #include "models/body_regressor.h"
 #include "models/load.h"
 #include "models/marker_predictor.h"
 #include "models/pose_prior.h"
+#include "train/train_config.h"
 #include "train/trainer.h"
 
 namespace gm {

@@ -7,21 +7,26 @@
 #include <fstream>
 #include <typeinfo>
 
+#include "body/body_config.h"
 #include "body/body_loading.h"
 #include "body/body_model.h"
 #include "body/marker_set.h"
-#include "core/config.h"
 #include "core/error.h"
 #include "core/npy.h"
 #include "core/torch_save.h"
 #include "data/bvh.h"
+#include "data/data_config.h"
 #include "data/dataset.h"
 #include "data/motion.h"
 #include "infer/glb.h"
+#include "infer/infer_config.h"
 #include "models/checkpoint.h"
 #include "models/load.h"
+#include "rl/rl_config.h"
 #include "scene/navmesh.h"
+#include "scene/scene_config.h"
 #include "scene/scene_mesh.h"
+#include "train/train_config.h"
 
 namespace gm::fuzz {
 

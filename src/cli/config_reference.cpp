@@ -1,58 +1,19 @@
-#include "core/config_reference.h"
+#include "cli/config_reference.h"
 
 #include <filesystem>
-#include <functional>
 #include <set>
 #include <sstream>
 #include <vector>
 
-#include "core/config.h"
+#include "cli/registry.h"
 #include "core/config_section.h"
 #include "core/error.h"
 
 namespace gm {
 
+using cli::commands;
+
 namespace {
-
-struct Loader {
-  const char* command;  // as `gamma config resolve --command` names it
-  const char* example;  // relative to configs/
-  // Files under configs/ whose folder and name start like this are this command's.
-  const char* folder;
-  const char* prefix;
-  std::function<std::string(const std::string&)> resolve;  // load, then emit
-};
-
-template <typename Load>
-std::function<std::string(const std::string&)> via(Load load) {
-  return [load](const std::string& p) { return toYaml(load(p)); };
-}
-
-const std::vector<Loader>& loaders() {
-  static const std::vector<Loader> all = {
-      {"body demo", "body/demo.yaml", "body", "", via(loadBodyDemoConfig)},
-      {"data synth", "data/synth.yaml", "data", "synth", via(loadDataSynthConfig)},
-      {"data prepare", "data/prepare_synth.yaml", "data", "prepare", via(loadDataPrepareConfig)},
-      {"data import-bvh", "skeletons/lafan1.yaml", "skeletons", "",
-       via([](const std::string& p) { return loadSkeletonMapConfig(p); })},
-      {"train predictor", "train/predictor_1f.yaml", "train", "predictor",
-       via([](const std::string& p) { return loadTrainPredictorConfig(p); })},
-      {"train regressor", "train/regressor_male.yaml", "train", "regressor",
-       via([](const std::string& p) { return loadTrainRegressorConfig(p); })},
-      {"train poseprior", "train/poseprior.yaml", "train", "poseprior",
-       via([](const std::string& p) { return loadTrainPosePriorConfig(p); })},
-      {"train policy", "policy/policy.yaml", "policy", "",
-       via([](const std::string& p) { return loadTrainPolicyConfig(p); })},
-      {"generate", "generate/random.yaml", "generate", "", via(loadGenerateConfig)},
-      {"evaluate realism", "evaluate/realism.yaml", "evaluate", "realism",
-       via(loadEvaluateRealismConfig)},
-      {"evaluate control", "evaluate/control.yaml", "evaluate", "control",
-       via(loadEvaluateControlConfig)},
-      {"populate", "populate/demo.yaml", "populate", "", via(loadPopulateConfig)},
-      {"evaluate scene", "evaluate/scene.yaml", "evaluate", "scene", via(loadEvaluateSceneConfig)},
-  };
-  return all;
-}
 
 std::string cell(std::string s) {
   for (size_t i = 0; (i = s.find('|', i)) != std::string::npos; i += 2) s.replace(i, 1, "\\|");
@@ -75,7 +36,9 @@ std::string configReferenceMarkdown(const std::string& configs_dir) {
         "`optim:`); `variants[].name` is a key of each list item, and items take the "
         "sections their entry names with the keys listed above them. Unknown keys are "
         "errors. `gamma config resolve FILE` checks a config and prints it resolved.\n";
-  for (const auto& l : loaders()) {
+  for (const auto& cmd : commands()) {
+    if (!cmd.config) continue;
+    const cli::ConfigSpec& l = *cmd.config;
     std::vector<config_detail::FieldRecord> rec;
     config_detail::fieldRecorder() = &rec;
     try {
@@ -85,8 +48,8 @@ std::string configReferenceMarkdown(const std::string& configs_dir) {
       throw;
     }
     config_detail::fieldRecorder() = nullptr;
-    md << "\n## `gamma " << l.command << "`\n\nExample: `configs/" << l.example << "`"
-       << (l.folder == std::string("skeletons") ? " (given with `--skeleton`)" : "") << ".\n\n"
+    md << "\n## `gamma " << cmd.name << "`\n\nExample: `configs/" << l.example << "`"
+       << (l.option != "--config" ? " (given with `" + l.option + "`)" : "") << ".\n\n"
        << "| key | meaning | expects | default |\n|---|---|---|---|\n";
     std::set<std::string> seen;
     for (const auto& r : rec) {
@@ -106,25 +69,28 @@ std::string configReferenceMarkdown(const std::string& configs_dir) {
   return md.str();
 }
 
-std::vector<std::string> configCommands() {
+std::vector<std::string> configCommandNames() {
   std::vector<std::string> names;
-  for (const auto& l : loaders()) names.push_back(l.command);
+  for (const auto& cmd : commands())
+    if (cmd.config) names.push_back(cmd.name);
   return names;
 }
 
 std::string guessConfigCommand(const std::string& path) {
   const std::filesystem::path p(path);
   const std::string folder = p.parent_path().filename().string(), name = p.filename().string();
-  for (const auto& l : loaders())
-    if (folder == l.folder && name.rfind(l.prefix, 0) == 0) return l.command;
+  for (const auto& cmd : commands())
+    if (cmd.config && folder == cmd.config->folder() && name.rfind(cmd.config->prefix, 0) == 0)
+      return cmd.name;
   return "";
 }
 
 std::string resolveConfigYaml(const std::string& command, const std::string& path) {
   std::string all;
-  for (const auto& l : loaders()) {
-    if (command == l.command) return l.resolve(path);
-    all += (all.empty() ? "" : ", ") + std::string(l.command);
+  for (const auto& cmd : commands()) {
+    if (!cmd.config) continue;
+    if (command == cmd.name) return cmd.config->resolve(path);
+    all += (all.empty() ? "" : ", ") + cmd.name;
   }
   throw ConfigError("unknown command '" + command + "' for a config: expected one of " + all);
 }

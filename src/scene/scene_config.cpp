@@ -1,0 +1,204 @@
+#include "scene/scene_config.h"
+
+#include "core/config_section.h"
+
+namespace gm {
+using namespace config_detail;
+
+namespace {
+
+void readAvoid(Section s, AvoidConfig& c) {
+  s.boolean("enabled", c.enabled,
+            "judge candidates against the scene map and the other bodies (off: only the "
+            "pelvis-off-navmesh cost)");
+  s.number("map_cell", c.map_cell, 0.01, 1, "m", "grid cell of the obstacle and walkable maps");
+  s.number("penetration_slack", c.penetration_slack, 0, 1, "m",
+           "a marker this far inside an obstacle rejects its candidate");
+  s.number("walkable_slack", c.walkable_slack, 0, 1, "m",
+           "a foot marker this far off the walkable area rejects its candidate");
+  s.number("weight_off_navmesh", c.weight_off_navmesh, 0, 1e4, "1/m",
+           "cost per metre the pelvis ends a primitive off the navmesh");
+  s.number("clearance", c.clearance, 0, 2, "m", "marker distance to obstacles wanted");
+  s.number("weight_clearance", c.weight_clearance, 0, 1e4, "1/m",
+           "cost per metre a marker is nearer than clearance");
+  s.number("min_separation", c.min_separation, 0, 10, "m",
+           "pelvis distance kept between bodies (0: off)");
+  s.number("resample", c.resample, 0, 100, "count",
+           "re-draws before a body whose candidates are all rejected stands");
+  s.number("limb_radius", c.limb_radius, 0, 0.2, "m",
+           "capsules of this radius along the limbs between markers are judged too (0: the "
+           "markers only)");
+  s.finish();
+}
+
+void readCrowd(Section s, CrowdConfig& c) {
+  s.boolean("enabled", c.enabled,
+            "bodies follow a crowd of DetourCrowd agents with a cooperative plan (off: each "
+            "body follows its navmesh waypoints, src/scene/path_follow.h)");
+  s.number("radius_margin", c.radius_margin, 0, 1, "m",
+           "added to half of avoid.min_separation for each agent's disc");
+  s.boolean("radius_from_body", c.radius_from_body,
+            "the disc holds the body's start pose instead (its farthest marker from the "
+            "pelvis, plus radius_margin), when that is larger");
+  s.number("max_speed", c.max_speed, 0.1, 5, "m/s",
+           "fastest planned walk (the shipped models walk 1.0-1.3 m/s)");
+  s.number("max_acceleration", c.max_acceleration, 0.1, 50, "m/s^2",
+           "largest change of planned velocity");
+  s.number("avoidance_quality", c.avoidance_quality, -1, 3, "level",
+           "DetourCrowd's velocity-sampling avoidance on top of the plan: -1 off, 0 low .. 3 "
+           "high (Recast's presets)");
+  s.number("separation_weight", c.separation_weight, 0, 100, "",
+           "DetourCrowd's push away from neighbours closer than the agents' discs (0: off)");
+  s.number("lead", c.lead, 0.1, 10, "m",
+           "the goal of the policy and the search: the point of the agent's plan this far "
+           "(at max_speed) after the primitive's end");
+  s.number("stand_speed", c.stand_speed, 0, 5, "m/s",
+           "a planned speed below this makes the body stand for the primitive (it waits)");
+  s.number("substep", c.substep, 0.005, 0.25, "s", "crowd update step within a primitive");
+  s.number("plan_cell", c.plan_cell, 0.05, 1, "m", "grid cell of the cooperative plan");
+  s.number("plan_window", c.plan_window, 0.5, 60, "s",
+           "time the cooperative plan looks ahead (planned again every primitive)");
+  s.finish();
+}
+
+void readScene(Section sc, SceneConfig& c, bool mesh_required = true) {
+  sc.path("mesh", c.mesh, "OBJ of the scene");
+  sc.boolean("y_up", c.y_up, "the OBJ is Y-up (default: Z-up, as AMASS)");
+  sc.path("navmesh", c.navmesh, "baked navmesh file; baked and saved here when missing");
+  Section b = sc.sub("bake");
+  NavmeshConfig& n = c.bake;
+  b.number("cell_size", n.cell_size, 0.01, 1, "m", "horizontal voxel size");
+  b.number("cell_height", n.cell_height, 0.005, 1, "m", "vertical voxel size");
+  b.number("agent_radius", n.agent_radius, 0, 5, "m", "clearance kept from walls and obstacles");
+  b.number("agent_height", n.agent_height, 0.1, 5, "m", "headroom needed");
+  b.number("max_climb", n.max_climb, 0, 5, "m", "highest step walked up");
+  b.number("max_slope", n.max_slope, 0, 89, "deg", "steepest walkable slope");
+  b.number("min_region", n.min_region, 0, 1e4, "m^2", "smaller walkable islands are dropped");
+  b.finish();
+  sc.finish();
+  sc.require(!c.mesh.empty() || !mesh_required, sc.full("mesh"), "a path to the scene OBJ");
+}
+
+// The populate keys of section s (the caller finishes s).
+void readPopulate(Section& s, PopulateConfig& c, bool mesh_required = true) {
+  readBodyModel(s.sub("body"), c.body);
+  readMarkers(s, c.markers, c.body);
+  readModels(s.sub("models"), c.models);
+  s.path("policy", c.policy, "policy checkpoint (empty: z ~ N(0, I) with the search)");
+  readSynthesis(s, c.synthesis);
+  readSearch(s.sub("search"), c.search);
+  readScene(s.sub("scene"), c.scene, mesh_required);
+  s.number("num_bodies", c.num_bodies, 1, 10000, "count", "bodies in the scene");
+  s.points("starts", c.starts, "start of each body, one per body (empty: random)");
+  s.points("goals", c.goals, "goal of each body, one per body (empty: random)");
+  s.number("min_path", c.min_path, 0, 1000, "m", "random start-goal pairs at least this far apart");
+  s.number("max_seconds", c.max_seconds, 1, 36000, "s", "motion per body at most");
+  s.number("waypoint_thresh", c.waypoint_thresh, 0.05, 10, "m",
+           "advance to the next waypoint within this (waypoint follower)");
+  s.number("goal_thresh", c.goal_thresh, 0.05, 10, "m",
+           "pelvis this close to the goal: reached, and the body stands");
+  s.boolean("lookahead", c.lookahead,
+            "head for the farthest waypoint in a straight walkable line (waypoint follower)");
+  readCrowd(s.sub("crowd"), c.crowd);
+  readAvoid(s.sub("avoid"), c.avoid);
+  s.number("betas_std", c.betas_std, 0, 3, "std-devs", "spread of sampled betas");
+  s.number("batch", c.batch, 1, 4096, "bodies", "simulated together");
+  s.number("seed", c.seed, 0, 1e18, "", "random seed of bodies, plans and latents");
+  s.boolean("interact", c.interact,
+            "bodies see each other (separation, stepping aside); false: each as if alone");
+  s.path("output_dir", c.output_dir, "folder for the population");
+  readWrite(s.sub("write"), c.write_npz, c.write_details, c.write_glb);
+  const std::string n = std::to_string(c.num_bodies);
+  s.require(c.starts.empty() || static_cast<int>(c.starts.size()) == c.num_bodies, "starts",
+            "one point per body (num_bodies = " + n + ")");
+  s.require(c.goals.empty() || static_cast<int>(c.goals.size()) == c.num_bodies, "goals",
+            "one point per body (num_bodies = " + n + ")");
+  s.require(!c.output_dir.empty(), "output_dir", "a folder for the population");
+  s.require(c.interact || !c.crowd.enabled, "interact",
+            "true with crowd.enabled (a crowd's agents always see each other)");
+}
+
+void describePopulate(Section& s, PopulateConfig& c) {
+  readPopulate(s, c);
+  s.finish();
+}
+
+void describeEvaluateScene(Section& s, EvaluateSceneConfig& c) {
+  s.choice("protocol", c.protocol, {"population", "single"},
+           "population: num_bodies bodies together in scene.mesh; single: DIMOS's protocol, "
+           "pairs_per_scene start-goal pairs per scene of `scenes`, each body as if alone "
+           "(docs/inference.md)");
+  const bool single = c.protocol == "single";
+  readPopulate(s, c.base, !single);
+  s.pathList("scenes", c.scenes,
+             "protocol single: scene OBJs, or folders whose *.obj are scenes (e.g. `gamma scene "
+             "rooms` output); a navmesh NAME.nav.bin beside NAME.obj baked for scene.bake is used");
+  s.number("pairs_per_scene", c.pairs_per_scene, 1, 100000, "pairs",
+           "protocol single: random start-goal pairs (min_path apart) per scene");
+  s.integers("seeds", c.seeds, 0, 1e18,
+             "seeds every variant runs on, one population each (default: [seed])");
+  SceneVariant proto;
+  proto.avoid = c.base.avoid;
+  proto.crowd = c.base.crowd;
+  proto.search = c.base.search;
+  proto.goal_thresh = c.base.goal_thresh;
+  const std::string expect =
+      "a list of variants, each {name, avoid, crowd, search, goal_thresh, policy}";
+  const bool given = s.items(
+      "variants", c.variants, proto, ItemStyle{}, expect,
+      "populations compared on the same plans: a name and overrides of the keys above "
+      "(default: one, scene_aware, with the keys above)",
+      [&c](Section& v, SceneVariant& sv) {
+        v.string("name", sv.name, "variant label; names its folder");
+        v.require(!sv.name.empty() && sv.name.find_first_of("/\\ ") == std::string::npos,
+                  v.full("name"), "a name without spaces or slashes (it names a folder)");
+        for (const auto& o : c.variants)
+          v.require(o.name != sv.name, v.full("name"), "a name not used by another variant");
+        readAvoid(v.sub("avoid"), sv.avoid);
+        readCrowd(v.sub("crowd"), sv.crowd);
+        readSearch(v.sub("search"), sv.search);
+        v.number("goal_thresh", sv.goal_thresh, 0.05, 10, "m", "overrides goal_thresh");
+        v.path("policy", sv.policy, "overrides policy (empty: the policy above)");
+        if (sv.policy.empty()) sv.policy = c.base.policy;
+        v.finish();
+      });
+  s.finish();
+  s.require(!given || !c.variants.empty(), "variants", expect);
+  s.require(!single || !c.scenes.empty(), "scenes", "at least one OBJ or folder (protocol single)");
+  s.require(!single || c.base.scene.mesh.empty(), "scene.mesh",
+            "no mesh with protocol single (its scenes are listed under scenes:)");
+  s.require(single || c.scenes.empty(), "scenes", "no scenes with protocol population");
+  s.require(!single || (c.base.starts.empty() && c.base.goals.empty()), "starts",
+            "no given starts or goals with protocol single (its pairs are random)");
+  s.require(!single || c.seeds.size() <= 1, "seeds",
+            "one seed with protocol single (the pairs of every scene come from it)");
+  for (const auto& v : c.variants)
+    s.require(!single || !v.crowd.enabled, "variants",
+              "no crowd with protocol single (its bodies do not interact): " + v.name);
+  if (!given && s.reading()) {
+    proto.name = "scene_aware";
+    c.variants.push_back(proto);
+  }
+}
+
+}  // namespace
+
+PopulateConfig loadPopulateConfig(const std::string& path) {
+  PopulateConfig c;
+  c.search.children = 8;
+  return readYaml(loadYamlFile(path), path, describePopulate, c);
+}
+std::string toYaml(const PopulateConfig& c) {
+  return emitYaml(c, describePopulate);
+}
+
+EvaluateSceneConfig loadEvaluateSceneConfig(const std::string& path) {
+  EvaluateSceneConfig c;
+  c.base.search.children = 8;
+  return readYaml(loadYamlFile(path), path, describeEvaluateScene, c);
+}
+std::string toYaml(const EvaluateSceneConfig& c) {
+  return emitYaml(c, describeEvaluateScene);
+}
+
+}  // namespace gm
