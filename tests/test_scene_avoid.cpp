@@ -11,6 +11,7 @@
 #include <random>
 
 #include "core/error.h"
+#include "core/layout.h"
 #include "infer/infer_config.h"
 #include "infer/latent.h"
 #include "infer/start.h"
@@ -365,9 +366,9 @@ TEST(Synthesizer, StandingBodiesRepeatTheirLastFrameAndRejectedOnesRedraw) {
   const PrimitiveLevel& lv = s.step(z, {}, {}, h);
   EXPECT_TRUE(lv.held[0].item<bool>());
   EXPECT_FALSE(lv.held[1].item<bool>());
-  for (int64_t f = t; f < Synthesizer::kFrames; ++f)
+  for (int64_t f = t; f < kPrimitiveFrames; ++f)
     EXPECT_TRUE(at::allclose(lv.params[0][f], before[0][t - 1])) << "frame " << f;
-  EXPECT_FALSE(at::allclose(lv.params[1][Synthesizer::kFrames - 1], before[1][t - 1]));
+  EXPECT_FALSE(at::allclose(lv.params[1][kPrimitiveFrames - 1], before[1][t - 1]));
   // Body 1's candidates are all rejected: it draws twice more, then stands.
   StepHooks r;
   r.cost = [](const at::Tensor& mk, const at::Tensor&, const std::vector<int64_t>& who) {
@@ -383,7 +384,7 @@ TEST(Synthesizer, StandingBodiesRepeatTheirLastFrameAndRejectedOnesRedraw) {
   EXPECT_EQ(s.redraws(), 2);
   EXPECT_FALSE(lv2.held[0].item<bool>());
   EXPECT_TRUE(lv2.held[1].item<bool>());
-  EXPECT_TRUE(at::allclose(lv2.params[1][Synthesizer::kFrames - 1], seed1[1][t - 1]));
+  EXPECT_TRUE(at::allclose(lv2.params[1][kPrimitiveFrames - 1], seed1[1][t - 1]));
   EXPECT_EQ(lv2.cost[1].item<float>(), 0.f);
 }
 

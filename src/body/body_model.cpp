@@ -7,6 +7,7 @@
 #include <sstream>
 
 #include "core/error.h"
+#include "core/layout.h"
 #include "core/npy.h"
 #include "core/rotation.h"
 #include "core/tensor_io.h"
@@ -93,7 +94,8 @@ std::string bodyModelFileName(Gender g) {
 }
 
 BodyPose BodyPose::fromParams93(const at::Tensor& p) {
-  GAMMA_CHECK(p.dim() == 2 && p.size(1) == 93, "fromParams93: expected [B,93], got ", p.sizes());
+  GAMMA_CHECK(p.dim() == 2 && p.size(1) == kBodyParams, "fromParams93: expected [B,93], got ",
+              p.sizes());
   BodyPose b;
   b.transl = p.narrow(1, 0, 3);
   b.global_orient = p.narrow(1, 3, 3);

@@ -3,6 +3,7 @@
 #include <ATen/ATen.h>
 
 #include "core/error.h"
+#include "core/layout.h"
 #include "core/rotation.h"
 
 namespace gm {
@@ -43,9 +44,10 @@ RigidTransform canonicalFrame(const at::Tensor& joints) {
 
 at::Tensor reexpressParams(const at::Tensor& p, const RigidTransform& f,
                            const at::Tensor& pelvis_offset) {
-  GAMMA_CHECK(p.size(-1) == 93, "reexpressParams: expected 93 numbers per frame, got ", p.size(-1));
+  GAMMA_CHECK(p.size(-1) == kBodyParams, "reexpressParams: expected 93 numbers per frame, got ",
+              p.size(-1));
   const int64_t B = p.size(0);
-  auto flat = p.reshape({B, -1, 93});
+  auto flat = p.reshape({B, -1, kBodyParams});
   auto transl = flat.narrow(-1, 0, 3);
   auto orient = flat.narrow(-1, 3, 3);
   auto rest = flat.narrow(-1, 6, 87);

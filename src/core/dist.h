@@ -16,6 +16,7 @@
 // of ranks.
 #include <ATen/core/Tensor.h>
 
+#include <algorithm>
 #include <cstdint>
 #include <memory>
 #include <string>
@@ -75,6 +76,21 @@ void broadcast(std::vector<at::Tensor>& ts, int root = 0);
 // anything (its value is ignored).
 at::Tensor shareFrom(const at::Tensor& t, int root);
 void barrier();
+
+// The inference commands' split of work (generate, evaluate control, populate): items
+// [0, n) in batches of `batch`; batch b belongs to rank b % world, so that every rank makes
+// exactly the batches one process would, with the same seeds. fn(b, first, count) runs for
+// this rank's batches, in order.
+template <typename F>
+void forOwnedBatches(int64_t n, int64_t batch, F&& fn) {
+  const int64_t r = rank(), w = world();
+  for (int64_t first = 0, b = 0; first < n; first += batch, ++b)
+    if (b % w == r) fn(b, first, std::min(batch, n - first));
+}
+// The rank that owns item j's batch.
+inline int ownerOf(int64_t j, int64_t batch) {
+  return static_cast<int>((j / batch) % world());
+}
 
 // Collective traffic of this process since the last reset.
 struct Stats {

@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "body/body_config.h"
+#include "core/layout.h"
 
 namespace gm {
 
@@ -34,7 +35,7 @@ struct DataPrepareConfig {
   std::string output_dir;
   std::vector<std::pair<std::string, std::vector<std::string>>> splits;
   double fps = 40;
-  int primitive_frames = 10;
+  int primitive_frames = kPrimitiveFrames;
   int clip_primitives = 10;
   int max_sequences = 0;
   int workers = 2;

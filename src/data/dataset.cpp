@@ -7,6 +7,7 @@
 #include <numeric>
 
 #include "core/error.h"
+#include "core/layout.h"
 #include "data/h5.h"
 
 namespace gm {
@@ -48,13 +49,13 @@ PrimitiveDataset::PrimitiveDataset(const std::string& path, const PrimitiveDatas
   betas_ = expect("betas", {N, -1})[1];
   expect("gender", {N});
   expect("joints", {N, frames_, 22, 3});
-  expect("params", {N, frames_, 93});
+  expect("params", {N, frames_, kBodyParams});
   expect("transf_rotmat", {N, 3, 3});
   expect("transf_transl", {N, 3});
   g_ = reader_->readInt(group_ + "/gender");
   for (int64_t i = 0; i < N; ++i)
     if (o.gender < 0 || g_[i] == o.gender) rows_.push_back(i);
-  const double bytes = 4.0 * N * frames_ * (markers_ * 3 + 22 * 3 + 93);
+  const double bytes = 4.0 * N * frames_ * (markers_ * 3 + 22 * 3 + kBodyParams);
   in_memory_ = bytes <= o.memory_limit_mb * 1048576.0;
   if (in_memory_) {
     m_ = reader_->readFloat(group_ + "/markers");
@@ -74,7 +75,7 @@ PrimitiveBatch PrimitiveDataset::get(const std::vector<int64_t>& idx) const {
   PrimitiveBatch b;
   b.markers = at::empty({B, F, K, 3});
   b.joints = at::empty({B, F, 22, 3});
-  b.params = at::empty({B, F, 93});
+  b.params = at::empty({B, F, kBodyParams});
   b.betas = at::empty({B, betas_});
   b.gender = at::empty({B}, at::kLong);
   b.transf_rotmat = at::empty({B, 3, 3});
@@ -87,7 +88,7 @@ PrimitiveBatch PrimitiveDataset::get(const std::vector<int64_t>& idx) const {
   };
   const Field fields[] = {
       {&m_, "markers", &b.markers, F * K * 3},     {&j_, "joints", &b.joints, F * 66},
-      {&p_, "params", &b.params, F * 93},          {&b_, "betas", &b.betas, betas_},
+      {&p_, "params", &b.params, F * kBodyParams}, {&b_, "betas", &b.betas, betas_},
       {&r_, "transf_rotmat", &b.transf_rotmat, 9}, {&t_, "transf_transl", &b.transf_transl, 3}};
   for (int64_t i = 0; i < B; ++i) {
     GAMMA_CHECK(idx[i] >= 0 && idx[i] < size(), "dataset: index ", idx[i], " outside [0, ", size(),

@@ -6,6 +6,7 @@
 #include <map>
 
 #include "core/error.h"
+#include "core/layout.h"
 #include "data/h5.h"
 
 namespace gm {
@@ -60,8 +61,8 @@ std::string inspectDataset(const std::string& path) {
     const int64_t F = r.shape(G + "/params")[1];
     std::vector<float> transl, pose;
     for (int64_t i = 0; i < m * F; ++i) {
-      for (int k = 0; k < 3; ++k) transl.push_back(p[i * 93 + k]);
-      for (int k = 6; k < 69; ++k) pose.push_back(p[i * 93 + k]);
+      for (int k = 0; k < 3; ++k) transl.push_back(p[i * kBodyParams + k]);
+      for (int k = 6; k < 69; ++k) pose.push_back(p[i * kBodyParams + k]);
     }
     out += "    transl       " + stats(transl) + "\n";
     out += "    body pose    " + stats(pose) + "\n";

@@ -18,6 +18,7 @@
 #include "core/canonical.h"
 #include "core/error.h"
 #include "core/fs.h"
+#include "core/layout.h"
 #include "core/progress.h"
 #include "data/h5.h"
 #include "data/resample.h"
@@ -63,7 +64,7 @@ Windows cut(const at::Tensor& markers, const at::Tensor& joints, const at::Tenso
   const int64_t W = w.count;
   auto m = markers.narrow(0, 0, W * len).reshape({W, len * K, 3});
   auto j = joints.narrow(0, 0, W * len).reshape({W, len, kBodyJoints, 3});
-  auto p = params.narrow(0, 0, W * len).reshape({W, len, 93});
+  auto p = params.narrow(0, 0, W * len).reshape({W, len, kBodyParams});
   RigidTransform f = canonicalFrame(j.select(1, 0));
   w.markers = toVec(f.toLocal(m));
   w.joints = toVec(f.toLocal(j.reshape({W, len * kBodyJoints, 3})));
@@ -128,7 +129,7 @@ class Preparer {
     auto betas = at::zeros({1, c_.body.num_betas});  // AMASS gives 10 (or more) used betas
     const int64_t nb = std::min<int64_t>(c_.body.num_betas, static_cast<int64_t>(s.betas.size()));
     betas.narrow(1, 0, nb).copy_(at::tensor(s.betas).narrow(0, 0, nb).reshape({1, nb}));
-    auto params = at::zeros({T, 93});
+    auto params = at::zeros({T, kBodyParams});
     params.narrow(1, 0, 3).copy_(at::tensor(s.transl).reshape({T, 3}));
     params.narrow(1, 3, 3).copy_(at::tensor(s.root_orient).reshape({T, 3}));
     params.narrow(1, 6, 63).copy_(at::tensor(s.pose_body).reshape({T, 63}));
@@ -161,7 +162,7 @@ void createGroup(H5Writer& w, const std::string& g, int64_t len, int64_t K, int6
   w.createGroup(g);
   w.createFloat(g + "/markers", {len, K, 3});
   w.createFloat(g + "/joints", {len, kBodyJoints, 3});
-  w.createFloat(g + "/params", {len, 93});
+  w.createFloat(g + "/params", {len, kBodyParams});
   w.createFloat(g + "/betas", {nb});
   w.createInt(g + "/gender", {});
   w.createFloat(g + "/transf_rotmat", {3, 3});

@@ -8,6 +8,7 @@
 #include <cmath>
 
 #include "core/error.h"
+#include "core/layout.h"
 #include "core/rotation_eigen.h"
 
 namespace gm {
@@ -473,7 +474,7 @@ GaitStats measureGait(const BodyModel& model, const Locomotion& loco, const Mark
   at::NoGradGuard ng;
   const MotionSequence& s = loco.seq;
   const int64_t T = s.frames;
-  auto params = at::zeros({T, 93});
+  auto params = at::zeros({T, kBodyParams});
   params.narrow(1, 0, 3).copy_(at::tensor(s.transl).reshape({T, 3}));
   params.narrow(1, 3, 3).copy_(at::tensor(s.root_orient).reshape({T, 3}));
   params.narrow(1, 6, 63).copy_(at::tensor(s.pose_body).reshape({T, 63}));

@@ -130,9 +130,14 @@ RealismResult runEvaluateRealism(const EvaluateRealismConfig& c, bool quiet) {
       models.setPredictor(2, c.models.predictor_2f);
     Progress prog("realism " + v.name,
                   primitivesFor(c.duration, v.synthesis.use_2frame) * c.num_sequences, "body-s");
-    SynthesisRun run =
-        synthesizeRandom(models, v.synthesis, v.search, c.start, c.num_sequences, c.duration,
-                         c.batch, c.seed, false, quiet ? nullptr : &prog);
+    SynthesisRun run = synthesizeRandom(models, {.synthesis = v.synthesis,
+                                                 .search = v.search,
+                                                 .start = c.start,
+                                                 .sequences = c.num_sequences,
+                                                 .duration = c.duration,
+                                                 .batch = c.batch,
+                                                 .seed = c.seed,
+                                                 .progress = quiet ? nullptr : &prog});
     if (!quiet) prog.finish();
     Scored s;
     for (size_t i = 0; i < run.sequences.size(); ++i) {

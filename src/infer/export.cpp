@@ -4,6 +4,7 @@
 
 #include "body/body_model.h"
 #include "body/marker_set.h"
+#include "core/layout.h"
 #include "data/h5.h"
 
 namespace gm {
@@ -47,7 +48,7 @@ void writeSequenceDetails(const std::string& path, const SynthesizedSequence& s,
   };
   put("primitives/markers", s.prim_markers, {L, K, 3});
   put("primitives/blended", s.prim_blended, {L, K, 3});
-  put("primitives/params", s.prim_params, {L, 93});
+  put("primitives/params", s.prim_params, {L, kBodyParams});
   put("primitives/transf_rotmat", s.transf_R, {3, 3});
   put("primitives/transf_transl", s.transf_t, {3});
   put("primitives/z", s.z, {s.z.size(1)});
@@ -55,7 +56,7 @@ void writeSequenceDetails(const std::string& path, const SynthesizedSequence& s,
   w.createInt("primitives/t_his", {1});
   std::vector<int32_t> th(s.t_his.begin(), s.t_his.end());
   w.append("primitives/t_his", th.data(), P);
-  put("motion/params", s.params, {93});
+  put("motion/params", s.params, {kBodyParams});
   put("motion/markers", s.markers, {K, 3});
   w.writeStrings("marker_names", markers.names);
   w.attr("/", "gender", genderName(s.gender));

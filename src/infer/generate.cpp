@@ -9,6 +9,7 @@
 
 #include "core/dist.h"
 #include "core/fs.h"
+#include "core/layout.h"
 #include "core/progress.h"
 #include "infer/export.h"
 #include "infer/glb.h"
@@ -21,29 +22,28 @@ namespace gm {
 
 int64_t primitivesFor(double duration, bool use_2frame) {
   const int64_t frames = static_cast<int64_t>(std::ceil(duration * Synthesizer::kFps - 1e-9));
-  const int64_t step = Synthesizer::kFrames - (use_2frame ? 2 : 1);
-  if (frames <= Synthesizer::kFrames) return 1;
-  return 1 + (frames - Synthesizer::kFrames + step - 1) / step;
+  const int64_t step = kPrimitiveFrames - (use_2frame ? 2 : 1);
+  if (frames <= kPrimitiveFrames) return 1;
+  return 1 + (frames - kPrimitiveFrames + step - 1) / step;
 }
 
-SynthesisRun synthesizeRandom(InferenceModels& models, const SynthesisConfig& syn,
-                              const SearchConfig& search, const StartConfig& start, int64_t n,
-                              double duration, int64_t batch, uint64_t seed, bool record_markers,
-                              Progress* progress, int rank, int world) {
+SynthesisRun synthesizeRandom(InferenceModels& models, const RandomSynthesis& rs) {
+  const SynthesisConfig& syn = rs.synthesis;
+  const int64_t n = rs.sequences, batch = rs.batch;
+  const uint64_t seed = rs.seed;
   SynthesisRun r;
-  const int64_t P = primitivesFor(duration, syn.use_2frame);
+  const int64_t P = primitivesFor(rs.duration, syn.use_2frame);
   int64_t done = 0;
-  for (int64_t first = 0, bi = 0; first < n; first += batch, ++bi) {
-    if (bi % world != rank) continue;
-    const int64_t nb = std::min(batch, n - first);
-    StartBodies sb = makeStartBodies(models, start, seed, first, nb);
+  dist::forOwnedBatches(n, batch, [&](int64_t bi, int64_t first, int64_t nb) {
+    StartBodies sb = makeStartBodies(models, rs.start, seed, first, nb);
     const auto t0 = std::chrono::steady_clock::now();
-    Synthesizer synth(models, syn, search, record_markers);
+    Synthesizer synth(models, syn, rs.search, rs.record_markers);
     synth.start(sb);
     GaussianLatent z(seed * 7919ull + static_cast<uint64_t>(bi) + 1);
     for (int64_t p = 0; p < P; ++p) {
       synth.step(z);
-      if (progress) progress->update(done + (p + 1) * nb, r.body_seconds + (p + 1) * nb * 0.2);
+      if (rs.progress)
+        rs.progress->update(done + (p + 1) * nb, r.body_seconds + (p + 1) * nb * 0.2);
     }
     auto seqs = synth.finish();
     r.seconds += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
@@ -59,7 +59,7 @@ SynthesisRun synthesizeRandom(InferenceModels& models, const SynthesisConfig& sy
       r.index.push_back(first + static_cast<int64_t>(k));
     }
     done += P * nb;
-  }
+  });
   return r;
 }
 
@@ -76,8 +76,15 @@ GenerateResult runGenerate(const GenerateConfig& c, bool quiet) {
   const int64_t P = primitivesFor(c.duration, c.synthesis.use_2frame);
   Progress prog("generate", P * c.num_sequences, "body-s");
   GenerateResult g;
-  g.run = synthesizeRandom(models, c.synthesis, c.search, c.start, c.num_sequences, c.duration,
-                           c.batch, c.seed, true, quiet || rank > 0 ? nullptr : &prog, rank, world);
+  g.run = synthesizeRandom(models, {.synthesis = c.synthesis,
+                                    .search = c.search,
+                                    .start = c.start,
+                                    .sequences = c.num_sequences,
+                                    .duration = c.duration,
+                                    .batch = c.batch,
+                                    .seed = c.seed,
+                                    .record_markers = true,
+                                    .progress = quiet || rank > 0 ? nullptr : &prog});
   if (!quiet && rank == 0) prog.finish();
 
   // Per sequence: gender, frames, primitives, contact median, final pelvis xyz (summed

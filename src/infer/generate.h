@@ -24,13 +24,22 @@ struct SynthesisRun {
   double body_seconds = 0;  // motion generated, summed over bodies
 };
 
-// n sequences of `duration` s from makeStartBodies(start), `batch` bodies at a time,
-// latents N(0, I) seeded by (seed, batch index). With world > 1 only the batches b with
-// b % world == rank (a data-parallel rank's share; the same motion as one process makes).
-SynthesisRun synthesizeRandom(InferenceModels& models, const SynthesisConfig& syn,
-                              const SearchConfig& search, const StartConfig& start, int64_t n,
-                              double duration, int64_t batch, uint64_t seed, bool record_markers,
-                              Progress* progress = nullptr, int rank = 0, int world = 1);
+// What synthesizeRandom makes: `sequences` of `duration` s from makeStartBodies(start),
+// `batch` bodies at a time, latents N(0, I) seeded by (seed, batch index).
+struct RandomSynthesis {
+  const SynthesisConfig& synthesis;
+  const SearchConfig& search;
+  const StartConfig& start;
+  int64_t sequences = 0;
+  double duration = 0;  // [s]
+  int64_t batch = 1;
+  uint64_t seed = 0;
+  bool record_markers = false;  // keep each primitive's markers in the sequences
+  Progress* progress = nullptr;
+};
+// Data parallel: only this rank's batches (dist::forOwnedBatches; the same motion as one
+// process makes).
+SynthesisRun synthesizeRandom(InferenceModels& models, const RandomSynthesis& r);
 
 struct GenerateResult {
   SynthesisRun run;                // this rank's sequences (all of them with one process)

@@ -6,6 +6,7 @@
 #include <random>
 
 #include "core/error.h"
+#include "core/layout.h"
 #include "data/dataset.h"
 #include "infer/models.h"
 
@@ -44,7 +45,7 @@ RandomBody sampleRandomBody(InferenceModels& models, Gender gender, double betas
   std::vector<float> z(models.posePrior()->options.z_dim());
   for (auto& x : z) x = normal(rng);
   auto pose = models.posePrior()->decode(at::tensor(z).reshape({1, -1}))[0].contiguous();
-  r.params.assign(93, 0.f);
+  r.params.assign(kBodyParams, 0.f);
   std::copy(pose.data_ptr<float>(), pose.data_ptr<float>() + 63, r.params.begin() + 6);
   r.params[3] = static_cast<float>(M_PI / 2);  // upright: Y-up model in the Z-up world
   return r;
@@ -67,7 +68,7 @@ StartBodies makeStartBodies(InferenceModels& models, const StartConfig& c, uint6
   for (int64_t i = first; i < first + n; ++i) {
     std::mt19937_64 rng(seed * 1000003ull + static_cast<uint64_t>(i));
     std::uniform_real_distribution<float> uni(-M_PI, M_PI);
-    std::vector<float> p(93, 0.f), b(nb, 0.f);
+    std::vector<float> p(kBodyParams, 0.f), b(nb, 0.f);
     Gender g;
     if (data) {
       // A static pose: the first frame of a random held-out primitive whose gender we
@@ -84,7 +85,7 @@ StartBodies makeStartBodies(InferenceModels& models, const StartConfig& c, uint6
         if (models.hasGender(g) && (c.gender == "random" || parseGender(c.gender) == g)) break;
       }
       auto pp = pb.params[0][0].contiguous();
-      std::copy(pp.data_ptr<float>(), pp.data_ptr<float>() + 93, p.begin());
+      std::copy(pp.data_ptr<float>(), pp.data_ptr<float>() + kBodyParams, p.begin());
       auto bb = pb.betas[0].contiguous();
       for (int k = 0; k < nb && k < bb.numel(); ++k) b[k] = bb.data_ptr<float>()[k];
     } else {
@@ -101,7 +102,7 @@ StartBodies makeStartBodies(InferenceModels& models, const StartConfig& c, uint6
     facing.push_back(uni(rng));
   }
   s.betas = at::tensor(betas).reshape({n, nb});
-  auto raw = at::tensor(params).reshape({n, 93});
+  auto raw = at::tensor(params).reshape({n, kBodyParams});
   s.params = placeBodies(models, s.genders, s.betas, raw, at::tensor(xy).reshape({n, 2}),
                          at::tensor(facing), at::zeros({n}));
   return s;

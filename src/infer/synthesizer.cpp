@@ -9,6 +9,7 @@
 #include <thread>
 
 #include "core/error.h"
+#include "core/layout.h"
 #include "core/runtime.h"
 #include "infer/latent.h"
 #include "infer/models.h"
@@ -90,8 +91,9 @@ Synthesizer::Synthesizer(InferenceModels& models, const SynthesisConfig& synthes
 void Synthesizer::start(const StartBodies& s) {
   torch::NoGradGuard ng;
   const int64_t B = static_cast<int64_t>(s.genders.size());
-  GAMMA_CHECK(B > 0 && s.betas.size(0) == B && s.params.size(0) == B && s.params.size(1) == 93,
-              "Synthesizer::start: expected B genders, betas [B,nb] and params [B,93]");
+  GAMMA_CHECK(
+      B > 0 && s.betas.size(0) == B && s.params.size(0) == B && s.params.size(1) == kBodyParams,
+      "Synthesizer::start: expected B genders, betas [B,nb] and params [B,93]");
   genders_ = s.genders;
   betas_ = s.betas.to(at::kFloat).contiguous();
   groups_.clear();
@@ -114,7 +116,7 @@ void Synthesizer::start(const StartBodies& s) {
     groups_.push_back(std::move(grp));
   }
   // The start frame: one static seed frame per body.
-  auto params = s.params.to(at::kFloat).reshape({B, 1, 93}).contiguous();
+  auto params = s.params.to(at::kFloat).reshape({B, 1, kBodyParams}).contiguous();
   at::Tensor markers, joints;
   forwardKinematics(params, 1, markers, joints);
   seed_markers_ = markers;  // [B,1,K,3]
@@ -163,7 +165,7 @@ void Synthesizer::forwardKinematics(const at::Tensor& params, int64_t m, at::Ten
       cache.joints_rest = cache.joints_rest.index_select(0, gr.local);
       cache.verts_rest = cache.verts_rest.index_select(0, gr.local);
     }
-    auto p = params.index_select(0, rows).reshape({-1, 93});
+    auto p = params.index_select(0, rows).reshape({-1, kBodyParams});
     BodyOutput o = models_.body(g.gender).forwardSelected(cache, BodyPose::fromParams93(p));
     const int64_t n = rows.size(0);
     markers.index_copy_(0, rows, o.vertices.reshape({n, L, K, 3}));
@@ -174,14 +176,14 @@ void Synthesizer::forwardKinematics(const at::Tensor& params, int64_t m, at::Ten
 at::Tensor Synthesizer::regress(const at::Tensor& y, int64_t m,
                                 const std::vector<int64_t>* bodies) const {
   const int64_t N = y.size(0), P = y.size(1);
-  auto out = at::empty({N, P, 93});
+  auto out = at::empty({N, P, kBodyParams});
   for (const auto& g : groups_) {
     const GroupRows gr = groupRows(g, m, bodies);
     if (!gr.rows.defined()) continue;
     auto x = y.index_select(0, gr.rows).reshape({-1, y.size(2)});
     const auto& gb = gr.local.defined() ? g.betas.index_select(0, gr.local) : g.betas;
     auto p = models_.regressor(g.gender)->forward(x, gb.repeat_interleave(m * P, 0));
-    out.index_copy_(0, gr.rows, p.reshape({-1, P, 93}));
+    out.index_copy_(0, gr.rows, p.reshape({-1, P, kBodyParams}));
   }
   return out;
 }
@@ -200,7 +202,8 @@ at::Tensor Synthesizer::pelvis() const {
 
 Synthesizer::Candidates Synthesizer::standCandidates(const RigidTransform& cf, const at::Tensor& x,
                                                      const at::Tensor& seed_par_local) const {
-  const int64_t N = x.size(0), K = marker_ids_.size(), L = kFrames, C = N / seed_joints_.size(0);
+  const int64_t N = x.size(0), K = marker_ids_.size(), L = kPrimitiveFrames,
+                C = N / seed_joints_.size(0);
   const int t = t_his_, P = static_cast<int>(L) - t;
   auto repeatLast = [&](const at::Tensor& seed) {  // [N,t,...] -> [N,L,...]
     std::vector<int64_t> shape(seed.sizes().begin(), seed.sizes().end());
@@ -221,7 +224,7 @@ Synthesizer::Candidates Synthesizer::decodeRows(const std::vector<int64_t>& bodi
                                                 const RowInputs& in, bool body_markers,
                                                 Timing& timing) const {
   torch::NoGradGuard ng;  // (thread-local: workers run this too)
-  const int64_t K = marker_ids_.size(), L = kFrames, N = in.x.size(0);
+  const int64_t K = marker_ids_.size(), L = kPrimitiveFrames, N = in.x.size(0);
   const int64_t m = N / static_cast<int64_t>(bodies.size());
   const int t = t_his_, P = static_cast<int>(L) - t;
   Candidates c;
@@ -429,7 +432,7 @@ const PrimitiveLevel& Synthesizer::step(LatentSource& latents, const at::Tensor&
     levels_.back().joints = at::Tensor();
   }
   const int64_t B = numBodies(), npb = nodes_per_body_, NB = B * npb;
-  const int64_t C = search_.children, K = marker_ids_.size(), L = kFrames;
+  const int64_t C = search_.children, K = marker_ids_.size(), L = kPrimitiveFrames;
   const int64_t m = npb * C, N = NB * C;  // candidates per body, in all
   const int t = t_his_, P = static_cast<int>(L) - t;
   auto t0 = Clock::now();
@@ -595,11 +598,11 @@ std::vector<SynthesizedSequence> Synthesizer::finish() const {
       const int64_t from = d == 0 ? 0 : lv.t_his;
       s.t_his.push_back(lv.t_his);
       pp.push_back(lv.params[n]);
-      stitched_p.push_back(lv.params[n].narrow(0, from, kFrames - from));
+      stitched_p.push_back(lv.params[n].narrow(0, from, kPrimitiveFrames - from));
       if (lv.markers.defined()) pm.push_back(lv.markers[n]);
       if (lv.blended.defined()) {
         pb.push_back(lv.blended[n]);
-        stitched_m.push_back(lv.blended[n].narrow(0, from, kFrames - from));
+        stitched_m.push_back(lv.blended[n].narrow(0, from, kPrimitiveFrames - from));
       }
       R.push_back(lv.transf_R[n]);
       T.push_back(lv.transf_t[n]);

@@ -14,6 +14,7 @@
 
 #include "body/body_model.h"
 #include "core/canonical.h"
+#include "core/layout.h"
 #include "infer/infer_config.h"
 
 namespace gm {
@@ -99,7 +100,6 @@ void blendFirstFrameJump(at::Tensor& params, int t_his);  // [N,L,93], in place
 
 class Synthesizer {
  public:
-  static constexpr int64_t kFrames = 10;  // primitive length
   static constexpr double kFps = 40;
 
   Synthesizer(InferenceModels& models, const SynthesisConfig& synthesis, const SearchConfig& search,

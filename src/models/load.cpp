@@ -6,6 +6,7 @@
 #include <optional>
 
 #include "core/error.h"
+#include "core/layout.h"
 #include "models/checkpoint.h"
 
 namespace gm {
@@ -59,9 +60,6 @@ template std::string optionsYaml(PosePriorOptions);
 template std::string optionsYaml(GammaPolicyOptions);
 
 namespace {
-
-// GAMMA's primitives are 10 frames at 40 fps; older predictor files imply it.
-constexpr int64_t kPrimitiveFrames = 10;
 
 // Files written before the `network` key: the options from the resolved training config
 // stored beside the weights (`config`), read as the trainers built them from it. Those

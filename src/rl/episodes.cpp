@@ -6,6 +6,7 @@
 #include <random>
 
 #include "core/error.h"
+#include "core/layout.h"
 #include "infer/latent.h"
 #include "infer/models.h"
 #include "infer/realism.h"
@@ -65,7 +66,7 @@ Episodes makeEpisodes(InferenceModels& models, const PolicyEnvConfig& env, uint6
   ep.bodies.genders = genders;
   ep.bodies.betas = at::tensor(betas).reshape({n, nb});
   ep.bodies.params =
-      placeBodies(models, genders, ep.bodies.betas, at::tensor(params).reshape({n, 93}),
+      placeBodies(models, genders, ep.bodies.betas, at::tensor(params).reshape({n, kBodyParams}),
                   at::tensor(xy).reshape({n, 2}), at::tensor(facing), at::tensor(floor));
   ep.goals = at::tensor(goals).reshape({n, 3});
   return ep;

@@ -13,6 +13,7 @@
 #include "core/dist.h"
 #include "core/error.h"
 #include "core/fs.h"
+#include "core/layout.h"
 #include "core/progress.h"
 #include "infer/generate.h"
 #include "infer/latent.h"
@@ -56,9 +57,9 @@ std::string populateSummaryText(const PopulateResult& r) {
 }
 
 int64_t framesThrough(const std::vector<int>& t_his, int64_t prim) {
-  int64_t frames = prim >= 0 ? Synthesizer::kFrames : 0;
+  int64_t frames = prim >= 0 ? kPrimitiveFrames : 0;
   for (int64_t d = 1; d <= prim && d < static_cast<int64_t>(t_his.size()); ++d)
-    frames += Synthesizer::kFrames - t_his[d];
+    frames += kPrimitiveFrames - t_his[d];
   return frames;
 }
 
@@ -164,18 +165,21 @@ StartBodies startBodiesOf(InferenceModels& models, const std::vector<Plan>& plan
   StartBodies sb;
   sb.genders = g;
   sb.betas = at::tensor(betas).reshape({B, nb});
-  sb.params = placeBodies(models, g, sb.betas, at::tensor(params).reshape({B, 93}),
+  sb.params = placeBodies(models, g, sb.betas, at::tensor(params).reshape({B, kBodyParams}),
                           at::tensor(xy).reshape({B, 2}), at::tensor(facing), at::tensor(floor));
   return sb;
 }
 
 }  // namespace
 
-double simulateBatch(const PopulateConfig& c, InferenceModels& models, GammaPolicy policy,
-                     const NavMesh& nav, const SceneMap& map, const std::vector<Plan>& plans,
-                     const std::vector<int>& ids, uint64_t batch_seed,
-                     std::vector<SynthesizedSequence>& seqs, std::vector<BodyRun>& runs,
-                     const std::function<void(int64_t)>& progress) {
+double simulateBatch(const Population& w, GammaPolicy policy, const std::vector<int>& ids,
+                     uint64_t batch_seed, std::vector<SynthesizedSequence>& seqs,
+                     std::vector<BodyRun>& runs, const std::function<void(int64_t)>& progress) {
+  const PopulateConfig& c = w.c;
+  InferenceModels& models = w.models;
+  const NavMesh& nav = w.nav;
+  const SceneMap& map = w.map;
+  const std::vector<Plan>& plans = w.plans;
   const int64_t B = static_cast<int64_t>(ids.size());
   std::vector<float> floor;  // the start's floor height per body, then the current one
   const StartBodies sb = startBodiesOf(models, plans, ids, floor);
@@ -263,7 +267,7 @@ double simulateBatch(const PopulateConfig& c, InferenceModels& models, GammaPoli
       r.correction_max = std::max<double>(r.correction_max, corrections[k]);
       r.big_corrections += corrections[k] > BodyRun::kBigCorrection;
     }
-    last_dt = static_cast<double>(Synthesizer::kFrames - first) / Synthesizer::kFps;
+    last_dt = static_cast<double>(kPrimitiveFrames - first) / Synthesizer::kFps;
     if (lead)
       lead->plan(cur, last_dt, H, stood, goal.data_ptr<float>(), wait);
     else
@@ -330,9 +334,9 @@ NavMesh sceneNavmesh(const PopulateConfig& c, const SceneMesh& scene, double* ba
 // Every body from the rank that made it (its batch's owner) to all ranks.
 void gatherBodies(const PopulateConfig& c, const std::vector<int>& active,
                   std::vector<SynthesizedSequence>& seqs, std::vector<BodyRun>& runs) {
-  const int rank = dist::rank(), world = dist::world();
+  const int rank = dist::rank();
   for (size_t j = 0; j < active.size(); ++j) {
-    const int owner = static_cast<int>((j / c.batch) % world);
+    const int owner = dist::ownerOf(j, c.batch);
     SynthesizedSequence& s = seqs[active[j]];
     BodyRun& r = runs[active[j]];
     const bool mine = owner == rank;
@@ -404,19 +408,15 @@ PopulateResult runPopulate(const PopulateConfig& c, bool quiet) {
   std::vector<SynthesizedSequence> seqs(c.num_bodies);
   std::vector<BodyRun> runs(c.num_bodies);
   Progress prog("populate", static_cast<int64_t>(active.size()) * P, "body-s");
-  int64_t done_units = 0;
-  for (size_t first = 0, bi = 0; first < active.size(); first += c.batch, ++bi) {
-    const size_t n = std::min<size_t>(c.batch, active.size() - first);
-    if (static_cast<int>(bi % world) == rank) {
-      const std::vector<int> ids(active.begin() + first, active.begin() + first + n);
-      res.wall_seconds +=
-          simulateBatch(c, models, policy, nav, map, plans, ids, c.seed * 7919ull + bi + 1, seqs,
-                        runs, [&](int64_t units) {
-                          if (show) prog.update(done_units + units, (done_units + units) * 0.2);
-                        });
-    }
-    done_units += static_cast<int64_t>(n) * P;
-  }
+  const Population pop{c, models, nav, map, plans};
+  dist::forOwnedBatches(active.size(), c.batch, [&](int64_t bi, int64_t first, int64_t n) {
+    const std::vector<int> ids(active.begin() + first, active.begin() + first + n);
+    const int64_t done_units = first * P;
+    res.wall_seconds +=
+        simulateBatch(pop, policy, ids, c.seed * 7919ull + bi + 1, seqs, runs, [&](int64_t units) {
+          if (show) prog.update(done_units + units, (done_units + units) * 0.2);
+        });
+  });
   if (show) prog.finish();
   if (world > 1) {
     gatherBodies(c, active, seqs, runs);
@@ -425,7 +425,7 @@ PopulateResult runPopulate(const PopulateConfig& c, bool quiet) {
     res.wall_seconds = wall[0].item<double>();
     if (rank > 0) return res;  // rank 0 writes everything
   }
-  writePopulation(c, models, scene, nav, map, plans, seqs, runs, yaml, res);
+  writePopulation(pop, scene, seqs, runs, yaml, res);
   return res;
 }
 

@@ -47,19 +47,26 @@ struct BodyRun {
 std::vector<Plan> planBodies(const PopulateConfig& c, InferenceModels& models, const NavMesh& nav,
                              const SceneMap& map);
 
-// One batch of bodies `ids` walking to their goals, led by a crowd of one agent per body
-// (scene/crowd.h); fills seqs[id] and runs[id]; returns the wall time [s].
+// What the simulation and the writing of a population read: its config, the models, the
+// scene's navmesh and map, and every body's plan.
+struct Population {
+  const PopulateConfig& c;
+  InferenceModels& models;
+  const NavMesh& nav;
+  const SceneMap& map;
+  const std::vector<Plan>& plans;
+};
+
+// One batch of bodies `ids` walking to their goals (the policy, when not null, gives the
+// latents); fills seqs[id] and runs[id]; returns the wall time [s].
 // progress(units): primitives done in this batch, all bodies.
-double simulateBatch(const PopulateConfig& c, InferenceModels& models, GammaPolicy policy,
-                     const NavMesh& nav, const SceneMap& map, const std::vector<Plan>& plans,
-                     const std::vector<int>& ids, uint64_t batch_seed,
-                     std::vector<SynthesizedSequence>& seqs, std::vector<BodyRun>& runs,
-                     const std::function<void(int64_t)>& progress);
+double simulateBatch(const Population& w, GammaPolicy policy, const std::vector<int>& ids,
+                     uint64_t batch_seed, std::vector<SynthesizedSequence>& seqs,
+                     std::vector<BodyRun>& runs, const std::function<void(int64_t)>& progress);
 
 // Measures every body against the scene and the others, and writes the outputs (npz,
 // primitive HDF5, GLB, top-down PNG, summary JSON/CSV); fills res.
-void writePopulation(const PopulateConfig& c, InferenceModels& models, const SceneMesh& scene,
-                     const NavMesh& nav, const SceneMap& map, const std::vector<Plan>& plans,
+void writePopulation(const Population& w, const SceneMesh& scene,
                      std::vector<SynthesizedSequence>& seqs, const std::vector<BodyRun>& runs,
                      const std::string& yaml, PopulateResult& res);
 

@@ -214,10 +214,14 @@ nlohmann::json bodyJson(const PopulatedBody& pb, const Plan& p) {
 
 }  // namespace
 
-void writePopulation(const PopulateConfig& c, InferenceModels& models, const SceneMesh& scene,
-                     const NavMesh& nav, const SceneMap& map, const std::vector<Plan>& plans,
+void writePopulation(const Population& w, const SceneMesh& scene,
                      std::vector<SynthesizedSequence>& seqs, const std::vector<BodyRun>& runs,
                      const std::string& yaml, PopulateResult& res) {
+  const PopulateConfig& c = w.c;
+  InferenceModels& models = w.models;
+  const NavMesh& nav = w.nav;
+  const SceneMap& map = w.map;
+  const std::vector<Plan>& plans = w.plans;
   std::vector<std::vector<float>> pelvis(c.num_bodies);
   const SceneSolids solids = SceneSolids::build(scene, nav.minHeight(), c.scene.bake.max_climb);
   for (int i = 0; i < c.num_bodies; ++i) {
