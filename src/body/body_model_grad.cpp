@@ -1,10 +1,10 @@
 // BodyModel::forwardSelected with gradients, for float bodies whose shape needs none (the
 // regressor's trainer): the marker path as one autograd node whose forward and backward
 // are plain loops per pose. The tensor path (body_model.cpp) records ~230 small operations
-// forward and as many backward, whose fixed cost (about 10 ms per step on this machine's
-// core, the same at 80 poses as at 160) was most of what did not shrink when a training
-// step is split across ranks. Same maths: Rodrigues, pose correctives (one matrix product
-// per direction over the batch), the joint chain, linear blend skinning.
+// forward and as many backward, a fixed cost per step that does not shrink with the batch
+// (so it would dominate a training step split across ranks). Same maths: Rodrigues, pose
+// correctives (one matrix product per direction over the batch), the joint chain, linear blend
+// skinning.
 #include <ATen/ATen.h>
 #include <torch/csrc/autograd/custom_function.h>
 

@@ -16,8 +16,8 @@ void setBlasThreads(int threads);
 
 // Keep freed tensor memory in the heap: glibc's default hands blocks over its (adaptive)
 // mmap threshold back to the kernel and faults them in afresh on the next allocation,
-// and those page-table changes make threads wait for each other (synthesis workers:
-// 1.0x -> 1.5x with 2; docs/benchmarks.md). Call it first in main.
+// and those page-table changes make threads wait for each other (synthesis workers
+// would gain nothing from a second thread). Call it first in main.
 void keepFreedMemory();
 
 }  // namespace gm

@@ -83,8 +83,7 @@ Synthesizer::Synthesizer(InferenceModels& models, const SynthesisConfig& synthes
     : models_(models), syn_(synthesis), search_(search), record_markers_(record_markers) {
   marker_ids_ = models_.markers().vertex_ids;
   feet_idx_ = at::tensor(models_.markers().footIndices(), at::kLong);
-  // Workers multiply side by side; OpenBLAS's own pool would make them take turns
-  // (measured: no faster than one worker, docs/benchmarks.md).
+  // Workers multiply side by side; OpenBLAS's own pool would make them take turns.
   if (syn_.workers > 1) setBlasThreads(1);
 }
 

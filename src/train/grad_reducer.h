@@ -42,10 +42,9 @@ class GradientReducer {
   // (the rest started in finish()).
   int64_t startedDuringBackward() const;
   // The bucket size: 4 MiB, or GAMMA_DIST_BUCKET_KB (1 .. 1048576; ConfigError else).
-  // Measured on this machine's loopback (docs/training.md): every all-reduce costs about
-  // 1 ms of thread hand-offs, and Gloo's threads take CPU from backward, so small
-  // buckets lose (the regressor's 1.6 MB in 512 KiB buckets: 608 samples/s; in one: 776);
-  // the predictor's 9.8 MB gain from 2-4 MiB (1,183-1,208 against 1,100 in one bucket).
+  // Every all-reduce has a fixed cost of thread hand-offs, and Gloo's threads take CPU
+  // from backward, so small buckets lose; a few MiB let the first buckets overlap
+  // backward without paying that cost often (the figures: docs/training.md).
   static int64_t bucketBytes();
 
  private:
