@@ -225,6 +225,28 @@ TEST(EvaluateScene, RowsPerSeedAndTheirTotalAndAStartOffTheNavmeshIsReported) {
   EXPECT_NE(text.find("\"mesh_inside\""), std::string::npos);
   EXPECT_GE(rows[2].mesh_inside, 0.0);
   EXPECT_LE(rows[2].mesh_inside, 1.0);
+  // The command itself, end to end: the same table as the library call (timings aside).
+  {
+    std::ifstream in(d + "/e.yaml");
+    std::string yaml((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+    yaml.replace(yaml.find("output_dir: out"), 15, "output_dir: cli");
+    std::ofstream(d + "/cli.yaml") << yaml;
+  }
+  std::string log;
+  ASSERT_EQ(test::runCommand(
+                std::string(GAMMA_CLI_PATH) + " evaluate scene --config " + d + "/cli.yaml --quiet",
+                &log),
+            0)
+      << log;
+  auto withoutRate = [](const std::string& path) {  // the table minus its last column
+    std::ifstream in(path);
+    std::string out;
+    for (std::string line; std::getline(in, line);) out += line.substr(0, line.rfind(',')) + "\n";
+    return out;
+  };
+  const std::string lib = withoutRate(d + "/out/table.csv");
+  EXPECT_GT(lib.size(), 100u);
+  EXPECT_EQ(withoutRate(d + "/cli/table.csv"), lib);
 }
 
 TEST(Populate, TwoRanksWriteWhatOneProcessWrites) {
