@@ -20,6 +20,7 @@
 #include "scene/crowd_plan.h"
 #include "scene/navmesh.h"
 #include "scene/populate.h"
+#include "scene/population_step.h"
 #include "scene/scene_config.h"
 #include "scene/scene_map.h"
 #include "scene/scene_mesh.h"
@@ -363,7 +364,7 @@ TEST(Synthesizer, StandingBodiesRepeatTheirLastFrameAndRejectedOnesRedraw) {
   const int t = static_cast<int>(before.size(1));
   StepHooks h;
   h.hold = at::tensor({1, 0}).to(at::kBool);
-  const PrimitiveLevel& lv = s.step(z, {}, {}, h);
+  const PrimitiveLevel& lv = populationStep(s, z, {}, {}, h);
   EXPECT_TRUE(lv.held[0].item<bool>());
   EXPECT_FALSE(lv.held[1].item<bool>());
   for (int64_t f = t; f < kPrimitiveFrames; ++f)
@@ -380,8 +381,9 @@ TEST(Synthesizer, StandingBodiesRepeatTheirLastFrameAndRejectedOnesRedraw) {
   };
   r.resample = 2;
   const auto seed1 = s.seedParams().clone();
-  const PrimitiveLevel& lv2 = s.step(z, {}, {}, r);
-  EXPECT_EQ(s.redraws(), 2);
+  int64_t redraws = 0;
+  const PrimitiveLevel& lv2 = populationStep(s, z, {}, {}, r, &redraws);
+  EXPECT_EQ(redraws, 2);
   EXPECT_FALSE(lv2.held[0].item<bool>());
   EXPECT_TRUE(lv2.held[1].item<bool>());
   EXPECT_TRUE(at::allclose(lv2.params[1][kPrimitiveFrames - 1], seed1[1][t - 1]));
@@ -412,7 +414,7 @@ TEST(Synthesizer, StandingBodiesDrawNothingAndTheOthersMoveAsWithoutThem) {
     h.cost = [](const at::Tensor& mk, const at::Tensor&, const std::vector<int64_t>&) {
       return at::zeros({mk.size(0)});
     };
-    return s.step(z, {}, {}, h).params.clone();
+    return populationStep(s, z, {}, {}, h).params.clone();
   };
   ZeroLatent all, two;
   const auto free = run(at::zeros({3}, at::kBool), all);

@@ -199,8 +199,9 @@ at::Tensor Synthesizer::pelvis() const {
   return seed_joints_.select(1, -1).select(1, 0);
 }
 
-Synthesizer::Candidates Synthesizer::standCandidates(const RigidTransform& cf, const at::Tensor& x,
-                                                     const at::Tensor& seed_par_local) const {
+void Synthesizer::stand(Level& lv) const {
+  const RigidTransform& cf = lv.cf;
+  const at::Tensor &x = lv.x, &seed_par_local = lv.par;
   const int64_t N = x.size(0), K = marker_ids_.size(), L = kPrimitiveFrames,
                 C = N / seed_joints_.size(0);
   const int t = t_his_, P = static_cast<int>(L) - t;
@@ -216,7 +217,7 @@ Synthesizer::Candidates Synthesizer::standCandidates(const RigidTransform& cf, c
   c.blended = cf.toWorld(c.pred.reshape({N, L * K, 3})).reshape({N, L, K, 3});
   c.joints = repeatLast(seed_joints_.repeat_interleave(C, 0));
   c.cost = at::zeros({N});
-  return c;
+  lv.c = std::move(c);
 }
 
 Synthesizer::Candidates Synthesizer::decodeRows(const std::vector<int64_t>& bodies,
@@ -332,12 +333,12 @@ Synthesizer::RowInputs Synthesizer::RowInputs::slice(int64_t from, int64_t len) 
           cut(goal_local),        cut(floor_c)};
 }
 
-Synthesizer::Candidates Synthesizer::expand(LatentSource& latents, const RigidTransform& cf_all,
-                                            const at::Tensor& x_all, const at::Tensor& par_all,
-                                            const at::Tensor& goal_all,
-                                            const at::Tensor& goal_local_all,
-                                            const at::Tensor& floor_all, const StepHooks& hooks,
+Synthesizer::Candidates Synthesizer::expand(LatentSource& latents, const Level& lv,
+                                            const CostHook& extra,
                                             const std::vector<int64_t>* bodies) {
+  const RigidTransform& cf_all = lv.cf;
+  const at::Tensor &x_all = lv.x, &par_all = lv.par, &goal_all = lv.goal,
+                   &goal_local_all = lv.goal_local, &floor_all = lv.floor_rows;
   const int64_t m = x_all.size(0) / numBodies();
   // The rows of `bodies` only.
   const at::Tensor rows = bodies ? candidateRows(*bodies, m) : at::Tensor();
@@ -370,72 +371,31 @@ Synthesizer::Candidates Synthesizer::expand(LatentSource& latents, const RigidTr
     std::iota(all.begin(), all.end(), 0);
   }
   const std::vector<int64_t>& who = bodies ? *bodies : all;
-  Candidates c = decodeSplit(who, in, static_cast<bool>(hooks.cost));
-  if (hooks.cost) {
+  Candidates c = decodeSplit(who, in, static_cast<bool>(extra));
+  if (extra) {
     t0 = Clock::now();
-    c.cost = c.cost + hooks.cost(c.body, c.joints, who);
+    c.cost = c.cost + extra(c.body, c.joints, who);
     c.body = at::Tensor();
     timing_.search += since(t0);
   }
   return c;
 }
 
-namespace {
-
-// The kept candidates of every body, [B*keep] indices into the B*m candidates (body-major):
-// the hooks' selection or the `keep` cheapest; bodies asked to stand keep the first child of
-// their best node; with scene hooks a body whose best kept candidate is rejected stands
-// (`standing` gains it) and its other rejected nodes become copies of its best, so none is
-// committed. `cost` may be replaced by the one the hooks' selection leaves.
-at::Tensor selectKept(at::Tensor& cost, const at::Tensor& joints, const StepHooks& hooks,
-                      bool scene, int64_t B, int64_t m, int64_t keep, at::Tensor& standing) {
-  const int64_t N = B * m;
-  at::Tensor sel;
-  if (hooks.select) {
-    auto cm = cost.reshape({B, m});
-    sel = hooks.select(cm, joints);
-    cost = cm.reshape({-1});
-  } else if (m > keep) {
-    auto best = std::get<1>(cost.reshape({B, m}).topk(keep, 1, /*largest=*/false, true));
-    sel = (best + at::arange(B, at::kLong).unsqueeze(1) * m).reshape({-1});
-  } else {
-    sel = at::arange(N, at::kLong);
-  }
-  // A body asked to stand keeps the first child of its best node (the one its caller
-  // judged), in every kept slot.
-  if (hooks.hold.defined() && standing.any().item<bool>()) {
-    auto first_child = (at::arange(B, at::kLong) * m).unsqueeze(1).expand({B, keep});
-    sel = at::where(standing.unsqueeze(1).expand({B, keep}), first_child, sel.reshape({B, keep}))
-              .reshape({-1});
-  }
-  // A body stands when asked to, or when its best kept candidate is rejected; its other
-  // rejected nodes (keep > 1) become copies of its best, so none can be committed.
-  if (scene) {
-    auto kc = cost.index_select(0, sel).reshape({B, keep});
-    standing = standing | kc.select(1, 0).isinf();
-    auto best = sel.reshape({B, keep}).select(1, 0).unsqueeze(1).expand({B, keep});
-    sel = at::where(kc.isinf(), best, sel.reshape({B, keep})).reshape({-1});
-  }
-  return sel;
-}
-
-}  // namespace
-
-const PrimitiveLevel& Synthesizer::step(LatentSource& latents, const at::Tensor& goal,
-                                        const at::Tensor& floor, const StepHooks& hooks) {
+Synthesizer::Level Synthesizer::prepare(const at::Tensor& goal, const at::Tensor& floor) {
   torch::NoGradGuard ng;
-  GAMMA_CHECK(seed_markers_.defined(), "Synthesizer::step before start()");
+  GAMMA_CHECK(seed_markers_.defined(), "Synthesizer: a level before start()");
   // Without recording, a level's markers live until the next step (rewards read them).
   if (!record_markers_ && !levels_.empty()) {
     levels_.back().blended = at::Tensor();
     levels_.back().joints = at::Tensor();
   }
-  const int64_t B = numBodies(), npb = nodes_per_body_, NB = B * npb;
-  const int64_t C = search_.children, K = marker_ids_.size(), L = kPrimitiveFrames;
-  const int64_t m = npb * C, N = NB * C;  // candidates per body, in all
-  const int t = t_his_, P = static_cast<int>(L) - t;
+  const int64_t npb = nodes_per_body_, NB = numBodies() * npb;
+  const int64_t C = search_.children, K = marker_ids_.size();
+  const int t = t_his_;
   auto t0 = Clock::now();
-
+  Level lv;
+  lv.per_body = npb * C;
+  lv.floor = floor;
   // Canonical frame of every node from its first seed frame (official: frame 8 of the
   // previous primitive), and the seed in it.
   RigidTransform frame = canonicalFrame(seed_joints_.select(1, 0));
@@ -444,65 +404,75 @@ const PrimitiveLevel& Synthesizer::step(LatentSource& latents, const at::Tensor&
   auto seed_par_local =
       reexpressParams(seed_params_, frame, pelvis_offset_.index_select(0, node_body));
   // Candidates: C children of each node, body-major.
-  RigidTransform cf{frame.R.repeat_interleave(C, 0), frame.t.repeat_interleave(C, 0)};
-  auto x = seed_local.reshape({NB, t, K * 3}).repeat_interleave(C, 0);
-  at::Tensor goal_c, goal_local;
+  lv.cf = {frame.R.repeat_interleave(C, 0), frame.t.repeat_interleave(C, 0)};
+  lv.x = seed_local.reshape({NB, t, K * 3}).repeat_interleave(C, 0);
   if (goal.defined()) {
-    goal_c = goal.to(at::kFloat).index_select(0, node_body).repeat_interleave(C, 0);
-    goal_local = cf.toLocal(goal_c.unsqueeze(1)).squeeze(1);
+    lv.goal = goal.to(at::kFloat).index_select(0, node_body).repeat_interleave(C, 0);
+    lv.goal_local = lv.cf.toLocal(lv.goal.unsqueeze(1)).squeeze(1);
   }
-  auto floor_c = floor.defined()
-                     ? floor.to(at::kFloat).index_select(0, node_body).repeat_interleave(C, 0)
-                     : at::zeros({N});
-  const auto par_c = seed_par_local.repeat_interleave(C, 0);
+  lv.floor_rows = floor.defined()
+                      ? floor.to(at::kFloat).index_select(0, node_body).repeat_interleave(C, 0)
+                      : at::zeros({NB * C});
+  lv.par = seed_par_local.repeat_interleave(C, 0);
   timing_.blend += since(t0);
-  // Scene hooks may reject candidates and make bodies stand; without them (generation,
-  // rollouts) none of that bookkeeping runs.
-  const bool scene = hooks.cost || hooks.select || hooks.hold.defined();
-  auto standing = hooks.hold.defined() ? hooks.hold.to(at::kBool) : at::zeros({B}, at::kBool);
-  // Bodies asked to stand draw nothing: their rows are the stand they commit anyway.
-  auto bodiesWhere = [](const at::Tensor& mask) {
-    auto idx = mask.nonzero().squeeze(1).contiguous();
-    return std::vector<int64_t>(idx.data_ptr<int64_t>(), idx.data_ptr<int64_t>() + idx.numel());
-  };
-  auto scatter = [](Candidates& dst, const Candidates& src, const at::Tensor& rows) {
-    for (auto f : Candidates::kFields)
-      if ((src.*f).defined()) (dst.*f).index_copy_(0, rows, src.*f);
-  };
-  Candidates c;
-  if (hooks.hold.defined() && standing.any().item<bool>()) {
-    c = standCandidates(cf, x, par_c);
-    const std::vector<int64_t> moving = bodiesWhere(~standing);
-    if (!moving.empty())
-      scatter(c, expand(latents, cf, x, par_c, goal_c, goal_local, floor_c, hooks, &moving),
-              candidateRows(moving, m));
-  } else {
-    c = expand(latents, cf, x, par_c, goal_c, goal_local, floor_c, hooks, nullptr);
+  return lv;
+}
+
+void Synthesizer::decode(Level& lv, LatentSource& latents, const std::vector<int64_t>* bodies,
+                         const CostHook& extra) {
+  torch::NoGradGuard ng;
+  Candidates c = expand(latents, lv, extra, bodies);
+  if (!bodies) {
+    lv.c = std::move(c);
+    return;
   }
-  // Bodies whose every candidate is rejected draw all of theirs again.
-  for (int r = 0; r < hooks.resample; ++r) {
-    auto bad = c.cost.reshape({B, m}).isinf().all(1) & ~standing;
-    if (!bad.any().item<bool>()) break;
-    LatentSource& src = hooks.resample_latents ? *hooks.resample_latents : latents;
-    const std::vector<int64_t> redo = bodiesWhere(bad);
-    scatter(c, expand(src, cf, x, par_c, goal_c, goal_local, floor_c, hooks, &redo),
-            candidateRows(redo, m));
-    redraws_ += static_cast<int64_t>(redo.size());
-  }
+  const at::Tensor rows = candidateRows(*bodies, lv.per_body);
+  for (auto f : Candidates::kFields)
+    if ((c.*f).defined()) (lv.c.*f).index_copy_(0, rows, c.*f);
+}
+
+int64_t Synthesizer::keepPerBody(const Level& lv) const {
+  return std::min<int64_t>(search_.keep, lv.per_body);
+}
+
+at::Tensor Synthesizer::cheapest(const Level& lv) const {
+  const int64_t B = numBodies(), m = lv.per_body, keep = keepPerBody(lv);
+  if (m <= keep) return at::arange(B * m, at::kLong);
+  auto best = std::get<1>(lv.c.cost.reshape({B, m}).topk(keep, 1, /*largest=*/false, true));
+  return (best + at::arange(B, at::kLong).unsqueeze(1) * m).reshape({-1});
+}
+
+const PrimitiveLevel& Synthesizer::step(LatentSource& latents, const at::Tensor& goal,
+                                        const at::Tensor& floor) {
+  torch::NoGradGuard ng;
+  Level lv = prepare(goal, floor);
+  decode(lv, latents, nullptr);
+  const auto t0 = Clock::now();
+  const at::Tensor sel = cheapest(lv);
+  lv.search_seconds += since(t0);
+  return commit(lv, sel);
+}
+
+const PrimitiveLevel& Synthesizer::commit(Level& level, const at::Tensor& sel,
+                                          const at::Tensor& standing_in) {
+  torch::NoGradGuard ng;
+  timing_.search += level.search_seconds;
+  const int64_t B = numBodies(), C = search_.children, K = marker_ids_.size();
+  const int64_t L = kPrimitiveFrames, m = level.per_body, N = B * m, keep = keepPerBody(level);
+  const int t = t_his_, P = static_cast<int>(L) - t;
+  const RigidTransform& cf = level.cf;
+  const at::Tensor& floor = level.floor;
+  const Candidates& c = level.c;
   const auto& params = c.params;
   const auto& blended_w = c.blended;
   const auto& joints_w = c.joints;
   const auto& pred = c.pred;
   const auto& z = c.z;
-  auto cost = c.cost;
+  const auto& cost = c.cost;
+  const at::Tensor standing =
+      standing_in.defined() ? standing_in.to(at::kBool) : at::zeros({B}, at::kBool);
 
-  // Search: the best `keep` of the m candidates of every body.
-  t0 = Clock::now();
-  const int64_t keep = std::min<int64_t>(search_.keep, m);
-  const at::Tensor sel = selectKept(cost, joints_w, hooks, scene, B, m, keep, standing);
-  timing_.search += since(t0);
-
-  t0 = Clock::now();
+  auto t0 = Clock::now();
   PrimitiveLevel lv;
   lv.t_his = t;
   auto sel_frame = RigidTransform{cf.R.index_select(0, sel), cf.t.index_select(0, sel)};
@@ -536,7 +506,7 @@ const PrimitiveLevel& Synthesizer::step(LatentSource& latents, const at::Tensor&
     lv.joints.narrow(1, t, P).select(-1, 2).add_(dz.view({-1, 1, 1}));
   }
   lv.held = standing;
-  if (scene && standing.any().item<bool>()) {
+  if (standing_in.defined() && standing.any().item<bool>()) {
     // Standing bodies: every new frame repeats the node's last seed frame.
     auto rows = standing.repeat_interleave(keep).nonzero().squeeze(1);
     auto parent = sel.index_select(0, rows).div(C, "floor");

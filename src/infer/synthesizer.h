@@ -42,32 +42,7 @@ struct PrimitiveLevel {
   at::Tensor cost;             // [M] search cost (zeros without search)
   at::Tensor candidates_cost;  // [B,m] cost of every candidate of each body (search only)
   at::Tensor parent;           // [M] int64, node of the previous level (-1 at level 0)
-  at::Tensor held;             // [B] bool: bodies that stood still this level (StepHooks)
-};
-
-// Optional scene hooks of one level (gamma populate). Candidates are body-major: the m
-// candidates of body b are rows [b*m, (b+1)*m) of N = B*m.
-struct StepHooks {
-  // Extra search cost [N] of every candidate given its world markers [N,L,K,3] (of the
-  // body model on the regressed parameters: what the output shows) and joints [N,L,3,3]
-  // (pelvis, hips); +inf rejects the candidate.
-  // `bodies`: the body of each block of m rows (candidates are drawn only for bodies that
-  // do not stand, and re-drawn only for rejected ones).
-  std::function<at::Tensor(const at::Tensor& markers, const at::Tensor& joints,
-                           const std::vector<int64_t>& bodies)>
-      cost;
-  // Chooses the kept candidates instead of the per-body top-k: cost [B,m] (the hook may set
-  // entries to +inf, e.g. when a candidate comes too close to another body's choice) and
-  // joints [N,L,3,3]; returns flat candidate indices [B*keep], body-major.
-  std::function<at::Tensor(at::Tensor& cost, const at::Tensor& joints)> select;
-  // Fresh draws of all candidates of a body whose every candidate is rejected, at most;
-  // from `resample_latents` when set (e.g. z ~ N(0, I) for more varied escapes than a
-  // policy gives), else from the step's latents.
-  int resample = 0;
-  LatentSource* resample_latents = nullptr;
-  // [B] bool, or undefined: bodies that stand still this level (e.g. at their goal); none
-  // of their candidates is drawn.
-  at::Tensor hold;
+  at::Tensor held;             // [B] bool: bodies that stood still this level (commit)
 };
 
 // A finished sequence of one body: the best leaf traced back to the root.
@@ -107,13 +82,51 @@ class Synthesizer {
 
   void start(const StartBodies& bodies);
   // One level. goal: [B,3] world (undefined: no goal); floor: [B] world floor height
-  // under each body (undefined: 0).
-  // hooks: scene costs, rejection and selection (see StepHooks). A body whose kept
-  // candidate is rejected after the re-draws, or that hooks.hold names, stands still for
-  // the level: its new frames repeat its last seed frame (a rejected candidate is never
-  // committed).
+  // under each body (undefined: 0). Every body moves: prepare, decode, the `keep` cheapest
+  // per body, commit.
   const PrimitiveLevel& step(LatentSource& latents, const at::Tensor& goal = {},
-                             const at::Tensor& floor = {}, const StepHooks& hooks = {});
+                             const at::Tensor& floor = {});
+
+  // The m candidates of every body for one level (body-major, N = B*m rows).
+  struct Candidates {
+    at::Tensor z, params, pred, blended, joints, cost;  // [N,...]; world markers and joints
+    at::Tensor body;  // [N,L,K,3] the body model's markers in the world (for a cost hook)
+    static constexpr at::Tensor Candidates::*kFields[] = {
+        &Candidates::z,      &Candidates::params, &Candidates::pred, &Candidates::blended,
+        &Candidates::joints, &Candidates::cost,   &Candidates::body};
+  };
+  // A level between its stages. Callers that judge candidates against a scene and make
+  // bodies stand (scene/population_step.h) run the stages themselves; step() is the plain
+  // sequence.
+  struct Level {
+    RigidTransform cf;                                // canonical frame of every candidate row
+    at::Tensor x, par, goal, goal_local, floor_rows;  // the rows' seed, goal and floor
+    at::Tensor floor;                                 // [B] as given to prepare()
+    int64_t per_body = 0;                             // m
+    Candidates c;
+    double search_seconds = 0;  // the caller's selection time, added to timing() by commit
+  };
+  // Extra cost [N'] of the candidates of `bodies` (m rows each) from their world markers
+  // [N',L,K,3] (of the body model on the regressed parameters: what the output shows) and
+  // joints [N',L,3,3] (pelvis, hips); +inf rejects a candidate.
+  using CostHook = std::function<at::Tensor(const at::Tensor& markers, const at::Tensor& joints,
+                                            const std::vector<int64_t>& bodies)>;
+  Level prepare(const at::Tensor& goal, const at::Tensor& floor);
+  // Every candidate row standing: the seed's last frame repeated (what a standing body
+  // commits), zero cost.
+  void stand(Level& lv) const;
+  // Draws and decodes the candidates of `bodies` (null: all of them, replacing lv.c;
+  // given: their rows of lv.c, which stand() or decode() filled before), scored by the
+  // search cost plus `extra`.
+  void decode(Level& lv, LatentSource& latents, const std::vector<int64_t>* bodies,
+              const CostHook& extra = {});
+  int64_t keepPerBody(const Level& lv) const;  // min(search.keep, m)
+  // The keepPerBody() cheapest candidates of every body, [B*keep] flat row indices.
+  at::Tensor cheapest(const Level& lv) const;
+  // Commits the kept rows `sel` [B*keep] (body-major) as the next level; the bodies in
+  // `standing` [B] bool (undefined: none) stand still: their new frames repeat their last
+  // seed frame, so a rejected candidate is never committed.
+  const PrimitiveLevel& commit(Level& lv, const at::Tensor& sel, const at::Tensor& standing = {});
 
   int64_t numBodies() const { return static_cast<int64_t>(genders_.size()); }
   int64_t depth() const { return static_cast<int64_t>(levels_.size()); }
@@ -141,23 +154,11 @@ class Synthesizer {
     }
   };
   const Timing& timing() const { return timing_; }
-  // Re-draws made for bodies whose every candidate was rejected (StepHooks::resample).
-  int64_t redraws() const { return redraws_; }
 
  private:
-  // The m candidates of every body for one level (body-major, N rows).
-  struct Candidates {
-    at::Tensor z, params, pred, blended, joints, cost;  // [N,...]; world markers and joints
-    at::Tensor body;  // [N,L,K,3] the body model's markers in the world (for scene hooks)
-    static constexpr at::Tensor Candidates::*kFields[] = {
-        &Candidates::z,      &Candidates::params, &Candidates::pred, &Candidates::blended,
-        &Candidates::joints, &Candidates::cost,   &Candidates::body};
-  };
   // Candidates of `bodies` (ascending body indices; null: all), m rows each, in that order.
   // Inputs are the N rows of all bodies.
-  Candidates expand(LatentSource& latents, const RigidTransform& cf, const at::Tensor& x,
-                    const at::Tensor& seed_par_local, const at::Tensor& goal_c,
-                    const at::Tensor& goal_local, const at::Tensor& floor_c, const StepHooks& hooks,
+  Candidates expand(LatentSource& latents, const Level& lv, const CostHook& extra,
                     const std::vector<int64_t>* bodies);
   // The per-row inputs of expand's rows.
   struct RowInputs {
@@ -173,9 +174,6 @@ class Synthesizer {
   // The same, the bodies split into SynthesisConfig::workers shares run side by side.
   Candidates decodeSplit(const std::vector<int64_t>& bodies, const RowInputs& in,
                          bool body_markers);
-  // Every row standing: the seed's last frame repeated (what a standing body commits).
-  Candidates standCandidates(const RigidTransform& cf, const at::Tensor& x,
-                             const at::Tensor& seed_par_local) const;
   struct GenderGroup {
     Gender gender;
     std::vector<int64_t> bodies;  // body indices of this gender, ascending
@@ -213,7 +211,6 @@ class Synthesizer {
   at::Tensor seed_markers_, seed_params_, seed_joints_;  // world
   std::vector<PrimitiveLevel> levels_;
   Timing timing_;
-  int64_t redraws_ = 0;
 };
 
 // Places static start bodies: pelvis at xy [B,2], facing the horizontal direction at

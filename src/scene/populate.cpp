@@ -26,6 +26,7 @@
 #include "scene/navmesh.h"
 #include "scene/path_follow.h"
 #include "scene/populate_detail.h"
+#include "scene/population_step.h"
 #include "scene/scene_map.h"
 #include "scene/scene_mesh.h"
 #include "scene/scene_search.h"
@@ -206,6 +207,7 @@ double simulateBatch(const Population& w, GammaPolicy policy, const std::vector<
   int first = 1;  // seed frames of the level being drawn
   auto hold = at::zeros({B}, at::kBool);
   StepHooks hooks;
+  int64_t redraws = 0;  // bodies drawn again, all levels
   ScenePenetration now;
   const LimbCapsules limbs =
       limbCapsules(models.markers(), c.avoid.enabled ? c.avoid.limb_radius : 0);
@@ -280,7 +282,7 @@ double simulateBatch(const Population& w, GammaPolicy policy, const std::vector<
           map,
           synth.seedBodyMarkers().index_select(0, at::arange(B, at::kLong) * synth.nodesPerBody()),
           feet, &limbs);
-    const PrimitiveLevel& lv = synth.step(lat, goal, fl, hooks);
+    const PrimitiveLevel& lv = populationStep(synth, lat, goal, fl, hooks, &redraws);
     auto held = lv.held.contiguous();
     prev = cur;
     readPelvis(cur);
@@ -309,7 +311,7 @@ double simulateBatch(const Population& w, GammaPolicy policy, const std::vector<
   }
   auto out = synth.finish();
   for (int64_t k = 0; k < B; ++k) seqs[ids[k]] = std::move(out[k]);
-  runs[ids[0]].redraws += synth.redraws();
+  runs[ids[0]].redraws += redraws;
   return std::chrono::duration<double>(Clock::now() - t0).count();
 }
 

@@ -3,7 +3,7 @@
 // the scene map (obstacles, walkable area, navmesh) and against the other bodies of the
 // batch. A penetrating candidate is rejected (+inf), not merely penalised; the
 // synthesizer re-draws for a body whose every candidate is rejected and, failing that,
-// lets it stand for one primitive (StepHooks in infer/synthesizer.h).
+// lets it stand for one primitive (StepHooks in scene/population_step.h).
 #include <ATen/core/Tensor.h>
 
 #include <array>
