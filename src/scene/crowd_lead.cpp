@@ -15,14 +15,14 @@ namespace {
 constexpr float kMaxAgentRadius = 0.6f;
 }  // namespace
 
-CrowdLead::CrowdLead(const PopulateConfig& c, const NavMesh& nav, const SceneMap& map,
+CrowdLead::CrowdLead(const CrowdLeadOptions& o, const NavMesh& nav, const SceneMap& map,
                      const std::vector<float>& starts, const std::vector<float>& pelvis,
                      const float* markers, int64_t K, std::vector<float> goals,
                      const std::vector<int>& ids)
-    : c_(c),
+    : o_(o),
       nav_(nav),
       map_(map),
-      crowd_(nav, c.crowd, static_cast<int>(goals.size() / 3), kMaxAgentRadius),
+      crowd_(nav, o.crowd, static_cast<int>(goals.size() / 3), kMaxAgentRadius),
       ends_(std::move(goals)) {
   // One agent per body: its disc keeps half the separation (or holds the body's start
   // pose, arms included, with crowd.radius_from_body); its height is the body's.
@@ -35,12 +35,12 @@ CrowdLead::CrowdLead(const PopulateConfig& c, const NavMesh& nav, const SceneMap
           std::max(reach, std::hypot(q[3 * j] - pelvis[3 * k], q[3 * j + 1] - pelvis[3 * k + 1]));
       lo = std::min(lo, q[3 * j + 2]), hi = std::max(hi, q[3 * j + 2]);
     }
-    float r = static_cast<float>(c.avoid.min_separation / 2 + c.crowd.radius_margin);
-    if (c.crowd.radius_from_body)
-      r = std::max(r, reach + static_cast<float>(c.crowd.radius_margin));
+    float r = static_cast<float>(o.min_separation / 2 + o.crowd.radius_margin);
+    if (o.crowd.radius_from_body)
+      r = std::max(r, reach + static_cast<float>(o.crowd.radius_margin));
     GAMMA_CHECK(crowd_.add(&starts[3 * k], &ends_[3 * k], std::min(r, kMaxAgentRadius), hi - lo) ==
                     static_cast<int>(k),
-                c.scene.mesh + ": body " + std::to_string(ids[k]) +
+                o.scene + ": body " + std::to_string(ids[k]) +
                     ": no navmesh polygon near its start or goal for its crowd agent");
   }
 }
@@ -60,12 +60,12 @@ void CrowdLead::sync(const std::vector<float>& cur, const std::vector<float>& pr
 void CrowdLead::plan(const std::vector<float>& cur, double dt, const bool* arrived,
                      const std::vector<uint8_t>& stood, float* goal, std::vector<uint8_t>& wait) {
   crowd_.advance(dt);
-  const double lead_s = c_.crowd.lead / c_.crowd.max_speed;
+  const double lead_s = o_.crowd.lead / o_.crowd.max_speed;
   const int B = crowd_.size();
   wait.assign(B, 0);
   for (int k = 0; k < B; ++k) {
     std::array<float, 3> t = {ends_[3 * k], ends_[3 * k + 1], ends_[3 * k + 2]};
-    if (!arrived[k] && stood[k] && c_.avoid.enabled) {
+    if (!arrived[k] && stood[k] && o_.avoid) {
       // Every candidate was rejected last primitive (an arm against a wall or a jamb, or
       // another body as close as the separation allows): step out, leaning towards the plan.
       const auto p = crowd_.ahead(k, lead_s);
@@ -78,8 +78,8 @@ void CrowdLead::plan(const std::vector<float>& cur, double dt, const bool* arriv
       for (double s = lead_s; s >= 0; s -= 0.1) {
         t = crowd_.ahead(k, s);
         if (nav_.lineOfWalk(&cur[3 * k], t.data()) &&
-            (!c_.avoid.enabled || map_.clearLine(cur[3 * k], cur[3 * k + 1], t[0], t[1],
-                                                 static_cast<float>(c_.scene.bake.agent_radius))))
+            (!o_.avoid || map_.clearLine(cur[3 * k], cur[3 * k + 1], t[0], t[1],
+                                         static_cast<float>(o_.agent_radius))))
           break;
       }
     }
@@ -87,8 +87,8 @@ void CrowdLead::plan(const std::vector<float>& cur, double dt, const bool* arriv
     // The crowd's plan holds this agent back (another comes through first): the body waits
     // standing.
     wait[k] =
-        !arrived[k] && crowd_.plannedSpeed(k) < c_.crowd.stand_speed &&
-        std::hypot(cur[3 * k] - ends_[3 * k], cur[3 * k + 1] - ends_[3 * k + 1]) > c_.goal_thresh;
+        !arrived[k] && crowd_.plannedSpeed(k) < o_.crowd.stand_speed &&
+        std::hypot(cur[3 * k] - ends_[3 * k], cur[3 * k + 1] - ends_[3 * k + 1]) > o_.goal_thresh;
   }
 }
 

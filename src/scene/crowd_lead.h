@@ -5,6 +5,7 @@
 // the search's goal term) and whether it waits standing because its plan waits.
 #include <array>
 #include <cstdint>
+#include <string>
 #include <vector>
 
 #include "scene/crowd.h"
@@ -15,13 +16,23 @@ namespace gm {
 class NavMesh;
 class SceneMap;
 
+// What the crowd lead reads of a population's config (populate.cpp fills it).
+struct CrowdLeadOptions {
+  CrowdConfig crowd;
+  bool avoid = true;            // the scene terms are on: stood bodies step away from walls
+  double min_separation = 0.6;  // [m] kept between bodies: half of it is an agent's disc
+  double goal_thresh = 0.5;     // [m] a body this near its goal does not wait for its plan
+  double agent_radius = 0.25;   // [m] of the navmesh bake
+  std::string scene;            // the scene's file, for errors
+};
+
 class CrowdLead {
  public:
   // B bodies standing at `starts` [3B] (on the floor) with pelvis `pelvis` [3B] and
   // start-pose markers `markers` [B,K,3] (world, row-major), heading for `goals` [3B] (the
   // ends of their navmesh paths). Throws naming the body when the navmesh has no polygon
   // near a start or goal.
-  CrowdLead(const PopulateConfig& c, const NavMesh& nav, const SceneMap& map,
+  CrowdLead(const CrowdLeadOptions& o, const NavMesh& nav, const SceneMap& map,
             const std::vector<float>& starts, const std::vector<float>& pelvis,
             const float* markers, int64_t K, std::vector<float> goals, const std::vector<int>& ids);
 
@@ -39,7 +50,7 @@ class CrowdLead {
   void arrive(int k) { crowd_.arrive(k); }
 
  private:
-  const PopulateConfig& c_;
+  CrowdLeadOptions o_;
   const NavMesh& nav_;
   const SceneMap& map_;
   Crowd crowd_;

@@ -61,9 +61,9 @@ bool pickDetour(const NavMesh& nav, const SceneMap& map, const std::vector<float
   return found;
 }
 
-PathFollower::PathFollower(const PopulateConfig& c, const NavMesh& nav, const SceneMap& map,
+PathFollower::PathFollower(const PathFollowOptions& o, const NavMesh& nav, const SceneMap& map,
                            std::vector<NavPath> paths, uint64_t seed)
-    : c_(c), nav_(nav), map_(map), paths_(std::move(paths)), rng_(seed) {
+    : o_(o), nav_(nav), map_(map), paths_(std::move(paths)), rng_(seed) {
   const size_t B = paths_.size();
   wp_.assign(B, 1);
   stuck_.assign(B, 0);
@@ -75,11 +75,11 @@ PathFollower::PathFollower(const PopulateConfig& c, const NavMesh& nav, const Sc
 std::array<float, 3> PathFollower::target(int k, const std::vector<float>& cur, float floor,
                                           bool arrived) {
   const float px = cur[2 * k], py = cur[2 * k + 1];
-  const bool detours = c_.avoid.enabled;
+  const bool detours = o_.avoid;
   // Alone (interact: false), a body's detours and escapes see no other body.
   const std::vector<float> self = {px, py};
-  const std::vector<float>& xy = c_.interact ? cur : self;
-  const int me = c_.interact ? k : 0;
+  const std::vector<float>& xy = o_.interact ? cur : self;
+  const int me = o_.interact ? k : 0;
   if (!arrived && detour_left_[k] > 0 &&
       (--detour_left_[k] == 0 ||
        std::hypot(detour_[2 * k] - px, detour_[2 * k + 1] - py) < 0.35f)) {
@@ -92,15 +92,15 @@ std::array<float, 3> PathFollower::target(int k, const std::vector<float>& cur, 
     }
   }
   if (detours && !arrived && detour_left_[k] == 0 && stoodRun(k) >= kPatience &&
-      pickDetour(nav_, map_, xy, me, c_.avoid.min_separation, rng_, &detour_[2 * k])) {
+      pickDetour(nav_, map_, xy, me, o_.min_separation, rng_, &detour_[2 * k])) {
     detour_left_[k] = kDetourLevels;
     stood_[k] = 0;
   }
   const NavPath& path = paths_[k];
   if (!arrived)
-    wp_[k] = advanceWaypoint(path, wp_[k], px, py, c_.waypoint_thresh,
-                             c_.lookahead ? &nav_ : nullptr, c_.avoid.enabled ? &map_ : nullptr,
-                             c_.scene.bake.agent_radius + c_.avoid.clearance);
+    wp_[k] =
+        advanceWaypoint(path, wp_[k], px, py, o_.waypoint_thresh, o_.lookahead ? &nav_ : nullptr,
+                        o_.avoid ? &map_ : nullptr, o_.agent_radius + o_.clearance);
   const float* w = &path.points[3 * wp_[k]];
   if (detour_left_[k] > 0) return {detour_[2 * k], detour_[2 * k + 1], w[2]};
   if (stuck_[k]) {
@@ -133,8 +133,7 @@ std::array<float, 2> escapeStep(const SceneMap& map, const float* xy, size_t str
 }
 
 bool PathFollower::makeWay(int o, int k, const std::vector<float>& cur) {
-  if (!pickDetour(nav_, map_, cur, o, c_.avoid.min_separation, rng_, &detour_[2 * o], k))
-    return false;
+  if (!pickDetour(nav_, map_, cur, o, o_.min_separation, rng_, &detour_[2 * o], k)) return false;
   detour_left_[o] = kDetourLevels;
   stood_[k] = 0;  // k waits for o instead of detouring itself
   return true;
@@ -145,12 +144,12 @@ void PathFollower::level(const std::vector<float>& pelvis, const float* floor, b
   const int B = static_cast<int>(paths_.size());
   std::vector<float> cur(2 * B);
   for (int k = 0; k < B; ++k) cur[2 * k] = pelvis[3 * k], cur[2 * k + 1] = pelvis[3 * k + 1];
-  for (int k = 0; k < B && c_.avoid.enabled && c_.interact; ++k) {
+  for (int k = 0; k < B && o_.avoid && o_.interact; ++k) {
     if (H[k] || stoodRun(k) < kPatience) continue;
     for (int o = 0; o < B; ++o)
       if (H[o] &&
           std::hypot(cur[2 * k] - cur[2 * o], cur[2 * k + 1] - cur[2 * o + 1]) <
-              c_.avoid.min_separation + 0.5 &&
+              o_.min_separation + 0.5 &&
           makeWay(o, k, cur)) {
         H[o] = false;
         break;

@@ -14,7 +14,6 @@
 #include <vector>
 
 #include "scene/navmesh.h"
-#include "scene/scene_config.h"
 
 namespace gm {
 
@@ -44,13 +43,24 @@ bool pickDetour(const NavMesh& nav, const SceneMap& map, const std::vector<float
 std::array<float, 2> escapeStep(const SceneMap& map, const float* xy, size_t stride, size_t n,
                                 size_t k, float gx, float gy);
 
+// What the waypoint follower reads of a population's config (populate.cpp fills it).
+struct PathFollowOptions {
+  double waypoint_thresh = 0.75;  // [m] advance to the next waypoint within this
+  bool lookahead = true;          // head for the farthest waypoint in a straight line
+  bool avoid = true;              // the scene terms are on: corner rule, detours, stepping aside
+  double clearance = 0.35;        // [m] wanted from obstacles along a look-ahead line ...
+  double agent_radius = 0.25;     // [m] ... on top of the navmesh's agent radius
+  double min_separation = 0.6;    // [m] kept between bodies (detour targets, stepping aside)
+  bool interact = true;           // bodies see each other
+};
+
 class PathFollower {
  public:
   // A body is stuck when it stood kPatience of its last kWindow levels: a body that
   // stands, takes an escape step and stands again (face to face in a door) counts too.
   static constexpr int kPatience = 3, kWindow = 6, kDetourLevels = 10;
 
-  PathFollower(const PopulateConfig& c, const NavMesh& nav, const SceneMap& map,
+  PathFollower(const PathFollowOptions& o, const NavMesh& nav, const SceneMap& map,
                std::vector<NavPath> paths, uint64_t seed);
 
   // The point [x, y, z] body k heads for this level, from every body's pelvis xy `cur`
@@ -75,7 +85,7 @@ class PathFollower {
   size_t waypoint(int k) const { return wp_[k]; }
 
  private:
-  const PopulateConfig& c_;
+  PathFollowOptions o_;
   const NavMesh& nav_;
   const SceneMap& map_;
   std::vector<NavPath> paths_;

@@ -171,6 +171,25 @@ StartBodies startBodiesOf(InferenceModels& models, const std::vector<Plan>& plan
   return sb;
 }
 
+CrowdLeadOptions crowdLeadOptions(const PopulateConfig& c) {
+  return {.crowd = c.crowd,
+          .avoid = c.avoid.enabled,
+          .min_separation = c.avoid.min_separation,
+          .goal_thresh = c.goal_thresh,
+          .agent_radius = c.scene.bake.agent_radius,
+          .scene = c.scene.mesh};
+}
+
+PathFollowOptions pathFollowOptions(const PopulateConfig& c) {
+  return {.waypoint_thresh = c.waypoint_thresh,
+          .lookahead = c.lookahead,
+          .avoid = c.avoid.enabled,
+          .clearance = c.avoid.clearance,
+          .agent_radius = c.scene.bake.agent_radius,
+          .min_separation = c.avoid.min_separation,
+          .interact = c.interact};
+}
+
 }  // namespace
 
 double simulateBatch(const Population& w, GammaPolicy policy, const std::vector<int>& ids,
@@ -244,12 +263,13 @@ double simulateBatch(const Population& w, GammaPolicy policy, const std::vector<
   std::unique_ptr<CrowdLead> lead;
   std::unique_ptr<PathFollower> follow;
   if (c.crowd.enabled) {
-    lead = std::make_unique<CrowdLead>(c, nav, map, starts, cur, start_mk.data_ptr<float>(),
-                                       start_mk.size(1), ends, ids);
+    lead = std::make_unique<CrowdLead>(crowdLeadOptions(c), nav, map, starts, cur,
+                                       start_mk.data_ptr<float>(), start_mk.size(1), ends, ids);
   } else {
     std::vector<NavPath> paths;
     for (int id : ids) paths.push_back(plans[id].path);
-    follow = std::make_unique<PathFollower>(c, nav, map, std::move(paths), batch_seed ^ 0xde70u);
+    follow = std::make_unique<PathFollower>(pathFollowOptions(c), nav, map, std::move(paths),
+                                            batch_seed ^ 0xde70u);
   }
   auto goal = at::zeros({B, 3}), fl = at::tensor(floor);
   const int64_t P = primitivesFor(c.max_seconds, c.synthesis.use_2frame);
