@@ -1,6 +1,7 @@
-# Needs outputs of earlier commands (out/train): gamma train policy --config configs/policy/policy_default_500.yaml --init-from models/default/policy.pt
 # Table 1 (paper 4.2) for the policy trained to the official 500 epochs on the shipped
-# models, beside the shipped one (60 epochs): the 100 character-goal pairs of
+# models (models/candidates/policy_500.pt, the half-precision copy of `gamma train policy
+# --config configs/policy/policy_default_500.yaml --init-from models/default/policy.pt`),
+# beside the shipped one (60 epochs): the 100 character-goal pairs of
 # control.yaml, 32 clones each, stop at 0.75 m or after 60 primitives. Another seed:
 # change `seed:`; DIMOS's threshold: env.goal_thresh 0.2.
 body:
@@ -31,10 +32,10 @@ rows:
   - name: policy (10), 60 epochs (shipped)
     policy: ../../models/default/policy.pt
   - name: policy (10), 500 epochs
-    policy: ../../out/train/policy_default_500/checkpoints/last.pt
+    policy: ../../models/candidates/policy_500.pt
   - name: policy (10), 500 epochs + top 1
-    policy: ../../out/train/policy_default_500/checkpoints/last.pt
+    policy: ../../models/candidates/policy_500.pt
     keep: 1
   - name: policy (10), 500 epochs + top 4
-    policy: ../../out/train/policy_default_500/checkpoints/last.pt
+    policy: ../../models/candidates/policy_500.pt
     keep: 4
