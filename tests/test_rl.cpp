@@ -126,7 +126,7 @@ TEST(Ppo, MinibatchesKeepStatesActionsAndReturnsAligned) {
   std::vector<at::Tensor> states = {ids.reshape({n, 1, 1}).expand({n, 1, 4}).contiguous()};
   std::vector<at::Tensor> z = {ids.reshape({n, 1}).expand({n, 3}).contiguous()};
   std::vector<at::Tensor> alive = {at::ones({n}, at::kBool)};
-  PpoPool p = makePool(states, z, {ids}, {at::zeros({n})}, {ids}, alive, 1);
+  PpoPool p = makePool({states, z, {ids}, {at::zeros({n})}, {ids}, alive}, 1);
   std::mt19937_64 rng(5);
   int64_t seen = 0;
   for (const auto& idx : minibatchIndices(n, 16, rng)) {
@@ -169,10 +169,10 @@ TEST(Ppo, AdvantagesAreNormalisedPerRolloutAndStep) {
   std::vector<at::Tensor> lp = {at::zeros({6}), at::zeros({6})};
   std::vector<at::Tensor> v = {at::zeros({6}), at::zeros({6})};
   std::vector<at::Tensor> ret = {R0.to(at::kFloat), (R0 + 1000).to(at::kFloat)};
-  PpoPool p = makePool(st, z, lp, v, ret, {all, all}, 2);
+  PpoPool p = makePool({st, z, lp, v, ret, {all, all}}, 2);
   ASSERT_EQ(p.size(), 12);
   EXPECT_TRUE(at::allclose(p.adv, at::cat({want, want}).to(at::kFloat), 1e-5, 1e-5)) << p.adv;
-  PpoPool q = makePool(st, z, lp, v, ret, {all, all}, 2, AdvantageNorm::Pool);
+  PpoPool q = makePool({st, z, lp, v, ret, {all, all}}, 2, AdvantageNorm::Pool);
   EXPECT_LT(q.adv.narrow(0, 0, 6).max().item<double>(), q.adv.narrow(0, 6, 6).min().item<double>());
   EXPECT_THROW(stepAdvantages(R0, V0, all, 4), CheckError);
 }
@@ -219,7 +219,7 @@ TEST(Ppo, KlEarlyStopReadsTheLastMinibatchBeforeItsUpdate) {
     v = out.value;
   }
   auto pool =
-      makePool({states}, {zz}, {logp}, {v}, {-zz.pow(2).sum(1)}, {at::ones({32}, at::kBool)}, 4);
+      makePool({{states}, {zz}, {logp}, {v}, {-zz.pow(2).sum(1)}, {at::ones({32}, at::kBool)}}, 4);
   PpoSettings s;
   s.minibatch = 32;  // one minibatch per pass
   s.target_kl = 0;
@@ -307,7 +307,7 @@ TEST(Ppo, ToyProblemImprovesTheObjective) {
       v = out.value;
     }
     auto r = -(z - target).pow(2).sum(1);
-    ppoUpdate(pi, opt, makePool({states}, {z}, {logp}, {v}, {r}, {at::ones({256}, at::kBool)}, 1),
+    ppoUpdate(pi, opt, makePool({{states}, {z}, {logp}, {v}, {r}, {at::ones({256}, at::kBool)}}, 1),
               s, rng);
   };
   const double before = mean_reward();

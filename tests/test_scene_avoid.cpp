@@ -135,7 +135,8 @@ TEST(SceneSearch, CandidateCostRejectsPenetrationAndFeetOffTheFloor) {
   mk[4][0][0] = at::tensor({2.f, 2.f, 0.5f});   // penetrating only in a seed frame
   AvoidConfig c;
   c.weight_off_navmesh = 10;
-  auto cost = sceneCandidateCost(b.map, mk, jt, /*first=*/1, {1}, c);
+  const std::vector<int64_t> feet = {1};
+  auto cost = sceneCandidateCost({b.map, feet, c}, mk, jt, /*first=*/1);
   EXPECT_NEAR(cost[0].item<float>(), 0.f, 1e-6);
   EXPECT_TRUE(std::isinf(cost[1].item<float>()));
   EXPECT_TRUE(std::isinf(cost[2].item<float>()));

@@ -42,10 +42,9 @@ at::Tensor stepAdvantages(const at::Tensor& returns, const at::Tensor& values,
   return at::where(cnt >= 2, adv, at::zeros_like(adv)).reshape({n});
 }
 
-PpoPool makePool(const std::vector<at::Tensor>& states, const std::vector<at::Tensor>& z,
-                 const std::vector<at::Tensor>& logp, const std::vector<at::Tensor>& values,
-                 const std::vector<at::Tensor>& returns, const std::vector<at::Tensor>& alive,
-                 int64_t groups, AdvantageNorm norm) {
+PpoPool makePool(const PoolSteps& steps, int64_t groups, AdvantageNorm norm) {
+  const std::vector<at::Tensor>&states = steps.states, &z = steps.z, &logp = steps.logp,
+        &values = steps.values, &returns = steps.returns, &alive = steps.alive;
   std::vector<at::Tensor> s, zz, lp, A, R;
   for (size_t d = 0; d < states.size(); ++d) {
     auto idx = alive[d].nonzero().squeeze(1);

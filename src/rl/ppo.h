@@ -59,12 +59,14 @@ std::vector<at::Tensor> discountedReturns(const std::vector<at::Tensor>& rewards
 at::Tensor stepAdvantages(const at::Tensor& returns, const at::Tensor& values,
                           const at::Tensor& alive, int64_t groups);
 
+// What a collection recorded, one tensor per step each.
+struct PoolSteps {
+  std::vector<at::Tensor> states, z, logp, values, returns, alive;  // alive: the row masks
+};
 // Rows of every step whose mask is set, as one pool. Steps hold `groups` rollouts each
 // (episode-major nodes); values at collection give the advantages.
-PpoPool makePool(const std::vector<at::Tensor>& states, const std::vector<at::Tensor>& z,
-                 const std::vector<at::Tensor>& logp, const std::vector<at::Tensor>& values,
-                 const std::vector<at::Tensor>& returns, const std::vector<at::Tensor>& alive,
-                 int64_t groups, AdvantageNorm norm = AdvantageNorm::PerStep);
+PpoPool makePool(const PoolSteps& steps, int64_t groups,
+                 AdvantageNorm norm = AdvantageNorm::PerStep);
 
 // Index sets of one pass: a random permutation cut into minibatches.
 std::vector<at::Tensor> minibatchIndices(int64_t n, int64_t size, std::mt19937_64& rng);

@@ -111,7 +111,7 @@ void updatePools(GammaPolicy& policy, torch::optim::Adam& opt, const PolicyLaten
       al.push_back(ro_out.alive[d]);
     }
     PpoStats st =
-        ppoUpdate(policy, opt, makePool(s, z, lp, v, R, al, episodes, norm), ps, rng, reducer);
+        ppoUpdate(policy, opt, makePool({s, z, lp, v, R, al}, episodes, norm), ps, rng, reducer);
     if (t == 2 || st.samples > 0) {
       l.policy_loss = st.policy_loss;
       l.value_loss = st.value_loss;

@@ -16,14 +16,17 @@ constexpr float kMaxAgentRadius = 0.6f;
 }  // namespace
 
 CrowdLead::CrowdLead(const CrowdLeadOptions& o, const NavMesh& nav, const SceneMap& map,
-                     const std::vector<float>& starts, const std::vector<float>& pelvis,
-                     const float* markers, int64_t K, std::vector<float> goals,
-                     const std::vector<int>& ids)
+                     CrowdBodies bodies)
     : o_(o),
       nav_(nav),
       map_(map),
-      crowd_(nav, o.crowd, static_cast<int>(goals.size() / 3), kMaxAgentRadius),
-      ends_(std::move(goals)) {
+      crowd_(nav, o.crowd, static_cast<int>(bodies.goals.size() / 3), kMaxAgentRadius),
+      ends_(std::move(bodies.goals)) {
+  const std::vector<float>& starts = bodies.starts;
+  const std::vector<float>& pelvis = bodies.pelvis;
+  const float* markers = bodies.markers;
+  const int64_t K = bodies.K;
+  const std::vector<int>& ids = bodies.ids;
   // One agent per body: its disc keeps half the separation (or holds the body's start
   // pose, arms included, with crowd.radius_from_body); its height is the body's.
   const int64_t B = static_cast<int64_t>(ends_.size() / 3);

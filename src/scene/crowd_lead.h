@@ -26,15 +26,24 @@ struct CrowdLeadOptions {
   std::string scene;            // the scene's file, for errors
 };
 
+// The bodies of a batch where the crowd starts from: B bodies standing at `starts` [3B] (on
+// the floor) with pelvis `pelvis` [3B] and start-pose markers `markers` [B,K,3] (world,
+// row-major), heading for `goals` [3B] (the ends of their navmesh paths); `ids` name them
+// in errors.
+struct CrowdBodies {
+  const std::vector<float>& starts;
+  const std::vector<float>& pelvis;
+  const float* markers;
+  int64_t K;
+  std::vector<float> goals;
+  const std::vector<int>& ids;
+};
+
 class CrowdLead {
  public:
-  // B bodies standing at `starts` [3B] (on the floor) with pelvis `pelvis` [3B] and
-  // start-pose markers `markers` [B,K,3] (world, row-major), heading for `goals` [3B] (the
-  // ends of their navmesh paths). Throws naming the body when the navmesh has no polygon
-  // near a start or goal.
-  CrowdLead(const CrowdLeadOptions& o, const NavMesh& nav, const SceneMap& map,
-            const std::vector<float>& starts, const std::vector<float>& pelvis,
-            const float* markers, int64_t K, std::vector<float> goals, const std::vector<int>& ids);
+  // One agent per body of `bodies`. Throws naming the body when the navmesh has no
+  // polygon near its start or goal.
+  CrowdLead(const CrowdLeadOptions& o, const NavMesh& nav, const SceneMap& map, CrowdBodies bodies);
 
   // The crowd follows the bodies: every agent to its body's pelvis `cur` [3B], its
   // velocity from `prev` over `dt` seconds (the primitive just made). Corrections [m] per

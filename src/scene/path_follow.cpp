@@ -7,8 +7,10 @@
 
 namespace gm {
 
-size_t advanceWaypoint(const NavPath& path, size_t next, float x, float y, double thresh,
-                       const NavMesh* lookahead, const SceneMap* map, double clearance) {
+size_t advanceWaypoint(const NavPath& path, size_t next, float x, float y, const WaypointRule& r) {
+  const double thresh = r.thresh, clearance = r.clearance;
+  const NavMesh* lookahead = r.lookahead;
+  const SceneMap* map = r.map;
   const size_t nw = path.points.size() / 3;
   if (nw < 2) return 0;
   next = std::min(std::max<size_t>(next, 1), nw - 1);
@@ -35,8 +37,11 @@ size_t advanceWaypoint(const NavPath& path, size_t next, float x, float y, doubl
   return next;
 }
 
-bool pickDetour(const NavMesh& nav, const SceneMap& map, const std::vector<float>& xy, int k,
-                double sep, std::mt19937_64& rng, float out[2], int away) {
+bool pickDetour(const DetourScene& s, const std::vector<float>& xy, int k, std::mt19937_64& rng,
+                float out[2], int away) {
+  const NavMesh& nav = s.nav;
+  const SceneMap& map = s.map;
+  const double sep = s.sep;
   bool found = false;
   float best = -1;
   const float px = xy[2 * k], py = xy[2 * k + 1];
@@ -92,15 +97,17 @@ std::array<float, 3> PathFollower::target(int k, const std::vector<float>& cur, 
     }
   }
   if (detours && !arrived && detour_left_[k] == 0 && stoodRun(k) >= kPatience &&
-      pickDetour(nav_, map_, xy, me, o_.min_separation, rng_, &detour_[2 * k])) {
+      pickDetour({nav_, map_, o_.min_separation}, xy, me, rng_, &detour_[2 * k])) {
     detour_left_[k] = kDetourLevels;
     stood_[k] = 0;
   }
   const NavPath& path = paths_[k];
   if (!arrived)
-    wp_[k] =
-        advanceWaypoint(path, wp_[k], px, py, o_.waypoint_thresh, o_.lookahead ? &nav_ : nullptr,
-                        o_.avoid ? &map_ : nullptr, o_.agent_radius + o_.clearance);
+    wp_[k] = advanceWaypoint(path, wp_[k], px, py,
+                             {.thresh = o_.waypoint_thresh,
+                              .lookahead = o_.lookahead ? &nav_ : nullptr,
+                              .map = o_.avoid ? &map_ : nullptr,
+                              .clearance = o_.agent_radius + o_.clearance});
   const float* w = &path.points[3 * wp_[k]];
   if (detour_left_[k] > 0) return {detour_[2 * k], detour_[2 * k + 1], w[2]};
   if (stuck_[k]) {
@@ -133,7 +140,7 @@ std::array<float, 2> escapeStep(const SceneMap& map, const float* xy, size_t str
 }
 
 bool PathFollower::makeWay(int o, int k, const std::vector<float>& cur) {
-  if (!pickDetour(nav_, map_, cur, o, o_.min_separation, rng_, &detour_[2 * o], k)) return false;
+  if (!pickDetour({nav_, map_, o_.min_separation}, cur, o, rng_, &detour_[2 * o], k)) return false;
   detour_left_[o] = kDetourLevels;
   stood_[k] = 0;  // k waits for o instead of detouring itself
   return true;

@@ -19,23 +19,33 @@ namespace gm {
 
 class SceneMap;
 
+// How a body moves on along its waypoints (advanceWaypoint).
+struct WaypointRule {
+  double thresh = 0.75;                // [m] past a waypoint within this
+  const NavMesh* lookahead = nullptr;  // look ahead along straight lines on this navmesh
+  const SceneMap* map = nullptr;       // keep `clearance` from the obstacles of this map
+  double clearance = 0;                // [m]
+};
 // Path following: the index of the waypoint a body with pelvis (x, y) heads for, from
-// `next` (>= 1; 0 is the start). It advances past waypoints within `thresh` (with a scene
-// map: farther than 0.3 m only when the straight line to the next one keeps 0.25 m, or
-// `clearance` if less, from obstacles) and, with a
-// navmesh for look-ahead, to the farthest later waypoint the body can walk to in a
-// straight line on the navmesh (and, with a scene map, `clearance` from obstacles along
-// it). Never beyond the last point.
-size_t advanceWaypoint(const NavPath& path, size_t next, float x, float y, double thresh,
-                       const NavMesh* lookahead, const SceneMap* map = nullptr,
-                       double clearance = 0);
+// `next` (>= 1; 0 is the start). It advances past waypoints within `r.thresh` (with a
+// scene map: farther than 0.3 m only when the straight line to the next one keeps 0.25 m,
+// or `clearance` if less, from obstacles) and, with a navmesh for look-ahead, to the
+// farthest later waypoint the body can walk to in a straight line on the navmesh (and,
+// with a scene map, `clearance` from obstacles along it). Never beyond the last point.
+size_t advanceWaypoint(const NavPath& path, size_t next, float x, float y, const WaypointRule& r);
 
+// Where detours may go: on `nav`, clear of `map`'s obstacles, `sep` [m] + 0.3 m from others.
+struct DetourScene {
+  const NavMesh& nav;
+  const SceneMap& map;
+  double sep = 0.6;
+};
 // A detour for body k (pelvis xy[2k..2k+1]): a random point 0.6-1.5 m away, on the
 // navmesh, 0.45 m from obstacles, in a clear line from the body (0.3 m) and `sep` + 0.3 m
 // from every other body. With `away` (a body index), the farthest from that body of the
 // 40 draws; else the first found. False when 40 draws find none.
-bool pickDetour(const NavMesh& nav, const SceneMap& map, const std::vector<float>& xy, int k,
-                double sep, std::mt19937_64& rng, float out[2], int away = -1);
+bool pickDetour(const DetourScene& s, const std::vector<float>& xy, int k, std::mt19937_64& rng,
+                float out[2], int away = -1);
 
 // The step out of a stand (every candidate rejected) for body k of n, whose xy positions are
 // xy[stride*i], xy[stride*i+1]: a point 0.8 m away from the nearest obstacle and from bodies

@@ -231,8 +231,8 @@ double simulateBatch(const Population& w, GammaPolicy policy, const std::vector<
   const LimbCapsules limbs =
       limbCapsules(models.markers(), c.avoid.enabled ? c.avoid.limb_radius : 0);
   hooks.cost = [&](const at::Tensor& mk, const at::Tensor& jt, const std::vector<int64_t>& who) {
-    return sceneCandidateCost(map, mk, jt, first, feet, avoid, c.avoid.enabled ? &now : nullptr,
-                              &who, &limbs);
+    return sceneCandidateCost({map, feet, avoid, &limbs}, mk, jt, first,
+                              c.avoid.enabled ? &now : nullptr, &who);
   };
   GaussianLatent escape(batch_seed ^ 0x5eedull);
   if (c.avoid.enabled) {
@@ -263,8 +263,9 @@ double simulateBatch(const Population& w, GammaPolicy policy, const std::vector<
   std::unique_ptr<CrowdLead> lead;
   std::unique_ptr<PathFollower> follow;
   if (c.crowd.enabled) {
-    lead = std::make_unique<CrowdLead>(crowdLeadOptions(c), nav, map, starts, cur,
-                                       start_mk.data_ptr<float>(), start_mk.size(1), ends, ids);
+    lead = std::make_unique<CrowdLead>(
+        crowdLeadOptions(c), nav, map,
+        CrowdBodies{starts, cur, start_mk.data_ptr<float>(), start_mk.size(1), ends, ids});
   } else {
     std::vector<NavPath> paths;
     for (int id : ids) paths.push_back(plans[id].path);

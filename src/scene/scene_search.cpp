@@ -84,10 +84,13 @@ ScenePenetration scenePenetration(const SceneMap& map, const at::Tensor& markers
   return p;
 }
 
-at::Tensor sceneCandidateCost(const SceneMap& map, const at::Tensor& markers,
-                              const at::Tensor& joints, int first, const std::vector<int64_t>& feet,
-                              const AvoidConfig& c, const ScenePenetration* now,
-                              const std::vector<int64_t>* bodies, const LimbCapsules* limbs) {
+at::Tensor sceneCandidateCost(const SceneJudge& judge, const at::Tensor& markers,
+                              const at::Tensor& joints, int first, const ScenePenetration* now,
+                              const std::vector<int64_t>* bodies) {
+  const SceneMap& map = judge.map;
+  const std::vector<int64_t>& feet = judge.feet;
+  const AvoidConfig& c = judge.c;
+  const LimbCapsules* limbs = judge.limbs;
   auto mk = markers.to(at::kFloat).contiguous();
   auto jt = joints.to(at::kFloat).contiguous();
   const int64_t N = mk.size(0), L = mk.size(1), K = mk.size(2);

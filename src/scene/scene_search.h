@@ -52,11 +52,18 @@ ScenePenetration scenePenetration(const SceneMap& map, const at::Tensor& markers
 // With `now` (per body, candidates body-major), the slacks grow to what the body already
 // has, so that it is not stuck where it stands (it may not go deeper); `bodies` names the
 // body of each equal block of rows (null: blocks are bodies 0, 1, ...).
-at::Tensor sceneCandidateCost(const SceneMap& map, const at::Tensor& markers,
-                              const at::Tensor& joints, int first, const std::vector<int64_t>& feet,
-                              const AvoidConfig& c, const ScenePenetration* now = nullptr,
-                              const std::vector<int64_t>* bodies = nullptr,
-                              const LimbCapsules* limbs = nullptr);
+// What the judge of candidates reads besides the candidates: the scene map, the foot
+// markers, the settings (as `c` above) and the limb capsules (null: markers only).
+struct SceneJudge {
+  const SceneMap& map;
+  const std::vector<int64_t>& feet;
+  const AvoidConfig& c;
+  const LimbCapsules* limbs = nullptr;
+};
+at::Tensor sceneCandidateCost(const SceneJudge& judge, const at::Tensor& markers,
+                              const at::Tensor& joints, int first,
+                              const ScenePenetration* now = nullptr,
+                              const std::vector<int64_t>* bodies = nullptr);
 
 // Selection that keeps bodies apart. Bodies in index order take their cheapest finite
 // candidates (up to `keep`) whose pelvis stays at least `min_separation` (horizontal)
