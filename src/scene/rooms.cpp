@@ -59,7 +59,7 @@ bool overlaps(const Rect& a, const Rect& b, float margin) {
 // walls and from every box.
 class FloorGrid {
  public:
-  FloorGrid(float W, float D, float r) : W_(W), D_(D), r_(r) {
+  FloorGrid(float W, float D, float r) : r_(r) {
     nx_ = static_cast<int>(std::ceil(W / kCell));
     ny_ = static_cast<int>(std::ceil(D / kCell));
     blocked_.assign(static_cast<size_t>(nx_) * ny_, 0);
@@ -121,7 +121,7 @@ class FloorGrid {
     const int i = static_cast<int>(x / kCell), j = static_cast<int>(y / kCell);
     return i < 0 || j < 0 || i >= nx_ || j >= ny_ ? -1 : idx(i, j);
   }
-  float W_, D_, r_;
+  float r_;
   int nx_ = 0, ny_ = 0;
   std::vector<uint8_t> blocked_;
 };
