@@ -129,9 +129,7 @@ std::vector<Command> dataCommands() {
        false, ConfigSpec{"data/prepare_synth.yaml", "prepare", resolveWith(loadDataPrepareConfig)}},
       {"data import-bvh", "retarget BVH mocap (Bandai-Namco, CMU, any map) to AMASS SMPL-X npz",
        dataImportBvh, false,
-       ConfigSpec{"skeletons/lafan1.yaml", "",
-                  resolveWith([](const std::string& p) { return loadSkeletonMapConfig(p); }),
-                  "--skeleton"}},
+       ConfigSpec{"skeletons/lafan1.yaml", "", resolveWith(loadSkeletonMapConfig), "--skeleton"}},
       {"data inspect", "print counts, shapes and statistics of a prepared file", dataInspect, false,
        std::nullopt},
   };

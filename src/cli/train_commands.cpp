@@ -154,19 +154,15 @@ std::vector<Command> trainCommands() {
   return {
       {"train predictor", "train the marker-predictor CVAE from a YAML config", trainPredictorCmd,
        true,
-       ConfigSpec{"train/predictor_1f.yaml", "predictor",
-                  resolveWith([](const std::string& p) { return loadTrainPredictorConfig(p); })}},
+       ConfigSpec{"train/predictor_1f.yaml", "predictor", resolveWith(loadTrainPredictorConfig)}},
       {"train regressor", "train the body regressor (one gender) from a YAML config",
        trainRegressorCmd, true,
-       ConfigSpec{"train/regressor_male.yaml", "regressor",
-                  resolveWith([](const std::string& p) { return loadTrainRegressorConfig(p); })}},
+       ConfigSpec{"train/regressor_male.yaml", "regressor", resolveWith(loadTrainRegressorConfig)}},
       {"train poseprior", "train the pose prior VAE from a YAML config", trainPosePriorCmd, true,
-       ConfigSpec{"train/poseprior.yaml", "poseprior",
-                  resolveWith([](const std::string& p) { return loadTrainPosePriorConfig(p); })}},
+       ConfigSpec{"train/poseprior.yaml", "poseprior", resolveWith(loadTrainPosePriorConfig)}},
       {"train policy", "train the goal-reaching latent policy with PPO from a YAML config",
        trainPolicyCmd, true,
-       ConfigSpec{"policy/policy.yaml", "",
-                  resolveWith([](const std::string& p) { return loadTrainPolicyConfig(p); })}},
+       ConfigSpec{"policy/policy.yaml", "", resolveWith(loadTrainPolicyConfig)}},
   };
 }
 

@@ -200,8 +200,8 @@ at::Tensor Synthesizer::pelvis() const {
 }
 
 void Synthesizer::stand(Level& lv) const {
-  const RigidTransform& cf = lv.cf;
-  const at::Tensor &x = lv.x, &seed_par_local = lv.par;
+  const RigidTransform& cf = lv.rows.cf;
+  const at::Tensor &x = lv.rows.x, &seed_par_local = lv.rows.seed_par_local;
   const int64_t N = x.size(0), K = marker_ids_.size(), L = kPrimitiveFrames,
                 C = N / seed_joints_.size(0);
   const int t = t_his_, P = static_cast<int>(L) - t;
@@ -333,25 +333,17 @@ Synthesizer::RowInputs Synthesizer::RowInputs::slice(int64_t from, int64_t len) 
           cut(goal_local),        cut(floor_c)};
 }
 
+Synthesizer::RowInputs Synthesizer::RowInputs::select(const at::Tensor& rows) const {
+  auto pick = [&](const at::Tensor& a) { return a.defined() ? a.index_select(0, rows) : a; };
+  return {{pick(cf.R), pick(cf.t)}, pick(x),      pick(z), pick(seed_par_local), pick(goal_c),
+          pick(goal_local),         pick(floor_c)};
+}
+
 Synthesizer::Candidates Synthesizer::expand(LatentSource& latents, const Level& lv,
                                             const CostHook& extra,
                                             const std::vector<int64_t>* bodies) {
-  const RigidTransform& cf_all = lv.cf;
-  const at::Tensor &x_all = lv.x, &par_all = lv.par, &goal_all = lv.goal,
-                   &goal_local_all = lv.goal_local, &floor_all = lv.floor_rows;
-  const int64_t m = x_all.size(0) / numBodies();
   // The rows of `bodies` only.
-  const at::Tensor rows = bodies ? candidateRows(*bodies, m) : at::Tensor();
-  auto pick = [&](const at::Tensor& a) {
-    return !bodies || !a.defined() ? a : a.index_select(0, rows);
-  };
-  RowInputs in{{pick(cf_all.R), pick(cf_all.t)},
-               pick(x_all),
-               {},
-               pick(par_all),
-               pick(goal_all),
-               pick(goal_local_all),
-               pick(floor_all)};
+  RowInputs in = bodies ? lv.rows.select(candidateRows(*bodies, lv.per_body)) : lv.rows;
   auto t0 = Clock::now();
   LatentRequest req;
   req.t_his = t_his_;
@@ -404,16 +396,17 @@ Synthesizer::Level Synthesizer::prepare(const at::Tensor& goal, const at::Tensor
   auto seed_par_local =
       reexpressParams(seed_params_, frame, pelvis_offset_.index_select(0, node_body));
   // Candidates: C children of each node, body-major.
-  lv.cf = {frame.R.repeat_interleave(C, 0), frame.t.repeat_interleave(C, 0)};
-  lv.x = seed_local.reshape({NB, t, K * 3}).repeat_interleave(C, 0);
+  RowInputs& r = lv.rows;
+  r.cf = {frame.R.repeat_interleave(C, 0), frame.t.repeat_interleave(C, 0)};
+  r.x = seed_local.reshape({NB, t, K * 3}).repeat_interleave(C, 0);
   if (goal.defined()) {
-    lv.goal = goal.to(at::kFloat).index_select(0, node_body).repeat_interleave(C, 0);
-    lv.goal_local = lv.cf.toLocal(lv.goal.unsqueeze(1)).squeeze(1);
+    r.goal_c = goal.to(at::kFloat).index_select(0, node_body).repeat_interleave(C, 0);
+    r.goal_local = r.cf.toLocal(r.goal_c.unsqueeze(1)).squeeze(1);
   }
-  lv.floor_rows = floor.defined()
-                      ? floor.to(at::kFloat).index_select(0, node_body).repeat_interleave(C, 0)
-                      : at::zeros({NB * C});
-  lv.par = seed_par_local.repeat_interleave(C, 0);
+  r.floor_c = floor.defined()
+                  ? floor.to(at::kFloat).index_select(0, node_body).repeat_interleave(C, 0)
+                  : at::zeros({NB * C});
+  r.seed_par_local = seed_par_local.repeat_interleave(C, 0);
   timing_.blend += since(t0);
   return lv;
 }
@@ -460,7 +453,7 @@ const PrimitiveLevel& Synthesizer::commit(Level& level, const at::Tensor& sel,
   const int64_t B = numBodies(), C = search_.children, K = marker_ids_.size();
   const int64_t L = kPrimitiveFrames, m = level.per_body, N = B * m, keep = keepPerBody(level);
   const int t = t_his_, P = static_cast<int>(L) - t;
-  const RigidTransform& cf = level.cf;
+  const RigidTransform& cf = level.rows.cf;
   const at::Tensor& floor = level.floor;
   const Candidates& c = level.c;
   const auto& params = c.params;

@@ -98,11 +98,18 @@ class Synthesizer {
   // A level between its stages. Callers that judge candidates against a scene and make
   // bodies stand (scene/population_step.h) run the stages themselves; step() is the plain
   // sequence.
+  // The inputs of candidate rows: canonical frame, seed, latents (drawn by decode), seed
+  // parameters in the frame, goal (world and local) and floor.
+  struct RowInputs {
+    RigidTransform cf;
+    at::Tensor x, z, seed_par_local, goal_c, goal_local, floor_c;
+    RowInputs slice(int64_t from, int64_t len) const;
+    RowInputs select(const at::Tensor& rows) const;
+  };
   struct Level {
-    RigidTransform cf;                                // canonical frame of every candidate row
-    at::Tensor x, par, goal, goal_local, floor_rows;  // the rows' seed, goal and floor
-    at::Tensor floor;                                 // [B] as given to prepare()
-    int64_t per_body = 0;                             // m
+    RowInputs rows;        // of every candidate row (z undefined)
+    at::Tensor floor;      // [B] as given to prepare()
+    int64_t per_body = 0;  // m
     Candidates c;
     double search_seconds = 0;  // the caller's selection time, added to timing() by commit
   };
@@ -156,16 +163,10 @@ class Synthesizer {
   const Timing& timing() const { return timing_; }
 
  private:
-  // Candidates of `bodies` (ascending body indices; null: all), m rows each, in that order.
-  // Inputs are the N rows of all bodies.
+  // Candidates of `bodies` (ascending body indices; null: all), m rows each, in that order,
+  // from their rows of lv.rows.
   Candidates expand(LatentSource& latents, const Level& lv, const CostHook& extra,
                     const std::vector<int64_t>* bodies);
-  // The per-row inputs of expand's rows.
-  struct RowInputs {
-    RigidTransform cf;
-    at::Tensor x, z, seed_par_local, goal_c, goal_local, floor_c;
-    RowInputs slice(int64_t from, int64_t len) const;
-  };
   // Everything of the candidates that is row by row (networks, body model, blending, the
   // search cost without the hooks) for the rows of `bodies`, in that order; `body_markers`:
   // also the body model's markers in the world (Candidates::body, for the scene hooks).

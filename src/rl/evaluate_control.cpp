@@ -52,37 +52,37 @@ ControlResult runEvaluateControl(const EvaluateControlConfig& c, bool quiet) {
     double steps_sum = 0, dist_sum = 0, contact_sum = 0;
     int64_t success = 0, nodes = 0, prims = 0;
     Progress prog("control " + row.name, c.env.episodes, "pairs");
-    dist::forOwnedBatches(c.env.episodes, c.batch_episodes,
-                          [&](int64_t bi, int64_t first, int64_t E) {
-                            // The same pairs for every row: episodes depend on (seed, index) only.
-                            Episodes ep = makeEpisodes(models, env, c.seed, first, E);
-                            Synthesizer synth(models, c.synthesis, search, false);
-                            synth.start(ep.bodies);
-                            const uint64_t zs = c.seed * 7919ull + static_cast<uint64_t>(bi) + 1;
-                            GaussianLatent gauss(zs);
-                            std::unique_ptr<PolicyLatent> pl;
-                            if (!policy.is_empty())
-                              pl = std::make_unique<PolicyLatent>(policy, zs, row.policy_mean);
-                            LatentSource& lat = pl ? static_cast<LatentSource&>(*pl) : gauss;
-                            Rollout r = runEpisodes(synth, lat, ep, ro, prior);
-                            const int64_t NB = r.final_dist.size(0), per_ep = NB / E;
-                            for (int64_t e = 0; e < E; ++e) {
-                              auto rs = r.reached_step.narrow(0, e * per_ep, per_ep);
-                              auto hit = rs.masked_select(rs >= 0);
-                              if (hit.numel() > 0) {
-                                ++success;
-                                steps_sum += hit.min().item<double>();
-                              }
-                            }
-                            dist_sum += r.final_dist.sum().item<double>();
-                            nodes += NB;
-                            for (int64_t d = 0; d < r.steps; ++d) {
-                              auto a = r.alive[d];
-                              contact_sum += r.contact[d].masked_select(a).sum().item<double>();
-                              prims += a.sum().item<int64_t>();
-                            }
-                            if (show) prog.update(first + E, static_cast<double>(first + E));
-                          });
+    // One batch of episodes: the same pairs for every row (episodes depend on (seed,
+    // index) only), latents seeded by the batch.
+    auto batch = [&](int64_t bi, int64_t first, int64_t E) {
+      Episodes ep = makeEpisodes(models, env, c.seed, first, E);
+      Synthesizer synth(models, c.synthesis, search, false);
+      synth.start(ep.bodies);
+      const uint64_t zs = c.seed * 7919ull + static_cast<uint64_t>(bi) + 1;
+      GaussianLatent gauss(zs);
+      std::unique_ptr<PolicyLatent> pl;
+      if (!policy.is_empty()) pl = std::make_unique<PolicyLatent>(policy, zs, row.policy_mean);
+      LatentSource& lat = pl ? static_cast<LatentSource&>(*pl) : gauss;
+      Rollout r = runEpisodes(synth, lat, ep, ro, prior);
+      const int64_t NB = r.final_dist.size(0), per_ep = NB / E;
+      for (int64_t e = 0; e < E; ++e) {
+        auto rs = r.reached_step.narrow(0, e * per_ep, per_ep);
+        auto hit = rs.masked_select(rs >= 0);
+        if (hit.numel() > 0) {
+          ++success;
+          steps_sum += hit.min().item<double>();
+        }
+      }
+      dist_sum += r.final_dist.sum().item<double>();
+      nodes += NB;
+      for (int64_t d = 0; d < r.steps; ++d) {
+        auto a = r.alive[d];
+        contact_sum += r.contact[d].masked_select(a).sum().item<double>();
+        prims += a.sum().item<int64_t>();
+      }
+      if (show) prog.update(first + E, static_cast<double>(first + E));
+    };
+    dist::forOwnedBatches(c.env.episodes, c.batch_episodes, batch);
     if (show) prog.finish();
     auto sums = at::tensor({steps_sum, dist_sum, contact_sum, static_cast<double>(success),
                             static_cast<double>(nodes), static_cast<double>(prims)},

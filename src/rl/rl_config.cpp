@@ -127,9 +127,6 @@ void describeControl(Section& s, EvaluateControlConfig& c) {
 TrainPolicyConfig loadTrainPolicyConfig(const std::string& path) {
   return readYaml<TrainPolicyConfig>(loadYamlFile(path), path, describePolicy);
 }
-TrainPolicyConfig loadTrainPolicyConfigText(const std::string& text, const std::string& origin) {
-  return readYaml<TrainPolicyConfig>(parseYamlText(text, origin), origin, describePolicy);
-}
 std::string toYaml(const TrainPolicyConfig& c) {
   return emitYaml(c, describePolicy);
 }

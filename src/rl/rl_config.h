@@ -96,7 +96,6 @@ struct EvaluateControlConfig {
 };
 
 TrainPolicyConfig loadTrainPolicyConfig(const std::string& path);
-TrainPolicyConfig loadTrainPolicyConfigText(const std::string& text, const std::string& origin);
 EvaluateControlConfig loadEvaluateControlConfig(const std::string& path);
 std::string toYaml(const TrainPolicyConfig& c);
 std::string toYaml(const EvaluateControlConfig& c);

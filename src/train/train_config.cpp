@@ -137,22 +137,12 @@ std::string toYaml(const TrainPredictorConfig& c) {
 TrainRegressorConfig loadTrainRegressorConfig(const std::string& path) {
   return readYaml<TrainRegressorConfig>(loadYamlFile(path), path, describeTrainRegressor);
 }
-TrainRegressorConfig loadTrainRegressorConfigText(const std::string& text,
-                                                  const std::string& origin) {
-  return readYaml<TrainRegressorConfig>(parseYamlText(text, origin), origin,
-                                        describeTrainRegressor);
-}
 std::string toYaml(const TrainRegressorConfig& c) {
   return emitYaml(c, describeTrainRegressor);
 }
 
 TrainPosePriorConfig loadTrainPosePriorConfig(const std::string& path) {
   return readYaml<TrainPosePriorConfig>(loadYamlFile(path), path, describeTrainPosePrior);
-}
-TrainPosePriorConfig loadTrainPosePriorConfigText(const std::string& text,
-                                                  const std::string& origin) {
-  return readYaml<TrainPosePriorConfig>(parseYamlText(text, origin), origin,
-                                        describeTrainPosePrior);
 }
 std::string toYaml(const TrainPosePriorConfig& c) {
   return emitYaml(c, describeTrainPosePrior);

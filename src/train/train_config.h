@@ -89,13 +89,8 @@ struct TrainPosePriorConfig {
 TrainPredictorConfig loadTrainPredictorConfig(const std::string& path);
 TrainRegressorConfig loadTrainRegressorConfig(const std::string& path);
 TrainPosePriorConfig loadTrainPosePriorConfig(const std::string& path);
-// The same from YAML text (e.g. the config stored in a checkpoint); `origin` names it
-// in errors and anchors relative paths.
+// The same from YAML text; `origin` names it in errors and anchors relative paths.
 TrainPredictorConfig loadTrainPredictorConfigText(const std::string& text,
-                                                  const std::string& origin);
-TrainRegressorConfig loadTrainRegressorConfigText(const std::string& text,
-                                                  const std::string& origin);
-TrainPosePriorConfig loadTrainPosePriorConfigText(const std::string& text,
                                                   const std::string& origin);
 std::string toYaml(const TrainPredictorConfig& c);
 std::string toYaml(const TrainRegressorConfig& c);
