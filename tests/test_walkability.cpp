@@ -68,6 +68,24 @@ TEST(Walkability, MapSeesTheBoxOnTheSideItIsOn) {
   EXPECT_TRUE(at::equal(m[0].reshape({16, 16}).flip({0, 1}), m[1].reshape({16, 16})));
 }
 
+// With a margin the cells near the box are blocked too: the box's face is 0.5 m right of the
+// pelvis; cell column 11 is centred 0.15 m from it, column 10 0.25 m.
+TEST(Walkability, MarginBlocksTheCellsNearTheBox) {
+  const Room r = room();
+  const WalkabilityMap plain(r.map, 16, 1.6), margin(r.map, 16, 1.6, 0.2);
+  auto t = at::tensor({3.f, 2.f, 0.9f, 3.f, 2.f, 0.9f}).reshape({2, 1, 3});
+  const auto m0 = plain.sample(frames(), t), m2 = margin.sample(frames(), t);
+  for (int iy : {6, 8, 10}) {
+    EXPECT_EQ(m0[0][iy * 16 + 11].item<float>(), 1.f) << iy;
+    EXPECT_EQ(m2[0][iy * 16 + 11].item<float>(), -1.f) << iy;
+    EXPECT_EQ(m2[0][iy * 16 + 10].item<float>(), 1.f) << iy;
+  }
+  // The margin only adds blocked cells.
+  EXPECT_TRUE((m2 <= m0).all().item<bool>());
+  EXPECT_GT(m2.eq(-1).sum().item<int64_t>(), m0.eq(-1).sum().item<int64_t>());
+  EXPECT_THROW(WalkabilityMap(r.map, 16, 1.6, -0.1), CheckError);
+}
+
 TEST(Walkability, PolicyWithAMapAppendsItToEveryFrameAndNeedsTheFloor) {
   const Room r = room();
   const WalkabilityMap wm(r.map, 16, 1.6);
@@ -101,12 +119,13 @@ TEST(Walkability, PolicyWithAMapAppendsItToEveryFrameAndNeedsTheFloor) {
 TEST(Walkability, MapOptionsTravelInTheCheckpointAndOldFilesReadAsBlind) {
   const std::string d = test::scratchDir("walk_ckpt");
   GammaPolicyOptions o;
-  o.h_dim(16).z_dim(4).n_blocks(1).map_cells(16).map_extent(1.6);
+  o.h_dim(16).z_dim(4).n_blocks(1).map_cells(16).map_extent(1.6).map_margin(0.2);
   GammaPolicy pi(o);
   saveCheckpoint(d + "/p.pt", "policy", *pi, nullptr, 0, 0, "", optionsYaml(o));
   const GammaPolicy back = loadGammaPolicy(d + "/p.pt", 67, 4);
   EXPECT_EQ(back->options.map_cells(), 16);
   EXPECT_DOUBLE_EQ(back->options.map_extent(), 1.6);
+  EXPECT_DOUBLE_EQ(back->options.map_margin(), 0.2);
   // Options written before the map existed: a blind policy.
   GammaPolicyOptions b;
   b.h_dim(16).z_dim(4).n_blocks(1);
@@ -115,6 +134,7 @@ TEST(Walkability, MapOptionsTravelInTheCheckpointAndOldFilesReadAsBlind) {
   yaml = yaml.substr(0, yaml.find("map_cells"));
   saveCheckpoint(d + "/old.pt", "policy", *blind, nullptr, 0, 0, "", yaml);
   EXPECT_EQ(loadGammaPolicy(d + "/old.pt", 67, 4)->options.map_cells(), 0);
+  EXPECT_DOUBLE_EQ(loadGammaPolicy(d + "/old.pt", 67, 4)->options.map_margin(), 0);
 }
 
 }  // namespace
@@ -195,6 +215,19 @@ TEST(RoomWorld, PlacesEpisodesLeadsAlongWaypointsAndPaysCollisions) {
   EXPECT_LT(w.collision(feet_in)[0].item<float>(), std::exp(-2.0f) + 1e-6f);
 }
 
+// The collision term with a margin counts the cells near furniture as blocked: feet 0.1-0.2 m
+// left of the box of the hand-built room.
+TEST(RoomWorld, MarginCountsFeetNearFurniture) {
+  const std::string obj = test::roomObj("walk_room_world", 6, 4, {{3.5f, 1.5f, 0, 4.5f, 2.5f, 1}});
+  PolicyRoomsConfig rc;
+  const RoomWorld plain({obj}, rc, 16, 1.6), margin({obj}, rc, 16, 1.6, 0.2);
+  auto feet = at::zeros({1, 1, 2, 3});
+  feet[0][0][0][0] = 3.3f, feet[0][0][0][1] = 1.95f;
+  feet[0][0][1][0] = 3.4f, feet[0][0][1][1] = 2.05f;
+  EXPECT_NEAR(plain.collision(feet)[0].item<float>(), 1.f, 1e-6);
+  EXPECT_LT(margin.collision(feet)[0].item<float>(), std::exp(-2.0f) + 1e-6f);
+}
+
 // A policy that sees the floor trains in rooms (a smoke run: two epochs) and keeps its map
 // options in the checkpoint; without the rooms' world the config is refused.
 TEST(RoomWorld, MapPolicyTrainsInRooms) {
@@ -204,14 +237,15 @@ TEST(RoomWorld, MapPolicyTrainsInRooms) {
                                << "env: {episodes: 2, clones: 2, max_depth: 3}\n"
                                   "rooms: {scenes: [rooms], min_path: 1}\n"
                                   "reward: {weight_collision: 1}\n"
-                                  "model: {h_dim: 16, n_blocks: 1, map_cells: 4, map_extent: 1.6}\n"
+                                  "model: {h_dim: 16, n_blocks: 1, map_cells: 4, map_extent: 1.6, "
+                                  "map_margin: 0.2}\n"
                                   "ppo: {num_epochs: 2, save_every: 1, minibatch: 8}\n"
                                   "output_dir: pol\n";
   const TrainPolicyConfig c = loadTrainPolicyConfig(d + "/p.yaml");
   TrainFlags f;
   f.quiet = true;
   EXPECT_THROW(trainPolicy(c, f), ConfigError);
-  RoomWorld w(expandScenes(c.rooms.scenes), c.rooms, c.map_cells, c.map_extent);
+  RoomWorld w(expandScenes(c.rooms.scenes), c.rooms, c.map_cells, c.map_extent, c.map_margin);
   const PolicyTrainResult r = trainPolicy(c, f, &w);
   EXPECT_EQ(r.epochs_run, 2);
   for (const auto& l : r.log) {
@@ -220,6 +254,7 @@ TEST(RoomWorld, MapPolicyTrainsInRooms) {
   }
   const GammaPolicy back = loadGammaPolicy(r.checkpoint, 67, test::loadTiny().zDim());
   EXPECT_EQ(back->options.map_cells(), 4);
+  EXPECT_DOUBLE_EQ(back->options.map_margin(), 0.2);
   // A map without rooms is a config error.
   std::ofstream(d + "/bad.yaml") << test::tinyModelsYaml()
                                  << "model: {map_cells: 4}\noutput_dir: x\n";

@@ -55,9 +55,9 @@ variants:
     search: {children: 1, keep: 1}
     avoid: {enabled: false}
   - name: map               # the policy that sees the floor, alone
-    policy: ../../out/train/policy_scene/checkpoints/last.pt
+    policy: ../../out/train/policy_scene_m02/checkpoints/last.pt
     search: {children: 1, keep: 1}
     avoid: {enabled: false}
   - name: blind_search      # the shipped policy with the scene-aware tree search above
   - name: map_search        # the policy that sees the floor with the same search
-    policy: ../../out/train/policy_scene/checkpoints/last.pt
+    policy: ../../out/train/policy_scene_m02/checkpoints/last.pt

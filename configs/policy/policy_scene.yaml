@@ -1,8 +1,10 @@
-# Needs outputs of earlier commands (out/rooms): gamma scene rooms --out out/rooms/train --count 20 --seed 1
+# Needs outputs of earlier commands (out/rooms): gamma scene rooms --out out/rooms/train7 --count 20 --seed 7
 # A policy that sees the floor (issue 29, DIMOS's setting): the latent policy of policy_real.yaml
 # with DIMOS's 16 x 16 walkability map (1.6 m) in its state, trained in the 20 random rooms of
-# seed 1 (not the evaluation rooms of seed 0) with navmesh waypoints as its goals and DIMOS's
-# collision reward exp(-2 N) (weight 1). The shipped models generate the motion.
+# seed 7 (neither the evaluation rooms of seed 0 nor the check rooms of seed 1) with navmesh
+# waypoints as its goals and DIMOS's collision reward exp(-2 N) (weight 1). Map cells and the
+# collision reward count floor as walkable 0.2 m inside the walkable area, as DIMOS's navmesh
+# (0.2 m agent radius) does. The shipped models generate the motion.
 body:
   model_dir: ../../models/synthetic
 models:
@@ -27,11 +29,11 @@ reward:               # Eq. 4 and DIMOS's collision term
   weight_goal: 1.0
   weight_collision: 1.0
 rooms:
-  scenes: [../../out/rooms/train]
+  scenes: [../../out/rooms/train7]
   min_path: 1.0         # [m]
   waypoint_thresh: 0.5  # [m]
   agent_radius: 0.2     # [m] DIMOS's navmesh bake
-model: {h_dim: 512, n_blocks: 2, min_logvar: -2.5, max_logvar: 2.5, map_cells: 16, map_extent: 1.6}
+model: {h_dim: 512, n_blocks: 2, min_logvar: -2.5, max_logvar: 2.5, map_cells: 16, map_extent: 1.6, map_margin: 0.2}
 ppo:
   discount: 0.5       # official 0.99
   clip: 0.2
@@ -45,4 +47,4 @@ ppo:
   num_epochs: 500
   save_every: 5
   seed: 0
-output_dir: ../../out/train/policy_scene
+output_dir: ../../out/train/policy_scene_m02

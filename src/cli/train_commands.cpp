@@ -134,7 +134,7 @@ int trainPolicyCmd(int argc, char** argv) {
   std::unique_ptr<RoomWorld> rooms;  // episodes in furnished rooms (section rooms:)
   if (!c.rooms.scenes.empty())
     rooms = std::make_unique<RoomWorld>(expandScenes(c.rooms.scenes), c.rooms, c.map_cells,
-                                        c.map_extent);
+                                        c.map_extent, c.map_margin);
   PolicyTrainResult res = trainPolicy(c, p.flags, rooms.get());
   if (!res.log.empty()) {
     const auto& l = res.log.back();

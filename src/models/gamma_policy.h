@@ -23,6 +23,11 @@ struct GammaPolicyOptions {
   // walkable / -1 blocked, appended to every frame of the state. 0: blind (GAMMA's policy).
   TORCH_ARG(int64_t, map_cells) = 0;
   TORCH_ARG(double, map_extent) = 1.6;  // [m]
+  // A cell is walkable when its centre is at least map_margin inside the walkable area (the
+  // floor free of obstacles). DIMOS judges cells on its navmesh, baked with a 0.2 m agent
+  // radius: a margin of 0.2 m is that floor whatever radius a scene's own navmesh was baked
+  // with. 0: the walkable area itself (as policies written before the margin read).
+  TORCH_ARG(double, map_margin) = 0;  // [m]
 
  public:
   // The GRU's input per frame: the Eq. 3 state and the map.

@@ -46,6 +46,7 @@ void visitOptions(OptionsYaml& y, GammaPolicyOptions& o) {
   y.field("max_logvar", o.max_logvar());
   if (y.has("map_cells")) y.field("map_cells", o.map_cells());
   if (y.has("map_extent")) y.field("map_extent", o.map_extent());
+  if (y.has("map_margin")) y.field("map_margin", o.map_margin());
 }
 
 template <typename Options>
@@ -122,7 +123,8 @@ GammaPolicyOptions legacyPolicy(const StoredConfig& c, int64_t K, int64_t z_dim)
   o.n_blocks(c.get<int64_t>("model.n_blocks"));
   o.min_logvar(c.get<double>("model.min_logvar")).max_logvar(c.get<double>("model.max_logvar"));
   o.map_cells(c.get<int64_t>("model.map_cells", 0))
-      .map_extent(c.get<double>("model.map_extent", 1.6));
+      .map_extent(c.get<double>("model.map_extent", 1.6))
+      .map_margin(c.get<double>("model.map_margin", 0));
   return o;
 }
 

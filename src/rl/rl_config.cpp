@@ -60,6 +60,9 @@ void describePolicy(Section& s, TrainPolicyConfig& c) {
   m.number("map_cells", c.map_cells, 0, 64, "cells",
            "side of DIMOS's walkability map in the state (0: blind; 16 in DIMOS; needs rooms)");
   m.number("map_extent", c.map_extent, 0.2, 10, "m", "side of the map, centred on the pelvis");
+  m.number("map_margin", c.map_margin, 0, 1, "m",
+           "map cells and the collision reward count as walkable this far inside the walkable "
+           "area (0.2: DIMOS's navmesh, baked with a 0.2 m agent radius)");
   m.number("min_logvar", c.min_logvar, -20, 0, "", "lower clamp of the action log-variance");
   m.number("max_logvar", c.max_logvar, 0, 20, "", "upper clamp of the action log-variance");
   m.finish();
@@ -144,7 +147,7 @@ GammaPolicyOptions policyOptionsFor(const TrainPolicyConfig& c, int64_t K, int64
   GammaPolicyOptions o;
   o.state_dim(2 * K * 3).h_dim(c.h_dim).z_dim(z_dim).n_blocks(c.n_blocks);
   o.min_logvar(c.min_logvar).max_logvar(c.max_logvar);
-  o.map_cells(c.map_cells).map_extent(c.map_extent);
+  o.map_cells(c.map_cells).map_extent(c.map_extent).map_margin(c.map_margin);
   return o;
 }
 

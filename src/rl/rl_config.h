@@ -54,6 +54,7 @@ struct TrainPolicyConfig {
   int n_blocks = 2;
   int map_cells = 0;        // DIMOS's walkability map input (0: blind)
   double map_extent = 1.6;  // [m]
+  double map_margin = 0;    // [m] cells walkable this far inside the walkable area
   double min_logvar = -2.5;
   double max_logvar = 2.5;
   double discount = 0.99;

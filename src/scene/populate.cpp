@@ -211,7 +211,8 @@ double simulateBatch(const Population& w, GammaPolicy policy, const std::vector<
   std::unique_ptr<WalkabilityMap> floor_map;  // for a policy that sees the floor
   if (!policy.is_empty() && policy->options.map_cells() > 0)
     floor_map = std::make_unique<WalkabilityMap>(map, policy->options.map_cells(),
-                                                 policy->options.map_extent());
+                                                 policy->options.map_extent(),
+                                                 policy->options.map_margin());
   if (!policy.is_empty())
     pl = std::make_unique<PolicyLatent>(policy, batch_seed, false, false, floor_map.get());
   LatentSource& lat = pl ? static_cast<LatentSource&>(*pl) : gauss;

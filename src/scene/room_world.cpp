@@ -32,8 +32,8 @@ NavMesh navmeshOf(const std::string& obj, const SceneMesh& mesh, const NavmeshCo
 }  // namespace
 
 RoomWorld::RoomWorld(const std::vector<std::string>& rooms, const PolicyRoomsConfig& c,
-                     int64_t map_cells, double map_extent)
-    : c_(c) {
+                     int64_t map_cells, double map_extent, double map_margin)
+    : c_(c), margin_(static_cast<float>(map_margin)) {
   if (rooms.empty()) throw ConfigError("rooms.scenes: no room to train in");
   NavmeshConfig bake;
   bake.agent_radius = c.agent_radius;
@@ -45,7 +45,7 @@ RoomWorld::RoomWorld(const std::vector<std::string>& rooms, const PolicyRoomsCon
         std::unique_ptr<Room>(new Room{std::move(mesh), std::move(nav), std::move(map), nullptr}));
     if (map_cells > 0)
       rooms_.back()->floor =
-          std::make_unique<WalkabilityMap>(rooms_.back()->map, map_cells, map_extent);
+          std::make_unique<WalkabilityMap>(rooms_.back()->map, map_cells, map_extent, map_margin);
   }
 }
 
@@ -132,7 +132,7 @@ at::Tensor RoomWorld::collision(const at::Tensor& feet) const {
       // The centres of the 0.1 m cells (on the world grid) inside the box.
       for (float y = (std::floor(y0 / cell) + 0.5f) * cell; y <= y1; y += cell)
         for (float x = (std::floor(x0 / cell) + 0.5f) * cell; x <= x1; x += cell)
-          if (x >= x0 && y >= y0) blocked += map.walkableDistance(x, y) > 0;
+          if (x >= x0 && y >= y0) blocked += map.walkableDistance(x, y) > -margin_;
     }
     out[m] = static_cast<float>(std::exp(-2.0 * blocked / static_cast<double>(L)));
   }

@@ -4,7 +4,7 @@
 // first episode); starts and goals are random navmesh points on the floor at least min_path
 // apart with a complete path; each body heads for the next corner of its path, moving on
 // within waypoint_thresh; the floor map is the room's walkability map; the collision term
-// counts blocked cells of the room's scene map under the feet.
+// counts the cells under the feet that the map calls blocked (the same margin).
 #include <memory>
 #include <string>
 #include <vector>
@@ -19,7 +19,7 @@ class RoomWorld : public EpisodeWorld {
   // `rooms`: OBJ files (a NAME.nav.bin beside one, baked for the radius, is used). IoError
   // naming the OBJ when its floor yields no navmesh.
   RoomWorld(const std::vector<std::string>& rooms, const PolicyRoomsConfig& c, int64_t map_cells,
-            double map_extent);
+            double map_extent, double map_margin = 0);
   ~RoomWorld() override;
 
   EpisodePlacement place(uint64_t seed, int64_t first, int64_t E, int64_t clones) override;
@@ -34,6 +34,7 @@ class RoomWorld : public EpisodeWorld {
   struct Room;
   std::vector<std::unique_ptr<Room>> rooms_;
   PolicyRoomsConfig c_;
+  float margin_ = 0;  // [m] cells walkable this far inside the walkable area
   int current_ = 0;
   std::vector<std::vector<float>> paths_;  // per body: xyz corners of its navmesh path
   std::vector<size_t> next_;               // per body: the corner it heads for
