@@ -15,6 +15,8 @@
 #   3. predictor_1f_rollout | predictor_2f_rollout (from stage 1's weights)
 #   4. poseprior
 #   5. policy              (PPO on the frozen models of 1-4)
+#   6. policy_scene        (after the pack: the policy that sees the floor, PPO in 20 random
+#                           rooms on the packed models; packed as models/default/policy_scene.pt)
 # STOP_AFTER=N trains at most N epochs per stage in this run (then exits; run again to
 # continue). NO_PACK=1 skips the final pack. Needs build/gamma.
 set -eu
@@ -88,3 +90,9 @@ if [ -n "${STOP_AFTER:-}" ] || [ -n "${NO_PACK:-}" ]; then
 fi
 TRAIN_DIR=$R scripts/pack-default-models.sh >> "$LOG" 2>&1
 say "campaign: packed models/default from $R"
+[ -f out/rooms/train7/rooms.json ] ||
+  $G scene rooms --out out/rooms/train7 --count 20 --seed 7 >> "$LOG" 2>&1
+stage policy_scene policy configs/policy/policy_scene.yaml out/train/policy_scene_margin
+$G models half --in out/train/policy_scene_margin/checkpoints/last.pt \
+  --out models/default/policy_scene.pt >> "$LOG" 2>&1
+say "campaign: packed models/default/policy_scene.pt"

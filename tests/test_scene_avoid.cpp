@@ -20,6 +20,7 @@
 #include "scene/crowd_plan.h"
 #include "scene/navmesh.h"
 #include "scene/populate.h"
+#include "scene/populate_detail.h"
 #include "scene/population_step.h"
 #include "scene/scene_config.h"
 #include "scene/scene_map.h"
@@ -450,6 +451,62 @@ void expectNoPenetration(const PopulatedBody& b) {
   EXPECT_EQ(b.pelvis_inside, 0);
   EXPECT_LE(b.marker_inside, 0.01);
   EXPECT_LE(b.feet_off_walkable, 0.05);
+}
+
+// A barrier across a 6 x 4 m room with a 0.5 m gap on the straight line (y 1.75-2.25) and
+// a 0.9 m opening at its north end: the scene's navmesh (0.2 m agent) leads through the gap;
+// with plan_radius 0.35 the path goes round by the opening, while the pair and its
+// reference length stay the scene navmesh's.
+TEST(PopulatePlan, AWiderPlanRadiusTakesTheOpeningInsteadOfTheGap) {
+  const std::string obj = test::roomObj(
+      "plan_gap", 6, 4, {{2.9f, 0, 0, 3.1f, 1.75f, 2}, {2.9f, 2.25f, 0, 3.1f, 3.0f, 2}});
+  const std::string d = test::scratchDir("plan_gap");
+  std::ofstream(d + "/p.yaml") << test::tinyModelsYaml() << "scene: {mesh: " << obj
+                               << ", bake: {cell_size: 0.05, agent_radius: 0.2}}\n"
+                                  "num_bodies: 1\nstarts: [[1, 2]]\ngoals: [[5, 2]]\n"
+                                  "avoid: {plan_radius: 0.35}\noutput_dir: out\n";
+  PopulateConfig c = loadPopulateConfig(d + "/p.yaml");
+  InferenceModels models = test::loadTiny();
+  const SceneMesh mesh = loadSceneObj(obj);
+  const NavMesh nav = NavMesh::bake(mesh, c.scene.bake);
+  const SceneMap map = SceneMap::build(mesh, nav, c.scene.bake, 0.05);
+  // Highest y of the path where it crosses the barrier.
+  auto crossing = [](const NavPath& p) {
+    float y = -1;
+    for (size_t k = 0; k + 5 < p.points.size(); k += 3) {
+      const float* a = &p.points[k];
+      const float* b = a + 3;
+      if ((a[0] - 3) * (b[0] - 3) > 0) continue;
+      const float t = (3 - a[0]) / (b[0] - a[0]);
+      y = std::max(y, a[1] + t * (b[1] - a[1]));
+    }
+    return y;
+  };
+  const std::unique_ptr<NavMesh> wide = populate_detail::planNavmesh(c, mesh);
+  ASSERT_NE(wide, nullptr);
+  const auto narrow = populate_detail::planBodies(c, models, nav, map);
+  const auto widened = populate_detail::planBodies(c, models, nav, map, wide.get());
+  ASSERT_EQ(narrow[0].path.status, PathStatus::Ok);
+  ASSERT_EQ(widened[0].path.status, PathStatus::Ok);
+  EXPECT_FALSE(narrow[0].wide);
+  EXPECT_TRUE(widened[0].wide);
+  EXPECT_LT(crossing(narrow[0].path), 2.25f);
+  EXPECT_GT(crossing(widened[0].path), 3.0f);
+  EXPECT_DOUBLE_EQ(widened[0].reference_length, narrow[0].reference_length);
+  EXPECT_GT(widened[0].path.length(), narrow[0].reference_length);
+  // The path starts and ends at the real start and goal.
+  EXPECT_FLOAT_EQ(widened[0].path.points[0], 1.f);
+  EXPECT_FLOAT_EQ(widened[0].path.points[widened[0].path.points.size() - 3], 5.f);
+  // A plan radius no wider than the bake's, or the crowd leading: no second navmesh.
+  c.avoid.plan_radius = 0.2;
+  EXPECT_EQ(populate_detail::planNavmesh(c, mesh), nullptr);
+  c.avoid.plan_radius = 0.35;
+  c.crowd.enabled = true;
+  EXPECT_EQ(populate_detail::planNavmesh(c, mesh), nullptr);
+  // So wide an agent that no floor is left: none either (paths on the scene's navmesh).
+  c.crowd.enabled = false;
+  c.avoid.plan_radius = 1.9;
+  EXPECT_EQ(populate_detail::planNavmesh(c, mesh), nullptr);
 }
 
 TEST(PopulateScene, GoesAroundAWallBesideTheStraightLine) {

@@ -1,8 +1,10 @@
 # Needs outputs of earlier commands (out/rooms): gamma scene rooms --out out/rooms/seed0 --seed 0
 # `gamma evaluate scene`, DIMOS's single-body protocol: 100 start-goal pairs in each random
 # furnished room of `gamma scene rooms --out out/rooms/seed0 --seed 0` (five rooms), one body
-# per pair that sees no other, success within 0.2 m; the shipped policy alone and with the
-# scene-aware search. Shipped models, synthetic body. Other rooms: change `scenes:`.
+# per pair that sees no other, success within 0.2 m; the shipped policy that sees the floor
+# (models/default/policy_scene.pt, configs/policy/policy_scene.yaml) alone and with the
+# scene-aware search. Shipped models, synthetic body. Other rooms: change `scenes:`; the blind
+# policy beside it: configs/evaluate/scene_rooms_map.yaml.
 protocol: single
 scenes: [../../out/rooms/seed0]   # OBJs, or folders of them (each NAME.nav.bin beside is used)
 pairs_per_scene: 100
@@ -14,7 +16,7 @@ models:
   regressor_male: ../../models/default/regressor_male.pt
   regressor_female: ../../models/default/regressor_female.pt
   pose_prior: ../../models/default/pose_prior.pt
-policy: ../../models/default/policy.pt
+policy: ../../models/default/policy_scene.pt
 synthesis: {reproj_factor: 0.5, blend_params: false, use_2frame: true, floor_anchor: true,
             workers: 2}       # the candidates split over 2 threads, by body
 search:                 # tree search: 8 children of each of the 2 kept nodes per primitive

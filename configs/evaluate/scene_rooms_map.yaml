@@ -1,4 +1,4 @@
-# Needs outputs of earlier commands (out/rooms, out/train): gamma scene rooms --out out/rooms/seed0 --seed 0, and the policy of configs/policy/policy_scene.yaml
+# Needs outputs of earlier commands (out/rooms): gamma scene rooms --out out/rooms/seed0 --seed 0
 # DIMOS's single-body protocol as configs/evaluate/scene_rooms.yaml, the blind shipped policy
 # beside the policy that sees the floor (configs/policy/policy_scene.yaml), each alone and
 # with the scene-aware search.
@@ -55,9 +55,9 @@ variants:
     search: {children: 1, keep: 1}
     avoid: {enabled: false}
   - name: map               # the policy that sees the floor, alone
-    policy: ../../out/train/policy_scene_m02/checkpoints/last.pt
+    policy: ../../models/default/policy_scene.pt
     search: {children: 1, keep: 1}
     avoid: {enabled: false}
   - name: blind_search      # the shipped policy with the scene-aware tree search above
   - name: map_search        # the policy that sees the floor with the same search
-    policy: ../../out/train/policy_scene_m02/checkpoints/last.pt
+    policy: ../../models/default/policy_scene.pt

@@ -4,7 +4,8 @@
 # seed 7 (neither the evaluation rooms of seed 0 nor the check rooms of seed 1) with navmesh
 # waypoints as its goals and DIMOS's collision reward exp(-2 N) (weight 1). Map cells and the
 # collision reward count floor as walkable 0.2 m inside the walkable area, as DIMOS's navmesh
-# (0.2 m agent radius) does. The shipped models generate the motion.
+# (0.2 m agent radius) does. The shipped models generate the motion; packed in half precision
+# as models/default/policy_scene.pt (scripts/train-defaults.sh).
 body:
   model_dir: ../../models/synthetic
 models:
@@ -44,7 +45,8 @@ ppo:
   passes: 3
   minibatch: 1024
   learning_rate: 3.0e-4
-  num_epochs: 500
+  num_epochs: 310       # the shipped models/default/policy_scene.pt (training success 0.97-1.00
+                        # from epoch 100 on; docs/benchmarks.md); official 500
   save_every: 5
   seed: 0
-output_dir: ../../out/train/policy_scene_m02
+output_dir: ../../out/train/policy_scene_margin

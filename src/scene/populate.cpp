@@ -82,10 +82,24 @@ bool spacedRandomPoint(const NavMesh& nav, std::mt19937_64& rng, float out[3], d
   return true;
 }
 
+// The path from p's start to its goal on the wider navmesh, when that navmesh comes within
+// `reach` of both and joins them; its ends are then the real start and goal.
+bool widePath(const NavMesh& wide, const Plan& p, float reach, NavPath& out) {
+  if (wide.distanceOff(p.start[0], p.start[1]) > reach ||
+      wide.distanceOff(p.goal[0], p.goal[1]) > reach)
+    return false;
+  NavPath w = wide.findPath(p.start, p.goal);
+  if (w.status != PathStatus::Ok || w.points.size() < 6) return false;
+  std::copy(p.start, p.start + 3, w.points.begin());
+  std::copy(p.goal, p.goal + 3, w.points.end() - 3);
+  out = std::move(w);
+  return true;
+}
+
 }  // namespace
 
 std::vector<Plan> planBodies(const PopulateConfig& c, InferenceModels& models, const NavMesh& nav,
-                             const SceneMap& map) {
+                             const SceneMap& map, const NavMesh* wide) {
   const double max_h = c.scene.bake.max_climb + 0.05;
   // Random starts and goals keep clear of earlier bodies' (bodies stand at their goals).
   const double gap = c.interact ? c.avoid.min_separation + 0.1 : 0;
@@ -118,6 +132,12 @@ std::vector<Plan> planBodies(const PopulateConfig& c, InferenceModels& models, c
       p.path = nav.findPath(p.start, p.goal);
       if (given || (p.path.status == PathStatus::Ok && p.path.length() >= c.min_path)) break;
     }
+    if (p.path.status == PathStatus::Ok) p.reference_length = p.path.length();
+    // A start or goal nearer to furniture than the wide radius lies off the wide navmesh
+    // by the difference of the radii: within that (and a bake cell) it still joins.
+    const float reach = static_cast<float>(c.avoid.plan_radius - c.scene.bake.agent_radius +
+                                           c.scene.bake.cell_size);
+    if (wide && p.path.status == PathStatus::Ok) p.wide = widePath(*wide, p, reach, p.path);
     if (c.avoid.enabled && !c.crowd.enabled) {
       // Corners of the straight path lie on the navmesh edge, agent_radius from the
       // geometry: too close for a swinging arm. Move them off the obstacles (the waypoint
@@ -337,6 +357,20 @@ double simulateBatch(const Population& w, GammaPolicy policy, const std::vector<
   return std::chrono::duration<double>(Clock::now() - t0).count();
 }
 
+std::unique_ptr<NavMesh> planNavmesh(const PopulateConfig& c, const SceneMesh& scene) {
+  if (!c.avoid.enabled || c.crowd.enabled || c.avoid.plan_radius <= c.scene.bake.agent_radius)
+    return nullptr;
+  NavmeshConfig bake = c.scene.bake;
+  bake.agent_radius = c.avoid.plan_radius;
+  try {
+    return std::make_unique<NavMesh>(NavMesh::bake(scene, bake));
+  } catch (const IoError&) {
+    // The scene's own bake succeeded, so the wider one failed for want of floor (Recast
+    // left no polygon): plan on the scene's navmesh.
+    return nullptr;
+  }
+}
+
 }  // namespace populate_detail
 
 namespace {
@@ -422,7 +456,8 @@ PopulateResult runPopulate(const PopulateConfig& c, bool quiet) {
   if (rank == 0) writeFileAtomic(c.output_dir + "/config.yaml", yaml);
 
   // Plan, then simulate in batches; bodies without a path stay out.
-  const std::vector<Plan> plans = planBodies(c, models, nav, map);
+  const std::unique_ptr<NavMesh> wide = planNavmesh(c, scene);
+  const std::vector<Plan> plans = planBodies(c, models, nav, map, wide.get());
   std::vector<int> active;
   for (int i = 0; i < c.num_bodies; ++i)
     if (plans[i].path.status != PathStatus::NoPath) active.push_back(i);

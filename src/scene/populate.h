@@ -21,7 +21,8 @@ struct PopulatedBody {
   bool reached_path_end = false;  // a partial path's end reached (the goal is unreachable)
   double seconds = 0;             // motion written (standing at the goal included)
   double time_to_goal = -1;       // [s] until reached (-1: not reached)
-  double path_length = 0;         // [m] navmesh path
+  double path_length = 0;         // [m] the scene navmesh's shortest path (0: none complete)
+  bool wide_path = false;         // walked a path planned on the navmesh of avoid.plan_radius
   double walked = 0;              // [m] pelvis path (xy) until reached, or in all
   double contact = 0;             // median Eq. 11 over primitives
   double contact_feet = 0;        // ... of the foot markers only (DIMOS's contact)
@@ -49,6 +50,7 @@ struct PopulatedBody {
 struct PopulateResult {
   std::vector<PopulatedBody> bodies;
   int reached = 0, unreachable = 0;  // goals reached; bodies without a full path
+  int wide_paths = 0;                // bodies whose path was planned on avoid.plan_radius's navmesh
   double bake_seconds = 0;           // 0 when the navmesh was loaded
   double map_seconds = 0;            // scene map
   double wall_seconds = 0;           // synthesis

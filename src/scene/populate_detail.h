@@ -2,6 +2,7 @@
 // Internal to the populate command (populate.cpp, populate_write.cpp): the steps of
 // runPopulate, plan -> simulate -> write (measure and export).
 #include <functional>
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -24,6 +25,8 @@ struct Plan {
   std::vector<float> betas, params;  // params: unplaced start pose (93)
   float start[3] = {0, 0, 0}, goal[3] = {0, 0, 0};
   NavPath path;
+  double reference_length = 0;  // [m] the scene navmesh's shortest path (0: none complete)
+  bool wide = false;            // path planned on the navmesh of avoid.plan_radius
   float facing = 0;
 };
 
@@ -43,9 +46,15 @@ struct BodyRun {
 // Shape, start pose, start, goal and navmesh path of every body (seeded per body). A
 // given start farther off the navmesh than the bake's agent radius gets no path (its
 // note says how far off); a nearer one keeps its place (the crowd's agent starts at the
-// navmesh's nearest point).
+// navmesh's nearest point). With `wide` (the navmesh of avoid.plan_radius) a pair's path is
+// planned on it where it joins start and goal (the pairs drawn stay the same).
 std::vector<Plan> planBodies(const PopulateConfig& c, InferenceModels& models, const NavMesh& nav,
-                             const SceneMap& map);
+                             const SceneMap& map, const NavMesh* wide = nullptr);
+
+// The navmesh of avoid.plan_radius, when it is wider than the scene's (and the waypoint
+// follower leads); none when the scene leaves no floor for so wide an agent (every path is
+// then planned on the scene's navmesh).
+std::unique_ptr<NavMesh> planNavmesh(const PopulateConfig& c, const SceneMesh& scene);
 
 // What the simulation and the writing of a population read: its config, the models, the
 // scene's navmesh and map, and every body's plan.

@@ -72,7 +72,8 @@ PopulatedBody measureBody(const PopulateConfig& c, InferenceModels& models, cons
   PopulatedBody pb;
   pb.gender = genderName(p.gender);
   pb.path_status = pathStatusName(p.path.status);
-  pb.path_length = p.path.length();
+  pb.path_length = p.reference_length;
+  pb.wide_path = p.wide;
   pb.note = p.path.message;
   if (!s.params.defined()) return pb;
   const bool arrived = r.arrive_prim >= 0;
@@ -184,6 +185,7 @@ nlohmann::json bodyJson(const PopulatedBody& pb, const Plan& p) {
           {"seconds", pb.seconds},
           {"time_to_goal_s", pb.time_to_goal},
           {"path_length_m", pb.path_length},
+          {"wide_path", pb.wide_path},
           {"walked_m", pb.walked},
           {"contact_median", pb.contact},
           {"contact_feet_median", pb.contact_feet},
@@ -287,6 +289,7 @@ void writePopulation(const Population& w, const SceneMesh& scene,
     jb.push_back(bodyJson(pb, p));
     res.reached += pb.reached;
     res.unreachable += p.path.status != PathStatus::Ok;
+    res.wide_paths += p.wide;
   }
   res.png = c.output_dir + "/topdown.png";
   writeTopDown(res.png, {navl, paths, trajs},
@@ -303,6 +306,7 @@ void writePopulation(const Population& w, const SceneMesh& scene,
   j["bodies"] = jb;
   j["reached"] = res.reached;
   j["unreachable"] = res.unreachable;
+  j["wide_paths"] = res.wide_paths;
   j["num_bodies"] = c.num_bodies;
   j["navmesh_polygons"] = nav.numPolygons();
   j["navmesh_bake_seconds"] = res.bake_seconds;

@@ -28,6 +28,10 @@ void readAvoid(Section s, AvoidConfig& c) {
   s.number("limb_radius", c.limb_radius, 0, 0.2, "m",
            "capsules of this radius along the limbs between markers are judged too (0: the "
            "markers only)");
+  s.number("plan_radius", c.plan_radius, 0, 2, "m",
+           "paths are planned on a second navmesh baked for this agent radius wherever it "
+           "joins start and goal: a wider berth round furniture for a body with swinging arms "
+           "(0, or not above scene.bake.agent_radius: the scene's navmesh only)");
   s.finish();
 }
 

@@ -41,6 +41,7 @@ struct AvoidConfig {
   double min_separation = 0.6;
   int resample = 1;
   double limb_radius = 0;
+  double plan_radius = 0;
 };
 
 // The crowd that leads the bodies (section `crowd:`, src/scene/crowd.h; opt-in): every
