@@ -235,7 +235,7 @@ void writePopulation(const Population& w, const SceneMesh& scene,
   measureSeparation(pelvis, c.avoid.min_separation, res.bodies);
 
   std::vector<GlbBody> glb_bodies;
-  TopDownLayer navl, paths, trajs;
+  TopDownLayer navl, paths, reached, missed;  // trajectories of bodies that reached or not
   for (const auto& o : nav.polygonOutlines()) {
     std::vector<double> l;
     for (size_t i = 0; i + 2 < o.size(); i += 3) l.insert(l.end(), {o[i], o[i + 1]});
@@ -245,8 +245,9 @@ void writePopulation(const Population& w, const SceneMesh& scene,
   navl.closed = true;
   paths.rgb[0] = 230, paths.rgb[1] = 120, paths.rgb[2] = 30;
   paths.endpoints = true;
-  trajs.rgb[0] = 30, trajs.rgb[1] = 90, trajs.rgb[2] = 200;
-  trajs.thick = 2;
+  reached.rgb[0] = 40, reached.rgb[1] = 160, reached.rgb[2] = 60;
+  missed.rgb[0] = 210, missed.rgb[1] = 40, missed.rgb[2] = 40;
+  reached.thick = missed.thick = 2;
   std::ostringstream csv;
   csv << "body,gender,path_status,reached,reached_path_end,seconds,time_to_goal_s,path_length_m,"
          "walked_m,contact_median,skating,feet_outside,feet_off_walkable,feet_below,"
@@ -263,7 +264,7 @@ void writePopulation(const Population& w, const SceneMesh& scene,
     paths.polylines.push_back(pl);
     SynthesizedSequence& s = seqs[i];
     if (s.params.defined()) {
-      trajs.polylines.emplace_back(pelvis[i].begin(), pelvis[i].end());
+      (pb.reached ? reached : missed).polylines.emplace_back(pelvis[i].begin(), pelvis[i].end());
       char stem[64];
       std::snprintf(stem, sizeof(stem), "body_%03d", i);
       const std::string base = c.output_dir + "/" + stem;
@@ -292,8 +293,8 @@ void writePopulation(const Population& w, const SceneMesh& scene,
     res.wide_paths += p.wide;
   }
   res.png = c.output_dir + "/topdown.png";
-  writeTopDown(res.png, {navl, paths, trajs},
-               "NAVMESH (GREY), PATHS (ORANGE), PELVIS TRAJECTORIES (BLUE)");
+  writeTopDown(res.png, {navl, paths, missed, reached},
+               "NAVMESH (GREY), PATHS (ORANGE), PELVIS: REACHED (GREEN), NOT (RED)");
   if (c.write_glb) {
     GlbMesh sm;
     sm.vertices = scene.vertices;
