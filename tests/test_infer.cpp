@@ -9,6 +9,7 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <random>
 
 #include "body/marker_set.h"
 #include "core/canonical.h"
@@ -43,6 +44,30 @@ std::vector<SynthesizedSequence> run(InferenceModels& m, int64_t n, int primitiv
   GaussianLatent z(seed);
   for (int p = 0; p < primitives; ++p) s.step(z);
   return s.finish();
+}
+
+// The start pose's spread scales the pose-prior latent: 0 gives the prior's mean pose for any
+// draw, and the draws taken from the generator do not depend on the spread (the same start
+// and goal points follow in a population).
+TEST(Infer, StartPoseSpreadScalesThePriorLatentAndTakesTheSameDraws) {
+  InferenceModels m = test::loadTiny();
+  std::mt19937_64 a(3), b(3), c(4), d(3);
+  const RandomBody mean_a = sampleRandomBody(m, Gender::Male, 1.0, a, 0.0);
+  const RandomBody mean_c = sampleRandomBody(m, Gender::Male, 1.0, c, 0.0);
+  const RandomBody full = sampleRandomBody(m, Gender::Male, 1.0, b, 1.0);
+  const RandomBody half = sampleRandomBody(m, Gender::Male, 1.0, d, 0.5);
+  EXPECT_EQ(mean_a.params, mean_c.params);  // other draws, the same mean pose
+  EXPECT_NE(mean_a.betas, mean_c.betas);
+  EXPECT_NE(full.params, mean_a.params);
+  EXPECT_EQ(full.betas, mean_a.betas);
+  torch::NoGradGuard ng;
+  const auto z0 = at::zeros({1, m.posePrior()->options.z_dim()});
+  const auto pose0 = m.posePrior()->decode(z0)[0].contiguous();
+  for (int k = 0; k < 63; ++k) EXPECT_FLOAT_EQ(mean_a.params[6 + k], pose0[k].item<float>());
+  EXPECT_NE(half.params, full.params);
+  const uint64_t na = a(), nb = b(), nd = d();  // the same number of draws
+  EXPECT_EQ(na, nb);
+  EXPECT_EQ(nb, nd);
 }
 
 TEST(Infer, SameSeedGivesTheSameMotion) {

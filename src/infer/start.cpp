@@ -35,7 +35,7 @@ std::vector<Gender> randomGenders(const InferenceModels& models) {
 }
 
 RandomBody sampleRandomBody(InferenceModels& models, Gender gender, double betas_std,
-                            std::mt19937_64& rng) {
+                            std::mt19937_64& rng, double pose_std) {
   torch::NoGradGuard ng;
   std::normal_distribution<float> normal;
   RandomBody r;
@@ -43,7 +43,7 @@ RandomBody sampleRandomBody(InferenceModels& models, Gender gender, double betas
   r.betas.resize(models.body(gender).options().num_betas);
   for (auto& x : r.betas) x = static_cast<float>(betas_std) * normal(rng);
   std::vector<float> z(models.posePrior()->options.z_dim());
-  for (auto& x : z) x = normal(rng);
+  for (auto& x : z) x = static_cast<float>(pose_std) * normal(rng);
   auto pose = models.posePrior()->decode(at::tensor(z).reshape({1, -1}))[0].contiguous();
   r.params.assign(kBodyParams, 0.f);
   std::copy(pose.data_ptr<float>(), pose.data_ptr<float>() + 63, r.params.begin() + 6);

@@ -109,7 +109,8 @@ std::vector<Plan> planBodies(const PopulateConfig& c, InferenceModels& models, c
   for (int i = 0; i < c.num_bodies; ++i) {
     Plan& p = plans[i];
     std::mt19937_64 rng(c.seed * 1000003ull + static_cast<uint64_t>(i));
-    RandomBody rb = sampleRandomBody(models, have[rng() % have.size()], c.betas_std, rng);
+    RandomBody rb =
+        sampleRandomBody(models, have[rng() % have.size()], c.betas_std, rng, c.start_pose_std);
     p.gender = rb.gender;
     p.betas = std::move(rb.betas);
     p.params = std::move(rb.params);

@@ -106,6 +106,9 @@ void readPopulate(Section& s, PopulateConfig& c, bool mesh_required = true) {
   readCrowd(s.sub("crowd"), c.crowd);
   readAvoid(s.sub("avoid"), c.avoid);
   s.number("betas_std", c.betas_std, 0, 3, "std-devs", "spread of sampled betas");
+  s.number("start_pose_std", c.start_pose_std, 0, 3, "std-devs",
+           "spread of the pose-prior latent of each start pose (1: the official N(0, I); 0: the "
+           "prior's mean pose)");
   s.number("batch", c.batch, 1, 4096, "bodies", "simulated together");
   s.number("seed", c.seed, 0, 1e18, "", "random seed of bodies, plans and latents");
   s.boolean("interact", c.interact,

@@ -82,6 +82,7 @@ struct PopulateConfig {
   CrowdConfig crowd;
   AvoidConfig avoid;
   double betas_std = 1.0;
+  double start_pose_std = 1.0;
   int batch = 64;
   uint64_t seed = 0;
   bool interact = true;  // false: every body as if alone in the scene
