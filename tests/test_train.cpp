@@ -328,6 +328,38 @@ TEST(Train, SaveLoadGivesIdenticalForward) {
   EXPECT_THROW(loadCheckpoint(dir + "/none.pt", *ra), IoError);
 }
 
+// data.fast_speed / fast_repeat: rows whose pelvis moves at least that fast count that many
+// times; the speeds are the pelvis's horizontal displacement over the window's duration,
+// computed here again from the rows themselves.
+TEST(Train, FastRowsAreRepeated) {
+  const std::string a = smokeData() + "/train.h5";
+  const PrimitiveDataset da(a);
+  const std::vector<float> speed = da.pelvisSpeeds();
+  ASSERT_EQ(static_cast<int64_t>(speed.size()), da.size());
+  for (int64_t r : {int64_t{0}, da.size() / 2, da.size() - 1}) {
+    const auto j = da.get({r}).joints[0];  // [F,22,3]
+    const double dx = (j[da.frames() - 1][0][0] - j[0][0][0]).item<double>();
+    const double dy = (j[da.frames() - 1][0][1] - j[0][0][1]).item<double>();
+    EXPECT_NEAR(speed[r], std::hypot(dx, dy) * 40.0 / (da.frames() - 1), 1e-4) << r;
+  }
+  std::vector<float> sorted = speed;
+  std::sort(sorted.begin(), sorted.end());
+  const float median = sorted[sorted.size() / 2];
+  int64_t fast = 0;
+  for (float s : speed) fast += s >= median;
+  PrimitiveSet::Part p{a, 1.0, median, 3};
+  const PrimitiveSet set({p});
+  EXPECT_EQ(set.size(), da.size() + 2 * fast);
+  // The rows of a fast one repeat in place: the first fast row is rows k, k+1, k+2.
+  int64_t k = 0;
+  while (speed[k] < median) ++k;
+  const auto m = set.get({k, k + 1, k + 2}).markers;
+  EXPECT_TRUE(at::equal(m[0], m[1]));
+  EXPECT_TRUE(at::equal(m[0], m[2]));
+  EXPECT_TRUE(at::equal(m[0], da.get({k}).markers[0]));
+  EXPECT_EQ(PrimitiveSet({{a, 1.0, 0, 3}}).size(), da.size());  // 0: off
+}
+
 // data.mix: further files beside `train`, each with round(weight x size) rows an epoch;
 // a batch across files holds exactly the rows asked for, in the asked order.
 TEST(Train, MixedTrainingFilesKeepRowsAndWeights) {

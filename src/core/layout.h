@@ -9,5 +9,7 @@ namespace gm {
 inline constexpr int64_t kBodyParams = 93;
 // Frames per motion primitive at 40 fps (0.25 s).
 inline constexpr int64_t kPrimitiveFrames = 10;
+// Frame rate of prepared datasets and of synthesis [frames/s].
+inline constexpr double kDataFps = 40;
 
 }  // namespace gm

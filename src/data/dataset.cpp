@@ -119,8 +119,30 @@ PrimitiveSet::PrimitiveSet(const std::vector<Part>& parts, const PrimitiveDatase
                     std::to_string(parts_[0]->frames()) + ": files mixed for training must match");
     if (d.size() == 0) continue;
     const int64_t n = std::max<int64_t>(1, std::llround(parts[p].weight * d.size()));
-    for (int64_t k = 0; k < n; ++k) map_.emplace_back(static_cast<int>(p), k * d.size() / n);
+    std::vector<float> speed;
+    if (parts[p].fast_speed > 0 && parts[p].fast_repeat > 1) speed = d.pelvisSpeeds();
+    for (int64_t k = 0; k < n; ++k) {
+      const int64_t row = k * d.size() / n;
+      const bool fast = !speed.empty() && speed[row] >= parts[p].fast_speed;
+      for (int r = 0; r < (fast ? parts[p].fast_repeat : 1); ++r)
+        map_.emplace_back(static_cast<int>(p), row);
+    }
   }
+}
+
+std::vector<float> PrimitiveDataset::pelvisSpeeds() const {
+  std::vector<float> out;
+  out.reserve(size());
+  const double dt = static_cast<double>(frames_ - 1) / kDataFps;
+  for (int64_t first = 0; first < size(); first += 4096) {
+    std::vector<int64_t> rows;
+    for (int64_t r = first; r < std::min<int64_t>(size(), first + 4096); ++r) rows.push_back(r);
+    const auto pel = get(rows).joints.select(2, 0);  // [B,F,3]
+    const auto d = (pel.select(1, frames_ - 1) - pel.select(1, 0)).narrow(1, 0, 2).norm(2, 1);
+    const auto s = (d / dt).to(at::kFloat).contiguous();
+    out.insert(out.end(), s.data_ptr<float>(), s.data_ptr<float>() + s.numel());
+  }
+  return out;
 }
 
 PrimitiveSet::~PrimitiveSet() = default;

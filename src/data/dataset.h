@@ -45,6 +45,9 @@ class PrimitiveDataset {
   bool inMemory() const { return in_memory_; }
   // Windows `indices` (positions in this, possibly gender-filtered, dataset).
   PrimitiveBatch get(const std::vector<int64_t>& indices) const;
+  // Per row: the pelvis's horizontal displacement from the first to the last frame over
+  // that time [m/s] (prepared data is at kDataFps).
+  std::vector<float> pelvisSpeeds() const;
 
  private:
   std::unique_ptr<H5Reader> reader_;
@@ -58,12 +61,16 @@ class PrimitiveDataset {
 
 // The rows a trainer draws from: one prepared file, or several mixed with weights
 // (TrainDataConfig::mix). Part p contributes round(weight_p x size_p) rows (at least one):
-// weight 1 every row once, below 1 an evenly spaced subset, above 1 rows repeated.
+// weight 1 every row once, below 1 an evenly spaced subset, above 1 rows repeated. Rows
+// whose pelvis speed is at least fast_speed [m/s] (0: off) then count fast_repeat times:
+// the rare running primitives drawn as often as a larger share of the data would be.
 class PrimitiveSet {
  public:
   struct Part {
     std::string path;
     double weight = 1;
+    double fast_speed = 0;
+    int fast_repeat = 1;
   };
   PrimitiveSet(const std::vector<Part>& parts, const PrimitiveDatasetOptions& opts = {});
   ~PrimitiveSet();

@@ -25,6 +25,7 @@ class DatasetTrainer : public Trainer {
                 const std::string& what) {
     std::vector<PrimitiveSet::Part> parts = {{d.train, 1.0}};
     for (const auto& m : d.mix) parts.push_back({m.file, m.weight});
+    for (auto& p : parts) p.fast_speed = d.fast_speed, p.fast_repeat = d.fast_repeat;
     train_ = std::make_unique<PrimitiveSet>(parts, o);
     val_ = std::make_unique<PrimitiveSet>(std::vector<PrimitiveSet::Part>{{d.val, 1.0}}, o);
     if (train_->size() == 0) throw IoError(d.train + ": no " + what + " to train on");

@@ -40,6 +40,10 @@ void readTrainData(Section s, TrainDataConfig& d) {
             m.finish();
             m.require(!x.file.empty(), m.full("file"), "a path to a prepared .h5 file");
           });
+  s.number("fast_speed", d.fast_speed, 0, 20, "m/s",
+           "training rows whose pelvis moves at least this fast over the window (0: off) ...");
+  s.number("fast_repeat", d.fast_repeat, 1, 100, "count",
+           "... are drawn this many times per epoch (rebalancing the rare runs)");
   s.finish();
   s.require(!d.train.empty(), s.full("train"), "a path to a prepared .h5 file");
   s.require(!d.val.empty(), s.full("val"), "a path to a prepared .h5 file");

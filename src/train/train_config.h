@@ -29,6 +29,8 @@ struct TrainDataConfig {
     double weight = 1;
   };
   std::vector<Mix> mix;
+  double fast_speed = 0;  // [m/s] training rows at least this fast (0: off) ...
+  int fast_repeat = 1;    // ... count this many times
 };
 
 // `gamma train predictor`: the marker-predictor CVAE (paper Eq. 1).
