@@ -75,7 +75,7 @@ void blendFirstFrameJump(at::Tensor& params, int t_his);  // [N,L,93], in place
 
 class Synthesizer {
  public:
-  static constexpr double kFps = 40;
+  static constexpr double kFps = kDataFps;  // synthesis runs at the data's rate
 
   Synthesizer(InferenceModels& models, const SynthesisConfig& synthesis, const SearchConfig& search,
               bool record_markers = true);

@@ -134,11 +134,13 @@ std::vector<Plan> planBodies(const PopulateConfig& c, InferenceModels& models, c
       if (given || (p.path.status == PathStatus::Ok && p.path.length() >= c.min_path)) break;
     }
     if (p.path.status == PathStatus::Ok) p.reference_length = p.path.length();
-    // A start or goal nearer to furniture than the wide radius lies off the wide navmesh
-    // by the difference of the radii: within that (and a bake cell) it still joins.
-    const float reach = static_cast<float>(c.avoid.plan_radius - c.scene.bake.agent_radius +
-                                           c.scene.bake.cell_size);
-    if (wide && p.path.status == PathStatus::Ok) p.wide = widePath(*wide, p, reach, p.path);
+    if (wide && p.path.status == PathStatus::Ok) {
+      // A start or goal nearer to furniture than the wide radius lies off the wide navmesh
+      // by the difference of the radii: within that (and a bake cell) it still joins.
+      const float reach = static_cast<float>(c.avoid.plan_radius - c.scene.bake.agent_radius +
+                                             c.scene.bake.cell_size);
+      p.wide = widePath(*wide, p, reach, p.path);
+    }
     if (c.avoid.enabled && !c.crowd.enabled) {
       // Corners of the straight path lie on the navmesh edge, agent_radius from the
       // geometry: too close for a swinging arm. Move them off the obstacles (the waypoint

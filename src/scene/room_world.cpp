@@ -132,7 +132,7 @@ at::Tensor RoomWorld::collision(const at::Tensor& feet) const {
       // The centres of the 0.1 m cells (on the world grid) inside the box.
       for (float y = (std::floor(y0 / cell) + 0.5f) * cell; y <= y1; y += cell)
         for (float x = (std::floor(x0 / cell) + 0.5f) * cell; x <= x1; x += cell)
-          if (x >= x0 && y >= y0) blocked += map.walkableDistance(x, y) > -margin_;
+          if (x >= x0 && y >= y0) blocked += !walkableFloor(map, x, y, margin_);
     }
     out[m] = static_cast<float>(std::exp(-2.0 * blocked / static_cast<double>(L)));
   }

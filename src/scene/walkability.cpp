@@ -7,6 +7,10 @@
 
 namespace gm {
 
+bool walkableFloor(const SceneMap& map, float x, float y, float margin) {
+  return map.walkableDistance(x, y) < -margin;
+}
+
 WalkabilityMap::WalkabilityMap(const SceneMap& map, int64_t cells, double extent, double margin)
     : map_(map), cells_(cells), extent_(extent), margin_(static_cast<float>(margin)) {
   GAMMA_CHECK(cells > 0 && extent > 0 && margin >= 0,
@@ -31,7 +35,7 @@ at::Tensor WalkabilityMap::sample(const at::Tensor& R_in, const at::Tensor& t_in
         const float ly = static_cast<float>((iy + 0.5) * step - 0.5 * extent_);
         const float wx = o[3 * n] + Rn[0] * lx + Rn[1] * ly;
         const float wy = o[3 * n + 1] + Rn[3] * lx + Rn[4] * ly;
-        m[n * C * C + iy * C + ix] = map_.walkableDistance(wx, wy) < -margin_ ? 1.f : -1.f;
+        m[n * C * C + iy * C + ix] = walkableFloor(map_, wx, wy, margin_) ? 1.f : -1.f;
       }
   }
   return out;

@@ -14,6 +14,10 @@ namespace gm {
 
 class SceneMap;
 
+// DIMOS's walkable floor: (x, y) is at least `margin` [m] inside the scene map's walkable
+// area. The map's cells and the rooms' collision reward (scene/room_world.h) both read it.
+bool walkableFloor(const SceneMap& map, float x, float y, float margin);
+
 class WalkabilityMap : public FloorMapSource {
  public:
   WalkabilityMap(const SceneMap& map, int64_t cells, double extent, double margin = 0);
