@@ -91,7 +91,7 @@ fi
 TRAIN_DIR=$R scripts/pack-default-models.sh >> "$LOG" 2>&1
 say "campaign: packed models/default from $R"
 [ -f out/rooms/train7/rooms.json ] ||
-  $G scene rooms --out out/rooms/train7 --count 20 --seed 7 >> "$LOG" 2>&1
+  $G scene rooms --out out/rooms/train7 --count 20 --seed 7 --passage-width 0 >> "$LOG" 2>&1
 stage policy_scene policy configs/policy/policy_scene.yaml out/train/policy_scene_margin
 $G models half --in out/train/policy_scene_margin/checkpoints/last.pt \
   --out models/default/policy_scene.pt >> "$LOG" 2>&1

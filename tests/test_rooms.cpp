@@ -1,6 +1,8 @@
 // Random furnished rooms (`gamma scene rooms`).
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
@@ -82,6 +84,68 @@ TEST(Rooms, RandomRoomsAreFurnishedWalkableAndInRange) {
   }
   EXPECT_GT(pieces, 6 * 3);  // furnished, not empty
   EXPECT_GE(types.size(), 4u);
+}
+
+// Clearance of a floor point [m]: its distance to the nearest wall (door gaps counted as
+// wall: stricter) or piece, from the room's own rectangles.
+float clearance(const RandomRoom& r, float x, float y) {
+  float c = std::min({x, y, r.width - x, r.depth - y});
+  for (const auto& f : r.furniture) {
+    const float dx = std::max({f.min[0] - x, 0.f, x - f.max[0]});
+    const float dy = std::max({f.min[1] - y, 0.f, y - f.max[1]});
+    c = std::min(c, std::hypot(dx, dy));
+  }
+  return c;
+}
+
+// The farthest a floor point (random points of the 0.2 m navmesh) lies from a place with
+// `width` / 2 of clearance (searched on a 2 cm lattice around it, up to 1 m): independent of
+// the generator's grid.
+float farthestFromWideBody(const RandomRoom& r, double width, uint64_t seed) {
+  NavmeshConfig fine;
+  fine.agent_radius = 0.2;
+  const NavMesh a = NavMesh::bake(r.mesh, fine);
+  const float half = static_cast<float>(0.5 * width), step = 0.02f;
+  std::mt19937_64 rng(seed);
+  float worst = 0;
+  for (int k = 0; k < 300; ++k) {
+    float p[3];
+    if (!a.randomPoint(rng, p, 0.1)) continue;
+    float best = 1.f;
+    for (float dy = -1.f; dy <= 1.f; dy += step)
+      for (float dx = -1.f; dx <= 1.f; dx += step) {
+        const float d = std::hypot(dx, dy);
+        if (d < best && clearance(r, p[0] + dx, p[1] + dy) >= half - 0.01f) best = d;
+      }
+    worst = std::max(worst, best);
+  }
+  return worst;
+}
+
+// With a passage width, no piece leaves a passage or niche narrower than it: every floor
+// point lies within half the width (plus the floor's 5 cm and Recast's cells) of where a body
+// that wide stands. The same rooms without it have floor that such a body cannot come near.
+TEST(Rooms, PassageWidthLeavesNoNarrowerPassage) {
+  RoomsOptions o;
+  o.count = 5;
+  o.furniture_max = 16;
+  float worst_off = 0;
+  int pieces = 0;
+  for (int i = 0; i < o.count; ++i) {
+    SCOPED_TRACE(i);
+    o.passage_width = 0;
+    worst_off = std::max(worst_off, farthestFromWideBody(makeRandomRoom(o, i), 0.8, i));
+    o.passage_width = 0.8;
+    const RandomRoom r = makeRandomRoom(o, i);
+    pieces += static_cast<int>(r.furniture.size());
+    EXPECT_EQ(r.reachable, 1.0);
+    const float off = farthestFromWideBody(r, 0.8, i);
+    EXPECT_LE(off, 0.4f + 0.05f + 0.02f);  // + the generator's and this lattice's cells
+  }
+  EXPECT_GT(worst_off, 0.6f);  // the check above can fail
+  EXPECT_GT(pieces, 5 * 3);    // still furnished
+  o.passage_width = 0.45;      // not wider than the floor's own 2 x (0.2 + 0.05)
+  EXPECT_THROW(checkRoomsOptions(o), ConfigError);
 }
 
 TEST(Rooms, WritesObjNavmeshAndJsonTheSameForTheSameSeed) {

@@ -1,4 +1,4 @@
-# Needs outputs of earlier commands (out/rooms): gamma scene rooms --out out/rooms/train7 --count 20 --seed 7
+# Needs outputs of earlier commands (out/rooms): gamma scene rooms --out out/rooms/train7 --count 20 --seed 7 --passage-width 0
 # A policy that sees the floor (issue 29, DIMOS's setting): the latent policy of policy_real.yaml
 # with DIMOS's 16 x 16 walkability map (1.6 m) in its state, trained in the 20 random rooms of
 # seed 7 (neither the evaluation rooms of seed 0 nor the check rooms of seed 1) with navmesh

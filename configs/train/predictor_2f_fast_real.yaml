@@ -1,7 +1,8 @@
 # Needs outputs of earlier commands (out/data): scripts/prepare-real.sh (docs/training.md).
 # Issue 30's rebalancing lever: predictor_2f_real.yaml with every training primitive whose pelvis
 # moves at least 1.8 m/s over its window drawn 3 times per epoch (the runs are rare among the
-# generated windows: p90 1.64 against 2.50 m/s real). Not yet measured.
+# generated windows: p90 1.64 against 2.50 m/s real). Measured: no faster than without it
+# (docs/training.md, "Levers tried").
 # Marker predictor, 2-frame model, from scratch (official MPVAE_2frame_v2).
 # On the Bandai-Namco datasets 1+2 (scripts/prepare-real.sh), both genders; CC BY-NC 4.0 data.
 data:

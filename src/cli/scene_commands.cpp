@@ -57,8 +57,10 @@ int sceneRoomsCmd(int argc, char** argv) {
       "furniture-max", "pieces tried per room (between half of it and it)", num(d.furniture_max))(
       "doors-min", "doors per room, at least", num(d.doors_min))(
       "doors-max", "doors per room, at most", num(d.doors_max))(
-      "agent-radius", "[m] free-floor check and navmesh bake", num(d.agent_radius))("h,help",
-                                                                                    "show help");
+      "agent-radius", "[m] free-floor check and navmesh bake", num(d.agent_radius))(
+      "passage-width",
+      "[m] no furniture leaves a passage narrower than this to any of the free floor",
+      num(d.passage_width))("h,help", "show help");
   auto r = o.parse(argc, argv);
   if (r.count("help")) {
     std::cout << o.help() << "\n";
@@ -74,6 +76,7 @@ int sceneRoomsCmd(int argc, char** argv) {
   ro.doors_min = r["doors-min"].as<int>();
   ro.doors_max = r["doors-max"].as<int>();
   ro.agent_radius = r["agent-radius"].as<double>();
+  ro.passage_width = r["passage-width"].as<double>();
   const RoomsWritten w = writeRandomRooms(ro, r["out"].as<std::string>());
   std::printf("wrote %zu rooms with their navmeshes; %s\n", w.objs.size(), w.json.c_str());
   return 0;

@@ -86,19 +86,17 @@ class FloorGrid {
     return g;
   }
   int64_t freeCells() const { return std::count(blocked_.begin(), blocked_.end(), 0); }
-  // Cells reachable from the first point, or -1 when any point is not reachable.
-  int64_t reachableFrom(const std::vector<std::pair<float, float>>& pts) const {
+  // Marks (1) the cells reachable from the first point; empty when any point is not reachable.
+  std::vector<uint8_t> reach(const std::vector<std::pair<float, float>>& pts) const {
     std::vector<uint8_t> seen(blocked_.size(), 0);
     std::vector<int> stack;
     const int s = cellOf(pts.at(0).first, pts[0].second);
-    if (s < 0 || blocked_[s]) return -1;
+    if (s < 0 || blocked_[s]) return {};
     stack.push_back(s);
     seen[s] = 1;
-    int64_t n = 0;
     while (!stack.empty()) {
       const int c = stack.back();
       stack.pop_back();
-      ++n;
       const int i = c % nx_, j = c / nx_;
       const int nb[4][2] = {{i - 1, j}, {i + 1, j}, {i, j - 1}, {i, j + 1}};
       for (const auto& q : nb) {
@@ -109,8 +107,25 @@ class FloorGrid {
     }
     for (const auto& p : pts) {
       const int c = cellOf(p.first, p.second);
-      if (c < 0 || !seen[c]) return -1;
+      if (c < 0 || !seen[c]) return {};
     }
+    return seen;
+  }
+  // Free cells within `d` [m] of a cell marked in `seen` (from reach() on a grid of the same
+  // room, e.g. one with a larger radius): the floor that a body centred on those cells covers.
+  int64_t covered(const std::vector<uint8_t>& seen, float d) const {
+    const int k = static_cast<int>(d / kCell + 1e-4f);
+    const float d2 = (d / kCell) * (d / kCell) + 1e-4f;
+    std::vector<uint8_t> mark(blocked_.size(), 0);
+    for (int j = 0; j < ny_; ++j)
+      for (int i = 0; i < nx_; ++i) {
+        if (!seen[idx(i, j)]) continue;
+        for (int b = std::max(0, j - k); b <= std::min(ny_ - 1, j + k); ++b)
+          for (int a = std::max(0, i - k); a <= std::min(nx_ - 1, i + k); ++a)
+            if ((a - i) * (a - i) + (b - j) * (b - j) <= d2) mark[idx(a, b)] = 1;
+      }
+    int64_t n = 0;
+    for (size_t c = 0; c < mark.size(); ++c) n += mark[c] && !blocked_[c];
     return n;
   }
   static constexpr float kCell = 0.05f;
@@ -233,6 +248,9 @@ void checkRoomsOptions(const RoomsOptions& o) {
   need(o.doors_max >= o.doors_min && o.doors_max <= 4, "doors_max", "doors_min to 4");
   need(o.agent_radius >= 0.05 && o.agent_radius <= 0.5, "agent_radius", "0.05 to 0.5 m");
   need(o.min_reachable > 0 && o.min_reachable <= 1, "min_reachable", "a share in (0, 1]");
+  need(o.passage_width == 0 ||
+           (o.passage_width > 2 * (o.agent_radius + 0.05) && o.passage_width <= 0.9),
+       "passage_width", "0 (off) or more than 2 (agent_radius + 0.05) m, up to 0.9 m");
   need(o.wall_height >= 0.5 && o.wall_height <= 10, "wall_height", "0.5 to 10 m");
   need(o.wall_thickness >= 0.02 && o.wall_thickness <= 1, "wall_thickness", "0.02 to 1 m");
 }
@@ -264,9 +282,18 @@ RandomRoom makeRandomRoom(const RoomsOptions& o, int index) {
     throw ConfigError(std::string(name) +
                       ": no wall is long enough for a door (side_min too small)");
 
-  // The check is a little stricter than the bake (5 cm more radius): Recast's voxels close
-  // passages that are just as wide as the agent.
-  FloorGrid grid(W, D, r + 0.05f);
+  // The free floor: farther than the agent radius from walls and boxes, a little stricter
+  // than the bake (5 cm more radius: Recast's voxels close passages that are just as wide as
+  // the agent). A piece is kept only while the doors reach that floor (min_reachable of it);
+  // with a passage width, by a body that wide: every floor cell (here at the agent radius
+  // itself, all the navmesh may hold) lies within half the width of a centre that far from
+  // everything (the `wide` grid) joined to the doors, so no narrower passage or niche is left
+  // behind. Without one, `wide` is the floor grid itself.
+  const bool passage = o.passage_width > 0;
+  const float rf = passage ? r : r + 0.05f;
+  const float rw = passage ? static_cast<float>(0.5 * o.passage_width) : rf;
+  const float sweep = passage ? rw : 0;
+  FloorGrid grid(W, D, rf), wide(W, D, rw);
   std::vector<std::pair<float, float>> fronts;
   for (const auto& d : room.doors) fronts.push_back(doorFront(d, W, D));
   const int64_t free0 = grid.freeCells();
@@ -295,10 +322,11 @@ RandomRoom makeRandomRoom(const RoomsOptions& o, int index) {
       for (const Rect& q : placed) clash = clash || overlaps(b, q, 0.02f);
       for (const auto& d : room.doors) clash = clash || overlaps(b, doorClearance(d, W, D), 0);
       if (clash) continue;
-      FloorGrid next = grid.with(b);
-      const int64_t reach = next.reachableFrom(fronts);
-      if (reach < 0 || reach < o.min_reachable * next.freeCells()) continue;
+      FloorGrid next = grid.with(b), next_wide = wide.with(b);
+      const std::vector<uint8_t> seen = next_wide.reach(fronts);
+      if (seen.empty() || next.covered(seen, sweep) < o.min_reachable * next.freeCells()) continue;
       grid = std::move(next);
+      wide = std::move(next_wide);
       placed.push_back(b);
       room.furniture.push_back({kind->type, {b.x0, b.y0, 0}, {b.x1, b.y1, h}});
       break;
@@ -306,7 +334,8 @@ RandomRoom makeRandomRoom(const RoomsOptions& o, int index) {
   }
   const double cell2 = FloorGrid::kCell * FloorGrid::kCell;
   room.free_area = grid.freeCells() * cell2;
-  const int64_t reach = grid.reachableFrom(fronts);
+  const std::vector<uint8_t> seen = wide.reach(fronts);
+  const int64_t reach = seen.empty() ? -1 : grid.covered(seen, sweep);
   if (reach < 0 || free0 <= 0)
     throw CheckError(std::string(name) + ": the doors are not connected (a gamma bug)");
   room.reachable = static_cast<double>(reach) / static_cast<double>(grid.freeCells());
@@ -349,7 +378,8 @@ RoomsWritten writeRandomRooms(const RoomsOptions& o, const std::string& dir) {
                   {"doors_min", o.doors_min},
                   {"doors_max", o.doors_max},
                   {"agent_radius", o.agent_radius},
-                  {"min_reachable", o.min_reachable}};
+                  {"min_reachable", o.min_reachable},
+                  {"passage_width", o.passage_width}};
   j["rooms"] = nlohmann::ordered_json::array();
   RoomsWritten w;
   for (int i = 0; i < o.count; ++i) {

@@ -4,8 +4,8 @@
 // door gaps, and up to furniture_max pieces (beds, tables, sofas, cabinets, chairs) as boxes
 // of plausible sizes. Furniture never cuts the floor apart: a piece is kept only when the
 // free floor (the interior less every box grown by the agent radius) stays connected to
-// every door, with at least `min_reachable` of it (default all: no pockets) reachable; so
-// every start-goal pair on the floor's navmesh has a path.
+// every door, with at least `min_reachable` of it (default all: no pockets) reachable by a
+// body `passage_width` wide; so every start-goal pair on the floor's navmesh has a path.
 #include <cstdint>
 #include <optional>
 #include <string>
@@ -25,6 +25,13 @@ struct RoomsOptions {
   int doors_min = 1, doors_max = 2;
   double agent_radius = 0.2;   // [m] free-floor check and navmesh bake (DIMOS: 0.2)
   double min_reachable = 1.0;  // share of the free floor the doors must reach
+  // [m] a body this wide must reach that share of the free floor from the doors (it lies
+  // within half the width of where such a body can go): no piece leaves a narrower passage or
+  // niche behind. 0.8 m: a walking body with its arms' swing (shoulders about 0.45 m); the
+  // navmesh's 0.4 m passages let the shortest paths squeeze between furniture where no body
+  // passes untouched. 0: plain connectivity of the free floor (the rooms before 2026-12-22).
+  // Otherwise above 2 (agent_radius + 0.05).
+  double passage_width = 0.8;
   double wall_height = 2.5, wall_thickness = 0.1;  // [m]
 };
 
