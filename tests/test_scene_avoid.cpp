@@ -602,6 +602,22 @@ TEST(PopulateScene, ABodyAtItsGoalStandsWhileOthersWalk) {
   EXPECT_EQ(a.stood, 0);  // standing at the goal is not counted as stuck
 }
 
+// DIMOS's early stop: with stop_thresh the body that reached its goal (goal_thresh, judged
+// as before: the same arrival time) walks on until it is that close, then stands.
+TEST(PopulateScene, ABodyWalksOnFromItsGoalRadiusToItsStopRadius) {
+  const std::string obj = test::roomObj("stop_radius", 6, 4);
+  const std::string one = "num_bodies: 1\nstarts: [[1, 2]]\ngoals: [[3.5, 2]]\n";
+  const PopulateResult a = populate("stop_a", obj, one, 12);
+  const PopulateResult b = populate("stop_b", obj, one + "stop_thresh: 0.1\n", 12);
+  ASSERT_TRUE(a.bodies[0].reached);
+  ASSERT_TRUE(b.bodies[0].reached);
+  EXPECT_DOUBLE_EQ(a.bodies[0].time_to_goal, b.bodies[0].time_to_goal);
+  EXPECT_GT(a.bodies[0].final_dist, 0.1);  // stood as soon as within 0.5 m
+  EXPECT_LT(a.bodies[0].final_dist, 0.5);
+  EXPECT_LT(b.bodies[0].final_dist, 0.1);
+  expectNoPenetration(b.bodies[0]);
+}
+
 }  // namespace
 }  // namespace gm
 

@@ -298,6 +298,7 @@ double simulateBatch(const Population& w, GammaPolicy policy, const std::vector<
   }
   auto goal = at::zeros({B, 3}), fl = at::tensor(floor);
   const int64_t P = primitivesFor(c.max_seconds, c.synthesis.use_2frame);
+  const double stop = c.stop_thresh > 0 ? std::min(c.stop_thresh, c.goal_thresh) : c.goal_thresh;
   bool* H = hold.data_ptr<bool>();
   std::vector<uint8_t> wait(B, 0), stood(B, 0);
   std::vector<float> corrections;
@@ -343,11 +344,14 @@ double simulateBatch(const Population& w, GammaPolicy policy, const std::vector<
       float h;
       if (nav.heightAt(px, py, &h, 0.3f)) fl[k] = h;
       // (A body stepping aside for another comes back before it stands again.)
-      if ((!follow || !follow->detouring(static_cast<int>(k))) &&
-          std::hypot(px - ends[3 * k], py - ends[3 * k + 1]) < c.goal_thresh) {
+      // Reached within goal_thresh; it stands once within stop_thresh (at most that).
+      const double dist = std::hypot(px - ends[3 * k], py - ends[3 * k + 1]);
+      if ((!follow || !follow->detouring(static_cast<int>(k))) && dist < c.goal_thresh) {
         if (r.arrive_prim < 0) r.arrive_prim = d;
-        H[k] = true;
-        if (lead) lead->arrive(static_cast<int>(k));
+        if (dist < stop) {
+          H[k] = true;
+          if (lead) lead->arrive(static_cast<int>(k));
+        }
       }
       all = all && H[k];
     }

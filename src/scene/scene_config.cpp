@@ -100,7 +100,10 @@ void readPopulate(Section& s, PopulateConfig& c, bool mesh_required = true) {
   s.number("waypoint_thresh", c.waypoint_thresh, 0.05, 10, "m",
            "advance to the next waypoint within this (waypoint follower)");
   s.number("goal_thresh", c.goal_thresh, 0.05, 10, "m",
-           "pelvis this close to the goal: reached, and the body stands");
+           "pelvis this close to the goal: reached, and the body stands (but see stop_thresh)");
+  s.number("stop_thresh", c.stop_thresh, 0, 10, "m",
+           "a body that reached its goal walks on toward it until this close, then stands "
+           "(DIMOS's early stop: 0.05); 0 or above goal_thresh: it stands at goal_thresh");
   s.boolean("lookahead", c.lookahead,
             "head for the farthest waypoint in a straight walkable line (waypoint follower)");
   readCrowd(s.sub("crowd"), c.crowd);

@@ -78,6 +78,7 @@ struct PopulateConfig {
   double max_seconds = 60;
   double waypoint_thresh = 0.75;
   double goal_thresh = 0.5;
+  double stop_thresh = 0;  // [m] 0: goal_thresh
   bool lookahead = true;
   CrowdConfig crowd;
   AvoidConfig avoid;
