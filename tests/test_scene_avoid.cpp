@@ -602,6 +602,44 @@ TEST(PopulateScene, ABodyAtItsGoalStandsWhileOthersWalk) {
   EXPECT_EQ(a.stood, 0);  // standing at the goal is not counted as stuck
 }
 
+// avoid.start_fit: a start pose with an arm in a cabinet (the T pose, 0.45 m from it, facing
+// along it) is drawn again from the pose prior until it is clear; off, it stays; the same
+// seed gives the same pose.
+TEST(PopulateScene, AStartPoseInACabinetIsDrawnAgainFromThePrior) {
+  const std::string obj = test::roomObj("start_fit", 6, 4, {{1, 0, 0, 3, 0.4f, 1.6f}});
+  const std::string d = test::scratchDir("start_fit");
+  std::ofstream(d + "/p.yaml") << test::shippedModelsYaml() << "scene: {mesh: " << obj
+                               << ", bake: {cell_size: 0.05, agent_radius: 0.2}}\n"
+                                  "avoid: {start_fit: 10}\noutput_dir: out\n";
+  const PopulateConfig c = loadPopulateConfig(d + "/p.yaml");
+  InferenceModels models = InferenceModels::load(c.models, c.body, c.markers, true);
+  const SceneMesh mesh = loadSceneObj(obj);
+  const NavMesh nav = NavMesh::bake(mesh, c.scene.bake);
+  const SceneMap map = SceneMap::build(mesh, nav, c.scene.bake, 0.05);
+  populate_detail::Plan p;
+  p.betas.assign(models.body(p.gender).options().num_betas, 0.f);
+  p.params.assign(kBodyParams, 0.f);
+  p.params[3] = static_cast<float>(M_PI / 2);  // upright, arms out
+  p.start[0] = 2;
+  p.start[1] = 0.85f;
+  p.facing = 0;  // along the cabinet (y < 0.4): the right hand points into it
+  const float before = populate_detail::startPoseDepth(c, models, map, p);
+  EXPECT_GT(before, 0.1);
+  populate_detail::Plan q = p, r = p;
+  const float after = populate_detail::fitStartPose(c, models, map, 5, q);
+  EXPECT_LE(after, c.avoid.penetration_slack);
+  EXPECT_FLOAT_EQ(after, populate_detail::startPoseDepth(c, models, map, q));
+  EXPECT_NE(q.params, p.params);
+  EXPECT_EQ(q.betas, p.betas);
+  populate_detail::fitStartPose(c, models, map, 5, r);
+  EXPECT_EQ(q.params, r.params);
+  PopulateConfig off = c;
+  off.avoid.start_fit = 0;
+  r = p;
+  EXPECT_FLOAT_EQ(populate_detail::fitStartPose(off, models, map, 5, r), before);
+  EXPECT_EQ(r.params, p.params);
+}
+
 // DIMOS's early stop: with stop_thresh the body that reached its goal (goal_thresh, judged
 // as before: the same arrival time) walks on until it is that close, then stands.
 TEST(PopulateScene, ABodyWalksOnFromItsGoalRadiusToItsStopRadius) {

@@ -10,6 +10,7 @@
 #include <memory>
 #include <random>
 
+#include "body/body_model.h"
 #include "core/dist.h"
 #include "core/error.h"
 #include "core/fs.h"
@@ -98,6 +99,35 @@ bool widePath(const NavMesh& wide, const Plan& p, float reach, NavPath& out) {
 
 }  // namespace
 
+float startPoseDepth(const PopulateConfig& c, InferenceModels& models, const SceneMap& map,
+                     const Plan& p) {
+  torch::NoGradGuard ng;
+  const BodyModel& bm = models.body(p.gender);
+  auto betas = at::tensor(p.betas).reshape({1, -1});
+  auto placed = placeBodies(models, {p.gender}, betas, at::tensor(p.params).reshape({1, -1}),
+                            at::tensor(std::vector<float>{p.start[0], p.start[1]}).reshape({1, 2}),
+                            at::tensor(std::vector<float>{p.facing}),
+                            at::tensor(std::vector<float>{p.start[2]}));
+  auto verts = bm.forward(BodyShape{betas, {}}, BodyPose::fromParams93(placed)).vertices;
+  auto mk = verts.index_select(1, at::tensor(models.markers().vertex_ids, at::kLong));
+  const LimbCapsules limbs = limbCapsules(models.markers(), c.avoid.limb_radius);
+  return scenePenetration(map, mk, {}, &limbs).depth[0];
+}
+
+float fitStartPose(const PopulateConfig& c, InferenceModels& models, const SceneMap& map,
+                   uint64_t seed, Plan& p) {
+  float best = startPoseDepth(c, models, map, p);
+  std::mt19937_64 rng(seed);
+  Plan trial = p;
+  for (int k = 0; k < c.avoid.start_fit && best > c.avoid.penetration_slack; ++k) {
+    // A fresh pose only: the betas drawn with it (spread 0) are not used.
+    trial.params = sampleRandomBody(models, p.gender, 0, rng, c.start_pose_std).params;
+    const float d = startPoseDepth(c, models, map, trial);
+    if (d < best) best = d, p.params = trial.params;
+  }
+  return best;
+}
+
 std::vector<Plan> planBodies(const PopulateConfig& c, InferenceModels& models, const NavMesh& nav,
                              const SceneMap& map, const NavMesh* wide) {
   const double max_h = c.scene.bake.max_climb + 0.05;
@@ -164,6 +194,8 @@ std::vector<Plan> planBodies(const PopulateConfig& c, InferenceModels& models, c
     if (p.path.points.size() >= 6)
       p.facing =
           std::atan2(p.path.points[4] - p.path.points[1], p.path.points[3] - p.path.points[0]);
+    if (c.avoid.start_fit > 0 && p.path.status != PathStatus::NoPath)
+      fitStartPose(c, models, map, c.seed * 1000003ull + static_cast<uint64_t>(i) + 0x5742u, p);
   }
   return plans;
 }

@@ -51,6 +51,16 @@ struct BodyRun {
 std::vector<Plan> planBodies(const PopulateConfig& c, InferenceModels& models, const NavMesh& nav,
                              const SceneMap& map, const NavMesh* wide = nullptr);
 
+// How deep the start pose of `p` (placed at its start, facing, on its floor) puts a marker
+// (or a limb capsule of avoid.limb_radius) into an obstacle [m]; 0 when clear.
+float startPoseDepth(const PopulateConfig& c, InferenceModels& models, const SceneMap& map,
+                     const Plan& p);
+// avoid.start_fit: while the start pose is deeper than avoid.penetration_slack, up to that
+// many fresh poses of the pose prior (start_pose_std) from `seed`; keeps the least deep.
+// Returns the depth of the kept pose.
+float fitStartPose(const PopulateConfig& c, InferenceModels& models, const SceneMap& map,
+                   uint64_t seed, Plan& p);
+
 // The navmesh of avoid.plan_radius, when it is wider than the scene's (and the waypoint
 // follower leads); none when the scene leaves no floor for so wide an agent (every path is
 // then planned on the scene's navmesh).

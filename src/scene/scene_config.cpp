@@ -32,6 +32,10 @@ void readAvoid(Section s, AvoidConfig& c) {
            "paths are planned on a second navmesh baked for this agent radius wherever it "
            "joins start and goal: a wider berth round furniture for a body with swinging arms "
            "(0, or not above scene.bake.agent_radius: the scene's navmesh only)");
+  s.number("start_fit", c.start_fit, 0, 100, "count",
+           "re-draws of a random start pose (the body's shape kept) that puts a marker more "
+           "than penetration_slack into an obstacle where the body starts; the least deep is "
+           "kept (0: off)");
   s.finish();
 }
 

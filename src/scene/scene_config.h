@@ -42,6 +42,7 @@ struct AvoidConfig {
   int resample = 1;
   double limb_radius = 0;
   double plan_radius = 0;
+  int start_fit = 0;
 };
 
 // The crowd that leads the bodies (section `crowd:`, src/scene/crowd.h; opt-in): every
