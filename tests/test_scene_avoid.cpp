@@ -148,6 +148,14 @@ TEST(SceneSearch, CandidateCostRejectsPenetrationAndFeetOffTheFloor) {
               10 * b.map.navmeshDistance(2.6f, 2.0f) + c.weight_clearance * (c.clearance - 0.1),
               0.05);
   EXPECT_NEAR(cost[4].item<float>(), 0.f, 1e-6);
+  // The feet's navmesh term: candidate 3's foot is that far off the navmesh in both new
+  // frames (the mean of the frames' farthest foot); candidate 0's stands on it.
+  c.weight_feet_off_navmesh = 5;
+  auto with_feet = sceneCandidateCost({b.map, feet, c}, mk, jt, /*first=*/1);
+  EXPECT_NEAR(with_feet[0].item<float>(), 0.f, 1e-6);
+  EXPECT_NEAR(with_feet[3].item<float>() - cost[3].item<float>(),
+              5 * b.map.navmeshDistance(2.6f, 2.0f), 1e-5);
+  EXPECT_TRUE(std::isinf(with_feet[1].item<float>()));
 }
 
 // Joints [B*m,L,3,3] with every frame's pelvis on a line from `from` to `to`.

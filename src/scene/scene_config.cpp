@@ -18,6 +18,9 @@ void readAvoid(Section s, AvoidConfig& c) {
            "a foot marker this far off the walkable area rejects its candidate");
   s.number("weight_off_navmesh", c.weight_off_navmesh, 0, 1e4, "1/m",
            "cost per metre the pelvis ends a primitive off the navmesh");
+  s.number("weight_feet_off_navmesh", c.weight_feet_off_navmesh, 0, 1e4, "1/m",
+           "cost per metre the foot markers are off the navmesh (the farthest foot marker of "
+           "each new frame, averaged over the frames; DIMOS's feet-in-navmesh; 0: off)");
   s.number("clearance", c.clearance, 0, 2, "m", "marker distance to obstacles wanted");
   s.number("weight_clearance", c.weight_clearance, 0, 1e4, "1/m",
            "cost per metre a marker is nearer than clearance");

@@ -36,6 +36,7 @@ struct AvoidConfig {
   double penetration_slack = 0.02;
   double walkable_slack = 0.05;
   double weight_off_navmesh = 10;
+  double weight_feet_off_navmesh = 0;
   double clearance = 0.35;
   double weight_clearance = 20;
   double min_separation = 0.6;

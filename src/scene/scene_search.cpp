@@ -116,6 +116,7 @@ at::Tensor sceneCandidateCost(const SceneJudge& judge, const at::Tensor& markers
     }
     bool reject = false;
     float closest = 1e9f;  // smallest obstacle distance of any marker
+    float feet_off = 0;    // sum over the new frames of the feet's largest navmesh distance
     for (int64_t f = first; f < L && !reject; ++f) {
       const float* q = M + ((n * L + f) * K) * 3;
       for (int64_t k = 0; k < K; ++k) {
@@ -128,6 +129,11 @@ at::Tensor sceneCandidateCost(const SceneJudge& judge, const at::Tensor& markers
       }
       for (int64_t k : feet)
         if (!reject && map.walkableDistance(q[3 * k], q[3 * k + 1]) > walk) reject = true;
+      if (c.weight_feet_off_navmesh > 0) {
+        float off = 0;
+        for (int64_t k : feet) off = std::max(off, map.navmeshDistance(q[3 * k], q[3 * k + 1]));
+        feet_off += off;
+      }
       if (!reject && limbs && !limbs->segments.empty() &&
           capsuleDepth(map, q, *limbs, &closest) > pen)
         reject = true;
@@ -135,7 +141,9 @@ at::Tensor sceneCandidateCost(const SceneJudge& judge, const at::Tensor& markers
     const float* p = J + ((n * L + L - 1) * J3) * 3;
     o[n] = reject ? kInf
                   : static_cast<float>(c.weight_off_navmesh) * map.navmeshDistance(p[0], p[1]) +
-                        static_cast<float>(c.weight_clearance) * std::max(0.f, clear - closest);
+                        static_cast<float>(c.weight_clearance) * std::max(0.f, clear - closest) +
+                        static_cast<float>(c.weight_feet_off_navmesh) * feet_off /
+                            static_cast<float>(std::max<int64_t>(1, L - first));
   }
   return out;
 }

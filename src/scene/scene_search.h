@@ -48,7 +48,8 @@ ScenePenetration scenePenetration(const SceneMap& map, const at::Tensor& markers
 // than c.walkable_slack off the walkable area; otherwise c.weight_off_navmesh times the
 // distance of the last frame's pelvis off the navmesh plus c.weight_clearance times the
 // shortfall of the closest marker's obstacle distance below c.clearance (bodies keep off
-// walls before a swinging arm would touch them).
+// walls before a swinging arm would touch them) plus c.weight_feet_off_navmesh times the
+// mean over the new frames of the farthest foot marker's distance off the navmesh.
 // With `now` (per body, candidates body-major), the slacks grow to what the body already
 // has, so that it is not stuck where it stands (it may not go deeper); `bodies` names the
 // body of each equal block of rows (null: blocks are bodies 0, 1, ...).
