@@ -1,10 +1,11 @@
 # Needs outputs of earlier commands (out/rooms): gamma scene rooms --out out/rooms/seed0 --seed 0
+# (rooms with 0.8 m passages, the default since 2026-12-22; the rooms before: --passage-width 0)
 # DIMOS's single-body protocol as configs/evaluate/scene_rooms.yaml, the blind shipped policy
 # beside the policy that sees the floor (configs/policy/policy_scene.yaml), each alone and
 # with the scene-aware search.
 protocol: single
 scenes: [../../out/rooms/seed0]   # OBJs, or folders of them (each NAME.nav.bin beside is used)
-pairs_per_scene: 100
+pairs_per_scene: 40     # (100 in scene_rooms.yaml: four variants here)
 body:
   model_dir: ../../models/synthetic
 models:
@@ -36,6 +37,7 @@ min_path: 1             # [m] random start-goal pairs at least this far apart
 max_seconds: 20         # [s] time limit of a pair
 waypoint_thresh: 0.5    # [m] advance to the next waypoint within this
 goal_thresh: 0.2        # [m] DIMOS's success: pelvis this close to the goal (horizontal)
+stop_thresh: 0.05       # [m] DIMOS's early stop: the body walks on until this close
 lookahead: true         # head for the farthest waypoint in a straight walkable line
 avoid:                  # scene terms of the search (docs/inference.md)
   enabled: true
@@ -46,6 +48,8 @@ avoid:                  # scene terms of the search (docs/inference.md)
   clearance: 0.35           # [m] marker distance to obstacles wanted ...
   weight_clearance: 20      # [1/m] ... cost per metre nearer
   resample: 1               # re-draws before a body whose candidates are all rejected stands
+  plan_radius: 0.35         # [m] paths planned for a wider body where the room leaves room
+  start_fit: 10             # start poses with an arm in the furniture drawn again, at most
 batch: 100
 seed: 0
 output_dir: ../../out/evaluate/single_rooms_map
