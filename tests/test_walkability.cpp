@@ -114,6 +114,12 @@ TEST(Walkability, PolicyWithAMapAppendsItToEveryFrameAndNeedsTheFloor) {
   // A map of other cells than the policy's is refused.
   const WalkabilityMap coarse(r.map, 8, 1.6);
   EXPECT_THROW(PolicyLatent(pi, 1, false, false, &coarse), CheckError);
+  // Open ground (Table 1): every cell walkable.
+  const OpenFloorMap open(16, 1.6), open_coarse(8, 1.6);
+  PolicyLatent po(pi, 1, false, true, &open);
+  po.sample(q);
+  EXPECT_TRUE(at::equal(po.steps[0].states.select(1, 0).narrow(1, 402, 256), at::ones({2, 256})));
+  EXPECT_THROW(PolicyLatent(pi, 1, false, false, &open_coarse), CheckError);
 }
 
 TEST(Walkability, MapOptionsTravelInTheCheckpointAndOldFilesReadAsBlind) {

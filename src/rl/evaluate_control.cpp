@@ -61,7 +61,13 @@ ControlResult runEvaluateControl(const EvaluateControlConfig& c, bool quiet) {
       const uint64_t zs = c.seed * 7919ull + static_cast<uint64_t>(bi) + 1;
       GaussianLatent gauss(zs);
       std::unique_ptr<PolicyLatent> pl;
-      if (!policy.is_empty()) pl = std::make_unique<PolicyLatent>(policy, zs, row.policy_mean);
+      // A policy that sees the floor sees open ground here (Table 1 has no scene).
+      std::unique_ptr<OpenFloorMap> open;
+      if (!policy.is_empty() && policy->options.map_cells() > 0)
+        open = std::make_unique<OpenFloorMap>(policy->options.map_cells(),
+                                              policy->options.map_extent());
+      if (!policy.is_empty())
+        pl = std::make_unique<PolicyLatent>(policy, zs, row.policy_mean, false, open.get());
       LatentSource& lat = pl ? static_cast<LatentSource&>(*pl) : gauss;
       Rollout r = runEpisodes(synth, lat, ep, ro, prior);
       const int64_t NB = r.final_dist.size(0), per_ep = NB / E;

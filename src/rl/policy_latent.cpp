@@ -14,6 +14,10 @@ at::Tensor policyState(const at::Tensor& seed, const at::Tensor& goal) {
   return at::cat({seed, goalFeatures(seed, goal)}, 2);
 }
 
+at::Tensor OpenFloorMap::sample(const at::Tensor& frame_R, const at::Tensor&) const {
+  return at::ones({frame_R.size(0), cells_ * cells_});
+}
+
 PolicyLatent::PolicyLatent(GammaPolicy policy, uint64_t seed, bool use_mean, bool record,
                            const FloorMapSource* floor)
     : policy_(std::move(policy)),

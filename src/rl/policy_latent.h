@@ -25,6 +25,19 @@ class FloorMapSource {
   virtual double extent() const = 0;
 };
 
+// Open ground (Table 1's world): every cell walkable, for a policy with a map.
+class OpenFloorMap : public FloorMapSource {
+ public:
+  OpenFloorMap(int64_t cells, double extent) : cells_(cells), extent_(extent) {}
+  at::Tensor sample(const at::Tensor& frame_R, const at::Tensor& frame_t) const override;
+  int64_t cells() const override { return cells_; }
+  double extent() const override { return extent_; }
+
+ private:
+  int64_t cells_;
+  double extent_;
+};
+
 class PolicyLatent : public LatentSource {
  public:
   // `floor`: required when the policy sees a map (kept by the caller).
