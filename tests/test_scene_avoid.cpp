@@ -631,20 +631,31 @@ TEST(PopulateScene, AStartPoseInACabinetIsDrawnAgainFromThePrior) {
   p.start[0] = 2;
   p.start[1] = 0.85f;
   p.facing = 0;  // along the cabinet (y < 0.4): the right hand points into it
-  const float before = populate_detail::startPoseDepth(c, models, map, p);
-  EXPECT_GT(before, 0.1);
+  const populate_detail::StartPoseFit before = populate_detail::startPoseFit(c, models, map, p);
+  EXPECT_GT(before.depth, 0.1);
+  EXPECT_NEAR(before.clearance, -before.depth, 1e-5);  // no capsules: the deepest marker
+  EXPECT_GT(before.score, 0);
   populate_detail::Plan q = p, r = p;
-  const float after = populate_detail::fitStartPose(c, models, map, 5, q);
-  EXPECT_LE(after, c.avoid.penetration_slack);
-  EXPECT_FLOAT_EQ(after, populate_detail::startPoseDepth(c, models, map, q));
+  const populate_detail::StartPoseFit after = populate_detail::fitStartPose(c, models, map, 5, q);
+  EXPECT_LE(after.score, 0);
+  EXPECT_LE(after.depth, c.avoid.penetration_slack);
+  EXPECT_FLOAT_EQ(after.score, populate_detail::startPoseFit(c, models, map, q).score);
   EXPECT_NE(q.params, p.params);
   EXPECT_EQ(q.betas, p.betas);
   populate_detail::fitStartPose(c, models, map, 5, r);
   EXPECT_EQ(q.params, r.params);
+  // With a start clearance every marker keeps that far from the cabinet.
+  PopulateConfig room = c;
+  room.avoid.start_clearance = 0.1;
+  r = p;
+  const populate_detail::StartPoseFit roomy =
+      populate_detail::fitStartPose(room, models, map, 5, r);
+  EXPECT_LE(roomy.score, 0);
+  EXPECT_GE(roomy.clearance, 0.1);
   PopulateConfig off = c;
   off.avoid.start_fit = 0;
   r = p;
-  EXPECT_FLOAT_EQ(populate_detail::fitStartPose(off, models, map, 5, r), before);
+  EXPECT_FLOAT_EQ(populate_detail::fitStartPose(off, models, map, 5, r).depth, before.depth);
   EXPECT_EQ(r.params, p.params);
 }
 

@@ -49,7 +49,8 @@ avoid:                  # scene terms of the search (docs/inference.md)
   weight_clearance: 20      # [1/m] ... cost per metre nearer
   resample: 1               # re-draws before a body whose candidates are all rejected stands
   plan_radius: 0.35         # [m] paths planned for a wider body where the room leaves room
-  start_fit: 10             # start poses with an arm in the furniture drawn again, at most
+  start_fit: 10             # start poses with an arm in the furniture drawn again, at most,
+  start_clearance: 0.1      # [m] ... and those with a marker nearer than this to it
 batch: 100
 seed: 0
 output_dir: ../../out/evaluate/single_rooms_map

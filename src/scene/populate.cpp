@@ -99,8 +99,8 @@ bool widePath(const NavMesh& wide, const Plan& p, float reach, NavPath& out) {
 
 }  // namespace
 
-float startPoseDepth(const PopulateConfig& c, InferenceModels& models, const SceneMap& map,
-                     const Plan& p) {
+StartPoseFit startPoseFit(const PopulateConfig& c, InferenceModels& models, const SceneMap& map,
+                          const Plan& p) {
   torch::NoGradGuard ng;
   const BodyModel& bm = models.body(p.gender);
   auto betas = at::tensor(p.betas).reshape({1, -1});
@@ -109,21 +109,30 @@ float startPoseDepth(const PopulateConfig& c, InferenceModels& models, const Sce
                             at::tensor(std::vector<float>{p.facing}),
                             at::tensor(std::vector<float>{p.start[2]}));
   auto verts = bm.forward(BodyShape{betas, {}}, BodyPose::fromParams93(placed)).vertices;
-  auto mk = verts.index_select(1, at::tensor(models.markers().vertex_ids, at::kLong));
+  auto mk = verts.index_select(1, at::tensor(models.markers().vertex_ids, at::kLong)).contiguous();
   const LimbCapsules limbs = limbCapsules(models.markers(), c.avoid.limb_radius);
-  return scenePenetration(map, mk, {}, &limbs).depth[0];
+  StartPoseFit f;
+  f.depth = scenePenetration(map, mk, {}, &limbs).depth[0];
+  f.score = f.depth - static_cast<float>(c.avoid.penetration_slack);
+  const float* q = mk.data_ptr<float>();
+  f.clearance = 1e9f;
+  for (int64_t k = 0; k < mk.size(1); ++k)
+    f.clearance = std::min(f.clearance, map.obstacleDistance(q[3 * k], q[3 * k + 1]));
+  if (c.avoid.start_clearance > 0)
+    f.score = std::max(f.score, static_cast<float>(c.avoid.start_clearance) - f.clearance);
+  return f;
 }
 
-float fitStartPose(const PopulateConfig& c, InferenceModels& models, const SceneMap& map,
-                   uint64_t seed, Plan& p) {
-  float best = startPoseDepth(c, models, map, p);
+StartPoseFit fitStartPose(const PopulateConfig& c, InferenceModels& models, const SceneMap& map,
+                          uint64_t seed, Plan& p) {
+  StartPoseFit best = startPoseFit(c, models, map, p);
   std::mt19937_64 rng(seed);
   Plan trial = p;
-  for (int k = 0; k < c.avoid.start_fit && best > c.avoid.penetration_slack; ++k) {
+  for (int k = 0; k < c.avoid.start_fit && best.score > 0; ++k) {
     // A fresh pose only: the betas drawn with it (spread 0) are not used.
     trial.params = sampleRandomBody(models, p.gender, 0, rng, c.start_pose_std).params;
-    const float d = startPoseDepth(c, models, map, trial);
-    if (d < best) best = d, p.params = trial.params;
+    const StartPoseFit f = startPoseFit(c, models, map, trial);
+    if (f.score < best.score) best = f, p.params = trial.params;
   }
   return best;
 }

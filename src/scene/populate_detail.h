@@ -51,15 +51,20 @@ struct BodyRun {
 std::vector<Plan> planBodies(const PopulateConfig& c, InferenceModels& models, const NavMesh& nav,
                              const SceneMap& map, const NavMesh* wide = nullptr);
 
-// How deep the start pose of `p` (placed at its start, facing, on its floor) puts a marker
-// (or a limb capsule of avoid.limb_radius) into an obstacle [m]; 0 when clear.
-float startPoseDepth(const PopulateConfig& c, InferenceModels& models, const SceneMap& map,
-                     const Plan& p);
-// avoid.start_fit: while the start pose is deeper than avoid.penetration_slack, up to that
-// many fresh poses of the pose prior (start_pose_std) from `seed`; keeps the least deep.
-// Returns the depth of the kept pose.
-float fitStartPose(const PopulateConfig& c, InferenceModels& models, const SceneMap& map,
-                   uint64_t seed, Plan& p);
+// How the start pose of `p` (placed at its start, facing, on its floor) sits in the scene:
+// `depth` [m] of the deepest marker (or limb capsule of avoid.limb_radius) in an obstacle, 0
+// when clear; `clearance` [m] the markers' smallest obstacle distance (negative inside);
+// `score`, at most 0 when the pose is acceptable: depth beyond avoid.penetration_slack, and
+// with avoid.start_clearance the shortfall of the clearance below it.
+struct StartPoseFit {
+  float depth = 0, clearance = 0, score = 0;
+};
+StartPoseFit startPoseFit(const PopulateConfig& c, InferenceModels& models, const SceneMap& map,
+                          const Plan& p);
+// avoid.start_fit: while the start pose is not acceptable, up to that many fresh poses of the
+// pose prior (start_pose_std) from `seed`; keeps the lowest score. Returns the kept pose's fit.
+StartPoseFit fitStartPose(const PopulateConfig& c, InferenceModels& models, const SceneMap& map,
+                          uint64_t seed, Plan& p);
 
 // The navmesh of avoid.plan_radius, when it is wider than the scene's (and the waypoint
 // follower leads); none when the scene leaves no floor for so wide an agent (every path is

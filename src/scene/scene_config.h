@@ -44,6 +44,7 @@ struct AvoidConfig {
   double limb_radius = 0;
   double plan_radius = 0;
   int start_fit = 0;
+  double start_clearance = 0;
 };
 
 // The crowd that leads the bodies (section `crowd:`, src/scene/crowd.h; opt-in): every
