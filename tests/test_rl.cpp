@@ -96,6 +96,30 @@ TEST(Rewards, TermsOnHandMadeConfigurations) {
   EXPECT_NEAR(gb[3].item<double>(), 0.75, 1e-9);
 }
 
+TEST(Rewards, ProgressPaysTheClosingSpeed) {
+  RewardConfig w;
+  w.weight_vposer = 0;
+  w.weight_progress = 2;
+  w.progress_speed = 2.5;
+  Walk a = walkX();  // the pelvis walks 1 m/s along x for 9 frames at 40 fps
+  auto ahead = at::tensor({5.f, 0.f, 0.f}).reshape({1, 3});
+  StepRewards r = stepRewards(a.markers, a.joints, a.pose, ahead, w, nullptr, 40);
+  EXPECT_NEAR(r.progress.item<double>(), 1.0 / 2.5, 1e-5);
+  EXPECT_NEAR(r.total.item<double>(), 1 + 0.5 + 1 + 2 * 0.4, 1e-5);
+  // Walking away earns nothing (clamped at 0, not negative).
+  auto behind = at::tensor({-5.f, 0.f, 0.f}).reshape({1, 3});
+  r = stepRewards(a.markers, a.joints, a.pose, behind, w, nullptr, 40);
+  EXPECT_NEAR(r.progress.item<double>(), 0.0, 1e-6);
+  // Passing a goal 0.1 m ahead ends 0.125 m beyond it: no progress.
+  auto near = at::tensor({0.1f, 0.f, 0.f}).reshape({1, 3});
+  r = stepRewards(a.markers, a.joints, a.pose, near, w, nullptr, 40);
+  EXPECT_NEAR(r.progress.item<double>(), 0.0, 1e-6);
+  // Faster than progress_speed: the whole term, no more.
+  w.progress_speed = 0.5;
+  r = stepRewards(a.markers, a.joints, a.pose, ahead, w, nullptr, 40);
+  EXPECT_NEAR(r.progress.item<double>(), 1.0, 1e-6);
+}
+
 TEST(Rewards, PolicyStateHoldsUnitVectorsToTheGoal) {
   auto seed = at::tensor({0.f, 0.f, 0.f, 1.f, 0.f, 0.f}).reshape({1, 1, 6});
   auto goal = at::tensor({0.f, 2.f, 0.f}).reshape({1, 3});

@@ -1,5 +1,6 @@
 // Scenes and navmeshes: OBJ loading and validation, Recast baking, Detour paths (around
 // obstacles, unreachable goals), save/load, and a small population run.
+#include <ATen/ATen.h>
 #include <DetourNavMesh.h>
 #include <gtest/gtest.h>
 
@@ -17,6 +18,7 @@
 #include "scene/evaluate_scene.h"
 #include "scene/navmesh.h"
 #include "scene/populate.h"
+#include "scene/populate_detail.h"
 #include "scene/scene_config.h"
 #include "scene/scene_mesh.h"
 #include "test_models.h"
@@ -54,6 +56,24 @@ TEST(Navmesh, BoxRoomIsWalkableInsideOnly) {
   NavPath p = n.findPath(a, b);
   EXPECT_EQ(p.status, PathStatus::Ok);
   EXPECT_NEAR(p.length(), std::hypot(2.4, 2.4), 0.05);  // straight across the open room
+}
+
+// DIMOS's "loco pene": a frame counts as off when any ankle or foot joint (SMPL-X 7, 10, 8,
+// 11) is not over the navmesh, whatever the other joints do. The box room's navmesh ends
+// 0.3 m from the room's sides (wall 0.1 m + agent radius 0.2 m).
+TEST(Navmesh, FootJointsOffTheNavmeshAsDimosCountsThem) {
+  NavMesh n = NavMesh::bake(loadSceneObj(room("feet", 4, 4)), fine());
+  auto j = at::zeros({4, 55, 3});
+  j.select(2, 0).fill_(2.f);
+  j.select(2, 1).fill_(2.f);
+  j[1][10][1] = 0.22f;  // the left foot over the wall's clearance band: off
+  j[2][20][1] = 0.05f;  // a wrist over the wall: not a foot joint
+  j[3][11][1] = 0.38f;  // the right foot just inside the navmesh's edge
+  EXPECT_NEAR(populate_detail::footJointsOffNavmesh(n, j, 4), 0.25, 1e-9);
+  EXPECT_NEAR(populate_detail::footJointsOffNavmesh(n, j, 2), 0.5, 1e-9);
+  EXPECT_NEAR(populate_detail::footJointsOffNavmesh(n, j, 1), 0.0, 1e-9);
+  j[3][7][0] = 3.8f;  // the left ankle beyond the far edge (x = 3.7)
+  EXPECT_NEAR(populate_detail::footJointsOffNavmesh(n, j, 10), 0.5, 1e-9);  // frames clamped
 }
 
 TEST(Navmesh, PathGoesAroundAnObstacle) {

@@ -33,8 +33,16 @@ StepRewards stepRewards(const at::Tensor& markers, const at::Tensor& joints,
     r.vposer = at::zeros({N}, markers.options());
   }
   r.dist = (goal - pT).narrow(1, 0, 2).norm(2, 1);
+  // Not in the paper: Eq. 5 pays for the direction only, so a slow walk earns as much per
+  // primitive as a run, and with more primitives to the goal, more in all. This term pays
+  // for the distance actually closed per second, so that the policy picks faster latents
+  // toward far goals (issue 30); it cannot exceed the distance left, so near goals it asks
+  // for nothing more than arriving.
+  const double duration = double(L - 1) / fps;
+  auto d0 = (goal - p0).narrow(1, 0, 2).norm(2, 1);
+  r.progress = ((d0 - r.dist) / (w.progress_speed * duration)).clamp(0, 1);
   r.total = w.weight_path * r.path + w.weight_ori * r.ori + w.weight_contact * r.contact +
-            w.weight_vposer * r.vposer;
+            w.weight_vposer * r.vposer + w.weight_progress * r.progress;
   return r;
 }
 

@@ -35,6 +35,11 @@ void readReward(Section s, RewardConfig& c) {
   s.number("weight_goal", c.weight_goal, 0, 100, "", "Eq. 9, added to every step of an episode");
   s.number("weight_collision", c.weight_collision, 0, 100, "",
            "DIMOS's exp(-2 N), N blocked floor cells (0.1 m) under the feet (training in rooms)");
+  s.number("weight_progress", c.weight_progress, 0, 100, "",
+           "ours, not the paper's: (d_first - d_last) / (progress_speed * duration) clamped to "
+           "[0, 1], the pelvis's closing speed on the goal over the primitive (0: off)");
+  s.number("progress_speed", c.progress_speed, 0.1, 20, "m/s",
+           "closing speed that earns the whole progress term (real runs reach 2.5)");
   s.finish();
 }
 

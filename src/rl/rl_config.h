@@ -17,6 +17,8 @@ struct RewardConfig {
   double weight_vposer = 1.0;
   double weight_goal = 1.0;
   double weight_collision = 0;  // DIMOS's exp(-2 N), training in rooms
+  double weight_progress = 0;   // ours: pay for closing on the goal fast (not in the paper)
+  double progress_speed = 2.5;  // [m/s] the closing speed that earns the full term
 };
 
 // The simulated ground world (section `env:`).

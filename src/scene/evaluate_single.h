@@ -8,7 +8,8 @@
 // scene and over all scenes ("all"): success, time_s (to the goal, successful pairs),
 // final_dist_m (all pairs), contact (Eq. 11 on the foot markers, mean of the bodies'
 // medians), feet_in_navmesh (share of walking frames with every foot marker over the
-// navmesh), marker_in_obstacle (share of walking frames with a marker more than 2 cm inside
+// navmesh; the CSV and Markdown add DIMOS's own measure, the ankle and foot joints over it),
+// marker_in_obstacle (share of walking frames with a marker more than 2 cm inside
 // the scene mesh's solids) and walked_over_path (pelvis path / navmesh path, successful
 // pairs). Pairs without a complete navmesh path are skipped, counted and reported.
 #include <string>
@@ -23,6 +24,7 @@ struct SingleRow {
   int pairs = 0, skipped = 0;  // skipped: no complete path (not in the shares below)
   double success = 0, time_s = 0, final_dist_m = 0, contact = 0, feet_in_navmesh = 0,
          marker_in_obstacle = 0, walked_over_path = 0;
+  double foot_joints_in_navmesh = 0;  // DIMOS's "loco pene" (CSV and Markdown only)
   double body_seconds_per_second = 0;
 };
 

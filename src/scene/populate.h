@@ -17,23 +17,24 @@ namespace gm {
 struct PopulatedBody {
   int index = 0;
   std::string gender, path_status, note;
-  bool reached = false;           // within goal_thresh of the real goal (an "ok" path only)
-  bool reached_path_end = false;  // a partial path's end reached (the goal is unreachable)
-  double seconds = 0;             // motion written (standing at the goal included)
-  double time_to_goal = -1;       // [s] until reached (-1: not reached)
-  double path_length = 0;         // [m] the scene navmesh's shortest path (0: none complete)
-  bool wide_path = false;         // walked a path planned on the navmesh of avoid.plan_radius
-  double walked = 0;              // [m] pelvis path (xy) until reached, or in all
-  double contact = 0;             // median Eq. 11 over primitives
-  double contact_feet = 0;        // ... of the foot markers only (DIMOS's contact)
-  double skating = 0;             // foot-skating ratio (infer/realism.h) while walking
-  double feet_outside = 0;        // share of frames with a foot marker off the navmesh
-  double feet_off_walkable = 0;   // share of frames with a foot marker off the walkable area
-  double feet_below = 0;          // share of frames with a foot marker below the floor
-  double marker_inside = 0;       // share of frames with a marker inside an obstacle
-  double marker_in_solid = 0;     // ... judged against the scene mesh's solids, not the map
-  double mesh_inside = 0;         // share of frames with a body vertex > 2 cm in the scene mesh
-  double mesh_depth = 0;          // [m] deepest body vertex inside the scene mesh
+  bool reached = false;            // within goal_thresh of the real goal (an "ok" path only)
+  bool reached_path_end = false;   // a partial path's end reached (the goal is unreachable)
+  double seconds = 0;              // motion written (standing at the goal included)
+  double time_to_goal = -1;        // [s] until reached (-1: not reached)
+  double path_length = 0;          // [m] the scene navmesh's shortest path (0: none complete)
+  bool wide_path = false;          // walked a path planned on the navmesh of avoid.plan_radius
+  double walked = 0;               // [m] pelvis path (xy) until reached, or in all
+  double contact = 0;              // median Eq. 11 over primitives
+  double contact_feet = 0;         // ... of the foot markers only (DIMOS's contact)
+  double skating = 0;              // foot-skating ratio (infer/realism.h) while walking
+  double feet_outside = 0;         // share of frames with a foot marker off the navmesh
+  double feet_joints_outside = 0;  // ... with a foot joint off it (DIMOS's "loco pene")
+  double feet_off_walkable = 0;    // share of frames with a foot marker off the walkable area
+  double feet_below = 0;           // share of frames with a foot marker below the floor
+  double marker_inside = 0;        // share of frames with a marker inside an obstacle
+  double marker_in_solid = 0;      // ... judged against the scene mesh's solids, not the map
+  double mesh_inside = 0;          // share of frames with a body vertex > 2 cm in the scene mesh
+  double mesh_depth = 0;           // [m] deepest body vertex inside the scene mesh
   std::array<float, 3> mesh_deepest{};  // where (world), when mesh_depth > 0
   double mesh_deepest_s = 0;            // [s] ... and when
   int64_t pelvis_inside = 0;            // frames with the pelvis inside an obstacle

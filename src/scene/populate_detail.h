@@ -30,6 +30,14 @@ struct Plan {
   float facing = 0;
 };
 
+// DIMOS's navmesh measure (its evaluation/cal_metric_locomotion.py, check_inside): the share
+// of the first `frames` frames of posed joints [T,55,3] (world, Z up) with any of the ankle
+// and foot joints (SMPL-X 7, 10, 8, 11) not over the navmesh (1 mm tolerance; DIMOS tests
+// each point strictly against the navmesh triangles). Populate's feet_outside judges the
+// foot markers instead, which lie on the skin up to about 0.1 m farther out (heel, toe,
+// outer ball) and are allowed 5 cm; both are reported.
+double footJointsOffNavmesh(const NavMesh& nav, const at::Tensor& joints, int64_t frames);
+
 // What the simulation of one body found besides its motion.
 struct BodyRun {
   int64_t arrive_prim = -1;  // primitive that ended within goal_thresh of the path's end

@@ -64,6 +64,28 @@ void measureMeshPenetration(const BodyModel& bm, const SynthesizedSequence& s,
   pb.mesh_inside = T > 0 ? static_cast<double>(frames) / T : 0;
 }
 
+}  // namespace
+
+double footJointsOffNavmesh(const NavMesh& nav, const at::Tensor& joints, int64_t frames) {
+  auto j = joints.to(at::kFloat).contiguous();
+  const int64_t T = std::min<int64_t>(frames, j.size(0)), NJ = j.size(1);
+  if (T <= 0) return 0;
+  const float* p = j.data_ptr<float>();
+  int64_t off = 0;
+  for (int64_t t = 0; t < T; ++t) {
+    bool any = false;
+    for (int64_t k : {7, 10, 8, 11}) {
+      const float* f = p + (t * NJ + k) * 3;
+      float h;
+      any = any || !nav.heightAt(f[0], f[1], &h, 1e-3f);
+    }
+    off += any;
+  }
+  return static_cast<double>(off) / T;
+}
+
+namespace {
+
 // Scores one body; `pelvis` gets its pelvis xy per frame.
 PopulatedBody measureBody(const PopulateConfig& c, InferenceModels& models, const NavMesh& nav,
                           const SceneMap& map, const SceneSolids& solids, const Plan& p,
@@ -137,6 +159,7 @@ PopulatedBody measureBody(const PopulateConfig& c, InferenceModels& models, cons
   }
   const double n = static_cast<double>(std::max<int64_t>(walk_T, 1));
   pb.feet_outside = outside / n;
+  pb.feet_joints_outside = footJointsOffNavmesh(nav, o.joints, walk_T);
   pb.feet_off_walkable = off_walk / n;
   pb.feet_below = below / n;
   pb.marker_inside = inside / n;
@@ -191,6 +214,7 @@ nlohmann::json bodyJson(const PopulatedBody& pb, const Plan& p) {
           {"contact_feet_median", pb.contact_feet},
           {"skating", pb.skating},
           {"feet_outside_navmesh", pb.feet_outside},
+          {"foot_joints_outside_navmesh", pb.feet_joints_outside},
           {"feet_off_walkable", pb.feet_off_walkable},
           {"feet_below_floor", pb.feet_below},
           {"marker_inside_obstacle", pb.marker_inside},
@@ -250,7 +274,8 @@ void writePopulation(const Population& w, const SceneMesh& scene,
   reached.thick = missed.thick = 2;
   std::ostringstream csv;
   csv << "body,gender,path_status,reached,reached_path_end,seconds,time_to_goal_s,path_length_m,"
-         "walked_m,contact_median,skating,feet_outside,feet_off_walkable,feet_below,"
+         "walked_m,contact_median,skating,feet_outside,foot_joints_outside,feet_off_walkable,"
+         "feet_below,"
          "marker_inside,mesh_inside,mesh_depth_m,pelvis_inside_frames,min_distance_m,"
          "overlap_frames,primitives_stood,primitives_waited,crowd_correction_mean_m,crowd_"
          "correction_max_m,final_dist_m,note\n";
@@ -277,15 +302,16 @@ void writePopulation(const Population& w, const SceneMesh& scene,
     char line[768];
     std::snprintf(
         line, sizeof(line),
-        "%d,%s,%s,%d,%d,%.2f,%.2f,%.2f,%.2f,%.3f,%.3f,%.3f,%.3f,%.3f,%.4f,%.4f,%.4f,%lld,%.3f,"
+        "%d,%s,%s,%d,%d,%.2f,%.2f,%.2f,%.2f,%.3f,%.3f,%.3f,%.3f,%.3f,%.3f,%.4f,%.4f,%.4f,%lld,%.3f,"
         "%lld,%lld,%lld,%.3f,%.3f,%.2f,\"%s\"\n",
         i, pb.gender.c_str(), pb.path_status.c_str(), pb.reached ? 1 : 0,
         pb.reached_path_end ? 1 : 0, pb.seconds, pb.time_to_goal, pb.path_length, pb.walked,
-        pb.contact, pb.skating, pb.feet_outside, pb.feet_off_walkable, pb.feet_below,
-        pb.marker_inside, pb.mesh_inside, pb.mesh_depth, static_cast<long long>(pb.pelvis_inside),
-        pb.min_distance, static_cast<long long>(pb.overlap_frames),
-        static_cast<long long>(pb.stood), static_cast<long long>(pb.waited), pb.correction_mean,
-        pb.correction_max, pb.final_dist, pb.note.c_str());
+        pb.contact, pb.skating, pb.feet_outside, pb.feet_joints_outside, pb.feet_off_walkable,
+        pb.feet_below, pb.marker_inside, pb.mesh_inside, pb.mesh_depth,
+        static_cast<long long>(pb.pelvis_inside), pb.min_distance,
+        static_cast<long long>(pb.overlap_frames), static_cast<long long>(pb.stood),
+        static_cast<long long>(pb.waited), pb.correction_mean, pb.correction_max, pb.final_dist,
+        pb.note.c_str());
     csv << line;
     jb.push_back(bodyJson(pb, p));
     res.reached += pb.reached;
