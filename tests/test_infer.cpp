@@ -149,6 +149,18 @@ TEST(Infer, FloorAnchorKeepsTheLowestMarkerAtItsStartHeight) {
   EXPECT_TRUE(at::allclose((la.params - lb.params).narrow(2, 3, 90), at::zeros({2, 10, 90})));
 }
 
+// synthesis.latent_std scales the same draws: N(0, std^2 I) from the same seed.
+TEST(Infer, LatentStdScalesTheSameDraws) {
+  LatentRequest r;
+  r.seed = at::zeros({64, 2, 3});
+  r.z_dim = 128;
+  GaussianLatent a(5), b(5, 1.5);
+  auto za = a.sample(r), zb = b.sample(r);
+  ASSERT_EQ(zb.sizes(), (std::vector<int64_t>{64, 128}));
+  EXPECT_TRUE(at::allclose(zb, za * 1.5, 1e-6, 1e-6));
+  EXPECT_NEAR(zb.std().item<double>(), 1.5, 0.05);
+}
+
 TEST(Infer, CanonicalChainMatchesDirectWorldFrames) {
   InferenceModels m = test::loadTiny();
   auto seqs = run(m, 2, 5, 9);

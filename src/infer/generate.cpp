@@ -39,7 +39,7 @@ SynthesisRun synthesizeRandom(InferenceModels& models, const RandomSynthesis& rs
     const auto t0 = std::chrono::steady_clock::now();
     Synthesizer synth(models, syn, rs.search, rs.record_markers);
     synth.start(sb);
-    GaussianLatent z(seed * 7919ull + static_cast<uint64_t>(bi) + 1);
+    GaussianLatent z(seed * 7919ull + static_cast<uint64_t>(bi) + 1, syn.latent_std);
     for (int64_t p = 0; p < P; ++p) {
       synth.step(z);
       if (rs.progress)

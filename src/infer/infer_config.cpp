@@ -32,6 +32,9 @@ void readSynthesisKeys(Section& s, SynthesisConfig& c) {
            "thread each; OpenBLAS then runs single-threaded); another count rounds the "
            "products differently, which can change later choices of the search; the same "
            "count gives the same result");
+  s.number("latent_std", c.latent_std, 0.05, 5, "std-devs",
+           "spread of sampled latents, z ~ N(0, latent_std^2 I) (random z rows, generate, "
+           "populate without a policy; a policy chooses its own); 1 = the paper's prior");
 }
 
 void readSearch(Section s, SearchConfig& c) {

@@ -28,6 +28,7 @@ struct SynthesisConfig {
   bool use_2frame = true;
   bool floor_anchor = false;
   int workers = 1;
+  double latent_std = 1.0;  // z ~ N(0, latent_std^2 I) where latents are sampled, not chosen
 };
 
 // Tree-based search (section `search:`; paper 3.3.2). children 1 = no search.

@@ -7,8 +7,8 @@
 
 namespace gm {
 
-GaussianLatent::GaussianLatent(uint64_t seed)
-    : gen_(at::make_generator<at::CPUGeneratorImpl>(seed)) {}
+GaussianLatent::GaussianLatent(uint64_t seed, double std)
+    : gen_(at::make_generator<at::CPUGeneratorImpl>(seed)), std_(std) {}
 
 at::Tensor firstOfRuns(const at::Tensor& a, int64_t k) {
   if (k == 1) return a;
@@ -18,7 +18,8 @@ at::Tensor firstOfRuns(const at::Tensor& a, int64_t k) {
 }
 
 at::Tensor GaussianLatent::sample(const LatentRequest& r) {
-  return at::randn({r.seed.size(0), r.z_dim}, gen_, r.seed.options());
+  auto z = at::randn({r.seed.size(0), r.z_dim}, gen_, r.seed.options());
+  return std_ == 1.0 ? z : z.mul(std_);
 }
 
 }  // namespace gm

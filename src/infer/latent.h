@@ -32,14 +32,15 @@ class LatentSource {
   virtual at::Tensor sample(const LatentRequest& request) = 0;  // [N,z_dim]
 };
 
-// z ~ N(0, I) from its own generator: the same seed gives the same latents.
+// z ~ N(0, std^2 I) from its own generator: the same seed gives the same latents.
 class GaussianLatent : public LatentSource {
  public:
-  explicit GaussianLatent(uint64_t seed);
+  explicit GaussianLatent(uint64_t seed, double std = 1.0);
   at::Tensor sample(const LatentRequest& request) override;
 
  private:
   at::Generator gen_;
+  double std_;
 };
 
 }  // namespace gm

@@ -59,7 +59,7 @@ ControlResult runEvaluateControl(const EvaluateControlConfig& c, bool quiet) {
       Synthesizer synth(models, c.synthesis, search, false);
       synth.start(ep.bodies);
       const uint64_t zs = c.seed * 7919ull + static_cast<uint64_t>(bi) + 1;
-      GaussianLatent gauss(zs);
+      GaussianLatent gauss(zs, c.synthesis.latent_std);
       std::unique_ptr<PolicyLatent> pl;
       // A policy that sees the floor sees open ground here (Table 1 has no scene).
       std::unique_ptr<OpenFloorMap> open;

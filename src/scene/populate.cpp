@@ -270,7 +270,7 @@ double simulateBatch(const Population& w, GammaPolicy policy, const std::vector<
   const auto t0 = Clock::now();
   Synthesizer synth(models, c.synthesis, c.search, true);
   synth.start(sb);
-  GaussianLatent gauss(batch_seed);
+  GaussianLatent gauss(batch_seed, c.synthesis.latent_std);
   std::unique_ptr<PolicyLatent> pl;
   std::unique_ptr<WalkabilityMap> floor_map;  // for a policy that sees the floor
   if (!policy.is_empty() && policy->options.map_cells() > 0)
