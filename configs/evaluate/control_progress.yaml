@@ -1,6 +1,8 @@
-# Needs outputs of earlier commands (out/train): gamma train policy --config configs/policy/policy_default_500.yaml --init-from models/default/policy.pt, then gamma train policy --config configs/policy/policy_progress.yaml --init-from out/train/policy_default_500/checkpoints/last.pt
 # Table 1 (issue 30) for the policy with the progress reward (reward.weight_progress, ours:
-# it pays for the closing speed on the goal) beside the 500-epoch policy it continued from;
+# it pays for the closing speed on the goal) beside the 500-epoch policy it continued from.
+# Both in half precision in models/candidates (`gamma models half` of the checkpoints of
+# configs/policy/policy_default_500.yaml and configs/policy/policy_progress.yaml, the latter
+# continued from the former: --init-from out/train/policy_default_500/checkpoints/last.pt);
 # the shipped 100 pairs (seed 0; `seed: 1` for the second set). Add `env: {goal_thresh:
 # 0.2}` for DIMOS's threshold.
 body:
@@ -24,15 +26,15 @@ search:
   weight_facing: 0.1
 batch_episodes: 10
 seed: 0
-output_dir: ../../out/evaluate/control_progress
+output_dir: ../../out/evaluate/control_progress_half
 rows:
   - name: policy (10), 500 epochs
-    policy: ../../out/train/policy_default_500/checkpoints/last.pt
+    policy: ../../models/candidates/policy_500.pt
   - name: policy (10) + progress
-    policy: ../../out/train/policy_progress/checkpoints/last.pt
+    policy: ../../models/candidates/policy_progress.pt
   - name: policy (10) + progress, top 1
-    policy: ../../out/train/policy_progress/checkpoints/last.pt
+    policy: ../../models/candidates/policy_progress.pt
     keep: 1
   - name: policy (10) + progress, top 4
-    policy: ../../out/train/policy_progress/checkpoints/last.pt
+    policy: ../../models/candidates/policy_progress.pt
     keep: 4
