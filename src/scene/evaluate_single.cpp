@@ -63,7 +63,7 @@ struct Sums {
       dist += b.final_dist;
       contact += b.contact_feet;
       feet += 1 - b.feet_outside;
-      joints += 1 - b.feet_joints_outside;
+      joints += 1 - b.foot_joints_outside;
       marker += b.marker_in_solid;
       if (!b.reached) continue;
       ++reached;

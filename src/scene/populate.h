@@ -28,7 +28,7 @@ struct PopulatedBody {
   double contact_feet = 0;         // ... of the foot markers only (DIMOS's contact)
   double skating = 0;              // foot-skating ratio (infer/realism.h) while walking
   double feet_outside = 0;         // share of frames with a foot marker off the navmesh
-  double feet_joints_outside = 0;  // ... with a foot joint off it (DIMOS's "loco pene")
+  double foot_joints_outside = 0;  // ... with a foot joint off it (DIMOS's "loco pene")
   double feet_off_walkable = 0;    // share of frames with a foot marker off the walkable area
   double feet_below = 0;           // share of frames with a foot marker below the floor
   double marker_inside = 0;        // share of frames with a marker inside an obstacle

@@ -159,7 +159,7 @@ PopulatedBody measureBody(const PopulateConfig& c, InferenceModels& models, cons
   }
   const double n = static_cast<double>(std::max<int64_t>(walk_T, 1));
   pb.feet_outside = outside / n;
-  pb.feet_joints_outside = footJointsOffNavmesh(nav, o.joints, walk_T);
+  pb.foot_joints_outside = footJointsOffNavmesh(nav, o.joints, walk_T);
   pb.feet_off_walkable = off_walk / n;
   pb.feet_below = below / n;
   pb.marker_inside = inside / n;
@@ -214,7 +214,7 @@ nlohmann::json bodyJson(const PopulatedBody& pb, const Plan& p) {
           {"contact_feet_median", pb.contact_feet},
           {"skating", pb.skating},
           {"feet_outside_navmesh", pb.feet_outside},
-          {"foot_joints_outside_navmesh", pb.feet_joints_outside},
+          {"foot_joints_outside_navmesh", pb.foot_joints_outside},
           {"feet_off_walkable", pb.feet_off_walkable},
           {"feet_below_floor", pb.feet_below},
           {"marker_inside_obstacle", pb.marker_inside},
@@ -275,8 +275,7 @@ void writePopulation(const Population& w, const SceneMesh& scene,
   std::ostringstream csv;
   csv << "body,gender,path_status,reached,reached_path_end,seconds,time_to_goal_s,path_length_m,"
          "walked_m,contact_median,skating,feet_outside,foot_joints_outside,feet_off_walkable,"
-         "feet_below,"
-         "marker_inside,mesh_inside,mesh_depth_m,pelvis_inside_frames,min_distance_m,"
+         "feet_below,marker_inside,mesh_inside,mesh_depth_m,pelvis_inside_frames,min_distance_m,"
          "overlap_frames,primitives_stood,primitives_waited,crowd_correction_mean_m,crowd_"
          "correction_max_m,final_dist_m,note\n";
   nlohmann::json jb = nlohmann::json::array();
@@ -306,7 +305,7 @@ void writePopulation(const Population& w, const SceneMesh& scene,
         "%lld,%lld,%lld,%.3f,%.3f,%.2f,\"%s\"\n",
         i, pb.gender.c_str(), pb.path_status.c_str(), pb.reached ? 1 : 0,
         pb.reached_path_end ? 1 : 0, pb.seconds, pb.time_to_goal, pb.path_length, pb.walked,
-        pb.contact, pb.skating, pb.feet_outside, pb.feet_joints_outside, pb.feet_off_walkable,
+        pb.contact, pb.skating, pb.feet_outside, pb.foot_joints_outside, pb.feet_off_walkable,
         pb.feet_below, pb.marker_inside, pb.mesh_inside, pb.mesh_depth,
         static_cast<long long>(pb.pelvis_inside), pb.min_distance,
         static_cast<long long>(pb.overlap_frames), static_cast<long long>(pb.stood),
