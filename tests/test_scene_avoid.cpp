@@ -199,6 +199,52 @@ TEST(SceneSearch, SeparationSelectKeepsBodiesApart) {
   EXPECT_EQ(sel[0].item<int64_t>(), 0);
 }
 
+TEST(SceneSearch, SeparationSelectPersonalSpaceJudgesTheEndAndLetsFramesSway) {
+  // Body 0 at (0, 0) walks towards body 1, which stands at (1, 0); frames 1..2 new.
+  auto jt = at::zeros({4, 3, 3, 3});
+  line(jt, 0, 0, 0, 0.3f, 0);  // cheapest: ends 0.70 m from body 1
+  line(jt, 1, 0, 0, 0.2f, 0);  // sways to 0.65 m in frame 1, ends 0.80 m away
+  jt[1][1][0][0] = 0.35f;
+  line(jt, 2, 1, 0, 1, 0);
+  line(jt, 3, 1, 0, 1, 0);
+  auto cur = at::tensor({0.f, 0.f, 1.f, 0.f}).reshape({2, 1, 2});
+  auto standing = at::tensor({0, 1}).to(at::kBool);
+  auto cost = at::tensor({0.f, 1.f, 0.f, 0.f}).reshape({2, 2});
+  // Without personal space both are clear of the 0.6 m separation: the cheapest wins.
+  EXPECT_EQ(separationSelect(cost, jt, cur, standing, 1, 1, 0.6)[0].item<int64_t>(), 0);
+  // With 0.75 m the end inside it is refused; the sway to 0.65 m in between is not.
+  cost = at::tensor({0.f, 1.f, 0.f, 0.f}).reshape({2, 2});
+  EXPECT_EQ(separationSelect(cost, jt, cur, standing, 1, 1, 0.6, 0.75)[0].item<int64_t>(), 1);
+  // A body already inside personal space (0.70 m) may not end nearer, but may part.
+  cur = at::tensor({0.3f, 0.f, 1.f, 0.f}).reshape({2, 1, 2});
+  line(jt, 0, 0.3f, 0, 0.32f, 0);  // 0.68 m: nearer, refused
+  line(jt, 1, 0.3f, 0, 0.28f, 0);  // 0.72 m: still inside, but farther: allowed
+  cost = at::tensor({0.f, 1.f, 0.f, 0.f}).reshape({2, 2});
+  EXPECT_EQ(separationSelect(cost, jt, cur, standing, 1, 1, 0.6, 0.75)[0].item<int64_t>(), 1);
+  // Both nearer: body 0 stands on its cheapest (+inf).
+  line(jt, 1, 0.3f, 0, 0.31f, 0);
+  cost = at::tensor({0.f, 1.f, 0.f, 0.f}).reshape({2, 2});
+  separationSelect(cost, jt, cur, standing, 1, 1, 0.6, 0.75);
+  EXPECT_TRUE(std::isinf(cost[0][0].item<float>()));
+}
+
+TEST(SceneSearch, TrackCostIsTheDistanceOfTheLastPelvisFromItsBodysTarget) {
+  // Two bodies (ids 3 and 1 of a batch of 4), two candidates each; frames 0..2.
+  auto jt = at::zeros({4, 3, 3, 3});
+  line(jt, 0, 0, 0, 1, 0);                                                // body 3: ends at (1, 0)
+  line(jt, 1, 0, 0, 0, 2);                                                // body 3: ends at (0, 2)
+  line(jt, 2, 5, 5, 5, 6);                                                // body 1: ends at (5, 6)
+  line(jt, 3, 5, 5, 2, 2);                                                // body 1: ends at (2, 2)
+  const std::vector<float> track = {9, 9, 0, 5, 6, 0, 9, 9, 0, 1, 1, 7};  // body 1 (5, 6), 3 (1, 1)
+  const auto c = trackCost(jt, track.data(), {3, 1}, 2.0);
+  ASSERT_EQ(c.size(0), 4);
+  EXPECT_NEAR(c[0].item<float>(), 2.0f * 1.0f, 1e-5);                    // (1,0)-(1,1)
+  EXPECT_NEAR(c[1].item<float>(), 2.0f * std::sqrt(2.0f), 1e-5);         // (0,2)-(1,1)
+  EXPECT_NEAR(c[2].item<float>(), 0.0f, 1e-5);                           // on target
+  EXPECT_NEAR(c[3].item<float>(), 2.0f * std::hypot(3.0f, 4.0f), 1e-4);  // (2,2)-(5,6)
+  EXPECT_THROW(trackCost(jt, track.data(), {3, 1, 0}, 1.0), std::exception);
+}
+
 TEST(Populate, FramesThroughAPrimitive) {
   EXPECT_EQ(framesThrough({1, 2, 2}, 0), 10);
   EXPECT_EQ(framesThrough({1, 2, 2}, 2), 26);

@@ -61,7 +61,8 @@ void CrowdLead::sync(const std::vector<float>& cur, const std::vector<float>& pr
 }
 
 void CrowdLead::plan(const std::vector<float>& cur, double dt, const bool* arrived,
-                     const std::vector<uint8_t>& stood, float* goal, std::vector<uint8_t>& wait) {
+                     const std::vector<uint8_t>& stood, float* goal, std::vector<uint8_t>& wait,
+                     float* track) {
   crowd_.advance(dt);
   const double lead_s = o_.crowd.lead / o_.crowd.max_speed;
   const int B = crowd_.size();
@@ -87,6 +88,10 @@ void CrowdLead::plan(const std::vector<float>& cur, double dt, const bool* arriv
       }
     }
     std::copy(t.begin(), t.end(), goal + 3 * k);
+    if (track) {
+      const auto p = crowd_.ahead(k, 0);  // advance() has just moved the plan to the end
+      std::copy(p.begin(), p.end(), track + 3 * k);
+    }
     // The crowd's plan holds this agent back (another comes through first): the body waits
     // standing.
     wait[k] =

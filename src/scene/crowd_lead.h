@@ -53,9 +53,11 @@ class CrowdLead {
   // Plans the next primitive (`dt` seconds) and writes each body's target [3B] into
   // `goal`; `arrived[k]`: body k stands at its goal; `stood[k]`: every candidate of body k
   // was rejected last primitive (it steps away from what held it). `wait[k]` is set when
-  // body k's plan waits: the body stands this primitive.
+  // body k's plan waits: the body stands this primitive. `track` [3B] (if given) gets
+  // where each agent's plan is at the primitive's end.
   void plan(const std::vector<float>& cur, double dt, const bool* arrived,
-            const std::vector<uint8_t>& stood, float* goal, std::vector<uint8_t>& wait);
+            const std::vector<uint8_t>& stood, float* goal, std::vector<uint8_t>& wait,
+            float* track = nullptr);
   void arrive(int k) { crowd_.arrive(k); }
 
  private:

@@ -254,6 +254,20 @@ PathFollowOptions pathFollowOptions(const PopulateConfig& c) {
           .interact = c.interact};
 }
 
+// The crowd's re-sync corrections [m] of one primitive into the runs of the bodies not yet
+// arrived.
+void addCorrections(const std::vector<float>& corrections, const std::vector<int>& ids,
+                    std::vector<BodyRun>& runs) {
+  for (size_t k = 0; k < ids.size(); ++k) {
+    BodyRun& r = runs[ids[k]];
+    if (r.arrive_prim >= 0) continue;
+    ++r.syncs;
+    r.correction_sum += corrections[k];
+    r.correction_max = std::max<double>(r.correction_max, corrections[k]);
+    r.big_corrections += corrections[k] > BodyRun::kBigCorrection;
+  }
+}
+
 }  // namespace
 
 double simulateBatch(const Population& w, GammaPolicy policy, const std::vector<int>& ids,
@@ -295,9 +309,13 @@ double simulateBatch(const Population& w, GammaPolicy policy, const std::vector<
   ScenePenetration now;
   const LimbCapsules limbs =
       limbCapsules(models.markers(), c.avoid.enabled ? c.avoid.limb_radius : 0);
+  std::vector<float> track(3 * B);  // where the crowd's plan is at the primitive's end
+  const bool tracking = c.crowd.enabled && c.crowd.weight_track > 0;
   hooks.cost = [&](const at::Tensor& mk, const at::Tensor& jt, const std::vector<int64_t>& who) {
-    return sceneCandidateCost({map, feet, avoid, &limbs}, mk, jt, first,
-                              c.avoid.enabled ? &now : nullptr, &who);
+    auto cost = sceneCandidateCost({map, feet, avoid, &limbs}, mk, jt, first,
+                                   c.avoid.enabled ? &now : nullptr, &who);
+    if (tracking) cost += trackCost(jt, track.data(), who, c.crowd.weight_track);
+    return cost;
   };
   GaussianLatent escape(batch_seed ^ 0x5eedull);
   if (c.avoid.enabled) {
@@ -306,8 +324,8 @@ double simulateBatch(const Population& w, GammaPolicy policy, const std::vector<
     if (c.avoid.min_separation > 0 && B > 1 && c.interact)
       hooks.select = [&](at::Tensor& cost, const at::Tensor& jt) {
         auto nodes = synth.pelvis().narrow(1, 0, 2).reshape({B, -1, 2});
-        return separationSelect(cost, jt, nodes, hold, first, c.search.keep,
-                                c.avoid.min_separation);
+        return separationSelect(cost, jt, nodes, hold, first, c.search.keep, c.avoid.min_separation,
+                                c.avoid.personal_space);
       };
   }
   std::vector<float> cur(3 * B), prev(3 * B), ends, starts;
@@ -348,17 +366,10 @@ double simulateBatch(const Population& w, GammaPolicy policy, const std::vector<
     first = static_cast<int>(synth.seedMarkers().size(1));
     readPelvis(cur);
     if (lead) lead->sync(cur, prev, last_dt, corrections);
-    for (int64_t k = 0; k < B && d > 0 && lead; ++k) {
-      BodyRun& r = runs[ids[k]];
-      if (r.arrive_prim >= 0) continue;
-      ++r.syncs;
-      r.correction_sum += corrections[k];
-      r.correction_max = std::max<double>(r.correction_max, corrections[k]);
-      r.big_corrections += corrections[k] > BodyRun::kBigCorrection;
-    }
+    if (lead && d > 0) addCorrections(corrections, ids, runs);
     last_dt = static_cast<double>(kPrimitiveFrames - first) / Synthesizer::kFps;
     if (lead)
-      lead->plan(cur, last_dt, H, stood, goal.data_ptr<float>(), wait);
+      lead->plan(cur, last_dt, H, stood, goal.data_ptr<float>(), wait, track.data());
     else
       follow->level(cur, fl.data_ptr<float>(), H, goal.data_ptr<float>());
     hooks.hold = hold.clone();

@@ -26,6 +26,10 @@ void readAvoid(Section s, AvoidConfig& c) {
            "cost per metre a marker is nearer than clearance");
   s.number("min_separation", c.min_separation, 0, 10, "m",
            "pelvis distance kept between bodies (0: off)");
+  s.number("personal_space", c.personal_space, 0, 10, "m",
+           "pelvis distance between bodies at the end of each primitive: a candidate ending "
+           "nearer (and nearer than now) is refused, which leaves the frames in between room "
+           "to sway above min_separation (0: off)");
   s.number("resample", c.resample, 0, 100, "count",
            "re-draws before a body whose candidates are all rejected stands");
   s.number("limb_radius", c.limb_radius, 0, 0.2, "m",
@@ -66,6 +70,10 @@ void readCrowd(Section s, CrowdConfig& c) {
   s.number("lead", c.lead, 0.1, 10, "m",
            "the goal of the policy and the search: the point of the agent's plan this far "
            "(at max_speed) after the primitive's end");
+  s.number("weight_track", c.weight_track, 0, 1000, "1/m",
+           "search cost per metre between a candidate's pelvis at the primitive's end and "
+           "where the agent's plan is then: the bodies keep to the plan in time, not only "
+           "to its direction (0: off)");
   s.number("stand_speed", c.stand_speed, 0, 5, "m/s",
            "a planned speed below this makes the body stand for the primitive (it waits)");
   s.number("substep", c.substep, 0.005, 0.25, "s", "crowd update step within a primitive");

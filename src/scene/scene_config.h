@@ -40,6 +40,7 @@ struct AvoidConfig {
   double clearance = 0.35;
   double weight_clearance = 20;
   double min_separation = 0.6;
+  double personal_space = 0;
   int resample = 1;
   double limb_radius = 0;
   double plan_radius = 0;
@@ -60,6 +61,7 @@ struct CrowdConfig {
   int avoidance_quality = -1;
   double separation_weight = 0;
   double lead = 1.0;
+  double weight_track = 0;
   double stand_speed = 0.15;
   double substep = 0.05;
   double plan_cell = 0.1;

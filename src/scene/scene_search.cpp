@@ -148,9 +148,27 @@ at::Tensor sceneCandidateCost(const SceneJudge& judge, const at::Tensor& markers
   return out;
 }
 
+at::Tensor trackCost(const at::Tensor& joints, const float* track,
+                     const std::vector<int64_t>& bodies, double weight) {
+  auto jt = joints.to(at::kFloat).contiguous();
+  const int64_t N = jt.size(0), L = jt.size(1), J3 = jt.size(2);
+  GAMMA_CHECK(!bodies.empty() && N % static_cast<int64_t>(bodies.size()) == 0,
+              "trackCost: the candidate rows do not split evenly over the bodies");
+  const int64_t per_body = N / static_cast<int64_t>(bodies.size());
+  auto out = at::empty({N});
+  float* o = out.data_ptr<float>();
+  const float* J = jt.data_ptr<float>();
+  for (int64_t n = 0; n < N; ++n) {
+    const float* p = J + ((n * L + L - 1) * J3) * 3;  // pelvis, last frame
+    const float* t = track + 3 * bodies[n / per_body];
+    o[n] = static_cast<float>(weight) * std::hypot(p[0] - t[0], p[1] - t[1]);
+  }
+  return out;
+}
+
 at::Tensor separationSelect(at::Tensor& cost, const at::Tensor& joints, const at::Tensor& nodes,
-                            const at::Tensor& standing, int first, int keep,
-                            double min_separation) {
+                            const at::Tensor& standing, int first, int keep, double min_separation,
+                            double personal_space) {
   cost = cost.to(at::kFloat).contiguous();
   auto jt = joints.to(at::kFloat).contiguous();
   auto nd = nodes.to(at::kFloat).contiguous();
@@ -163,6 +181,7 @@ at::Tensor separationSelect(at::Tensor& cost, const at::Tensor& joints, const at
   const float* P0 = nd.data_ptr<float>();  // [B,npb,2]
   const bool* S = st.data_ptr<bool>();
   const float sep = static_cast<float>(min_separation);
+  const float space = static_cast<float>(personal_space);
   // Where every body may be in each new frame: its kept nodes standing until it has
   // chosen, then its chosen candidates (any of them may end up on its traced path).
   std::vector<std::vector<float>> paths(B);  // per body: (#paths * F * 2)
@@ -191,12 +210,18 @@ at::Tensor separationSelect(at::Tensor& cost, const at::Tensor& joints, const at
           const auto& po = paths[o];
           for (size_t q0 = 0; q0 < po.size() && clear; q0 += 2 * F) {
             const float now = std::hypot(from[0] - po[q0], from[1] - po[q0 + 1]);
-            float dmin = 1e9f;
+            float dmin = 1e9f, end = 0;
             for (int64_t f = 0; f < F; ++f) {
               const float* p = pel(n, f);
-              dmin = std::min(dmin, std::hypot(p[0] - po[q0 + 2 * f], p[1] - po[q0 + 2 * f + 1]));
+              end = std::hypot(p[0] - po[q0 + 2 * f], p[1] - po[q0 + 2 * f + 1]);
+              dmin = std::min(dmin, end);
             }
             if (dmin < sep && dmin < now) clear = false;
+            // Personal space, judged where the primitive ends: bodies stop short of each
+            // other there, which leaves the frames in between room to sway (a body held
+            // at exactly the separation between two others could not move at all: every
+            // candidate's pelvis sways a centimetre or two towards one of them).
+            if (end < space && end < now) clear = false;
           }
         }
         if (clear) ok.push_back(i);

@@ -66,6 +66,13 @@ at::Tensor sceneCandidateCost(const SceneJudge& judge, const at::Tensor& markers
                               const ScenePenetration* now = nullptr,
                               const std::vector<int64_t>* bodies = nullptr);
 
+// Cost of keeping to a plan in time: `weight` times the horizontal distance of each
+// candidate's pelvis in its last frame from its body's target in `track` [3B] (world).
+// joints [N,L,J,3]; the rows are body-major over `bodies` (N / bodies.size() rows each,
+// body k = bodies[row / that]). Returns [N].
+at::Tensor trackCost(const at::Tensor& joints, const float* track,
+                     const std::vector<int64_t>& bodies, double weight);
+
 // Selection that keeps bodies apart. Bodies in index order take their cheapest finite
 // candidates (up to `keep`) whose pelvis stays at least `min_separation` (horizontal)
 // from every other body in every new frame: from every chosen candidate of an earlier
@@ -75,8 +82,11 @@ at::Tensor sceneCandidateCost(const SceneJudge& judge, const at::Tensor& markers
 // on its cheapest one in `cost`, so that it stands.
 // cost [B,m] (edited; m = nodes * children, node-major), joints [B*m,L,3,3], nodes
 // [B,npb,2] pelvis xy of the kept nodes now, standing [B] bool (bodies that stand this
-// level anyway). Returns flat indices [B*keep].
+// level anyway). With `personal_space` (> min_separation; 0: off) a candidate whose last
+// frame ends nearer than that to another body, and nearer than it is now, is refused too.
+// Returns flat indices [B*keep].
 at::Tensor separationSelect(at::Tensor& cost, const at::Tensor& joints, const at::Tensor& nodes,
-                            const at::Tensor& standing, int first, int keep, double min_separation);
+                            const at::Tensor& standing, int first, int keep, double min_separation,
+                            double personal_space = 0);
 
 }  // namespace gm
