@@ -346,6 +346,32 @@ TEST(SpaceTimePlanner, PlansKeepDiscsApartAtEveryStepAndAvoidParkedAgents) {
   }
 }
 
+TEST(SpaceTimePlanner, AnEdgeCostKeepsPlansOffTheWallsWhereTheWayIsWide) {
+  // An open 8 x 4 m room (navmesh y in [0.3, 3.7] for the 0.2 m agent); start and goal
+  // 0.2 m inside its south edge, 5 m apart.
+  Baked b = bake(test::roomObj("stp_edge", 8, 4, {}));
+  auto farthest = [&](double edge, bool* reached) {
+    SpaceTimePlanner::Options o;
+    o.cell = 0.1;
+    o.window = 8;
+    o.edge = edge;
+    SpaceTimePlanner p(b.nav, o);
+    p.add(6.5f, 0.5f, 0.3f);
+    p.plan({1.5f, 0.5f}, {0});
+    *reached = p.reaches(0);
+    float y = 0;
+    for (double t = 0; t <= o.window; t += p.stepSeconds()) y = std::max(y, p.at(0, t)[1]);
+    return y;
+  };
+  bool r0 = false, r1 = false;
+  const float plain = farthest(0, &r0), kept = farthest(0.4, &r1);
+  EXPECT_TRUE(r0);
+  EXPECT_TRUE(r1);
+  EXPECT_LT(plain, 0.65f);  // the straight line along the edge
+  EXPECT_GE(kept, 0.7f);    // out to where the cost ends (0.4 m from the edge: 0.7 m)
+  EXPECT_LT(kept, 1.0f);
+}
+
 TEST(SceneSolids, DepthInsideBoxesAndTheFloorIsNoObstacle) {
   SceneMesh m = loadSceneObj(test::roomObj("solids", 6, 4, {{2, 1, 0, 3, 2, 0.75f}}));
   const SceneSolids s = SceneSolids::build(m, 0, 0.2);
@@ -741,7 +767,7 @@ TEST(EvaluateSceneConfig, VariantsOverrideTheBaseAndBadOnesAreErrors) {
   EXPECT_FALSE(c.variants[0].avoid.enabled);
   EXPECT_DOUBLE_EQ(c.variants[0].avoid.min_separation, 0.5);  // from the base
   EXPECT_DOUBLE_EQ(c.variants[0].crowd.lead, 2);
-  EXPECT_DOUBLE_EQ(c.variants[1].crowd.lead, 1);
+  EXPECT_DOUBLE_EQ(c.variants[1].crowd.lead, 0.6);
   EXPECT_EQ(c.seeds, (std::vector<uint64_t>{3, 4}));
   EXPECT_TRUE(c.variants[1].avoid.enabled);
   EXPECT_EQ(c.variants[1].search.keep, 3);

@@ -43,11 +43,13 @@ crowd:                  # the crowd that leads the bodies (docs/inference.md)
   max_acceleration: 3.0     # [m/s^2]
   avoidance_quality: -1     # DetourCrowd's own avoidance on top of the plan: off
   separation_weight: 0      # DetourCrowd's separation: off
-  lead: 1.0                 # [m] the policy's and search's goal, this far along the plan
+  lead: 0.6                 # [m] the policy's and search's goal, this far along the plan
+  weight_track: 10          # [1/m] search cost from where the plan is at the primitive's end
   stand_speed: 0.15         # [m/s] a slower plan makes the body wait standing
   substep: 0.05             # [s] crowd update step
   plan_cell: 0.1            # [m] grid of the cooperative space-time plan
   plan_window: 6            # [s] planned ahead, again every primitive
+  plan_edge: 0.2            # [m] planned steps this near the navmesh's edge cost more
 avoid:                  # scene terms of the search (docs/inference.md)
   enabled: true
   map_cell: 0.05            # [m] obstacle / walkable grid

@@ -152,6 +152,7 @@ void Crowd::advance(double seconds) {
     o.cell = m.c.plan_cell;
     o.speed = m.c.max_speed;
     o.window = m.c.plan_window;
+    o.edge = m.c.plan_edge;
     m.planner = std::make_unique<SpaceTimePlanner>(*m.nav, o);
     for (const auto& a : m.agents) m.planner->add(a.goal[0], a.goal[1], a.radius);
   }

@@ -33,6 +33,24 @@ SpaceTimePlanner::SpaceTimePlanner(const NavMesh& nav, const Options& o)
       const auto c = centre(j * nx_ + i);
       walk_[static_cast<size_t>(j) * nx_ + i] = nav.heightAt(c[0], c[1], &h, 1e-3f);
     }
+  edgeCosts(o.edge);
+}
+
+void SpaceTimePlanner::edgeCosts(double edge) {
+  edge_cost_.assign(walk_.size(), 0.f);
+  if (edge <= 0) return;
+  const int reach = static_cast<int>(std::ceil(edge / cell_));
+  for (int j = 0; j < ny_; ++j)
+    for (int i = 0; i < nx_; ++i) {
+      if (!walk_[j * nx_ + i]) continue;
+      double d = edge;  // to the nearest cell off the grid, centre to centre, less half a cell
+      for (int v = j - reach; v <= j + reach; ++v)
+        for (int u = i - reach; u <= i + reach; ++u) {
+          const bool off = u < 0 || v < 0 || u >= nx_ || v >= ny_ || !walk_[v * nx_ + u];
+          if (off) d = std::min(d, std::hypot(u - i, v - j) * cell_ - 0.5 * cell_);
+        }
+      edge_cost_[j * nx_ + i] = static_cast<float>(0.5 * std::max(0.0, edge - d) / edge);
+    }
 }
 
 int64_t SpaceTimePlanner::walkableCells() const {
@@ -180,7 +198,7 @@ void SpaceTimePlanner::planOne(int k, int start, bool stay) {
         if ((t >= 1 || !boxed) && reserved_[static_cast<size_t>(t + 1) * N + e]) continue;
         const int ns = (t + 1) * N + e;
         const float ng = g + 1 + (e == c ? waitCost(t) : (di && dj ? 0.0141f : 0.01f)) +
-                         offPrevious(a, t + 1, e);
+                         offPrevious(a, t + 1, e) + edge_cost_[e];
         if (ng >= best_[ns]) continue;
         best_[ns] = ng;
         parent_[ns] = s;

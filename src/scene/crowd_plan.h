@@ -23,6 +23,12 @@ class SpaceTimePlanner {
     double cell = 0.2;    // [m] grid cell
     double speed = 1.2;   // [m/s] a straight step of one cell per time step
     double window = 6.0;  // [s] planned ahead
+    // A step into a cell nearer than `edge` [m] to the grid's edge (the navmesh's
+    // boundary: walls at the bake's agent radius beyond it) costs up to half a time step
+    // more, linearly in how near: plans keep off walls and round corners with room where
+    // the way is wide (a body's hands swing out 0.3-0.35 m from its pelvis), and squeeze
+    // through where it is not (0: off).
+    double edge = 0;
   };
   SpaceTimePlanner(const NavMesh& nav, const Options& o);
 
@@ -52,6 +58,7 @@ class SpaceTimePlanner {
     int best_dist = 1 << 30;  // fewest steps to the goal seen so far
     int stalled = 0;          // plans since that improved
   };
+  void edgeCosts(double edge);
   int cellOf(float x, float y) const;  // nearest walkable cell, -1 when none near
   std::array<float, 2> centre(int c) const;
   void mark(int c, int t, float radius, int delta);  // reservation counts around c at step t
@@ -66,6 +73,7 @@ class SpaceTimePlanner {
   double ox_ = 0, oy_ = 0;
   int nx_ = 0, ny_ = 0;
   std::vector<uint8_t> walk_;
+  std::vector<float> edge_cost_;  // [cells] extra cost of a step into each cell
   std::vector<Agent> agents_;
   float rmax_ = 0;
   int shift_ = 0;                  // time steps from the last plan to this one

@@ -80,6 +80,9 @@ void readCrowd(Section s, CrowdConfig& c) {
   s.number("plan_cell", c.plan_cell, 0.05, 1, "m", "grid cell of the cooperative plan");
   s.number("plan_window", c.plan_window, 0.5, 60, "s",
            "time the cooperative plan looks ahead (planned again every primitive)");
+  s.number("plan_edge", c.plan_edge, 0, 2, "m",
+           "a planned step nearer than this to the navmesh's edge costs up to half a time "
+           "step more: plans keep off walls and corners where the way is wide (0: off)");
   s.finish();
 }
 

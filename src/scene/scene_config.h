@@ -60,12 +60,13 @@ struct CrowdConfig {
   double max_acceleration = 3.0;
   int avoidance_quality = -1;
   double separation_weight = 0;
-  double lead = 1.0;
-  double weight_track = 0;
+  double lead = 0.6;
+  double weight_track = 10;
   double stand_speed = 0.15;
   double substep = 0.05;
   double plan_cell = 0.1;
   double plan_window = 6.0;
+  double plan_edge = 0.2;
 };
 
 // `gamma populate --config`: bodies walking navmesh paths with the policy and search.
