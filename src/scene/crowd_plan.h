@@ -26,7 +26,8 @@ class SpaceTimePlanner {
     // A step into a cell nearer than `edge` [m] to the grid's edge (the navmesh's
     // boundary: walls at the bake's agent radius beyond it) costs up to half a time step
     // more, linearly in how near: plans keep off walls and round corners with room where
-    // the way is wide (a body's hands swing out 0.3-0.35 m from its pelvis), and squeeze
+    // the way is wide (a walking body's farthest finger is 0.41 m from its pelvis in the
+    // median frame, docs/inference.md), and squeeze
     // through where it is not (0: off).
     double edge = 0;
   };
