@@ -258,8 +258,7 @@ struct CrowdRun {
 };
 CrowdRun crowdAlone(const NavMesh& nav, const std::vector<std::array<float, 3>>& starts,
                     const std::vector<std::array<float, 3>>& goals, double seconds,
-                    float radius = 0.32f) {
-  CrowdConfig c;
+                    float radius = 0.32f, const CrowdConfig& c = {}) {
   Crowd crowd(nav, c, static_cast<int>(starts.size()), 0.6f);
   for (size_t k = 0; k < starts.size(); ++k)
     EXPECT_EQ(crowd.add(starts[k].data(), goals[k].data(), radius, 1.7f), static_cast<int>(k));
@@ -314,6 +313,25 @@ TEST(Crowd, TwoAgentsCrossANarrowDoorOneAfterTheOther) {
       crowdAlone(b.nav, {{{1.5f, 2, 0}}, {{6.5f, 2, 0}}}, {{{6.5f, 1, 0}}, {{1.5f, 3, 0}}}, 20);
   for (float d : r.left) EXPECT_LT(d, 0.3f);
   EXPECT_GE(r.closest, 2 * 0.32f - 0.1f);
+}
+
+TEST(Crowd, AnAgentStandingAtItsGoalInADoorGivesWayAndComesBack) {
+  // A 1.0 m door (one agent wide after the erosion); agent 0's goal is in the door, agent
+  // 1 comes through it the other way after agent 0 has arrived.
+  const std::string obj = test::roomObj(
+      "crowd_give_way", 8, 4, {{3.95f, 0, 0, 4.05f, 1.5f, 2}, {3.95f, 2.5f, 0, 4.05f, 4, 2}});
+  Baked b = bake(obj);
+  const std::vector<std::array<float, 3>> s = {{{3.0f, 2, 0}}, {{7.2f, 2, 0}}},
+                                          g = {{{4.0f, 2, 0}}, {{1.0f, 2, 0}}};
+  const CrowdRun closed = crowdAlone(b.nav, s, g, 30);
+  EXPECT_LT(closed.left[0], 0.3f);
+  EXPECT_GT(closed.left[1], 2.0f);  // held behind the door for good
+  CrowdConfig c;
+  c.give_way = true;
+  const CrowdRun open = crowdAlone(b.nav, s, g, 30, 0.32f, c);
+  EXPECT_LT(open.left[0], 0.3f);  // back at its goal
+  EXPECT_LT(open.left[1], 0.3f);  // through
+  EXPECT_GE(open.closest, 2 * 0.32f - 0.1f);
 }
 
 TEST(SpaceTimePlanner, PlansKeepDiscsApartAtEveryStepAndAvoidParkedAgents) {

@@ -242,6 +242,11 @@ Synthesizer::Candidates Synthesizer::decodeRows(const std::vector<int64_t>& bodi
     goal_features = goalFeatures(x_node, firstOfRuns(in.goal_local, C));
   }
   auto y = predictor->decode(x_node, in.z, goal_features);  // [N,P,K*3]
+  if (predict_hook_) {
+    auto w = in.cf.toWorld(y.reshape({N, P * K, 3})).reshape({N, P, K, 3}).contiguous();
+    predict_hook_(w);
+    y = in.cf.toLocal(w.reshape({N, P * K, 3})).reshape({N, P, K * 3});
+  }
   timing.predictor += since(t0);
 
   t0 = Clock::now();

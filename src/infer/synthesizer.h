@@ -118,6 +118,11 @@ class Synthesizer {
   // joints [N',L,3,3] (pelvis, hips); +inf rejects a candidate.
   using CostHook = std::function<at::Tensor(const at::Tensor& markers, const at::Tensor& joints,
                                             const std::vector<int64_t>& bodies)>;
+  // Edits the predicted markers [N,P,K,3] (world, float, contiguous: the new frames of
+  // candidate rows) before the body regressor fits a body to them (scene/arm_push.h). It
+  // runs on the decode's worker threads, so it may only read shared state.
+  using PredictionHook = std::function<void(at::Tensor& markers)>;
+  void setPredictionHook(PredictionHook hook) { predict_hook_ = std::move(hook); }
   Level prepare(const at::Tensor& goal, const at::Tensor& floor);
   // Every candidate row standing: the seed's last frame repeated (what a standing body
   // commits), zero cost.
@@ -212,6 +217,7 @@ class Synthesizer {
   at::Tensor seed_markers_, seed_params_, seed_joints_;  // world
   std::vector<PrimitiveLevel> levels_;
   Timing timing_;
+  PredictionHook predict_hook_;
 };
 
 // Places static start bodies: pelvis at xy [B,2], facing the horizontal direction at

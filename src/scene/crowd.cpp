@@ -153,6 +153,7 @@ void Crowd::advance(double seconds) {
     o.speed = m.c.max_speed;
     o.window = m.c.plan_window;
     o.edge = m.c.plan_edge;
+    o.give_way = m.c.give_way;
     m.planner = std::make_unique<SpaceTimePlanner>(*m.nav, o);
     for (const auto& a : m.agents) m.planner->add(a.goal[0], a.goal[1], a.radius);
   }
@@ -165,7 +166,7 @@ void Crowd::advance(double seconds) {
   for (int i = 0; i < n; ++i) {
     for (size_t k = 0; k < m.agents.size(); ++k) {
       const Impl::Agent& a = m.agents[k];
-      if (a.arrived) continue;
+      if (a.arrived && !m.planner->yielding(static_cast<int>(k))) continue;
       const auto p = m.position(static_cast<int>(k));
       const auto q = m.planner->at(static_cast<int>(k), m.since_plan + h);
       float v[3] = {static_cast<float>((q[0] - p[0]) / h), static_cast<float>((q[1] - p[1]) / h),
@@ -185,6 +186,10 @@ std::array<float, 3> Crowd::ahead(int k, double seconds) const {
   const auto q = impl_->planner->at(k, impl_->since_plan + seconds);
   const auto p = impl_->position(k);
   return {q[0], q[1], p[2]};
+}
+
+bool Crowd::yielding(int k) const {
+  return impl_->planner && impl_->planner->yielding(k);
 }
 
 double Crowd::plannedSpeed(int k) const {

@@ -55,6 +55,9 @@ class Crowd {
   std::array<float, 3> ahead(int k, double seconds) const;
   // How fast agent k's plan moved over the last advance() [m/s] (0: it waits).
   double plannedSpeed(int k) const;
+  // Agent k stands at its goal but gives way to another this plan (CrowdConfig::give_way):
+  // it walks its plan like the others.
+  bool yielding(int k) const;
 
  private:
   struct Impl;

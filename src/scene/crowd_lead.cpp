@@ -69,13 +69,16 @@ void CrowdLead::plan(const std::vector<float>& cur, double dt, const bool* arriv
   wait.assign(B, 0);
   for (int k = 0; k < B; ++k) {
     std::array<float, 3> t = {ends_[3 * k], ends_[3 * k + 1], ends_[3 * k + 2]};
-    if (!arrived[k] && stood[k] && o_.avoid) {
+    // A body at its goal that gives way to another walks its plan like the others.
+    const bool yielding = arrived[k] && crowd_.yielding(k);
+    const bool moving = !arrived[k] || yielding;
+    if (moving && stood[k] && o_.avoid) {
       // Every candidate was rejected last primitive (an arm against a wall or a jamb, or
       // another body as close as the separation allows): step out, leaning towards the plan.
       const auto p = crowd_.ahead(k, lead_s);
       const auto e = escapeStep(map_, cur.data(), 3, B, k, p[0], p[1]);
       t = {e[0], e[1], p[2]};
-    } else if (!arrived[k]) {
+    } else if (moving) {
       // The farthest point of the plan within the lead that the body sees in a straight
       // walkable line (the plan turns through doors: a point past the turn would steer the
       // body into the jamb).
@@ -94,9 +97,9 @@ void CrowdLead::plan(const std::vector<float>& cur, double dt, const bool* arriv
     }
     // The crowd's plan holds this agent back (another comes through first): the body waits
     // standing.
-    wait[k] =
-        !arrived[k] && crowd_.plannedSpeed(k) < o_.crowd.stand_speed &&
-        std::hypot(cur[3 * k] - ends_[3 * k], cur[3 * k + 1] - ends_[3 * k + 1]) > o_.goal_thresh;
+    wait[k] = moving && crowd_.plannedSpeed(k) < o_.crowd.stand_speed &&
+              (yielding || std::hypot(cur[3 * k] - ends_[3 * k],
+                                      cur[3 * k + 1] - ends_[3 * k + 1]) > o_.goal_thresh);
   }
 }
 

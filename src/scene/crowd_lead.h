@@ -59,6 +59,8 @@ class CrowdLead {
             const std::vector<uint8_t>& stood, float* goal, std::vector<uint8_t>& wait,
             float* track = nullptr);
   void arrive(int k) { crowd_.arrive(k); }
+  // Body k stands at its goal but steps aside for another this primitive.
+  bool yielding(int k) const { return crowd_.yielding(k); }
 
  private:
   CrowdLeadOptions o_;

@@ -12,10 +12,14 @@ namespace gm {
 namespace {
 constexpr int kMaxExpansions = 80000;  // per agent and plan: then the best state seen
 constexpr int kPatience = 15;          // plans without progress before an agent goes first
+constexpr double kYieldRange =
+    2.0;                         // [m] a held-back agent this near makes one at its goal give way
+constexpr int kYieldPlans = 15;  // plans it gives way at least
+constexpr int kYieldMax = 100;   // plans after which it stays wherever it is
 }  // namespace
 
 SpaceTimePlanner::SpaceTimePlanner(const NavMesh& nav, const Options& o)
-    : cell_(o.cell), dt_(o.cell / o.speed) {
+    : cell_(o.cell), dt_(o.cell / o.speed), give_way_(o.give_way) {
   steps_ = std::max(2, static_cast<int>(std::ceil(o.window / dt_)));
   float lo[2] = {1e30f, 1e30f}, hi[2] = {-1e30f, -1e30f};
   for (const auto& ol : nav.polygonOutlines())
@@ -137,6 +141,34 @@ void SpaceTimePlanner::parkedChanged(const std::vector<int>& start,
   }
 }
 
+std::vector<uint8_t> SpaceTimePlanner::giveWay(const std::vector<int>& start,
+                                               const std::vector<uint8_t>& arrived) {
+  std::vector<uint8_t> parked(arrived);
+  if (!give_way_) return parked;
+  const int K = static_cast<int>(agents_.size());
+  for (int o = 0; o < K; ++o) {
+    Agent& y = agents_[o];
+    if (!arrived[o] || start[o] < 0) {
+      y.yield = y.away = 0;
+      continue;
+    }
+    bool near = false;
+    const auto p = centre(start[o]);
+    for (int k = 0; k < K && !near; ++k) {
+      if (arrived[k] || start[k] < 0 || agents_[k].stalled < kPatience) continue;
+      const auto q = centre(start[k]);
+      near = std::hypot(p[0] - q[0], p[1] - q[1]) < kYieldRange;
+    }
+    if (near && y.away < kYieldMax)
+      y.yield = kYieldPlans;
+    else if (y.yield > 0 && (start[o] == y.goal || y.away >= kYieldMax))
+      --y.yield;  // back on its goal cell (or given way long enough): counts down there
+    y.away = y.yield > 0 ? y.away + 1 : 0;
+    parked[o] = y.yield == 0;
+  }
+  return parked;
+}
+
 void SpaceTimePlanner::mark(int c, int t, float radius, int delta) {
   const float r = radius + rmax_;
   const int reach = static_cast<int>(std::ceil(r / cell_));
@@ -148,12 +180,13 @@ void SpaceTimePlanner::mark(int c, int t, float radius, int delta) {
         row[v * nx_ + u] = static_cast<uint8_t>(row[v * nx_ + u] + delta);
 }
 
-void SpaceTimePlanner::planOne(int k, int start, bool stay) {
+void SpaceTimePlanner::planOne(int k, int start, bool stay, bool yielding) {
   Agent& a = agents_[k];
   const int N = static_cast<int>(walk_.size());
   a.path.assign(1, start);
   a.reaches = start == a.goal;
-  if (stay || start < 0 || a.goal < 0 || a.dist[start] < 0 || start == a.goal) return;
+  if (stay || start < 0 || a.goal < 0 || a.dist[start] < 0 || (start == a.goal && !yielding))
+    return;
   std::fill(best_.begin(), best_.end(), 1e30f);
   // Costs: a time step each, and a little for the way walked (0.01 a cell), so that of
   // plans that arrive at the same time the straight one wins; waiting costs a little less
@@ -233,9 +266,10 @@ void SpaceTimePlanner::plan(const std::vector<float>& pos, const std::vector<uin
   parent_.assign(reserved_.size(), -1);
   std::vector<int> start(K);
   for (int k = 0; k < K; ++k) start[k] = cellOf(pos[2 * k], pos[2 * k + 1]);
-  if (arrived != parked_) {
-    parked_ = arrived;
-    parkedChanged(start, arrived);
+  const std::vector<uint8_t> parked = giveWay(start, arrived);
+  if (parked != parked_) {
+    parked_ = parked;
+    parkedChanged(start, parked);
     for (auto& a : agents_) a.best_dist = 1 << 30, a.stalled = 0;  // other distances now
   }
   // Priorities: agents at their goals first (they stay), then those held back kPatience
@@ -252,7 +286,7 @@ void SpaceTimePlanner::plan(const std::vector<float>& pos, const std::vector<uin
   }
   std::vector<int> order;
   for (int k = 0; k < K; ++k)
-    if (arrived[k]) order.push_back(k);
+    if (parked[k]) order.push_back(k);
   std::vector<int> moving;
   for (int k = 0; k < K; ++k)
     if (!arrived[k]) moving.push_back(k);
@@ -260,8 +294,10 @@ void SpaceTimePlanner::plan(const std::vector<float>& pos, const std::vector<uin
     return (agents_[x].stalled >= kPatience) > (agents_[y].stalled >= kPatience);
   });
   order.insert(order.end(), moving.begin(), moving.end());
+  for (int k = 0; k < K; ++k)  // those giving way go last: they step out of the others' plans
+    if (arrived[k] && !parked[k]) order.push_back(k);
   for (int k : order) {
-    planOne(k, start[k], arrived[k] != 0);
+    planOne(k, start[k], parked[k] != 0, arrived[k] && !parked[k]);
     const auto& p = agents_[k].path;
     if (p.empty() || p[0] < 0) continue;
     for (int t = 0; t <= steps_; ++t)

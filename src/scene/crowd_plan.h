@@ -30,6 +30,12 @@ class SpaceTimePlanner {
     // median frame, docs/inference.md), and squeeze
     // through where it is not (0: off).
     double edge = 0;
+    // Agents at their goals give way: one standing within kYieldRange of an agent held
+    // back kPatience plans is planned again, after every other agent, for at least
+    // kYieldPlans plans and until it is back on its goal cell, so that it steps aside
+    // and returns (off: agents at their goals never move, and one standing in a door
+    // or a corridor closes it for good).
+    bool give_way = false;
   };
   SpaceTimePlanner(const NavMesh& nav, const Options& o);
 
@@ -44,6 +50,8 @@ class SpaceTimePlanner {
   std::array<float, 2> at(int k, double t) const;
   // Whether agent k's last plan reaches its goal cell within the window.
   bool reaches(int k) const { return agents_[k].reaches; }
+  // Whether agent k, at its goal, gives way to another this plan (Options::give_way).
+  bool yielding(int k) const { return agents_[k].yield > 0; }
   double stepSeconds() const { return dt_; }
   // Grid cells on the navmesh (for tests and reports).
   int64_t walkableCells() const;
@@ -58,12 +66,16 @@ class SpaceTimePlanner {
     bool reaches = false;
     int best_dist = 1 << 30;  // fewest steps to the goal seen so far
     int stalled = 0;          // plans since that improved
+    int yield = 0;            // plans it still gives way (at its goal)
+    int away = 0;             // plans it has given way since it last stood
   };
   void edgeCosts(double edge);
   int cellOf(float x, float y) const;  // nearest walkable cell, -1 when none near
   std::array<float, 2> centre(int c) const;
   void mark(int c, int t, float radius, int delta);  // reservation counts around c at step t
-  void planOne(int k, int start, bool stay);
+  void planOne(int k, int start, bool stay, bool yielding = false);
+  // Which agents at their goals give way this plan; returns those that stay.
+  std::vector<uint8_t> giveWay(const std::vector<int>& start, const std::vector<uint8_t>& arrived);
   float offPrevious(const Agent& a, int t, int e) const;  // cost of leaving the last plan
   // Agent a's steps to its goal on the grid without the `blocked` cells (empty: none).
   void distances(Agent& a, const std::vector<uint8_t>& blocked) const;
@@ -76,6 +88,7 @@ class SpaceTimePlanner {
   std::vector<uint8_t> walk_;
   std::vector<float> edge_cost_;  // [cells] extra cost of a step into each cell
   std::vector<Agent> agents_;
+  bool give_way_ = false;
   float rmax_ = 0;
   int shift_ = 0;                  // time steps from the last plan to this one
   std::vector<uint8_t> parked_;    // the arrived flags the distance fields were made for

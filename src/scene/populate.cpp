@@ -11,6 +11,7 @@
 #include <random>
 
 #include "body/body_model.h"
+#include "body/marker_set.h"
 #include "core/dist.h"
 #include "core/error.h"
 #include "core/fs.h"
@@ -23,6 +24,7 @@
 #include "infer/synthesizer.h"
 #include "models/load.h"
 #include "rl/policy_latent.h"
+#include "scene/arm_push.h"
 #include "scene/crowd_lead.h"
 #include "scene/navmesh.h"
 #include "scene/path_follow.h"
@@ -268,6 +270,34 @@ void addCorrections(const std::vector<float>& corrections, const std::vector<int
   }
 }
 
+// avoid.arm_clearance: the candidates' arms pulled in before the body is fitted
+// (scene/arm_push.h).
+void armPushHook(Synthesizer& synth, const SceneMap& map, const MarkerSet& markers,
+                 const AvoidConfig& a) {
+  if (!a.enabled || a.arm_clearance <= 0) return;
+  ArmPushOptions push;
+  push.clearance = static_cast<float>(a.arm_clearance);
+  synth.setPredictionHook(
+      [&map, arms = armChains(markers), push](at::Tensor& mk) { pushArms(map, arms, push, mk); });
+}
+
+// The latents of a batch: the policy's (with the local walkability map when it was
+// trained with one), else z ~ N(0, s^2 I).
+struct BatchLatents {
+  GaussianLatent gauss;
+  std::unique_ptr<WalkabilityMap> floor_map;
+  std::unique_ptr<PolicyLatent> policy;
+  BatchLatents(GammaPolicy p, const SceneMap& map, uint64_t seed, double latent_std)
+      : gauss(seed, latent_std) {
+    if (p.is_empty()) return;
+    if (p->options.map_cells() > 0)
+      floor_map = std::make_unique<WalkabilityMap>(
+          map, p->options.map_cells(), p->options.map_extent(), p->options.map_margin());
+    policy = std::make_unique<PolicyLatent>(p, seed, false, false, floor_map.get());
+  }
+  LatentSource& source() { return policy ? static_cast<LatentSource&>(*policy) : gauss; }
+};
+
 }  // namespace
 
 double simulateBatch(const Population& w, GammaPolicy policy, const std::vector<int>& ids,
@@ -284,16 +314,9 @@ double simulateBatch(const Population& w, GammaPolicy policy, const std::vector<
   const auto t0 = Clock::now();
   Synthesizer synth(models, c.synthesis, c.search, true);
   synth.start(sb);
-  GaussianLatent gauss(batch_seed, c.synthesis.latent_std);
-  std::unique_ptr<PolicyLatent> pl;
-  std::unique_ptr<WalkabilityMap> floor_map;  // for a policy that sees the floor
-  if (!policy.is_empty() && policy->options.map_cells() > 0)
-    floor_map = std::make_unique<WalkabilityMap>(map, policy->options.map_cells(),
-                                                 policy->options.map_extent(),
-                                                 policy->options.map_margin());
-  if (!policy.is_empty())
-    pl = std::make_unique<PolicyLatent>(policy, batch_seed, false, false, floor_map.get());
-  LatentSource& lat = pl ? static_cast<LatentSource&>(*pl) : gauss;
+  armPushHook(synth, map, models.markers(), c.avoid);
+  BatchLatents latents(policy, map, batch_seed, c.synthesis.latent_std);
+  LatentSource& lat = latents.source();
 
   // Scene terms: without `avoid`, only the pelvis-off-navmesh cost (no rejection).
   AvoidConfig avoid = c.avoid;
@@ -304,6 +327,7 @@ double simulateBatch(const Population& w, GammaPolicy policy, const std::vector<
   const std::vector<int64_t> feet = models.markers().footIndices();
   int first = 1;  // seed frames of the level being drawn
   auto hold = at::zeros({B}, at::kBool);
+  at::Tensor settled = hold;  // [B] bodies at their goals that stay there this level
   StepHooks hooks;
   int64_t redraws = 0;  // bodies drawn again, all levels
   ScenePenetration now;
@@ -324,8 +348,8 @@ double simulateBatch(const Population& w, GammaPolicy policy, const std::vector<
     if (c.avoid.min_separation > 0 && B > 1 && c.interact)
       hooks.select = [&](at::Tensor& cost, const at::Tensor& jt) {
         auto nodes = synth.pelvis().narrow(1, 0, 2).reshape({B, -1, 2});
-        return separationSelect(cost, jt, nodes, hold, first, c.search.keep, c.avoid.min_separation,
-                                c.avoid.personal_space);
+        return separationSelect(cost, jt, nodes, settled, first, c.search.keep,
+                                c.avoid.min_separation, c.avoid.personal_space);
       };
   }
   std::vector<float> cur(3 * B), prev(3 * B), ends, starts;
@@ -372,7 +396,11 @@ double simulateBatch(const Population& w, GammaPolicy policy, const std::vector<
       lead->plan(cur, last_dt, H, stood, goal.data_ptr<float>(), wait, track.data());
     else
       follow->level(cur, fl.data_ptr<float>(), H, goal.data_ptr<float>());
-    hooks.hold = hold.clone();
+    // (A body at its goal that gives way to another moves this level: crowd.give_way.)
+    auto yielding = [&](int64_t k) { return lead && lead->yielding(static_cast<int>(k)); };
+    settled = hold.clone();
+    for (int64_t k = 0; k < B; ++k) settled.data_ptr<bool>()[k] = H[k] && !yielding(k);
+    hooks.hold = settled.clone();
     bool* HH = hooks.hold.data_ptr<bool>();
     for (int64_t k = 0; k < B; ++k) HH[k] = HH[k] || wait[k];
     if (c.avoid.enabled)
@@ -387,7 +415,7 @@ double simulateBatch(const Population& w, GammaPolicy policy, const std::vector<
     bool all = true;
     for (int64_t k = 0; k < B; ++k) {
       BodyRun& r = runs[ids[k]];
-      if (H[k]) continue;
+      if (H[k] && !yielding(k)) continue;
       const bool still = held.data_ptr<bool>()[k];
       stood[k] = still && !wait[k];
       if (r.arrive_prim < 0) (wait[k] ? r.waited : r.stood) += still;

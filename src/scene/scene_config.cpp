@@ -35,6 +35,10 @@ void readAvoid(Section s, AvoidConfig& c) {
   s.number("limb_radius", c.limb_radius, 0, 0.2, "m",
            "capsules of this radius along the limbs between markers are judged too (0: the "
            "markers only)");
+  s.number("arm_clearance", c.arm_clearance, 0, 0.5, "m",
+           "before the body is fitted, each candidate's arm markers nearer than this to an "
+           "obstacle are swung away from it about the shoulder (at most 0.15 m), as people "
+           "pull their arms in where it is tight (src/scene/arm_push.h; 0: off)");
   s.number("plan_radius", c.plan_radius, 0, 2, "m",
            "paths are planned on a second navmesh baked for this agent radius wherever it "
            "joins start and goal: a wider berth round furniture for a body with swinging arms "
@@ -83,6 +87,10 @@ void readCrowd(Section s, CrowdConfig& c) {
   s.number("plan_edge", c.plan_edge, 0, 2, "m",
            "a planned step nearer than this to the navmesh's edge costs up to half a time "
            "step more: plans keep off walls and corners where the way is wide (0: off)");
+  s.boolean("give_way", c.give_way,
+            "a body standing at its goal within 2 m of one the plan has held back 3 s steps "
+            "aside for it and comes back (off: bodies at their goals never move, and one "
+            "standing in a door or a corridor closes it)");
   s.finish();
 }
 

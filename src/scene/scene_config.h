@@ -43,6 +43,7 @@ struct AvoidConfig {
   double personal_space = 0;
   int resample = 1;
   double limb_radius = 0;
+  double arm_clearance = 0;
   double plan_radius = 0;
   int start_fit = 0;
   double start_clearance = 0;
@@ -67,6 +68,7 @@ struct CrowdConfig {
   double plan_cell = 0.1;
   double plan_window = 6.0;
   double plan_edge = 0.2;
+  bool give_way = false;
 };
 
 // `gamma populate --config`: bodies walking navmesh paths with the policy and search.
