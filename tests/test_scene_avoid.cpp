@@ -488,6 +488,21 @@ TEST(Synthesizer, StandingBodiesRepeatTheirLastFrameAndRejectedOnesRedraw) {
   EXPECT_TRUE(lv2.held[1].item<bool>());
   EXPECT_TRUE(at::allclose(lv2.params[1][kPrimitiveFrames - 1], seed1[1][t - 1]));
   EXPECT_EQ(lv2.cost[1].item<float>(), 0.f);
+  // Why a body stands: body 1 by the scene (the cost hook), body 0 by the selection (it
+  // refuses all of body 0's candidates, as the separation does).
+  at::Tensor why;
+  r.scene_rejected = &why;
+  r.select = [](at::Tensor& cost, const at::Tensor&) {
+    cost[0].fill_(std::numeric_limits<float>::infinity());
+    const int64_t m = cost.size(1);
+    return at::arange(cost.size(0), at::kLong) * m;  // keep 1: each body's first candidate
+  };
+  const PrimitiveLevel& lv3 = populationStep(s, z, {}, {}, r);
+  EXPECT_TRUE(lv3.held[0].item<bool>());
+  EXPECT_TRUE(lv3.held[1].item<bool>());
+  ASSERT_TRUE(why.defined());
+  EXPECT_FALSE(why[0].item<bool>());
+  EXPECT_TRUE(why[1].item<bool>());
 }
 
 // z = 0 for every row, counting the rows asked for.

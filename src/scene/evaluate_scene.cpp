@@ -70,6 +70,7 @@ SceneRow summariseScene(const std::string& name, const std::string& seed,
             row.min_distance < 0 ? b.min_distance : std::min(row.min_distance, b.min_distance);
       row.skating += b.skating;
       row.stood += b.stood;
+      row.stood_scene += b.stood_scene;
       row.waited += b.waited;
       corr += b.correction_mean;
       ++syncs;
@@ -102,36 +103,38 @@ void writeTables(const std::string& dir, const std::vector<SceneRow>& rows) {
   csv << "variant,seed,bodies,reached,unreachable,reach_rate,time_to_goal_s,path_ratio,"
          "path_speed_m_s,mesh_inside,mesh_depth_m,marker_inside,pelvis_inside_frames,"
          "feet_off_walkable,feet_off_navmesh,overlap_frames,min_distance_m,contact_median,"
-         "skating,primitives_stood,primitives_waited,crowd_correction_m,body_s_per_s\n";
+         "skating,primitives_stood,primitives_stood_scene,primitives_waited,crowd_correction_m,"
+         "body_s_per_s\n";
   md << "| variant | seed | reached | reach rate | time to goal [s] | walked / path | path / "
         "time [m/s] | frames with a vertex > 2 cm in the scene | deepest [cm] | frames with a "
         "marker in an obstacle | pelvis-in-obstacle frames | feet off walkable | overlap "
-        "frames | closest pair [m] | contact | skating | stood | waited | crowd correction "
-        "[cm] | body-s/s |\n"
-        "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n";
+        "frames | closest pair [m] | contact | skating | stood | of them by the scene | waited "
+        "| crowd correction [cm] | body-s/s |\n"
+        "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n";
   for (const auto& r : rows) {
     char b[1400];
     std::snprintf(b, sizeof(b),
                   "%s,%s,%d,%d,%d,%.3f,%.2f,%.3f,%.3f,%.4f,%.4f,%.4f,%lld,%.4f,%.4f,%lld,%.3f,"
-                  "%.3f,%.3f,%lld,%lld,%.4f,%.1f\n",
+                  "%.3f,%.3f,%lld,%lld,%lld,%.4f,%.1f\n",
                   r.name.c_str(), r.seed.c_str(), r.bodies, r.reached, r.unreachable, r.reach_rate,
                   r.time_to_goal, r.path_ratio, r.path_speed, r.mesh_inside, r.mesh_depth,
                   r.marker_inside, static_cast<long long>(r.pelvis_inside), r.feet_off_walkable,
                   r.feet_off_navmesh, static_cast<long long>(r.overlap_frames), r.min_distance,
                   r.contact, r.skating, static_cast<long long>(r.stood),
-                  static_cast<long long>(r.waited), r.correction, r.body_seconds_per_second);
+                  static_cast<long long>(r.stood_scene), static_cast<long long>(r.waited),
+                  r.correction, r.body_seconds_per_second);
     csv << b;
     std::snprintf(b, sizeof(b),
                   "| %s | %s | %d of %d (%d unreachable) | %.2f | %.1f | %.2f | %.2f | %.2f %% | "
                   "%.1f | %.1f %% | %lld | %.1f %% | %lld | %.2f | %.3f | %.3f | %lld | %lld | "
-                  "%.1f | %.1f |\n",
+                  "%lld | %.1f | %.1f |\n",
                   r.name.c_str(), r.seed.c_str(), r.reached, r.bodies, r.unreachable, r.reach_rate,
                   r.time_to_goal, r.path_ratio, r.path_speed, 100 * r.mesh_inside,
                   100 * r.mesh_depth, 100 * r.marker_inside,
                   static_cast<long long>(r.pelvis_inside), 100 * r.feet_off_walkable,
                   static_cast<long long>(r.overlap_frames), r.min_distance, r.contact, r.skating,
-                  static_cast<long long>(r.stood), static_cast<long long>(r.waited),
-                  100 * r.correction, r.body_seconds_per_second);
+                  static_cast<long long>(r.stood), static_cast<long long>(r.stood_scene),
+                  static_cast<long long>(r.waited), 100 * r.correction, r.body_seconds_per_second);
     md << b;
     j.push_back({{"variant", r.name},
                  {"seed", r.seed},
@@ -153,6 +156,7 @@ void writeTables(const std::string& dir, const std::vector<SceneRow>& rows) {
                  {"contact_median", r.contact},
                  {"skating", r.skating},
                  {"primitives_stood", r.stood},
+                 {"primitives_stood_scene", r.stood_scene},
                  {"primitives_waited", r.waited},
                  {"crowd_correction_m", r.correction},
                  {"body_seconds_per_second", r.body_seconds_per_second},

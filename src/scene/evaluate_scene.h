@@ -35,6 +35,7 @@ struct SceneRow {
   double contact = 0;            // median of the bodies' Eq. 11 medians
   double skating = 0;            // mean foot-skating ratio
   int64_t stood = 0;             // primitives stood before a goal (all candidates rejected)
+  int64_t stood_scene = 0;       // of those, every candidate rejected by the scene
   int64_t waited = 0;            // primitives stood before a goal as the crowd's plan stood
   double correction = 0;         // [m] mean crowd re-sync distance
   double body_seconds_per_second = 0;

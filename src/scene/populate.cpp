@@ -329,6 +329,8 @@ double simulateBatch(const Population& w, GammaPolicy policy, const std::vector<
   auto hold = at::zeros({B}, at::kBool);
   at::Tensor settled = hold;  // [B] bodies at their goals that stay there this level
   StepHooks hooks;
+  at::Tensor scene_rejected;  // [B] after each level: stood because of the scene
+  hooks.scene_rejected = &scene_rejected;
   int64_t redraws = 0;  // bodies drawn again, all levels
   ScenePenetration now;
   const LimbCapsules limbs =
@@ -419,6 +421,7 @@ double simulateBatch(const Population& w, GammaPolicy policy, const std::vector<
       const bool still = held.data_ptr<bool>()[k];
       stood[k] = still && !wait[k];
       if (r.arrive_prim < 0) (wait[k] ? r.waited : r.stood) += still;
+      if (r.arrive_prim < 0 && still && !wait[k]) r.stood_scene += scene_rejected[k].item<bool>();
       if (follow) follow->stood(static_cast<int>(k), still);
       const float px = cur[3 * k], py = cur[3 * k + 1];
       float h;
@@ -489,8 +492,9 @@ void gatherBodies(const PopulateConfig& c, const std::vector<int>& active,
         &s.betas,    &s.params,   &s.markers, &s.prim_markers, &s.prim_blended, &s.prim_params,
         &s.transf_R, &s.transf_t, &s.z,       &s.cost};
     for (at::Tensor* f : fields) *f = dist::shareFrom(mine ? *f : at::Tensor(), owner);
-    // gender, arrival, primitives stood and waited, redraws, syncs, big corrections
-    auto small = at::zeros({7}, at::kLong);
+    // gender, arrival, primitives stood and waited, redraws, syncs, big corrections,
+    // primitives stood because of the scene
+    auto small = at::zeros({8}, at::kLong);
     auto corr = at::zeros({2}, at::kDouble);  // correction sum and largest
     if (mine) {
       small[0] = static_cast<int64_t>(s.gender);
@@ -500,6 +504,7 @@ void gatherBodies(const PopulateConfig& c, const std::vector<int>& active,
       small[4] = r.waited;
       small[5] = r.syncs;
       small[6] = r.big_corrections;
+      small[7] = r.stood_scene;
       corr[0] = r.correction_sum;
       corr[1] = r.correction_max;
     }
@@ -516,6 +521,7 @@ void gatherBodies(const PopulateConfig& c, const std::vector<int>& active,
     r.waited = small[4].item<int64_t>();
     r.syncs = small[5].item<int64_t>();
     r.big_corrections = small[6].item<int64_t>();
+    r.stood_scene = small[7].item<int64_t>();
     r.correction_sum = corr[0].item<double>();
     r.correction_max = corr[1].item<double>();
     s.t_his.assign(th.data_ptr<int64_t>(), th.data_ptr<int64_t>() + th.numel());

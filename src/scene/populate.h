@@ -41,6 +41,8 @@ struct PopulatedBody {
   double min_distance = -1;             // [m] closest pelvis of another body (-1: alone)
   int64_t overlap_frames = 0;           // frames closer than avoid.min_separation to another body
   int64_t stood = 0;            // primitives stood before the goal (every candidate rejected)
+  int64_t stood_scene = 0;      // of those, every candidate rejected by the scene (the rest:
+                                // by the separation from other bodies)
   int64_t waited = 0;           // primitives stood before the goal as the crowd's plan stood
   double correction_mean = 0;   // [m] crowd agent moved to the body after a primitive: mean
   double correction_max = 0;    // [m] ... and largest

@@ -42,6 +42,7 @@ double footJointsOffNavmesh(const NavMesh& nav, const at::Tensor& joints, int64_
 struct BodyRun {
   int64_t arrive_prim = -1;  // primitive that ended within goal_thresh of the path's end
   int64_t stood = 0;         // primitives stood before that (every candidate rejected)
+  int64_t stood_scene = 0;   // of those, every candidate rejected by the scene itself
   int64_t waited = 0;        // primitives stood before that because the crowd's plan stood
   int64_t redraws = 0;       // the batch's re-draws (on its first body)
   // Crowd re-syncs (Crowd::sync) before arrival: count, corrections above kBigCorrection,

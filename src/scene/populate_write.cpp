@@ -102,6 +102,7 @@ PopulatedBody measureBody(const PopulateConfig& c, InferenceModels& models, cons
   pb.reached = arrived && p.path.status == PathStatus::Ok;
   pb.reached_path_end = arrived && p.path.status == PathStatus::Partial;
   pb.stood = r.stood;
+  pb.stood_scene = r.stood_scene;
   pb.waited = r.waited;
   pb.correction_mean = r.syncs > 0 ? r.correction_sum / r.syncs : 0;
   pb.correction_max = r.correction_max;
@@ -227,6 +228,7 @@ nlohmann::json bodyJson(const PopulatedBody& pb, const Plan& p) {
           {"min_distance_m", pb.min_distance},
           {"overlap_frames", pb.overlap_frames},
           {"primitives_stood", pb.stood},
+          {"primitives_stood_scene", pb.stood_scene},
           {"primitives_waited", pb.waited},
           {"crowd_correction_mean_m", pb.correction_mean},
           {"crowd_correction_max_m", pb.correction_max},
@@ -276,7 +278,8 @@ void writePopulation(const Population& w, const SceneMesh& scene,
   csv << "body,gender,path_status,reached,reached_path_end,seconds,time_to_goal_s,path_length_m,"
          "walked_m,contact_median,skating,feet_outside,foot_joints_outside,feet_off_walkable,"
          "feet_below,marker_inside,mesh_inside,mesh_depth_m,pelvis_inside_frames,min_distance_m,"
-         "overlap_frames,primitives_stood,primitives_waited,crowd_correction_mean_m,crowd_"
+         "overlap_frames,primitives_stood,primitives_stood_scene,primitives_waited,crowd_"
+         "correction_mean_m,crowd_"
          "correction_max_m,final_dist_m,note\n";
   nlohmann::json jb = nlohmann::json::array();
   for (int i = 0; i < c.num_bodies; ++i) {
@@ -302,15 +305,15 @@ void writePopulation(const Population& w, const SceneMesh& scene,
     std::snprintf(
         line, sizeof(line),
         "%d,%s,%s,%d,%d,%.2f,%.2f,%.2f,%.2f,%.3f,%.3f,%.3f,%.3f,%.3f,%.3f,%.4f,%.4f,%.4f,%lld,%.3f,"
-        "%lld,%lld,%lld,%.3f,%.3f,%.2f,\"%s\"\n",
+        "%lld,%lld,%lld,%lld,%.3f,%.3f,%.2f,\"%s\"\n",
         i, pb.gender.c_str(), pb.path_status.c_str(), pb.reached ? 1 : 0,
         pb.reached_path_end ? 1 : 0, pb.seconds, pb.time_to_goal, pb.path_length, pb.walked,
         pb.contact, pb.skating, pb.feet_outside, pb.foot_joints_outside, pb.feet_off_walkable,
         pb.feet_below, pb.marker_inside, pb.mesh_inside, pb.mesh_depth,
         static_cast<long long>(pb.pelvis_inside), pb.min_distance,
         static_cast<long long>(pb.overlap_frames), static_cast<long long>(pb.stood),
-        static_cast<long long>(pb.waited), pb.correction_mean, pb.correction_max, pb.final_dist,
-        pb.note.c_str());
+        static_cast<long long>(pb.stood_scene), static_cast<long long>(pb.waited),
+        pb.correction_mean, pb.correction_max, pb.final_dist, pb.note.c_str());
     csv << line;
     jb.push_back(bodyJson(pb, p));
     res.reached += pb.reached;

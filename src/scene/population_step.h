@@ -34,6 +34,10 @@ struct StepHooks {
   LatentSource* resample_latents = nullptr;
   // [B] bool, or undefined: bodies that stand still this level (e.g. at their goal).
   at::Tensor hold;
+  // Output (if set): [B] bool, the bodies that did not hold and had every candidate
+  // rejected by `cost` after the re-draws (they stand because of the scene, not because
+  // the selection kept them apart from the others).
+  at::Tensor* scene_rejected = nullptr;
 };
 
 // One level for every body of `s` (goal [B,3] and floor [B] as Synthesizer::step). The
