@@ -37,7 +37,7 @@ waypoint_thresh: 0.75   # [m] advance to the next waypoint within this
 goal_thresh: 0.5        # [m] pelvis this close to the goal: reached; the body then stands
 lookahead: true         # head for the farthest waypoint in a straight walkable line
 crowd:                  # the crowd that leads the bodies (docs/inference.md)
-  enabled: false            # off: each body follows its navmesh waypoints
+  enabled: true             # on: every body follows its agent's cooperative plan (off: its navmesh waypoints)
   radius_margin: 0.08       # [m] added to half of avoid.min_separation: each agent's disc
   max_speed: 1.2            # [m/s] fastest planned walk
   max_acceleration: 3.0     # [m/s^2]
@@ -50,6 +50,7 @@ crowd:                  # the crowd that leads the bodies (docs/inference.md)
   plan_cell: 0.1            # [m] grid of the cooperative space-time plan
   plan_window: 6            # [s] planned ahead, again every primitive
   plan_edge: 0.2            # [m] planned steps this near the navmesh's edge cost more
+  give_way: true            # a body at its goal steps aside for one held back behind it
 avoid:                  # scene terms of the search (docs/inference.md)
   enabled: true
   map_cell: 0.05            # [m] obstacle / walkable grid
@@ -59,15 +60,16 @@ avoid:                  # scene terms of the search (docs/inference.md)
   clearance: 0.35           # [m] marker distance to obstacles wanted ...
   weight_clearance: 20      # [1/m] ... cost per metre nearer
   min_separation: 0.6       # [m] pelvis-to-pelvis distance kept between bodies
-  resample: 1               # re-draws before a body whose candidates are all rejected stands
-  limb_radius: 0            # [m] capsules along the limbs between markers are judged too
+  resample: 3               # re-draws before a body whose candidates are all rejected stands
+  limb_radius: 0.03         # [m] capsules along the limbs between markers are judged too
+  arm_clearance: 0.08       # [m] arms nearer to an obstacle are swung away before the body fit
 batch: 64
 seed: 0
 output_dir: ../../out/evaluate/scene_apartment
 write: {npz: false, details: false, glb: true}
 seeds: [0, 1, 2, 3, 4]  # one population per seed, rows per seed and in total
 variants:               # the same plans, led two ways
-  - name: waypoints     # the keys above: each body follows its navmesh waypoints
-  - name: crowd         # a DetourCrowd crowd with a cooperative plan leads (opt-in)
-    crowd: {enabled: true}
-    avoid: {limb_radius: 0.03, resample: 3}
+  - name: crowd         # the keys above: a DetourCrowd crowd with a cooperative plan leads
+  - name: waypoints     # each body follows its navmesh waypoints (the default before 2026-12-23)
+    crowd: {enabled: false}
+    avoid: {limb_radius: 0, resample: 1, arm_clearance: 0}

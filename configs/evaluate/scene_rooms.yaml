@@ -51,6 +51,8 @@ avoid:                  # scene terms of the search (docs/inference.md)
   clearance: 0.35           # [m] marker distance to obstacles wanted ...
   weight_clearance: 20      # [1/m] ... cost per metre nearer
   resample: 1               # re-draws before a body whose candidates are all rejected stands
+  limb_radius: 0            # [m] capsules along the limbs judged too (0: markers only)
+  arm_clearance: 0          # [m] arms swung away from obstacles before the body fit (0: off)
   plan_radius: 0.35         # [m] paths planned for a wider body where the room leaves room
   start_fit: 10             # start poses with an arm in the furniture drawn again, at most,
   start_clearance: 0.1      # [m] ... and those with a marker nearer than this to it

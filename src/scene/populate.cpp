@@ -119,7 +119,7 @@ StartPoseFit startPoseFit(const PopulateConfig& c, InferenceModels& models, cons
   const float* q = mk.data_ptr<float>();
   f.clearance = 1e9f;
   for (int64_t k = 0; k < mk.size(1); ++k)
-    f.clearance = std::min(f.clearance, map.obstacleDistance(q[3 * k], q[3 * k + 1]));
+    f.clearance = std::min(f.clearance, map.obstacleDistance(q[3 * k], q[3 * k + 1], q[3 * k + 2]));
   if (c.avoid.start_clearance > 0)
     f.score = std::max(f.score, static_cast<float>(c.avoid.start_clearance) - f.clearance);
   return f;

@@ -168,6 +168,9 @@ void describeEvaluateScene(Section& s, EvaluateSceneConfig& c) {
            "pairs_per_scene start-goal pairs per scene of `scenes`, each body as if alone "
            "(docs/inference.md)");
   const bool single = c.protocol == "single";
+  // DIMOS's bodies walk as if alone: no crowd leads them unless a config says so (and
+  // then it is refused below).
+  if (single) c.base.crowd.enabled = false;
   readPopulate(s, c.base, !single);
   s.pathList("scenes", c.scenes,
              "protocol single: scene OBJs, or folders whose *.obj are scenes (e.g. `gamma scene "

@@ -41,9 +41,9 @@ struct AvoidConfig {
   double weight_clearance = 20;
   double min_separation = 0.6;
   double personal_space = 0;
-  int resample = 1;
-  double limb_radius = 0;
-  double arm_clearance = 0;
+  int resample = 3;
+  double limb_radius = 0.03;
+  double arm_clearance = 0.08;
   double plan_radius = 0;
   int start_fit = 0;
   double start_clearance = 0;
@@ -54,7 +54,7 @@ struct AvoidConfig {
 // the policy and search follow each agent's plan. Off: the waypoint follower
 // (src/scene/path_follow.h).
 struct CrowdConfig {
-  bool enabled = false;
+  bool enabled = true;
   double radius_margin = 0.08;
   bool radius_from_body = false;
   double max_speed = 1.2;
@@ -68,7 +68,7 @@ struct CrowdConfig {
   double plan_cell = 0.1;
   double plan_window = 6.0;
   double plan_edge = 0.2;
-  bool give_way = false;
+  bool give_way = true;
 };
 
 // `gamma populate --config`: bodies walking navmesh paths with the policy and search.

@@ -143,8 +143,11 @@ SceneMap SceneMap::build(const SceneMesh& scene, const NavMesh& nav, const Navme
   const float zlo = scene.bmin[2], zhi = scene.bmax[2];
   const float band0 = static_cast<float>(nav.minHeight() + bake.max_climb);
   const float band1 = static_cast<float>(nav.minHeight() + bake.agent_height);
+  const float low1 = static_cast<float>(nav.minHeight() + kLowTop + cell);
+  m.level_ = static_cast<float>(nav.minHeight());
   m.solid_begin_.assign(nc + 1, 0);
   m.blocked_.assign(nc, 0);
+  std::vector<uint8_t> blocked_low(nc, 0);
   std::vector<std::pair<float, float>> iv;
   for (size_t id = 0; id < nc; ++id) {
     auto& cr = cross[id];
@@ -179,6 +182,7 @@ SceneMap SceneMap::build(const SceneMesh& scene, const NavMesh& nav, const Navme
     for (const auto& e : merged) {
       m.solid_.insert(m.solid_.end(), {e.first, e.second});
       if (e.second > band0 && e.first < band1) m.blocked_[id] = 1;
+      if (e.second > band0 && e.first < low1) blocked_low[id] = 1;
     }
     m.solid_begin_[id + 1] = static_cast<int32_t>(m.solid_.size() / 2);
   }
@@ -195,6 +199,7 @@ SceneMap SceneMap::build(const SceneMesh& scene, const NavMesh& nav, const Navme
     return s;  // < 0 inside
   };
   m.obstacle_ = signedField(m.blocked_);
+  m.low_ = signedField(blocked_low);
   std::vector<uint8_t> on_nav(nc);
   for (int j = 0; j < ny; ++j)
     for (int i = 0; i < nx; ++i) {
@@ -229,6 +234,10 @@ float SceneMap::sample(const std::vector<float>& f, float x, float y, float outs
 
 float SceneMap::obstacleDistance(float x, float y) const {
   return sample(obstacle_, x, y, static_cast<float>(kMargin));
+}
+float SceneMap::obstacleDistance(float x, float y, float z) const {
+  return z < level_ + kLowTop ? sample(low_, x, y, static_cast<float>(kMargin))
+                              : sample(obstacle_, x, y, static_cast<float>(kMargin));
 }
 float SceneMap::walkableDistance(float x, float y) const {
   return sample(walkable_, x, y, static_cast<float>(kMargin + 1));

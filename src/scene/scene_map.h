@@ -28,6 +28,11 @@ class SceneMap {
 
   // Bilinear in the cell-centre samples; outside the grid: far outside.
   float obstacleDistance(float x, float y) const;  // [m] > 0 free, < 0 inside an obstacle
+  // The same for a point at height z: below kLowTop above the walking level only the
+  // solids that reach that low count (a toe under a table top, a shin under a desk is
+  // free; the table's legs, a sofa's base or a wall are not); above it, obstacleDistance.
+  float obstacleDistance(float x, float y, float z) const;
+  static constexpr float kLowTop = 0.3f;           // [m] above the walking level
   float walkableDistance(float x, float y) const;  // [m] < 0 on the walkable area, > 0 off
   float navmeshDistance(float x, float y) const;   // [m] 0 over the navmesh, else to it
   // (x, y, z) is inside an obstacle: more than `tol` inside horizontally, and within one
@@ -56,6 +61,8 @@ class SceneMap {
   int nx_ = 0, ny_ = 0;
   double cell_ = 0.05, ox_ = 0, oy_ = 0;
   std::vector<float> obstacle_, walkable_, navmesh_;  // [ny*nx] distance fields
+  std::vector<float> low_;  // obstacle distance of solids reaching below kLowTop (+ a cell)
+  float level_ = 0;         // walking level (the navmesh's lowest height)
   std::vector<uint8_t> blocked_;
   std::vector<int32_t> solid_begin_;  // [ny*nx+1] offsets into solid_
   std::vector<float> solid_;          // z0, z1 pairs

@@ -23,7 +23,8 @@ float capsuleDepth(const SceneMap& map, const float* q, const LimbCapsules& l, f
   auto at = [&](const std::array<int64_t, 2>& s, float t) {
     const float* a = q + 3 * s[0];
     const float* b = q + 3 * s[1];
-    const float d = map.obstacleDistance(a[0] + t * (b[0] - a[0]), a[1] + t * (b[1] - a[1]));
+    const float d = map.obstacleDistance(a[0] + t * (b[0] - a[0]), a[1] + t * (b[1] - a[1]),
+                                         a[2] + t * (b[2] - a[2]));
     deepest = std::max(deepest, l.radius - d);
     if (closest) *closest = std::min(*closest, d - l.radius);
   };
@@ -75,7 +76,8 @@ ScenePenetration scenePenetration(const SceneMap& map, const at::Tensor& markers
   for (int64_t b = 0; b < B; ++b) {
     const float* q = M + b * K * 3;
     for (int64_t k = 0; k < K; ++k)
-      p.depth[b] = std::max(p.depth[b], -map.obstacleDistance(q[3 * k], q[3 * k + 1]));
+      p.depth[b] =
+          std::max(p.depth[b], -map.obstacleDistance(q[3 * k], q[3 * k + 1], q[3 * k + 2]));
     if (limbs && !limbs->segments.empty())
       p.depth[b] = std::max(p.depth[b], capsuleDepth(map, q, *limbs, nullptr));
     for (int64_t k : feet)
@@ -120,7 +122,7 @@ at::Tensor sceneCandidateCost(const SceneJudge& judge, const at::Tensor& markers
     for (int64_t f = first; f < L && !reject; ++f) {
       const float* q = M + ((n * L + f) * K) * 3;
       for (int64_t k = 0; k < K; ++k) {
-        const float d = map.obstacleDistance(q[3 * k], q[3 * k + 1]);
+        const float d = map.obstacleDistance(q[3 * k], q[3 * k + 1], q[3 * k + 2]);
         closest = std::min(closest, d);
         if (d < -pen) {
           reject = true;
@@ -192,47 +194,42 @@ at::Tensor separationSelect(at::Tensor& cost, const at::Tensor& joints, const at
   auto pel = [&](int64_t n, int64_t f) { return J + ((n * L + first + f) * J3) * 3; };
   auto sel = at::empty({B * keep}, at::kLong);
   int64_t* out = sel.data_ptr<int64_t>();
-  std::vector<int64_t> order(m);
-  for (int64_t b = 0; b < B; ++b) {
-    float* cb = cs + b * m;
-    std::iota(order.begin(), order.end(), 0);
-    std::stable_sort(order.begin(), order.end(),
-                     [&](int64_t x, int64_t y) { return cb[x] < cb[y]; });
+  // Body b's clear candidates (up to `keep`, cheapest first) against every other body's
+  // paths as they stand.
+  std::vector<std::vector<int64_t>> orders(B);
+  auto clearOnes = [&](int64_t b) {
     std::vector<int64_t> ok;
-    if (!S[b]) {
-      for (int64_t i : order) {
-        if (std::isinf(cb[i])) break;
-        const int64_t n = b * m + i;
-        const float* from = &P0[(b * npb + i / C) * 2];  // the candidate's parent node
-        bool clear = true;
-        for (int64_t o = 0; o < B && clear; ++o) {
-          if (o == b) continue;
-          const auto& po = paths[o];
-          for (size_t q0 = 0; q0 < po.size() && clear; q0 += 2 * F) {
-            const float now = std::hypot(from[0] - po[q0], from[1] - po[q0 + 1]);
-            float dmin = 1e9f, end = 0;
-            for (int64_t f = 0; f < F; ++f) {
-              const float* p = pel(n, f);
-              end = std::hypot(p[0] - po[q0 + 2 * f], p[1] - po[q0 + 2 * f + 1]);
-              dmin = std::min(dmin, end);
-            }
-            if (dmin < sep && dmin < now) clear = false;
-            // Personal space, judged where the primitive ends: bodies stop short of each
-            // other there, which leaves the frames in between room to sway (a body held
-            // at exactly the separation between two others could not move at all: every
-            // candidate's pelvis sways a centimetre or two towards one of them).
-            if (end < space && end < now) clear = false;
+    const float* cb = cs + b * m;
+    for (int64_t i : orders[b]) {
+      if (std::isinf(cb[i])) break;
+      const int64_t n = b * m + i;
+      const float* from = &P0[(b * npb + i / C) * 2];  // the candidate's parent node
+      bool clear = true;
+      for (int64_t o = 0; o < B && clear; ++o) {
+        if (o == b) continue;
+        const auto& po = paths[o];
+        for (size_t q0 = 0; q0 < po.size() && clear; q0 += 2 * F) {
+          const float now = std::hypot(from[0] - po[q0], from[1] - po[q0 + 1]);
+          float dmin = 1e9f, end = 0;
+          for (int64_t f = 0; f < F; ++f) {
+            const float* p = pel(n, f);
+            end = std::hypot(p[0] - po[q0 + 2 * f], p[1] - po[q0 + 2 * f + 1]);
+            dmin = std::min(dmin, end);
           }
+          if (dmin < sep && dmin < now) clear = false;
+          // Personal space, judged where the primitive ends: bodies stop short of each
+          // other there, which leaves the frames in between room to sway (a body held
+          // at exactly the separation between two others could not move at all: every
+          // candidate's pelvis sways a centimetre or two towards one of them).
+          if (end < space && end < now) clear = false;
         }
-        if (clear) ok.push_back(i);
-        if (static_cast<int>(ok.size()) == keep) break;
       }
+      if (clear) ok.push_back(i);
+      if (static_cast<int>(ok.size()) == keep) break;
     }
-    if (ok.empty()) {
-      cb[order[0]] = kInf;  // stands: its paths stay its nodes' places
-      for (int k = 0; k < keep; ++k) out[b * keep + k] = b * m + order[0];
-      continue;
-    }
+    return ok;
+  };
+  auto take = [&](int64_t b, const std::vector<int64_t>& ok) {
     for (int k = 0; k < keep; ++k)
       out[b * keep + k] = b * m + ok[std::min<size_t>(k, ok.size() - 1)];
     paths[b].clear();
@@ -241,6 +238,33 @@ at::Tensor separationSelect(at::Tensor& cost, const at::Tensor& joints, const at
         const float* p = pel(b * m + i, f);
         paths[b].insert(paths[b].end(), {p[0], p[1]});
       }
+  };
+  std::vector<int64_t> refused;  // bodies with finite candidates that all came too close
+  for (int64_t b = 0; b < B; ++b) {
+    float* cb = cs + b * m;
+    orders[b].resize(m);
+    std::iota(orders[b].begin(), orders[b].end(), 0);
+    std::stable_sort(orders[b].begin(), orders[b].end(),
+                     [&](int64_t x, int64_t y) { return cb[x] < cb[y]; });
+    const std::vector<int64_t> ok = S[b] ? std::vector<int64_t>{} : clearOnes(b);
+    if (ok.empty()) {
+      if (!S[b] && !std::isinf(cb[orders[b][0]])) refused.push_back(b);
+      for (int k = 0; k < keep; ++k) out[b * keep + k] = b * m + orders[b][0];
+      continue;  // it stands (for now): its paths stay its nodes' places
+    }
+    take(b, ok);
+  }
+  // A second pass for the refused: the bodies after one in the order were judged as if
+  // they stood where they are, though many of them walk on (a body behind another in a
+  // queue refused every step towards the other's place now). Against what every other
+  // body has chosen since, some of its candidates are clear; each one taken is judged
+  // against everything chosen before it, so every pair still keeps the separation.
+  for (int64_t b : refused) {
+    const std::vector<int64_t> ok = clearOnes(b);
+    if (ok.empty())
+      cs[b * m + orders[b][0]] = kInf;  // stands
+    else
+      take(b, ok);
   }
   return sel;
 }
