@@ -518,6 +518,13 @@ TEST(Synthesizer, StandingBodiesRepeatTheirLastFrameAndRejectedOnesRedraw) {
   EXPECT_TRUE(lv2.held[1].item<bool>());
   EXPECT_TRUE(at::allclose(lv2.params[1][kPrimitiveFrames - 1], seed1[1][t - 1]));
   EXPECT_EQ(lv2.cost[1].item<float>(), 0.f);
+  // A body not to be drawn again (avoid.redraw_stuck off, after a stood level) stands at once.
+  r.no_redraw = at::tensor({0, 1}).to(at::kBool);
+  int64_t none = 0;
+  const PrimitiveLevel& lv_once = populationStep(s, z, {}, {}, r, &none);
+  EXPECT_EQ(none, 0);
+  EXPECT_TRUE(lv_once.held[1].item<bool>());
+  r.no_redraw = at::Tensor();
   // Why a body stands: body 1 by the scene (the cost hook), body 0 by the selection (it
   // refuses all of body 0's candidates, as the separation does).
   at::Tensor why;

@@ -62,6 +62,7 @@ avoid:                  # scene terms of the search (docs/inference.md)
   weight_clearance: 20      # [1/m] ... cost per metre nearer
   min_separation: 0.6       # [m] pelvis-to-pelvis distance kept between bodies
   resample: 3               # re-draws before a body whose candidates are all rejected stands
+  redraw_stuck: false       # ... but not again while it stands so (one draw a primitive)
   limb_radius: 0.03         # [m] capsules along the limbs between markers are judged too
   arm_clearance: 0.08       # [m] arms nearer to an obstacle are swung away before the body fit
 batch: 64

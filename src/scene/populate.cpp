@@ -410,6 +410,10 @@ double simulateBatch(const Population& w, GammaPolicy policy, const std::vector<
           map,
           synth.seedBodyMarkers().index_select(0, at::arange(B, at::kLong) * synth.nodesPerBody()),
           feet, &limbs);
+    if (!c.avoid.redraw_stuck && scene_rejected.defined()) {
+      hooks.no_redraw = scene_rejected.clone();
+      for (int64_t k = 0; k < B; ++k) hooks.no_redraw.data_ptr<bool>()[k] &= stood[k] != 0;
+    }
     const PrimitiveLevel& lv = populationStep(synth, lat, goal, fl, hooks, &redraws);
     auto held = lv.held.contiguous();
     prev = cur;

@@ -65,6 +65,7 @@ const PrimitiveLevel& populationStep(Synthesizer& s, LatentSource& latents, cons
   // Bodies whose every candidate is rejected draw all of theirs again.
   for (int r = 0; r < hooks.resample; ++r) {
     auto bad = lv.c.cost.reshape({B, lv.per_body}).isinf().all(1) & ~standing;
+    if (hooks.no_redraw.defined()) bad = bad & ~hooks.no_redraw.to(at::kBool);
     if (!bad.any().item<bool>()) break;
     LatentSource& src = hooks.resample_latents ? *hooks.resample_latents : latents;
     const std::vector<int64_t> redo = bodiesWhere(bad);

@@ -32,6 +32,10 @@ struct StepHooks {
   // policy gives), else from the level's latents.
   int resample = 0;
   LatentSource* resample_latents = nullptr;
+  // [B] bool, or undefined: bodies not drawn again this level (e.g. those that stood the
+  // level before with every candidate rejected: drawing them again every level costs the
+  // most and frees few).
+  at::Tensor no_redraw;
   // [B] bool, or undefined: bodies that stand still this level (e.g. at their goal).
   at::Tensor hold;
   // Output (if set): [B] bool, the bodies that did not hold and had every candidate

@@ -32,6 +32,9 @@ void readAvoid(Section s, AvoidConfig& c) {
            "to sway above min_separation (0: off)");
   s.number("resample", c.resample, 0, 100, "count",
            "re-draws before a body whose candidates are all rejected stands");
+  s.boolean("redraw_stuck", c.redraw_stuck,
+            "re-draw also a body that stood the primitive before with every candidate rejected "
+            "by the scene (off: such a body gets one draw a primitive until it moves)");
   s.number("limb_radius", c.limb_radius, 0, 0.2, "m",
            "capsules of this radius along the limbs between markers are judged too (0: the "
            "markers only)");

@@ -42,6 +42,7 @@ struct AvoidConfig {
   double min_separation = 0.6;
   double personal_space = 0;
   int resample = 3;
+  bool redraw_stuck = false;
   double limb_radius = 0.03;
   double arm_clearance = 0.08;
   double plan_radius = 0;
