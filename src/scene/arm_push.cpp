@@ -9,13 +9,14 @@
 #include "body/marker_set.h"
 #include "core/error.h"
 #include "scene/scene_map.h"
+#include "scene/scene_search.h"
 
 namespace gm {
 
 ArmChains armChains(const MarkerSet& markers) {
   ArmChains out;
-  // The same tip rule as the limb capsules (scene_search.cpp): the finger and thumb tips
-  // lie beyond their markers on the line from the wrist.
+  // The finger and thumb tips lie beyond their markers on the line from the wrist (the
+  // limb capsules' tip rule, LimbCapsules::kTipAt).
   static const char* kPoints[] = {"BCEP", "ELB", "ELBIN", "FRM2", "FRM2IN",
                                   "OWR",  "IWR", "FIN",   "THMB"};
   for (const char* side : {"L", "R"}) {
@@ -52,7 +53,7 @@ bool pushOnce(const SceneMap& map, const ArmChains::Arm& arm, const ArmPushOptio
   for (const auto& t : arm.tips) {
     const float* a = q + 3 * t[0];
     const float* b = q + 3 * t[1];
-    for (float f : {1.35f, 1.7f})
+    for (float f : LimbCapsules::kTipAt)
       consider(a[0] + f * (b[0] - a[0]), a[1] + f * (b[1] - a[1]), a[2] + f * (b[2] - a[2]));
   }
   if (need <= 1e-4f || reach < 0.05f || budget <= 0) return false;

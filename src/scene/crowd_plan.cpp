@@ -12,10 +12,11 @@ namespace gm {
 namespace {
 constexpr int kMaxExpansions = 80000;  // per agent and plan: then the best state seen
 constexpr int kPatience = 15;          // plans without progress before an agent goes first
-constexpr double kYieldRange =
-    2.0;                         // [m] a held-back agent this near makes one at its goal give way
-constexpr int kYieldPlans = 15;  // plans it gives way at least
-constexpr int kYieldMax = 100;   // plans after which it stays wherever it is
+// Giving way: a held-back agent within kYieldRange [m] makes one at its goal give way for at
+// least kYieldPlans plans; after kYieldMax plans it stays wherever it is.
+constexpr double kYieldRange = 2.0;
+constexpr int kYieldPlans = 15;
+constexpr int kYieldMax = 100;
 }  // namespace
 
 SpaceTimePlanner::SpaceTimePlanner(const NavMesh& nav, const Options& o)

@@ -91,7 +91,7 @@ class SpaceTimePlanner {
   bool give_way_ = false;
   float rmax_ = 0;
   int shift_ = 0;                  // time steps from the last plan to this one
-  std::vector<uint8_t> parked_;    // the arrived flags the distance fields were made for
+  std::vector<uint8_t> parked_;    // who stays put (arrived, not giving way) in the distance fields
   std::vector<uint8_t> reserved_;  // [(steps+1) * cells] agents whose disc blocks a cell
   std::vector<float> best_;        // A* scratch [(steps+1) * cells]: cost so far
   std::vector<int32_t> parent_;

@@ -400,11 +400,10 @@ double simulateBatch(const Population& w, GammaPolicy policy, const std::vector<
       follow->level(cur, fl.data_ptr<float>(), H, goal.data_ptr<float>());
     // (A body at its goal that gives way to another moves this level: crowd.give_way.)
     auto yielding = [&](int64_t k) { return lead && lead->yielding(static_cast<int>(k)); };
-    settled = hold.clone();
+    settled = at::empty({B}, at::kBool);
     for (int64_t k = 0; k < B; ++k) settled.data_ptr<bool>()[k] = H[k] && !yielding(k);
-    hooks.hold = settled.clone();
-    bool* HH = hooks.hold.data_ptr<bool>();
-    for (int64_t k = 0; k < B; ++k) HH[k] = HH[k] || wait[k];
+    // (Bodies whose plan waits stand too.)
+    hooks.hold = settled | at::from_blob(wait.data(), {B}, at::kByte).to(at::kBool);
     if (c.avoid.enabled)
       now = scenePenetration(
           map,
@@ -425,7 +424,8 @@ double simulateBatch(const Population& w, GammaPolicy policy, const std::vector<
       const bool still = held.data_ptr<bool>()[k];
       stood[k] = still && !wait[k];
       if (r.arrive_prim < 0) (wait[k] ? r.waited : r.stood) += still;
-      if (r.arrive_prim < 0 && still && !wait[k]) r.stood_scene += scene_rejected[k].item<bool>();
+      if (r.arrive_prim < 0 && still && !wait[k])
+        r.stood_scene += scene_rejected.data_ptr<bool>()[k];
       if (follow) follow->stood(static_cast<int>(k), still);
       const float px = cur[3 * k], py = cur[3 * k + 1];
       float h;

@@ -73,7 +73,8 @@ const PrimitiveLevel& populationStep(Synthesizer& s, LatentSource& latents, cons
     if (redraws) *redraws += static_cast<int64_t>(redo.size());
   }
   if (hooks.scene_rejected)
-    *hooks.scene_rejected = lv.c.cost.reshape({B, lv.per_body}).isinf().all(1) & ~standing;
+    *hooks.scene_rejected =
+        (lv.c.cost.reshape({B, lv.per_body}).isinf().all(1) & ~standing).contiguous();
   const auto t0 = std::chrono::steady_clock::now();
   const at::Tensor sel = selectKept(s, lv, hooks, standing);
   lv.search_seconds += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();

@@ -34,7 +34,7 @@ float capsuleDepth(const SceneMap& map, const float* q, const LimbCapsules& l, f
   // The finger and thumb tips beyond their markers, on the line from the wrist, and the
   // face beyond the forehead markers, on the line from the back of the head.
   for (const auto& s : l.tips)
-    for (float t : {1.35f, 1.7f}) at(s, t);
+    for (float t : LimbCapsules::kTipAt) at(s, t);
   return deepest;
 }
 

@@ -25,6 +25,10 @@ struct MarkerSet;
 // under a desk). A sample is in an obstacle when it is nearer to it than the capsule's
 // radius.
 struct LimbCapsules {
+  // Where the tips past a tip pair's second marker are sampled, as multiples of the pair's
+  // vector from its first marker (the finger and thumb tips beyond FIN and THMB seen from
+  // the wrist; the face beyond the forehead); the arm push (arm_push.h) uses the same.
+  static constexpr float kTipAt[2] = {1.35f, 1.7f};
   std::vector<std::array<int64_t, 2>> segments;  // marker pairs
   std::vector<std::array<int64_t, 2>> tips;  // wrist -> finger, back -> front of the head: beyond
   float radius = 0;                          // [m]
