@@ -161,6 +161,33 @@ TEST(SceneSearch, CandidateCostRejectsPenetrationAndFeetOffTheFloor) {
   EXPECT_NEAR(with_feet[3].item<float>() - cost[3].item<float>(),
               5 * b.map.navmeshDistance(2.6f, 2.0f), 1e-5);
   EXPECT_TRUE(std::isinf(with_feet[1].item<float>()));
+  c.weight_feet_off_navmesh = 0;
+
+  // The pelvis rule (avoid.pelvis_slack): candidate 3's pelvis, 0.1 - 0.15 m off the
+  // navmesh in every new frame, is rejected at a 0.05 m slack unless the body is already
+  // that far off (it may stay, not go farther) or its slack is wider; without the bodies'
+  // pelvis distances (no `pelvis_off`) it costs as above.
+  const float off3 = b.map.navmeshDistance(2.6f, 2.0f);
+  ASSERT_GT(off3, 0.06f);
+  ScenePenetration now;
+  now.depth.assign(5, 0.f);
+  now.off_walkable.assign(5, 0.f);
+  c.pelvis_slack = 0.05;
+  auto no_pelvis = sceneCandidateCost({b.map, feet, c}, mk, jt, 1, &now);
+  EXPECT_NEAR(no_pelvis[3].item<float>(), cost[3].item<float>(), 1e-5);
+  now.pelvis_off.assign(5, 0.f);
+  auto strict = sceneCandidateCost({b.map, feet, c}, mk, jt, 1, &now);
+  EXPECT_TRUE(std::isinf(strict[3].item<float>()));
+  EXPECT_NEAR(strict[0].item<float>(), 0.f, 1e-6);
+  EXPECT_NEAR(strict[4].item<float>(), 0.f, 1e-6);
+  now.pelvis_off[3] = off3 + 0.01f;  // already farther off: it may stay
+  EXPECT_NEAR(sceneCandidateCost({b.map, feet, c}, mk, jt, 1, &now)[3].item<float>(),
+              cost[3].item<float>(), 1e-5);
+  now.pelvis_off[3] = 0;
+  c.pelvis_slack = off3 + 0.01;  // a wider slack
+  EXPECT_FALSE(std::isinf(sceneCandidateCost({b.map, feet, c}, mk, jt, 1, &now)[3].item<float>()));
+  c.pelvis_slack = 0;  // off: a cost only
+  EXPECT_FALSE(std::isinf(sceneCandidateCost({b.map, feet, c}, mk, jt, 1, &now)[3].item<float>()));
 }
 
 // Joints [B*m,L,3,3] with every frame's pelvis on a line from `from` to `to`.

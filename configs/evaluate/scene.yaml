@@ -64,6 +64,7 @@ avoid:                  # scene terms of the search (docs/inference.md)
   redraw_stuck: false       # ... but not again while it stands so (one draw a primitive)
   limb_radius: 0.03         # [m] capsules along the limbs between markers are judged too
   arm_clearance: 0.08       # [m] arms nearer to an obstacle are swung away before the body fit
+  pelvis_slack: 0.1         # [m] a pelvis farther off the navmesh (than now) rejects its candidate
 batch: 64
 seed: 0
 output_dir: ../../out/evaluate/scene_rooms
@@ -73,4 +74,4 @@ variants:               # the same plans, led two ways
   - name: crowd         # the keys above: a DetourCrowd crowd with a cooperative plan leads
   - name: waypoints     # each body follows its navmesh waypoints (the default before 2026-12-23)
     crowd: {enabled: false}
-    avoid: {limb_radius: 0, resample: 1, arm_clearance: 0}
+    avoid: {limb_radius: 0, resample: 1, arm_clearance: 0, pelvis_slack: 0}

@@ -54,6 +54,7 @@ avoid:                  # scene terms of the search (docs/inference.md)
   limb_radius: 0            # [m] capsules along the limbs judged too (0: markers only)
   arm_clearance: 0          # [m] arms swung away from obstacles before the body fit (0: off)
   redraw_stuck: true        # re-draw a body every primitive it stands (their figures' rule)
+  pelvis_slack: 0           # [m] the pelvis off the navmesh a cost only (their figures' rule)
   plan_radius: 0.35         # [m] paths planned for a wider body where the room leaves room
   start_fit: 10             # start poses with an arm in the furniture drawn again, at most,
   start_clearance: 0.1      # [m] ... and those with a marker nearer than this to it

@@ -64,6 +64,7 @@ avoid:                  # scene terms of the search (docs/inference.md)
   redraw_stuck: false       # ... but not again while it stands so (one draw a primitive)
   limb_radius: 0.03         # [m] capsules along the limbs between markers are judged too
   arm_clearance: 0.08       # [m] arms nearer to an obstacle are swung away before the body fit
+  pelvis_slack: 0.1         # [m] a pelvis farther off the navmesh (than now) rejects its candidate
 batch: 64
 seed: 0
 output_dir: ../../out/populate/demo

@@ -298,6 +298,23 @@ struct BatchLatents {
   LatentSource& source() { return policy ? static_cast<LatentSource&>(*policy) : gauss; }
 };
 
+// How deep each body's first node is in the scene now (and, with avoid.pelvis_slack, how
+// far its pelvis `cur` [3B] is off the navmesh): candidates may not go deeper.
+ScenePenetration penetrationNow(const Synthesizer& synth, const SceneMap& map,
+                                const std::vector<int64_t>& feet, const LimbCapsules& limbs,
+                                const std::vector<float>& cur, const AvoidConfig& avoid) {
+  const int64_t B = synth.numBodies();
+  ScenePenetration now = scenePenetration(
+      map, synth.seedBodyMarkers().index_select(0, at::arange(B, at::kLong) * synth.nodesPerBody()),
+      feet, &limbs);
+  if (avoid.pelvis_slack > 0) {
+    now.pelvis_off.resize(B);
+    for (int64_t k = 0; k < B; ++k)
+      now.pelvis_off[k] = map.navmeshDistance(cur[3 * k], cur[3 * k + 1]);
+  }
+  return now;
+}
+
 }  // namespace
 
 double simulateBatch(const Population& w, GammaPolicy policy, const std::vector<int>& ids,
@@ -404,11 +421,7 @@ double simulateBatch(const Population& w, GammaPolicy policy, const std::vector<
     for (int64_t k = 0; k < B; ++k) settled.data_ptr<bool>()[k] = H[k] && !yielding(k);
     // (Bodies whose plan waits stand too.)
     hooks.hold = settled | at::from_blob(wait.data(), {B}, at::kByte).to(at::kBool);
-    if (c.avoid.enabled)
-      now = scenePenetration(
-          map,
-          synth.seedBodyMarkers().index_select(0, at::arange(B, at::kLong) * synth.nodesPerBody()),
-          feet, &limbs);
+    if (c.avoid.enabled) now = penetrationNow(synth, map, feet, limbs, cur, c.avoid);
     if (!c.avoid.redraw_stuck && scene_rejected.defined()) {
       hooks.no_redraw = scene_rejected.clone();
       for (int64_t k = 0; k < B; ++k) hooks.no_redraw.data_ptr<bool>()[k] &= stood[k] != 0;

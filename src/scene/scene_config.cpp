@@ -35,6 +35,11 @@ void readAvoid(Section s, AvoidConfig& c) {
   s.boolean("redraw_stuck", c.redraw_stuck,
             "re-draw also a body that stood the primitive before with every candidate rejected "
             "by the scene (off: such a body gets one draw a primitive until it moves)");
+  s.number("pelvis_slack", c.pelvis_slack, 0, 2, "m",
+           "a candidate whose pelvis goes farther than this off the navmesh (and farther "
+           "than it is now) is rejected: the navmesh is baked for the body's clearance, and a "
+           "pelvis far off it has cut a corner into a door jamb (0: a cost only, "
+           "weight_off_navmesh)");
   s.number("limb_radius", c.limb_radius, 0, 0.2, "m",
            "capsules of this radius along the limbs between markers are judged too (0: the "
            "markers only)");

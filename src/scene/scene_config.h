@@ -43,6 +43,7 @@ struct AvoidConfig {
   double personal_space = 0;
   int resample = 3;
   bool redraw_stuck = false;
+  double pelvis_slack = 0.1;
   double limb_radius = 0.03;
   double arm_clearance = 0.08;
   double plan_radius = 0;

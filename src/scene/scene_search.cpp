@@ -111,15 +111,25 @@ at::Tensor sceneCandidateCost(const SceneJudge& judge, const at::Tensor& markers
     // A body that already overlaps may move, as long as it goes no deeper.
     float pen = static_cast<float>(c.penetration_slack);
     float walk = static_cast<float>(c.walkable_slack);
+    // The pelvis keeps to the navmesh (baked for the body's clearance): a body that
+    // cuts a door's corner ends with a shoulder in the jamb and no way on.
+    float pelvis_walk = 1e9f;
     if (now) {
       const int64_t b = bodies ? (*bodies)[n / per_body] : n / per_body;
       pen = std::max(pen, now->depth[b]);
       walk = std::max(walk, now->off_walkable[b]);
+      if (c.pelvis_slack > 0 && !now->pelvis_off.empty())
+        pelvis_walk = std::max(static_cast<float>(c.pelvis_slack), now->pelvis_off[b]);
     }
     bool reject = false;
     float closest = 1e9f;  // smallest obstacle distance of any marker
     float feet_off = 0;    // sum over the new frames of the feet's largest navmesh distance
     for (int64_t f = first; f < L && !reject; ++f) {
+      const float* pf = J + ((n * L + f) * J3) * 3;
+      if (map.navmeshDistance(pf[0], pf[1]) > pelvis_walk) {
+        reject = true;
+        break;
+      }
       const float* q = M + ((n * L + f) * K) * 3;
       for (int64_t k = 0; k < K; ++k) {
         const float d = map.obstacleDistance(q[3 * k], q[3 * k + 1], q[3 * k + 2]);

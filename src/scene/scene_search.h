@@ -41,6 +41,7 @@ LimbCapsules limbCapsules(const MarkerSet& markers, double radius);
 // frame of markers [B,K,3]): a body placed or pushed into a wall may move out again.
 struct ScenePenetration {
   std::vector<float> depth, off_walkable;  // [B], 0 when clear
+  std::vector<float> pelvis_off;           // [B] pelvis off the navmesh [m] (empty: not judged)
 };
 ScenePenetration scenePenetration(const SceneMap& map, const at::Tensor& markers,
                                   const std::vector<int64_t>& feet,
@@ -54,6 +55,8 @@ ScenePenetration scenePenetration(const SceneMap& map, const at::Tensor& markers
 // shortfall of the closest marker's obstacle distance below c.clearance (bodies keep off
 // walls before a swinging arm would touch them) plus c.weight_feet_off_navmesh times the
 // mean over the new frames of the farthest foot marker's distance off the navmesh.
+// With c.pelvis_slack > 0 and `now` carrying pelvis_off, a candidate whose pelvis in a new
+// frame is farther than that off the navmesh (and farther than it is now) is rejected too.
 // With `now` (per body, candidates body-major), the slacks grow to what the body already
 // has, so that it is not stuck where it stands (it may not go deeper); `bodies` names the
 // body of each equal block of rows (null: blocks are bodies 0, 1, ...).
