@@ -113,7 +113,7 @@ at::Tensor sceneCandidateCost(const SceneJudge& judge, const at::Tensor& markers
     float walk = static_cast<float>(c.walkable_slack);
     // The pelvis keeps to the navmesh (baked for the body's clearance): a body that
     // cuts a door's corner ends with a shoulder in the jamb and no way on.
-    float pelvis_walk = 1e9f;
+    float pelvis_walk = kInf;  // off unless judged below
     if (now) {
       const int64_t b = bodies ? (*bodies)[n / per_body] : n / per_body;
       pen = std::max(pen, now->depth[b]);
@@ -126,7 +126,7 @@ at::Tensor sceneCandidateCost(const SceneJudge& judge, const at::Tensor& markers
     float feet_off = 0;    // sum over the new frames of the feet's largest navmesh distance
     for (int64_t f = first; f < L && !reject; ++f) {
       const float* pf = J + ((n * L + f) * J3) * 3;
-      if (map.navmeshDistance(pf[0], pf[1]) > pelvis_walk) {
+      if (pelvis_walk < kInf && map.navmeshDistance(pf[0], pf[1]) > pelvis_walk) {
         reject = true;
         break;
       }
