@@ -421,6 +421,38 @@ TEST(SpaceTimePlanner, PlansKeepDiscsApartAtEveryStepAndAvoidParkedAgents) {
   }
 }
 
+TEST(SpaceTimePlanner, OthersPlanRoundAStuckAgentWhereItStands) {
+  // An open 8 x 4 m room: agent 0 stands at (4, 2) with its goal 1.5 m north, agent 1
+  // walks from (2, 2) to (6, 2) through where agent 0 stands.
+  Baked b = bake(test::roomObj("stp_stuck", 8, 4, {}));
+  auto nearest = [&](const std::vector<uint8_t>& stuck, bool* reached) {
+    SpaceTimePlanner::Options o;
+    o.cell = 0.1;
+    o.window = 8;
+    SpaceTimePlanner p(b.nav, o);
+    p.add(4.0f, 3.5f, 0.3f);
+    p.add(6.0f, 2.0f, 0.3f);
+    p.plan({4.0f, 2.0f, 2.0f, 2.0f}, {0, 0}, 0, stuck);
+    reached[0] = p.reaches(0), reached[1] = p.reaches(1);
+    float d = 1e9f;
+    for (double t = 0; t <= o.window; t += p.stepSeconds()) {
+      const auto q = p.at(1, t);
+      d = std::min(d, std::hypot(q[0] - 4.0f, q[1] - 2.0f));
+    }
+    return d;
+  };
+  bool plain[2], stuck[2];
+  // Planned first, agent 0's plan leaves the line before agent 1 comes: agent 1 goes
+  // straight through where agent 0 is now.
+  EXPECT_LT(nearest({0, 0}, plain), 0.3f);
+  // Its body stands whatever its plan says: agent 1 goes round its disc, and agent 0 is
+  // still planned to its goal (after agent 1). (Discs are kept apart between cell
+  // centres: within a cell of the 0.6 m.)
+  EXPECT_GE(nearest({1, 0}, stuck), 0.6f - 0.1f);
+  EXPECT_TRUE(plain[0] && plain[1]);
+  EXPECT_TRUE(stuck[0] && stuck[1]);
+}
+
 TEST(SpaceTimePlanner, AnEdgeCostKeepsPlansOffTheWallsWhereTheWayIsWide) {
   // An open 8 x 4 m room (navmesh y in [0.3, 3.7] for the 0.2 m agent); start and goal
   // 0.2 m inside its south edge, 5 m apart.

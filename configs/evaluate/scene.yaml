@@ -51,6 +51,7 @@ crowd:                  # the crowd that leads the bodies (docs/inference.md)
   plan_window: 6            # [s] planned ahead, again every primitive
   plan_edge: 0.2            # [m] planned steps this near the navmesh's edge cost more
   give_way: true            # a body at its goal steps aside for one held back behind it
+  stuck_after: 10           # [primitives] a body stood this long: the others plan round where it stands
 avoid:                  # scene terms of the search (docs/inference.md)
   enabled: true
   map_cell: 0.05            # [m] obstacle / walkable grid

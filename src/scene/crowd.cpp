@@ -48,6 +48,7 @@ struct Crowd::Impl {
     float radius = 0;
     std::array<float, 3> goal{};  // world
     bool arrived = false;
+    bool stuck = false;
   };
   std::vector<Agent> agents;
   double since_plan = 0;  // [s] since the last cooperative plan
@@ -72,13 +73,14 @@ struct Crowd::Impl {
   // Every agent's cooperative plan from where it is now.
   void replan() {
     std::vector<float> xy;
-    std::vector<uint8_t> arrived;
+    std::vector<uint8_t> arrived, stuck;
     for (size_t k = 0; k < agents.size(); ++k) {
       const auto p = position(static_cast<int>(k));
       xy.insert(xy.end(), {p[0], p[1]});
       arrived.push_back(agents[k].arrived);
+      stuck.push_back(agents[k].stuck);
     }
-    planner->plan(xy, arrived, since_plan);
+    planner->plan(xy, arrived, since_plan, stuck);
     since_plan = 0;
   }
 };
@@ -143,6 +145,10 @@ void Crowd::arrive(int k) {
   Impl::Agent& a = impl_->agents.at(k);
   a.arrived = true;
   impl_->crowd->resetMoveTarget(a.id);
+}
+
+void Crowd::setStuck(int k, bool stuck) {
+  impl_->agents.at(k).stuck = stuck;
 }
 
 void Crowd::advance(double seconds) {

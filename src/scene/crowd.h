@@ -33,6 +33,9 @@ class Crowd {
   int add(const float pos[3], const float goal[3], float radius, float height);
   // Agent k is at its goal: it stays there, and the others' plans go round its disc.
   void arrive(int k);
+  // Agent k's body has stood a while whatever its plan said (CrowdConfig::stuck_after):
+  // the others' plans go round where it stands (SpaceTimePlanner::plan).
+  void setStuck(int k, bool stuck);
   // Advances every agent by `seconds` in sub-steps of CrowdConfig::substep.
   void advance(double seconds);
 

@@ -68,6 +68,7 @@ class CrowdLead {
   const SceneMap& map_;
   Crowd crowd_;
   std::vector<float> ends_;
+  std::vector<int> stood_run_;  // primitives each body has stood (waits not counted)
 };
 
 }  // namespace gm

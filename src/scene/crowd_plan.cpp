@@ -257,7 +257,7 @@ float SpaceTimePlanner::offPrevious(const Agent& a, int t, int e) const {
 }
 
 void SpaceTimePlanner::plan(const std::vector<float>& pos, const std::vector<uint8_t>& arrived,
-                            double elapsed) {
+                            double elapsed, const std::vector<uint8_t>& stuck) {
   shift_ = static_cast<int>(std::lround(elapsed / dt_));
   for (auto& a : agents_) a.previous = a.path;
   const int K = static_cast<int>(agents_.size());
@@ -288,19 +288,32 @@ void SpaceTimePlanner::plan(const std::vector<float>& pos, const std::vector<uin
   std::vector<int> order;
   for (int k = 0; k < K; ++k)
     if (parked[k]) order.push_back(k);
+  auto isStuck = [&](int k) {
+    return !arrived[k] && k < static_cast<int>(stuck.size()) && stuck[k];
+  };
   std::vector<int> moving;
   for (int k = 0; k < K; ++k)
-    if (!arrived[k]) moving.push_back(k);
+    if (!arrived[k] && !isStuck(k)) moving.push_back(k);
   std::stable_sort(moving.begin(), moving.end(), [&](int x, int y) {
     return (agents_[x].stalled >= kPatience) > (agents_[y].stalled >= kPatience);
   });
+  // Stuck agents stand where they are for the others: reserved before anyone moves
+  // (a stuck agent held back its plan long enough would otherwise go first, and the others
+  // would wait for a plan its body does not walk), and planned after them.
+  for (int k = 0; k < K; ++k)
+    if (isStuck(k) && start[k] >= 0)
+      for (int t = 0; t <= steps_; ++t) mark(start[k], t, agents_[k].radius, 1);
   order.insert(order.end(), moving.begin(), moving.end());
   for (int k = 0; k < K; ++k)  // those giving way go last: they step out of the others' plans
     if (arrived[k] && !parked[k]) order.push_back(k);
+  for (int k = 0; k < K; ++k)
+    if (isStuck(k)) order.push_back(k);
   for (int k : order) {
+    if (isStuck(k) && start[k] >= 0)  // its own disc is no obstacle to its plan
+      for (int t = 0; t <= steps_; ++t) mark(start[k], t, agents_[k].radius, -1);
     planOne(k, start[k], parked[k] != 0, arrived[k] && !parked[k]);
     const auto& p = agents_[k].path;
-    if (p.empty() || p[0] < 0) continue;
+    if (p.empty() || p[0] < 0 || isStuck(k)) continue;
     for (int t = 0; t <= steps_; ++t)
       mark(p[std::min<size_t>(t, p.size() - 1)], t, agents_[k].radius, 1);
   }

@@ -43,8 +43,11 @@ class SpaceTimePlanner {
   int add(float gx, float gy, float radius);
   // Plans every agent from its position pos[2k..2k+1] (world xy), `elapsed` seconds after
   // the last plan; agents with arrived[k] stay where they are and are planned first, then
-  // the others (see plan() for the order).
-  void plan(const std::vector<float>& pos, const std::vector<uint8_t>& arrived, double elapsed = 0);
+  // the others (see plan() for the order). Agents with stuck[k] (empty: none), whose
+  // bodies have stood for a while whatever their plans said, are planned last, and the
+  // others plan round where they stand instead of waiting for plans they do not walk.
+  void plan(const std::vector<float>& pos, const std::vector<uint8_t>& arrived, double elapsed = 0,
+            const std::vector<uint8_t>& stuck = {});
   // Agent k's planned position t seconds after the last plan (world xy, interpolated
   // between time steps; the end of the plan after its last step).
   std::array<float, 2> at(int k, double t) const;

@@ -99,6 +99,11 @@ void readCrowd(Section s, CrowdConfig& c) {
             "a body standing at its goal within 2 m of one the plan has held back 3 s steps "
             "aside for it and comes back (off: bodies at their goals never move, and one "
             "standing in a door or a corridor closes it)");
+  s.number("stuck_after", c.stuck_after, 0, 10000, "primitives",
+           "a body that stood this many primitives in a row (its plan moving; waits neither "
+           "count nor break the run) is stuck: the others' plans go round where it stands "
+           "instead of waiting for a plan it does not walk, and it is planned after them (0: "
+           "off)");
   s.finish();
 }
 

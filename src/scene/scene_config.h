@@ -71,6 +71,7 @@ struct CrowdConfig {
   double plan_window = 6.0;
   double plan_edge = 0.2;
   bool give_way = true;
+  int stuck_after = 10;
 };
 
 // `gamma populate --config`: bodies walking navmesh paths with the policy and search.
