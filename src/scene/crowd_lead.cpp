@@ -65,21 +65,20 @@ void CrowdLead::plan(const std::vector<float>& cur, double dt, const bool* arriv
                      float* track) {
   // A body that stood stuck_after primitives in a row (waiting for its plan neither counts
   // nor breaks the run) is stuck for the plan.
-  const int B0 = crowd_.size();
-  stood_run_.resize(B0, 0);
-  for (int k = 0; k < B0 && o_.crowd.stuck_after > 0; ++k) {
-    const bool waited = k < static_cast<int>(wait.size()) && wait[k];
+  // (`wait` holds the last primitive's waits until it is assigned below.)
+  const int B = crowd_.size();
+  stood_run_.resize(B, 0);
+  for (int k = 0; k < B && o_.crowd.stuck_after > 0; ++k) {
     if (arrived[k])
       stood_run_[k] = 0;
-    else if (k < static_cast<int>(stood.size()) && stood[k])
+    else if (stood[k])
       ++stood_run_[k];
-    else if (!waited)
+    else if (!wait[k])
       stood_run_[k] = 0;
     crowd_.setStuck(k, stood_run_[k] >= o_.crowd.stuck_after);
   }
   crowd_.advance(dt);
   const double lead_s = o_.crowd.lead / o_.crowd.max_speed;
-  const int B = crowd_.size();
   wait.assign(B, 0);
   for (int k = 0; k < B; ++k) {
     std::array<float, 3> t = {ends_[3 * k], ends_[3 * k + 1], ends_[3 * k + 2]};
