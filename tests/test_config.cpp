@@ -267,9 +267,9 @@ TEST(ConfigReference, DocsConfigsMdIsInSyncWithTheLoaders) {
                     "a number in "),
             std::string::npos);
   EXPECT_NE(md.find("| one of all, feet | all |"), std::string::npos);
-  EXPECT_NE(
-      md.find("| a list of variants, each {name, avoid, crowd, search, goal_thresh, policy} |"),
-      std::string::npos);
+  EXPECT_NE(md.find("| a list of variants, each {name, avoid, crowd, search, goal_thresh, policy, "
+                    "fast_policy, fast_share} |"),
+            std::string::npos);
   EXPECT_NE(md.find("| `variants[].name` | variant label; names its folder |"), std::string::npos);
   EXPECT_EQ(md.find("variants[].search."), std::string::npos);  // sections listed once above
   // Every field has a meaning: the second cell of every table row is filled in.

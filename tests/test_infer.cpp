@@ -161,6 +161,28 @@ TEST(Infer, LatentStdScalesTheSameDraws) {
   EXPECT_NEAR(zb.std().item<double>(), 1.5, 0.05);
 }
 
+// MixedLatent: in every run of `repeat` children the last round(share * repeat) rows are
+// the second source's draws, the others the first's, and both sources advance every call.
+TEST(Infer, MixedLatentTakesTheLastChildrenOfEachRunFromTheSecondSource) {
+  LatentRequest r;
+  r.seed = at::zeros({24, 2, 3});  // 3 nodes x 8 children
+  r.z_dim = 16;
+  r.repeat = 8;
+  for (double share : {0.0, 0.25, 0.5, 1.0}) {
+    GaussianLatent a(1), b(2), ra(1), rb(2);
+    MixedLatent mix(a, b, share);
+    for (int call = 0; call < 2; ++call) {
+      auto z = mix.sample(r), za = ra.sample(r), zb = rb.sample(r);
+      const int64_t nb = std::lround(share * 8);
+      for (int64_t i = 0; i < 24; ++i) {
+        const bool from_b = i % 8 >= 8 - nb;
+        EXPECT_TRUE(at::equal(z[i], from_b ? zb[i] : za[i]))
+            << "share " << share << " call " << call << " row " << i;
+      }
+    }
+  }
+}
+
 TEST(Infer, CanonicalChainMatchesDirectWorldFrames) {
   InferenceModels m = test::loadTiny();
   auto seqs = run(m, 2, 5, 9);

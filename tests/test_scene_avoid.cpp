@@ -18,6 +18,7 @@
 #include "infer/synthesizer.h"
 #include "scene/crowd.h"
 #include "scene/crowd_plan.h"
+#include "scene/evaluate_scene.h"
 #include "scene/navmesh.h"
 #include "scene/populate.h"
 #include "scene/populate_detail.h"
@@ -937,6 +938,36 @@ TEST(EvaluateSceneConfig, VariantsOverrideTheBaseAndBadOnesAreErrors) {
             std::string::npos);
   EXPECT_NE(err("seeds: [1, x]\n").find("seeds"), std::string::npos);
   EXPECT_NE(err("seeds: []\n").find("seeds"), std::string::npos);
+  // A fast policy needs the policy it shares the children with; shares are fractions.
+  EXPECT_NE(err("fast_policy: f.pt\n").find("fast_policy"), std::string::npos);
+  EXPECT_NE(err("policy: p.pt\nfast_share: 1.5\n").find("fast_share"), std::string::npos);
+}
+
+// The policies reach every variant: the base's unless a variant names its own, also for
+// the one default variant when none is listed.
+TEST(EvaluateSceneConfig, VariantsInheritThePolicyAndTheFastPolicy) {
+  const std::string d = test::scratchDir("evscene_fast");
+  const std::string base = "body: {model_dir: " + test::smallBodyDir() +
+                           "}\nscene: {mesh: room.obj}\noutput_dir: out\n"
+                           "policy: p.pt\nfast_policy: f.pt\nfast_share: 0.25\n";
+  std::ofstream(d + "/a.yaml") << base
+                               << "variants:\n  - name: same\n  - name: none\n"
+                                  "    fast_share: 0\n  - name: other\n    fast_policy: g.pt\n";
+  const EvaluateSceneConfig c = loadEvaluateSceneConfig(d + "/a.yaml");
+  ASSERT_EQ(c.variants.size(), 3u);
+  EXPECT_EQ(c.variants[0].fast_policy, d + "/f.pt");
+  EXPECT_DOUBLE_EQ(c.variants[0].fast_share, 0.25);
+  EXPECT_DOUBLE_EQ(c.variants[1].fast_share, 0);
+  EXPECT_EQ(c.variants[2].fast_policy, d + "/g.pt");
+  EXPECT_EQ(c.variants[2].policy, d + "/p.pt");
+  const PopulateConfig p = variantConfig(c.base, c.variants[2]);
+  EXPECT_EQ(p.fast_policy, d + "/g.pt");
+  EXPECT_DOUBLE_EQ(p.fast_share, 0.25);
+  std::ofstream(d + "/b.yaml") << base;
+  const EvaluateSceneConfig one = loadEvaluateSceneConfig(d + "/b.yaml");
+  ASSERT_EQ(one.variants.size(), 1u);
+  EXPECT_EQ(one.variants[0].policy, d + "/p.pt");
+  EXPECT_EQ(one.variants[0].fast_policy, d + "/f.pt");
 }
 
 }  // namespace

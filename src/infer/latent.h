@@ -43,4 +43,18 @@ class GaussianLatent : public LatentSource {
   double std_;
 };
 
+// The children of each search node drawn from two sources: in every run of `repeat` rows
+// the last round(share * repeat) come from `b`, the others from `a` (both are asked for
+// every row, so that each source's generator advances the same whatever the share).
+class MixedLatent : public LatentSource {
+ public:
+  MixedLatent(LatentSource& a, LatentSource& b, double share);
+  at::Tensor sample(const LatentRequest& request) override;
+
+ private:
+  LatentSource& a_;
+  LatentSource& b_;
+  double share_;
+};
+
 }  // namespace gm

@@ -30,6 +30,8 @@ PopulateConfig variantConfig(const PopulateConfig& base, const SceneVariant& v) 
   p.search = v.search;
   p.goal_thresh = v.goal_thresh;
   p.policy = v.policy;
+  p.fast_policy = v.fast_policy;
+  p.fast_share = v.fast_share;
   return p;
 }
 

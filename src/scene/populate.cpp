@@ -282,20 +282,35 @@ void armPushHook(Synthesizer& synth, const SceneMap& map, const MarkerSet& marke
 }
 
 // The latents of a batch: the policy's (with the local walkability map when it was
-// trained with one), else z ~ N(0, s^2 I).
+// trained with one), else z ~ N(0, s^2 I); with a fast policy, the last fast_share of
+// every node's children from that one.
 struct BatchLatents {
   GaussianLatent gauss;
-  std::unique_ptr<WalkabilityMap> floor_map;
-  std::unique_ptr<PolicyLatent> policy;
-  BatchLatents(GammaPolicy p, const SceneMap& map, uint64_t seed, double latent_std)
+  std::vector<std::unique_ptr<WalkabilityMap>> floor_maps;
+  std::unique_ptr<PolicyLatent> policy, fast;
+  std::unique_ptr<MixedLatent> mixed;
+  BatchLatents(const Policies& p, const SceneMap& map, uint64_t seed, double latent_std,
+               double fast_share)
       : gauss(seed, latent_std) {
-    if (p.is_empty()) return;
-    if (p->options.map_cells() > 0)
-      floor_map = std::make_unique<WalkabilityMap>(
-          map, p->options.map_cells(), p->options.map_extent(), p->options.map_margin());
-    policy = std::make_unique<PolicyLatent>(p, seed, false, false, floor_map.get());
+    policy = make(p.main, map, seed);
+    if (!policy || p.fast.is_empty()) return;
+    fast = make(p.fast, map, seed ^ 0xfa57ull);
+    mixed = std::make_unique<MixedLatent>(*policy, *fast, fast_share);
   }
-  LatentSource& source() { return policy ? static_cast<LatentSource&>(*policy) : gauss; }
+  std::unique_ptr<PolicyLatent> make(GammaPolicy p, const SceneMap& map, uint64_t seed) {
+    if (p.is_empty()) return nullptr;
+    const WalkabilityMap* floor = nullptr;
+    if (p->options.map_cells() > 0) {
+      floor_maps.push_back(std::make_unique<WalkabilityMap>(
+          map, p->options.map_cells(), p->options.map_extent(), p->options.map_margin()));
+      floor = floor_maps.back().get();
+    }
+    return std::make_unique<PolicyLatent>(p, seed, false, false, floor);
+  }
+  LatentSource& source() {
+    if (mixed) return *mixed;
+    return policy ? static_cast<LatentSource&>(*policy) : gauss;
+  }
 };
 
 // How deep each body's first node is in the scene now (and, with avoid.pelvis_slack, how
@@ -317,7 +332,7 @@ ScenePenetration penetrationNow(const Synthesizer& synth, const SceneMap& map,
 
 }  // namespace
 
-double simulateBatch(const Population& w, GammaPolicy policy, const std::vector<int>& ids,
+double simulateBatch(const Population& w, const Policies& policies, const std::vector<int>& ids,
                      uint64_t batch_seed, std::vector<SynthesizedSequence>& seqs,
                      std::vector<BodyRun>& runs, const std::function<void(int64_t)>& progress) {
   const PopulateConfig& c = w.c;
@@ -332,7 +347,7 @@ double simulateBatch(const Population& w, GammaPolicy policy, const std::vector<
   Synthesizer synth(models, c.synthesis, c.search, true);
   synth.start(sb);
   armPushHook(synth, map, models.markers(), c.avoid);
-  BatchLatents latents(policy, map, batch_seed, c.synthesis.latent_std);
+  BatchLatents latents(policies, map, batch_seed, c.synthesis.latent_std, c.fast_share);
   LatentSource& lat = latents.source();
 
   // Scene terms: without `avoid`, only the pelvis-off-navmesh cost (no rejection).
@@ -571,8 +586,11 @@ PopulateResult runPopulate(const PopulateConfig& c, bool quiet) {
   std::vector<int> active;
   for (int i = 0; i < c.num_bodies; ++i)
     if (plans[i].path.status != PathStatus::NoPath) active.push_back(i);
-  GammaPolicy policy{nullptr};
-  if (!c.policy.empty()) policy = loadGammaPolicy(c.policy, models.numMarkers(), models.zDim());
+  Policies policies;
+  if (!c.policy.empty())
+    policies.main = loadGammaPolicy(c.policy, models.numMarkers(), models.zDim());
+  if (!c.fast_policy.empty())
+    policies.fast = loadGammaPolicy(c.fast_policy, models.numMarkers(), models.zDim());
   const int64_t P = primitivesFor(c.max_seconds, c.synthesis.use_2frame);
   std::vector<SynthesizedSequence> seqs(c.num_bodies);
   std::vector<BodyRun> runs(c.num_bodies);
@@ -581,8 +599,8 @@ PopulateResult runPopulate(const PopulateConfig& c, bool quiet) {
   dist::forOwnedBatches(active.size(), c.batch, [&](int64_t bi, int64_t first, int64_t n) {
     const std::vector<int> ids(active.begin() + first, active.begin() + first + n);
     const int64_t done_units = first * P;
-    res.wall_seconds +=
-        simulateBatch(pop, policy, ids, c.seed * 7919ull + bi + 1, seqs, runs, [&](int64_t units) {
+    res.wall_seconds += simulateBatch(
+        pop, policies, ids, c.seed * 7919ull + bi + 1, seqs, runs, [&](int64_t units) {
           if (show) prog.update(done_units + units, (done_units + units) * 0.2);
         });
   });

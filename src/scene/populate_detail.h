@@ -90,10 +90,17 @@ struct Population {
   const std::vector<Plan>& plans;
 };
 
-// One batch of bodies `ids` walking to their goals (the policy, when not null, gives the
-// latents); fills seqs[id] and runs[id]; returns the wall time [s].
+// Where a population's latents come from: the policy (null: z ~ N(0, I)) and, when not
+// null, a second one that draws `fast_share` of every node's children (config fast_policy).
+struct Policies {
+  GammaPolicy main{nullptr};
+  GammaPolicy fast{nullptr};
+};
+
+// One batch of bodies `ids` walking to their goals with the latents of `policies`; fills
+// seqs[id] and runs[id]; returns the wall time [s].
 // progress(units): primitives done in this batch, all bodies.
-double simulateBatch(const Population& w, GammaPolicy policy, const std::vector<int>& ids,
+double simulateBatch(const Population& w, const Policies& policies, const std::vector<int>& ids,
                      uint64_t batch_seed, std::vector<SynthesizedSequence>& seqs,
                      std::vector<BodyRun>& runs, const std::function<void(int64_t)>& progress);
 

@@ -131,6 +131,12 @@ void readPopulate(Section& s, PopulateConfig& c, bool mesh_required = true) {
   readMarkers(s, c.markers, c.body);
   readModels(s.sub("models"), c.models);
   s.path("policy", c.policy, "policy checkpoint (empty: z ~ N(0, I) with the search)");
+  s.path("fast_policy", c.fast_policy,
+         "second policy checkpoint drawing fast_share of every node's children (empty: none)");
+  s.number("fast_share", c.fast_share, 0, 1, "fraction",
+           "share of each node's children drawn from fast_policy (rounded to whole children)");
+  s.require(c.fast_policy.empty() || !c.policy.empty(), s.full("fast_policy"),
+            "a policy as well (the other children come from it)");
   readSynthesis(s, c.synthesis);
   readSearch(s.sub("search"), c.search);
   readScene(s.sub("scene"), c.scene, mesh_required);
@@ -197,8 +203,10 @@ void describeEvaluateScene(Section& s, EvaluateSceneConfig& c) {
   proto.crowd = c.base.crowd;
   proto.search = c.base.search;
   proto.goal_thresh = c.base.goal_thresh;
+  proto.fast_share = c.base.fast_share;
   const std::string expect =
-      "a list of variants, each {name, avoid, crowd, search, goal_thresh, policy}";
+      "a list of variants, each {name, avoid, crowd, search, goal_thresh, policy, fast_policy, "
+      "fast_share}";
   const bool given = s.items(
       "variants", c.variants, proto, ItemStyle{}, expect,
       "populations compared on the same plans: a name and overrides of the keys above "
@@ -215,6 +223,10 @@ void describeEvaluateScene(Section& s, EvaluateSceneConfig& c) {
         v.number("goal_thresh", sv.goal_thresh, 0.05, 10, "m", "overrides goal_thresh");
         v.path("policy", sv.policy, "overrides policy (empty: the policy above)");
         if (sv.policy.empty()) sv.policy = c.base.policy;
+        v.path("fast_policy", sv.fast_policy, "overrides fast_policy (empty: the one above)");
+        if (sv.fast_policy.empty()) sv.fast_policy = c.base.fast_policy;
+        v.number("fast_share", sv.fast_share, 0, 1, "fraction",
+                 "overrides fast_share (0: every child from the policy)");
         v.finish();
       });
   s.finish();
@@ -232,6 +244,8 @@ void describeEvaluateScene(Section& s, EvaluateSceneConfig& c) {
               "no crowd with protocol single (its bodies do not interact): " + v.name);
   if (!given && s.reading()) {
     proto.name = "scene_aware";
+    proto.policy = c.base.policy;  // the one variant keeps the policies above
+    proto.fast_policy = c.base.fast_policy;
     c.variants.push_back(proto);
   }
 }

@@ -80,6 +80,10 @@ struct PopulateConfig {
   std::string markers;
   ModelsConfig models;
   std::string policy;
+  // A second policy that draws the last round(fast_share * children) children of every
+  // search node (infer/latent.h, MixedLatent): e.g. one trained to close on its goal fast.
+  std::string fast_policy;
+  double fast_share = 0.25;
   SynthesisConfig synthesis;
   SearchConfig search;
   SceneConfig scene;
@@ -107,7 +111,8 @@ std::string toYaml(const PopulateConfig& c);
 
 // `gamma evaluate scene --config`: the populate keys at the top level (scene, models,
 // bodies) plus `seeds:` (every variant runs on each seed; default: the one `seed`) and
-// `variants:`, each a name and overrides of `avoid`, `crowd`, `search`, `goal_thresh` and `policy`;
+// `variants:`, each a name and overrides of `avoid`, `crowd`, `search`, `goal_thresh`, `policy`,
+// `fast_policy` and `fast_share`;
 // every variant populates the same plans of a seed.
 struct SceneVariant {
   std::string name;
@@ -116,6 +121,8 @@ struct SceneVariant {
   SearchConfig search;
   double goal_thresh = 0.5;
   std::string policy;
+  std::string fast_policy;
+  double fast_share = 0.25;
 };
 struct EvaluateSceneConfig {
   PopulateConfig base;
