@@ -390,9 +390,17 @@ TEST(Policy, TrainingRunsResumesAndFeedsTheControlTable) {
          "rows:\n  - {name: random, latent: gaussian}\n"
          "  - {name: policy, policy: pol/checkpoints/last.pt}\n"
          "  - {name: policy top2, policy: pol/checkpoints/last.pt, keep: 2}\n"
+         // Children from a second policy: none of them (the row above again), half of them.
+         "  - {name: mixed none, policy: pol/checkpoints/last.pt, keep: 2,\n"
+         "     fast_policy: pol/checkpoints/epoch-0002.pt, fast_share: 0}\n"
+         "  - {name: mixed half, policy: pol/checkpoints/last.pt, keep: 2,\n"
+         "     fast_policy: pol/checkpoints/epoch-0002.pt, fast_share: 0.5}\n"
          "output_dir: eval\n";
   ControlResult r = runEvaluateControl(loadEvaluateControlConfig(dir + "/e.yaml"), true);
-  ASSERT_EQ(r.rows.size(), 3u);
+  ASSERT_EQ(r.rows.size(), 5u);
+  EXPECT_DOUBLE_EQ(r.rows[3].avg_dist, r.rows[2].avg_dist);
+  EXPECT_DOUBLE_EQ(r.rows[3].contact, r.rows[2].contact);
+  EXPECT_NE(r.rows[4].avg_dist, r.rows[2].avg_dist);
   for (const auto& row : r.rows) {
     EXPECT_EQ(row.pairs, 3);
     EXPECT_GE(row.success, 0);
@@ -502,6 +510,15 @@ TEST(Policy, ConfigErrorsNameTheKey) {
     FAIL();
   } catch (const ConfigError& e) {
     EXPECT_NE(std::string(e.what()).find("rows[0].policy"), std::string::npos) << e.what();
+  }
+  std::ofstream(dir + "/f.yaml") << test::tinyModelsYaml()
+                                 << "rows:\n  - {name: x, policy: p.pt, fast_policy: f.pt}\n"
+                                    "output_dir: o\n";
+  try {
+    loadEvaluateControlConfig(dir + "/f.yaml");  // keep 0: no children to share
+    FAIL();
+  } catch (const ConfigError& e) {
+    EXPECT_NE(std::string(e.what()).find("rows[0].fast_policy"), std::string::npos) << e.what();
   }
   std::ofstream(dir + "/p.yaml") << test::tinyModelsYaml() << "ppo: {clip: 3}\noutput_dir: o\n";
   EXPECT_THROW(loadTrainPolicyConfig(dir + "/p.yaml"), ConfigError);

@@ -34,9 +34,11 @@ ControlResult runEvaluateControl(const EvaluateControlConfig& c, bool quiet) {
     const auto t0 = std::chrono::steady_clock::now();
     models.setPredictor(1, row.predictor_1f.empty() ? c.models.predictor_1f : row.predictor_1f);
     models.setPredictor(2, row.predictor_2f.empty() ? c.models.predictor_2f : row.predictor_2f);
-    GammaPolicy policy{nullptr};
+    GammaPolicy policy{nullptr}, fast{nullptr};
     if (row.latent == "policy")
       policy = loadGammaPolicy(row.policy, models.numMarkers(), models.zDim());
+    if (!row.fast_policy.empty())
+      fast = loadGammaPolicy(row.fast_policy, models.numMarkers(), models.zDim());
     // Search rows: one body per pair, K kept nodes with clones/K children each.
     PolicyEnvConfig env = c.env;
     SearchConfig search = c.search;
@@ -60,15 +62,24 @@ ControlResult runEvaluateControl(const EvaluateControlConfig& c, bool quiet) {
       synth.start(ep.bodies);
       const uint64_t zs = c.seed * 7919ull + static_cast<uint64_t>(bi) + 1;
       GaussianLatent gauss(zs, c.synthesis.latent_std);
-      std::unique_ptr<PolicyLatent> pl;
       // A policy that sees the floor sees open ground here (Table 1 has no scene).
-      std::unique_ptr<OpenFloorMap> open;
-      if (!policy.is_empty() && policy->options.map_cells() > 0)
-        open = std::make_unique<OpenFloorMap>(policy->options.map_cells(),
-                                              policy->options.map_extent());
-      if (!policy.is_empty())
-        pl = std::make_unique<PolicyLatent>(policy, zs, row.policy_mean, false, open.get());
-      LatentSource& lat = pl ? static_cast<LatentSource&>(*pl) : gauss;
+      std::vector<std::unique_ptr<OpenFloorMap>> open;
+      auto make = [&](GammaPolicy p, uint64_t seed) -> std::unique_ptr<PolicyLatent> {
+        if (p.is_empty()) return nullptr;
+        const OpenFloorMap* floor = nullptr;
+        if (p->options.map_cells() > 0) {
+          open.push_back(
+              std::make_unique<OpenFloorMap>(p->options.map_cells(), p->options.map_extent()));
+          floor = open.back().get();
+        }
+        return std::make_unique<PolicyLatent>(p, seed, row.policy_mean, false, floor);
+      };
+      std::unique_ptr<PolicyLatent> pl = make(policy, zs), pf = make(fast, zs ^ 0xfa57ull);
+      std::unique_ptr<MixedLatent> mixed;
+      if (pl && pf) mixed = std::make_unique<MixedLatent>(*pl, *pf, row.fast_share);
+      LatentSource& lat = mixed ? static_cast<LatentSource&>(*mixed)
+                          : pl  ? static_cast<LatentSource&>(*pl)
+                                : gauss;
       Rollout r = runEpisodes(synth, lat, ep, ro, prior);
       const int64_t NB = r.final_dist.size(0), per_ep = NB / E;
       for (int64_t e = 0; e < E; ++e) {

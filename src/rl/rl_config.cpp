@@ -109,7 +109,7 @@ void describeControl(Section& s, EvaluateControlConfig& c) {
   s.path("output_dir", c.output_dir, "folder for the table");
   s.items("rows", c.rows, ControlRow{}, ItemStyle{}, "a list of mappings with a 'name' each",
           "rows of Table 1: {name, latent, policy, predictor_1f, predictor_2f, keep, "
-          "policy_mean} (docs/inference.md)",
+          "policy_mean, fast_policy, fast_share} (docs/inference.md)",
           [](Section& r, ControlRow& row) {
             r.string("name", row.name, "row label");
             r.require(!row.name.empty(), r.full("name"), "a non-empty row name");
@@ -121,7 +121,13 @@ void describeControl(Section& s, EvaluateControlConfig& c) {
             r.number("keep", row.keep, 0, 64, "count, 0 = no search",
                      "top-K search over the clones (0: independent clones)");
             r.boolean("policy_mean", row.policy_mean, "the policy mean instead of a sample");
+            r.path("fast_policy", row.fast_policy,
+                   "second policy drawing fast_share of every node's children (search rows)");
+            r.number("fast_share", row.fast_share, 0, 1, "fraction",
+                     "share of each node's children drawn from fast_policy");
             r.finish();
+            r.require(row.fast_policy.empty() || (row.latent == "policy" && row.keep > 0),
+                      r.full("fast_policy"), "a search row (keep > 0) with latent policy");
             r.require(row.latent != "policy" || !row.policy.empty(), r.full("policy"),
                       "a policy checkpoint when latent is policy");
           });

@@ -82,6 +82,10 @@ struct ControlRow {
   std::string predictor_1f, predictor_2f;
   int keep = 0;
   bool policy_mean = false;
+  // Search rows: the last round(fast_share * children) children of every node from this
+  // second policy (infer/latent.h, MixedLatent; scene configs' fast_policy).
+  std::string fast_policy;
+  double fast_share = 0.25;
 };
 
 // `gamma evaluate control --config`: the Table-1 protocol.
