@@ -17,6 +17,9 @@
 #   5. policy              (PPO on the frozen models of 1-4)
 #   6. policy_scene        (after the pack: the policy that sees the floor, PPO in 20 random
 #                           rooms on the packed models; packed as models/default/policy_scene.pt)
+#   7. policy_500, policy_progress (the packed policy on to 500 epochs, then 150 with the
+#                           progress reward; packed as models/default/policy_progress.pt, which
+#                           draws a quarter of the populations' search children)
 # STOP_AFTER=N trains at most N epochs per stage in this run (then exits; run again to
 # continue). NO_PACK=1 skips the final pack. Needs build/gamma.
 set -eu
@@ -96,3 +99,10 @@ stage policy_scene policy configs/policy/policy_scene.yaml out/train/policy_scen
 $G models half --in out/train/policy_scene_margin/checkpoints/last.pt \
   --out models/default/policy_scene.pt >> "$LOG" 2>&1
 say "campaign: packed models/default/policy_scene.pt"
+stage policy_500 policy configs/policy/policy_default_500.yaml out/train/policy_default_500 \
+  models/default/policy.pt
+stage policy_progress policy configs/policy/policy_progress.yaml out/train/policy_progress \
+  out/train/policy_default_500/checkpoints/last.pt
+$G models half --in out/train/policy_progress/checkpoints/last.pt \
+  --out models/default/policy_progress.pt >> "$LOG" 2>&1
+say "campaign: packed models/default/policy_progress.pt"

@@ -31,10 +31,10 @@ rows:
   - name: policy (10), 500 epochs
     policy: ../../models/candidates/policy_500.pt
   - name: policy (10) + progress
-    policy: ../../models/candidates/policy_progress.pt
+    policy: ../../models/default/policy_progress.pt
   - name: policy (10) + progress, top 1
-    policy: ../../models/candidates/policy_progress.pt
+    policy: ../../models/default/policy_progress.pt
     keep: 1
   - name: policy (10) + progress, top 4
-    policy: ../../models/candidates/policy_progress.pt
+    policy: ../../models/default/policy_progress.pt
     keep: 4

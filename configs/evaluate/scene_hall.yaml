@@ -11,6 +11,8 @@ models:
   regressor_female: ../../models/default/regressor_female.pt
   pose_prior: ../../models/default/pose_prior.pt
 policy: ../../models/default/policy.pt
+fast_policy: ../../models/default/policy_progress.pt   # a quarter of the search's children
+fast_share: 0.25        # from the policy trained to close on its goal fast (docs/inference.md)
 synthesis: {reproj_factor: 0.5, blend_params: false, use_2frame: true, floor_anchor: true,
             workers: 2}       # the candidates split over 2 threads, by body
 search:                 # tree search: 8 children of each of the 2 kept nodes per primitive
@@ -77,3 +79,4 @@ variants:               # the same plans, led two ways
   - name: waypoints     # each body follows its navmesh waypoints (the default before 2026-12-23)
     crowd: {enabled: false}
     avoid: {limb_radius: 0, resample: 1, arm_clearance: 0, pelvis_slack: 0}
+    fast_share: 0       # every child from the policy, as before
