@@ -63,23 +63,11 @@ ControlResult runEvaluateControl(const EvaluateControlConfig& c, bool quiet) {
       const uint64_t zs = c.seed * 7919ull + static_cast<uint64_t>(bi) + 1;
       GaussianLatent gauss(zs, c.synthesis.latent_std);
       // A policy that sees the floor sees open ground here (Table 1 has no scene).
-      std::vector<std::unique_ptr<OpenFloorMap>> open;
-      auto make = [&](GammaPolicy p, uint64_t seed) -> std::unique_ptr<PolicyLatent> {
-        if (p.is_empty()) return nullptr;
-        const OpenFloorMap* floor = nullptr;
-        if (p->options.map_cells() > 0) {
-          open.push_back(
-              std::make_unique<OpenFloorMap>(p->options.map_cells(), p->options.map_extent()));
-          floor = open.back().get();
-        }
-        return std::make_unique<PolicyLatent>(p, seed, row.policy_mean, false, floor);
-      };
-      std::unique_ptr<PolicyLatent> pl = make(policy, zs), pf = make(fast, zs ^ 0xfa57ull);
-      std::unique_ptr<MixedLatent> mixed;
-      if (pl && pf) mixed = std::make_unique<MixedLatent>(*pl, *pf, row.fast_share);
-      LatentSource& lat = mixed ? static_cast<LatentSource&>(*mixed)
-                          : pl  ? static_cast<LatentSource&>(*pl)
-                                : gauss;
+      PolicyLatents pl(policy, fast, row.fast_share, zs, row.policy_mean,
+                       [](const GammaPolicyOptions& o) {
+                         return std::make_unique<OpenFloorMap>(o.map_cells(), o.map_extent());
+                       });
+      LatentSource& lat = pl.source() ? *pl.source() : gauss;
       Rollout r = runEpisodes(synth, lat, ep, ro, prior);
       const int64_t NB = r.final_dist.size(0), per_ep = NB / E;
       for (int64_t e = 0; e < E; ++e) {

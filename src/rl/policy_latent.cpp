@@ -65,4 +65,28 @@ at::Tensor PolicyLatent::sample(const LatentRequest& r) {
   return z;
 }
 
+PolicyLatents::PolicyLatents(GammaPolicy main, GammaPolicy fast, double fast_share, uint64_t seed,
+                             bool use_mean, const FloorMapFactory& floor) {
+  main_ = make(main, seed, use_mean, floor);
+  if (!main_ || fast.is_empty()) return;
+  fast_ = make(fast, seed ^ 0xfa57ull, use_mean, floor);
+  mixed_ = std::make_unique<MixedLatent>(*main_, *fast_, fast_share);
+}
+
+std::unique_ptr<PolicyLatent> PolicyLatents::make(GammaPolicy p, uint64_t seed, bool use_mean,
+                                                  const FloorMapFactory& floor) {
+  if (p.is_empty()) return nullptr;
+  const FloorMapSource* map = nullptr;
+  if (p->options.map_cells() > 0) {
+    floors_.push_back(floor(p->options));
+    map = floors_.back().get();
+  }
+  return std::make_unique<PolicyLatent>(p, seed, use_mean, false, map);
+}
+
+LatentSource* PolicyLatents::source() {
+  if (mixed_) return mixed_.get();
+  return main_.get();
+}
+
 }  // namespace gm

@@ -4,6 +4,8 @@
 // and optionally records (state, z, log-prob, value) for PPO.
 #include <ATen/core/Generator.h>
 
+#include <functional>
+#include <memory>
 #include <vector>
 
 #include "infer/latent.h"
@@ -56,6 +58,27 @@ class PolicyLatent : public LatentSource {
   at::Generator gen_;
   bool use_mean_, record_;
   const FloorMapSource* floor_;
+};
+
+// The floor map a policy that sees one is given (open ground, a scene's walkability).
+using FloorMapFactory =
+    std::function<std::unique_ptr<FloorMapSource>(const GammaPolicyOptions& options)>;
+
+// A policy's latents and, when `fast` is not empty, a second policy's for the last
+// round(fast_share * children) children of every search node (MixedLatent; seeded apart).
+// Each policy with a map gets its own from `floor`. source() is null without a policy.
+class PolicyLatents {
+ public:
+  PolicyLatents(GammaPolicy main, GammaPolicy fast, double fast_share, uint64_t seed, bool use_mean,
+                const FloorMapFactory& floor);
+  LatentSource* source();
+
+ private:
+  std::unique_ptr<PolicyLatent> make(GammaPolicy p, uint64_t seed, bool use_mean,
+                                     const FloorMapFactory& floor);
+  std::vector<std::unique_ptr<FloorMapSource>> floors_;
+  std::unique_ptr<PolicyLatent> main_, fast_;
+  std::unique_ptr<MixedLatent> mixed_;
 };
 
 }  // namespace gm

@@ -281,35 +281,21 @@ void armPushHook(Synthesizer& synth, const SceneMap& map, const MarkerSet& marke
       [&map, arms = armChains(markers), push](at::Tensor& mk) { pushArms(map, arms, push, mk); });
 }
 
-// The latents of a batch: the policy's (with the local walkability map when it was
-// trained with one), else z ~ N(0, s^2 I); with a fast policy, the last fast_share of
-// every node's children from that one.
+// The latents of a batch: the policies' (rl/policy_latent.h; a policy that sees the floor
+// gets the scene's walkability map), else z ~ N(0, s^2 I).
 struct BatchLatents {
   GaussianLatent gauss;
-  std::vector<std::unique_ptr<WalkabilityMap>> floor_maps;
-  std::unique_ptr<PolicyLatent> policy, fast;
-  std::unique_ptr<MixedLatent> mixed;
+  PolicyLatents policies;
   BatchLatents(const Policies& p, const SceneMap& map, uint64_t seed, double latent_std,
                double fast_share)
-      : gauss(seed, latent_std) {
-    policy = make(p.main, map, seed);
-    if (!policy || p.fast.is_empty()) return;
-    fast = make(p.fast, map, seed ^ 0xfa57ull);
-    mixed = std::make_unique<MixedLatent>(*policy, *fast, fast_share);
-  }
-  std::unique_ptr<PolicyLatent> make(GammaPolicy p, const SceneMap& map, uint64_t seed) {
-    if (p.is_empty()) return nullptr;
-    const WalkabilityMap* floor = nullptr;
-    if (p->options.map_cells() > 0) {
-      floor_maps.push_back(std::make_unique<WalkabilityMap>(
-          map, p->options.map_cells(), p->options.map_extent(), p->options.map_margin()));
-      floor = floor_maps.back().get();
-    }
-    return std::make_unique<PolicyLatent>(p, seed, false, false, floor);
-  }
+      : gauss(seed, latent_std),
+        policies(p.main, p.fast, fast_share, seed, false, [&map](const GammaPolicyOptions& o) {
+          return std::make_unique<WalkabilityMap>(map, o.map_cells(), o.map_extent(),
+                                                  o.map_margin());
+        }) {}
   LatentSource& source() {
-    if (mixed) return *mixed;
-    return policy ? static_cast<LatentSource&>(*policy) : gauss;
+    LatentSource* s = policies.source();
+    return s ? *s : gauss;
   }
 };
 
