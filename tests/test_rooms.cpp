@@ -13,8 +13,10 @@
 #include "core/fs.h"
 #include "scene/evaluate_single.h"
 #include "scene/navmesh.h"
+#include "scene/populate_detail.h"
 #include "scene/rooms.h"
 #include "scene/scene_config.h"
+#include "scene/scene_mesh.h"
 #include "test_models.h"
 #include "test_util.h"
 
@@ -194,13 +196,25 @@ TEST(Rooms, WritesObjNavmeshAndJsonTheSameForTheSameSeed) {
 namespace gm {
 namespace {
 
-std::string singleYaml(const std::string& scenes, const std::string& extra = "") {
+std::string singleYaml(const std::string& scenes, const std::string& extra = "",
+                       const std::string& scene_extra = "") {
   return test::tinyModelsYaml() + "protocol: single\nscenes: " + scenes +
-         "\npairs_per_scene: 3\nscene: {bake: {agent_radius: 0.2}}\nmin_path: 1\nmax_seconds: 1\n"
+         "\npairs_per_scene: 3\nscene: {bake: {agent_radius: 0.2}" + scene_extra +
+         "}\nmin_path: 1\nmax_seconds: 1\n"
          "goal_thresh: 0.2\nsearch: {children: 2}\nwrite: {npz: false, details: false, glb: "
          "false}\noutput_dir: out\nvariants:\n  - {name: plain, search: {children: 1}, avoid: "
          "{enabled: false}}\n  - {name: searched}\n" +
          extra;
+}
+
+// `count` small rooms (3-4 m, at most 4 pieces) into `dir`.
+void writeSmallRooms(int count, const std::string& dir) {
+  RoomsOptions o;
+  o.count = count;
+  o.side_min = 3;
+  o.side_max = 4;
+  o.furniture_max = 4;
+  writeRandomRooms(o, dir);
 }
 
 // DIMOS's protocol on two generated rooms: a row per variant and scene and one over all
@@ -208,14 +222,9 @@ std::string singleYaml(const std::string& scenes, const std::string& extra = "")
 // own navmesh is used (the rooms folder is not written to).
 TEST(SingleProtocol, RowsPerSceneAndInTotalWithTheProtocolsKeys) {
   const std::string d = test::scratchDir("single_protocol");
-  RoomsOptions o;
-  o.count = 2;
-  o.side_min = 3;
-  o.side_max = 4;
-  o.furniture_max = 4;
-  writeRandomRooms(o, d + "/rooms");
+  writeSmallRooms(2, d + "/rooms");
   const auto nav_time = fs::last_write_time(d + "/rooms/room_000.nav.bin");
-  std::ofstream(d + "/e.yaml") << singleYaml("[rooms]");
+  std::ofstream(d + "/e.yaml") << singleYaml("[rooms]", "", ", measure_radius: 0.05");
   const EvaluateSceneConfig c = loadEvaluateSceneConfig(d + "/e.yaml");
   const std::vector<SingleRow> rows = runEvaluateSingle(c, true);
   ASSERT_EQ(rows.size(), 6u);  // 2 variants x (2 rooms + all)
@@ -231,6 +240,8 @@ TEST(SingleProtocol, RowsPerSceneAndInTotalWithTheProtocolsKeys) {
     }
     EXPECT_GT(r.contact, 0);
     EXPECT_GT(r.final_dist_m, 0);
+    // The feet are judged on the tight navmesh, which holds the paths' 0.2 m one.
+    EXPECT_GE(r.feet_in_navmesh, r.feet_in_path_navmesh - 1e-9);
   }
   EXPECT_EQ(fs::last_write_time(d + "/rooms/room_000.nav.bin"), nav_time);
   EXPECT_FALSE(fs::exists(d + "/out/navmesh/room_000.nav.bin"));
@@ -242,7 +253,41 @@ TEST(SingleProtocol, RowsPerSceneAndInTotalWithTheProtocolsKeys) {
   EXPECT_EQ(keys, (std::set<std::string>{"variant", "scene", "success", "time_s", "final_dist_m",
                                          "contact", "feet_in_navmesh", "marker_in_obstacle",
                                          "walked_over_path"}));
-  EXPECT_NE(readTextFile(d + "/out/table.md").find("| plain | all | 6 (0) |"), std::string::npos);
+  const std::string md = readTextFile(d + "/out/table.md");
+  EXPECT_NE(md.find("| plain | all | 6 (0) |"), std::string::npos);
+  EXPECT_NE(md.find("baked for a 0.05 m agent"), std::string::npos) << md;
+}
+
+// scene.measure_radius bakes DIMOS's tight navmesh for the feet measures: it holds the
+// scene's (0.2 m) navmesh and reaches closer to the walls and furniture (by about the
+// radii's difference); 0 or the scene's own radius bakes none.
+TEST(SingleProtocol, MeasureRadiusBakesTheTightNavmesh) {
+  const std::string d = test::scratchDir("measure_radius");
+  writeSmallRooms(1, d + "/rooms");
+  PopulateConfig c;
+  c.scene.mesh = d + "/rooms/room_000.obj";
+  c.scene.bake.agent_radius = 0.2;
+  const SceneMesh mesh = loadSceneObj(c.scene.mesh, false);
+  EXPECT_EQ(populate_detail::measureNavmesh(c, mesh), nullptr);
+  c.scene.measure_radius = 0.2;
+  EXPECT_EQ(populate_detail::measureNavmesh(c, mesh), nullptr);
+  c.scene.measure_radius = 0.05;
+  const auto tight = populate_detail::measureNavmesh(c, mesh);
+  ASSERT_NE(tight, nullptr);
+  const NavMesh loose = NavMesh::bake(mesh, c.scene.bake);
+  int on_loose = 0, on_tight = 0, loose_not_tight = 0;
+  float h;
+  for (float x = -0.5f; x <= 4.5f; x += 0.02f)
+    for (float y = -0.5f; y <= 4.5f; y += 0.02f) {
+      const bool l = loose.heightAt(x, y, &h, 1e-3f), t = tight->heightAt(x, y, &h, 1e-3f);
+      on_loose += l, on_tight += t;
+      // Recast's voxels move an edge by up to a cell (0.05 m).
+      loose_not_tight += l && !tight->heightAt(x, y, &h, 0.05f);
+    }
+  EXPECT_GT(on_loose, 1000);
+  EXPECT_EQ(loose_not_tight, 0);
+  // The room's walls alone (perimeter >= 12 m) add >= 12 m x 0.1 m of floor (2.5 cm^2 points).
+  EXPECT_GT(on_tight - on_loose, 12 * 0.1 / (0.02 * 0.02));
 }
 
 // A variant may run another policy; the others keep the one above.

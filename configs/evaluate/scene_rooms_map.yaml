@@ -26,13 +26,14 @@ search:                 # tree search: 8 children of each of the 2 kept nodes pe
   weight_facing: 0.5    # facing away from the waypoint
   contact_markers: feet # floor and skate terms on the foot markers, per frame (docs/inference.md)
 scene:
-  bake:                 # DIMOS's navmeshes: agent radius 0.2 m (`gamma scene rooms` bakes the same)
+  bake:                 # DIMOS plans on navmeshes of agent radius 0.2 m (`gamma scene rooms` bakes the same)
     cell_size: 0.05     # [m]
     cell_height: 0.02   # [m]
     agent_radius: 0.2   # [m]
     agent_height: 1.8   # [m]
     max_climb: 0.2      # [m]
     max_slope: 45       # [deg]
+  measure_radius: 0.05  # [m] DIMOS judges the feet on its tight navmesh (agent radius 0.05)
 min_path: 1             # [m] random start-goal pairs at least this far apart
 max_seconds: 20         # [s] time limit of a pair
 waypoint_thresh: 0.5    # [m] advance to the next waypoint within this

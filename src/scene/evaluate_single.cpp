@@ -46,7 +46,8 @@ constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 
 struct Sums {
   int pairs = 0, skipped = 0, reached = 0, valid = 0;
-  double time = 0, dist = 0, contact = 0, feet = 0, joints = 0, marker = 0, ratio = 0;
+  double time = 0, dist = 0, contact = 0, feet = 0, joints = 0, feet_path = 0, marker = 0,
+         ratio = 0;
   int ratio_n = 0;
   double wall = 0, body_s = 0;
 
@@ -64,6 +65,7 @@ struct Sums {
       contact += b.contact_feet;
       feet += 1 - b.feet_outside;
       joints += 1 - b.foot_joints_outside;
+      feet_path += 1 - b.feet_outside_path_navmesh;
       marker += b.marker_in_solid;
       if (!b.reached) continue;
       ++reached;
@@ -84,6 +86,7 @@ struct Sums {
     r.contact = contact / n;
     r.feet_in_navmesh = feet / n;
     r.foot_joints_in_navmesh = joints / n;
+    r.feet_in_path_navmesh = feet_path / n;
     r.marker_in_obstacle = marker / n;
     r.walked_over_path = ratio_n > 0 ? ratio / ratio_n : kNaN;
     r.body_seconds_per_second = wall > 0 ? body_s / wall : 0;
@@ -96,15 +99,17 @@ nlohmann::json num(double v) {
   return std::isnan(v) ? nlohmann::json() : nlohmann::json(v);
 }
 
-void writeTables(const std::string& dir, const std::vector<SingleRow>& rows, double goal_thresh) {
+void writeTables(const std::string& dir, const std::vector<SingleRow>& rows, double goal_thresh,
+                 double measure_radius, double bake_radius) {
   nlohmann::ordered_json j = nlohmann::ordered_json::array();
   std::ostringstream csv, md;
   csv << "variant,scene,pairs,skipped,success,time_s,final_dist_m,contact,feet_in_navmesh,"
-         "marker_in_obstacle,walked_over_path,body_s_per_s,foot_joints_in_navmesh\n";
+         "marker_in_obstacle,walked_over_path,body_s_per_s,foot_joints_in_navmesh,"
+         "feet_in_path_navmesh\n";
   md << "| variant | scene | pairs (skipped) | success | time [s] | avg. dist [m] | contact | "
         "feet in navmesh | marker in obstacle | walked / path | body-s/s | foot joints in "
-        "navmesh (DIMOS) |\n"
-        "|---|---|---|---|---|---|---|---|---|---|---|---|\n";
+        "navmesh (DIMOS) | feet in path navmesh |\n"
+        "|---|---|---|---|---|---|---|---|---|---|---|---|---|\n";
   for (const auto& r : rows) {
     nlohmann::ordered_json o;
     o["variant"] = r.variant;
@@ -118,30 +123,35 @@ void writeTables(const std::string& dir, const std::vector<SingleRow>& rows, dou
     o["walked_over_path"] = num(r.walked_over_path);
     j.push_back(o);
     char b[512];
-    std::snprintf(b, sizeof(b), "%s,%s,%d,%d,%.4f,%.3f,%.4f,%.4f,%.4f,%.4f,%.4f,%.1f,%.4f\n",
+    std::snprintf(b, sizeof(b), "%s,%s,%d,%d,%.4f,%.3f,%.4f,%.4f,%.4f,%.4f,%.4f,%.1f,%.4f,%.4f\n",
                   r.variant.c_str(), r.scene.c_str(), r.pairs, r.skipped, r.success, r.time_s,
                   r.final_dist_m, r.contact, r.feet_in_navmesh, r.marker_in_obstacle,
-                  r.walked_over_path, r.body_seconds_per_second, r.foot_joints_in_navmesh);
+                  r.walked_over_path, r.body_seconds_per_second, r.foot_joints_in_navmesh,
+                  r.feet_in_path_navmesh);
     csv << b;
     std::snprintf(b, sizeof(b),
                   "| %s | %s | %d (%d) | %.2f | %.2f | %.2f | %.2f | %.3f | %.3f | %.2f | %.1f | "
-                  "%.3f |\n",
+                  "%.3f | %.3f |\n",
                   r.variant.c_str(), r.scene.c_str(), r.pairs, r.skipped, r.success, r.time_s,
                   r.final_dist_m, r.contact, r.feet_in_navmesh, r.marker_in_obstacle,
-                  r.walked_over_path, r.body_seconds_per_second, r.foot_joints_in_navmesh);
+                  r.walked_over_path, r.body_seconds_per_second, r.foot_joints_in_navmesh,
+                  r.feet_in_path_navmesh);
     md << b;
   }
-  char note[1000];
+  const double judge = measure_radius > 0 ? measure_radius : bake_radius;
+  char note[1400];
   std::snprintf(note, sizeof(note),
                 "\nDIMOS's single-body protocol: success = the pelvis ends a primitive within "
                 "%.2f m (horizontal) of the goal; time to the goal and walked / path over the "
                 "successful pairs, the rest over all pairs with a complete navmesh path (pairs "
                 "without one are skipped and counted in brackets); contact = Eq. 11 on the foot "
-                "markers; feet in navmesh (every foot marker within 5 cm of the navmesh), foot "
-                "joints in navmesh (DIMOS's measure: the ankle and foot joints over it) and "
-                "marker in obstacle (> 2 cm inside the scene mesh's solids) are shares of "
-                "walking frames; scene `all` pools every scene.\n",
-                goal_thresh);
+                "markers; feet in navmesh (every foot marker within 5 cm of the navmesh baked "
+                "for a %.2f m agent), foot joints in navmesh (DIMOS's measure: the ankle and foot "
+                "joints over that navmesh), feet in path navmesh (the markers over the %.2f m "
+                "navmesh the pairs and paths are planned on) and marker in obstacle (> 2 cm "
+                "inside the scene mesh's solids) are shares of walking frames; scene `all` pools "
+                "every scene.\n",
+                goal_thresh, judge, bake_radius);
   md << note;
   writeFileAtomic(dir + "/table.json", j.dump(2) + "\n");
   writeFileAtomic(dir + "/table.csv", csv.str());
@@ -186,7 +196,9 @@ std::vector<SingleRow> runEvaluateSingle(const EvaluateSceneConfig& c, bool quie
     }
     if (dist::rank() == 0) rows.push_back(all.row(v.name, "all"));
   }
-  if (dist::rank() == 0) writeTables(c.base.output_dir, rows, c.variants.front().goal_thresh);
+  if (dist::rank() == 0)
+    writeTables(c.base.output_dir, rows, c.variants.front().goal_thresh,
+                c.base.scene.measure_radius, c.base.scene.bake.agent_radius);
   return rows;
 }
 

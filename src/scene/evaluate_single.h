@@ -8,7 +8,9 @@
 // scene and over all scenes ("all"): success, time_s (to the goal, successful pairs),
 // final_dist_m (all pairs), contact (Eq. 11 on the foot markers, mean of the bodies'
 // medians), feet_in_navmesh (share of walking frames with every foot marker over the
-// navmesh; the CSV and Markdown add DIMOS's own measure, the ankle and foot joints over it),
+// navmesh of scene.measure_radius, DIMOS's tight one, or the scene's; the CSV and Markdown
+// add DIMOS's own measure, the ankle and foot joints over it, and the markers over the
+// navmesh the paths are planned on),
 // marker_in_obstacle (share of walking frames with a marker more than 2 cm inside
 // the scene mesh's solids) and walked_over_path (pelvis path / navmesh path, successful
 // pairs). Pairs without a complete navmesh path are skipped, counted and reported.
@@ -25,6 +27,7 @@ struct SingleRow {
   double success = 0, time_s = 0, final_dist_m = 0, contact = 0, feet_in_navmesh = 0,
          marker_in_obstacle = 0, walked_over_path = 0;
   double foot_joints_in_navmesh = 0;  // DIMOS's "loco pene" (CSV and Markdown only)
+  double feet_in_path_navmesh = 0;    // feet_in_navmesh on scene.bake's navmesh (CSV, Markdown)
   double body_seconds_per_second = 0;
 };
 

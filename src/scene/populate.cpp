@@ -479,6 +479,14 @@ std::unique_ptr<NavMesh> planNavmesh(const PopulateConfig& c, const SceneMesh& s
   }
 }
 
+std::unique_ptr<NavMesh> measureNavmesh(const PopulateConfig& c, const SceneMesh& scene) {
+  if (c.scene.measure_radius <= 0 || c.scene.measure_radius == c.scene.bake.agent_radius)
+    return nullptr;
+  NavmeshConfig bake = c.scene.bake;
+  bake.agent_radius = c.scene.measure_radius;
+  return std::make_unique<NavMesh>(NavMesh::bake(scene, bake));
+}
+
 }  // namespace populate_detail
 
 namespace {

@@ -29,12 +29,15 @@ struct PopulatedBody {
   double skating = 0;              // foot-skating ratio (infer/realism.h) while walking
   double feet_outside = 0;         // share of frames with a foot marker off the navmesh
   double foot_joints_outside = 0;  // ... with a foot joint off it (DIMOS's "loco pene")
-  double feet_off_walkable = 0;    // share of frames with a foot marker off the walkable area
-  double feet_below = 0;           // share of frames with a foot marker below the floor
-  double marker_inside = 0;        // share of frames with a marker inside an obstacle
-  double marker_in_solid = 0;      // ... judged against the scene mesh's solids, not the map
-  double mesh_inside = 0;          // share of frames with a body vertex > 2 cm in the scene mesh
-  double mesh_depth = 0;           // [m] deepest body vertex inside the scene mesh
+  // (both judged on scene.measure_radius's navmesh when set); feet_outside judged on the
+  // navmesh the paths are planned on (scene.bake), whatever scene.measure_radius says
+  double feet_outside_path_navmesh = 0;
+  double feet_off_walkable = 0;  // share of frames with a foot marker off the walkable area
+  double feet_below = 0;         // share of frames with a foot marker below the floor
+  double marker_inside = 0;      // share of frames with a marker inside an obstacle
+  double marker_in_solid = 0;    // ... judged against the scene mesh's solids, not the map
+  double mesh_inside = 0;        // share of frames with a body vertex > 2 cm in the scene mesh
+  double mesh_depth = 0;         // [m] deepest body vertex inside the scene mesh
   std::array<float, 3> mesh_deepest{};  // where (world), when mesh_depth > 0
   double mesh_deepest_s = 0;            // [s] ... and when
   int64_t pelvis_inside = 0;            // frames with the pelvis inside an obstacle

@@ -79,6 +79,10 @@ StartPoseFit fitStartPose(const PopulateConfig& c, InferenceModels& models, cons
 // follower leads); none when the scene leaves no floor for so wide an agent (every path is
 // then planned on the scene's navmesh).
 std::unique_ptr<NavMesh> planNavmesh(const PopulateConfig& c, const SceneMesh& scene);
+// The navmesh of scene.measure_radius that the feet measures judge against; none when it
+// is 0 or the scene's own radius (the scene's navmesh judges). A scene that yields no
+// navmesh for it is an IoError naming the scene.
+std::unique_ptr<NavMesh> measureNavmesh(const PopulateConfig& c, const SceneMesh& scene);
 
 // What the simulation and the writing of a population read: its config, the models, the
 // scene's navmesh and map, and every body's plan.

@@ -87,9 +87,10 @@ double footJointsOffNavmesh(const NavMesh& nav, const at::Tensor& joints, int64_
 namespace {
 
 // Scores one body; `pelvis` gets its pelvis xy per frame.
+// `feet_nav` judges the feet over a navmesh (scene.measure_radius's, or `nav` itself).
 PopulatedBody measureBody(const PopulateConfig& c, InferenceModels& models, const NavMesh& nav,
-                          const SceneMap& map, const SceneSolids& solids, const Plan& p,
-                          const SynthesizedSequence& s, const BodyRun& r,
+                          const NavMesh& feet_nav, const SceneMap& map, const SceneSolids& solids,
+                          const Plan& p, const SynthesizedSequence& s, const BodyRun& r,
                           std::vector<float>& pelvis) {
   PopulatedBody pb;
   pb.gender = genderName(p.gender);
@@ -132,7 +133,7 @@ PopulatedBody measureBody(const PopulateConfig& c, InferenceModels& models, cons
   auto pel = o.joints.select(1, 0).contiguous();
   const float* pj = pel.data_ptr<float>();
   pelvis.resize(2 * T);
-  int64_t outside = 0, off_walk = 0, below = 0, inside = 0, in_solid = 0;
+  int64_t outside = 0, outside_path = 0, off_walk = 0, below = 0, inside = 0, in_solid = 0;
   for (int64_t t = 0; t < T; ++t) {
     const float* q = m + t * K * 3;
     pelvis[2 * t] = pj[3 * t], pelvis[2 * t + 1] = pj[3 * t + 1];
@@ -143,24 +144,27 @@ PopulatedBody measureBody(const PopulateConfig& c, InferenceModels& models, cons
       any_inside = map.insideObstacle(q[3 * k], q[3 * k + 1], q[3 * k + 2], kInsideTol);
     for (int64_t k = 0; k < K && !any_solid; ++k) any_solid = solids.depth(q + 3 * k) > kInsideTol;
     in_solid += any_solid;
-    bool off = false, walk = false, under = false;
+    bool off = false, off_path = false, walk = false, under = false;
     for (int64_t k : feet) {
       const float* f = q + 3 * k;
       float h;
       if (!nav.heightAt(f[0], f[1], &h, 0.05f))
-        off = true;
+        off_path = true;
       else if (f[2] < h - 0.03f)
         under = true;
+      off = &feet_nav == &nav ? off_path : off || !feet_nav.heightAt(f[0], f[1], &h, 0.05f);
       // Off the walkable area by more than one map cell (its edge is known to a cell:
       // Recast's voxels may move the navmesh edge by one).
       walk = walk || map.walkableDistance(f[0], f[1]) > map.cell();
     }
-    inside += any_inside, outside += off, off_walk += walk, below += under;
+    inside += any_inside, outside += off, outside_path += off_path, off_walk += walk,
+        below += under;
     if (t > 0) pb.walked += std::hypot(pj[3 * t] - pj[3 * t - 3], pj[3 * t + 1] - pj[3 * t - 2]);
   }
   const double n = static_cast<double>(std::max<int64_t>(walk_T, 1));
   pb.feet_outside = outside / n;
-  pb.foot_joints_outside = footJointsOffNavmesh(nav, o.joints, walk_T);
+  pb.feet_outside_path_navmesh = outside_path / n;
+  pb.foot_joints_outside = footJointsOffNavmesh(feet_nav, o.joints, walk_T);
   pb.feet_off_walkable = off_walk / n;
   pb.feet_below = below / n;
   pb.marker_inside = inside / n;
@@ -216,6 +220,7 @@ nlohmann::json bodyJson(const PopulatedBody& pb, const Plan& p) {
           {"skating", pb.skating},
           {"feet_outside_navmesh", pb.feet_outside},
           {"foot_joints_outside_navmesh", pb.foot_joints_outside},
+          {"feet_outside_path_navmesh", pb.feet_outside_path_navmesh},
           {"feet_off_walkable", pb.feet_off_walkable},
           {"feet_below_floor", pb.feet_below},
           {"marker_inside_obstacle", pb.marker_inside},
@@ -252,9 +257,11 @@ void writePopulation(const Population& w, const SceneMesh& scene,
   const std::vector<Plan>& plans = w.plans;
   std::vector<std::vector<float>> pelvis(c.num_bodies);
   const SceneSolids solids = SceneSolids::build(scene, nav.minHeight(), c.scene.bake.max_climb);
+  const std::unique_ptr<NavMesh> tight = measureNavmesh(c, scene);
+  const NavMesh& feet_nav = tight ? *tight : nav;
   for (int i = 0; i < c.num_bodies; ++i) {
     res.bodies.push_back(
-        measureBody(c, models, nav, map, solids, plans[i], seqs[i], runs[i], pelvis[i]));
+        measureBody(c, models, nav, feet_nav, map, solids, plans[i], seqs[i], runs[i], pelvis[i]));
     res.bodies.back().index = i;
     res.redraws += runs[i].redraws;
   }

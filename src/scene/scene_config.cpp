@@ -121,6 +121,10 @@ void readScene(Section sc, SceneConfig& c, bool mesh_required = true) {
   b.number("max_slope", n.max_slope, 0, 89, "deg", "steepest walkable slope");
   b.number("min_region", n.min_region, 0, 1e4, "m^2", "smaller walkable islands are dropped");
   b.finish();
+  sc.number("measure_radius", c.measure_radius, 0, 5, "m",
+            "the feet-over-navmesh measures judge the feet against a navmesh baked with this "
+            "agent radius (DIMOS's `_navmesh_tight`: 0.05; paths stay on scene.bake's); 0: "
+            "against the scene's navmesh");
   sc.finish();
   sc.require(!c.mesh.empty() || !mesh_required, sc.full("mesh"), "a path to the scene OBJ");
 }

@@ -26,6 +26,10 @@ struct SceneConfig {
   bool y_up = false;
   std::string navmesh;
   NavmeshConfig bake;
+  // [m] The feet-over-navmesh measures judge the feet against a second navmesh baked with
+  // this agent radius (DIMOS measures on its `_navmesh_tight`, radius 0.05, and plans on the
+  // 0.2 m one); 0: against the scene's navmesh (scene.bake).
+  double measure_radius = 0;
 };
 
 // Scene terms of the populate search (section `avoid:`): every candidate primitive is
