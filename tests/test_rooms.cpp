@@ -240,6 +240,9 @@ TEST(SingleProtocol, RowsPerSceneAndInTotalWithTheProtocolsKeys) {
     }
     EXPECT_GT(r.contact, 0);
     EXPECT_GT(r.final_dist_m, 0);
+    // DIMOS's nearest joint: the pelvis is one of them.
+    EXPECT_GE(r.final_dist_joints_m, 0);
+    EXPECT_LE(r.final_dist_joints_m, r.final_dist_m + 1e-6);
     // The feet are judged on the tight navmesh, which holds the paths' 0.2 m one.
     EXPECT_GE(r.feet_in_navmesh, r.feet_in_path_navmesh - 1e-9);
   }

@@ -46,8 +46,8 @@ constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 
 struct Sums {
   int pairs = 0, skipped = 0, reached = 0, valid = 0;
-  double time = 0, dist = 0, contact = 0, feet = 0, joints = 0, feet_path = 0, marker = 0,
-         ratio = 0;
+  double time = 0, dist = 0, dist_joints = 0, contact = 0, feet = 0, joints = 0, feet_path = 0,
+         marker = 0, ratio = 0;
   int ratio_n = 0;
   double wall = 0, body_s = 0;
 
@@ -62,6 +62,7 @@ struct Sums {
       }
       ++valid;
       dist += b.final_dist;
+      dist_joints += b.final_dist_joints;
       contact += b.contact_feet;
       feet += 1 - b.feet_outside;
       joints += 1 - b.foot_joints_outside;
@@ -83,6 +84,7 @@ struct Sums {
     r.success = reached / n;
     r.time_s = reached > 0 ? time / reached : kNaN;
     r.final_dist_m = dist / n;
+    r.final_dist_joints_m = dist_joints / n;
     r.contact = contact / n;
     r.feet_in_navmesh = feet / n;
     r.foot_joints_in_navmesh = joints / n;
@@ -105,11 +107,11 @@ void writeTables(const std::string& dir, const std::vector<SingleRow>& rows, dou
   std::ostringstream csv, md;
   csv << "variant,scene,pairs,skipped,success,time_s,final_dist_m,contact,feet_in_navmesh,"
          "marker_in_obstacle,walked_over_path,body_s_per_s,foot_joints_in_navmesh,"
-         "feet_in_path_navmesh\n";
+         "feet_in_path_navmesh,final_dist_joints_m\n";
   md << "| variant | scene | pairs (skipped) | success | time [s] | avg. dist [m] | contact | "
         "feet in navmesh | marker in obstacle | walked / path | body-s/s | foot joints in "
-        "navmesh (DIMOS) | feet in path navmesh |\n"
-        "|---|---|---|---|---|---|---|---|---|---|---|---|---|\n";
+        "navmesh (DIMOS) | feet in path navmesh | avg. dist, nearest joint (DIMOS) [m] |\n"
+        "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n";
   for (const auto& r : rows) {
     nlohmann::ordered_json o;
     o["variant"] = r.variant;
@@ -123,19 +125,20 @@ void writeTables(const std::string& dir, const std::vector<SingleRow>& rows, dou
     o["walked_over_path"] = num(r.walked_over_path);
     j.push_back(o);
     char b[512];
-    std::snprintf(b, sizeof(b), "%s,%s,%d,%d,%.4f,%.3f,%.4f,%.4f,%.4f,%.4f,%.4f,%.1f,%.4f,%.4f\n",
+    std::snprintf(b, sizeof(b),
+                  "%s,%s,%d,%d,%.4f,%.3f,%.4f,%.4f,%.4f,%.4f,%.4f,%.1f,%.4f,%.4f,%.4f\n",
                   r.variant.c_str(), r.scene.c_str(), r.pairs, r.skipped, r.success, r.time_s,
                   r.final_dist_m, r.contact, r.feet_in_navmesh, r.marker_in_obstacle,
                   r.walked_over_path, r.body_seconds_per_second, r.foot_joints_in_navmesh,
-                  r.feet_in_path_navmesh);
+                  r.feet_in_path_navmesh, r.final_dist_joints_m);
     csv << b;
     std::snprintf(b, sizeof(b),
                   "| %s | %s | %d (%d) | %.2f | %.2f | %.2f | %.2f | %.3f | %.3f | %.2f | %.1f | "
-                  "%.3f | %.3f |\n",
+                  "%.3f | %.3f | %.2f |\n",
                   r.variant.c_str(), r.scene.c_str(), r.pairs, r.skipped, r.success, r.time_s,
                   r.final_dist_m, r.contact, r.feet_in_navmesh, r.marker_in_obstacle,
                   r.walked_over_path, r.body_seconds_per_second, r.foot_joints_in_navmesh,
-                  r.feet_in_path_navmesh);
+                  r.feet_in_path_navmesh, r.final_dist_joints_m);
     md << b;
   }
   const double judge = measure_radius > 0 ? measure_radius : bake_radius;
@@ -149,7 +152,8 @@ void writeTables(const std::string& dir, const std::vector<SingleRow>& rows, dou
                 "for a %.2f m agent), foot joints in navmesh (DIMOS's measure: the ankle and foot "
                 "joints over that navmesh), feet in path navmesh (the markers over the %.2f m "
                 "navmesh the pairs and paths are planned on) and marker in obstacle (> 2 cm "
-                "inside the scene mesh's solids) are shares of walking frames; scene `all` pools "
+                "inside the scene mesh's solids) are shares of walking frames; avg. dist is the "
+                "pelvis's at the end, DIMOS's nearest joint's beside it; scene `all` pools "
                 "every scene.\n",
                 goal_thresh, judge, bake_radius);
   md << note;

@@ -27,6 +27,7 @@ struct SingleRow {
   double success = 0, time_s = 0, final_dist_m = 0, contact = 0, feet_in_navmesh = 0,
          marker_in_obstacle = 0, walked_over_path = 0;
   double foot_joints_in_navmesh = 0;  // DIMOS's "loco pene" (CSV and Markdown only)
+  double final_dist_joints_m = 0;     // DIMOS's own: the nearest joint (CSV, Markdown)
   double feet_in_path_navmesh = 0;    // feet_in_navmesh on scene.bake's navmesh (CSV, Markdown)
   double body_seconds_per_second = 0;
 };

@@ -43,14 +43,15 @@ struct PopulatedBody {
   int64_t pelvis_inside = 0;            // frames with the pelvis inside an obstacle
   double min_distance = -1;             // [m] closest pelvis of another body (-1: alone)
   int64_t overlap_frames = 0;           // frames closer than avoid.min_separation to another body
-  int64_t stood = 0;            // primitives stood before the goal (every candidate rejected)
-  int64_t stood_scene = 0;      // of those, every candidate rejected by the scene (the rest:
-                                // by the separation from other bodies)
-  int64_t waited = 0;           // primitives stood before the goal as the crowd's plan stood
-  double correction_mean = 0;   // [m] crowd agent moved to the body after a primitive: mean
-  double correction_max = 0;    // [m] ... and largest
-  int64_t big_corrections = 0;  // ... primitives with more than 0.1 m
-  double final_dist = 0;        // [m] to the goal
+  int64_t stood = 0;             // primitives stood before the goal (every candidate rejected)
+  int64_t stood_scene = 0;       // of those, every candidate rejected by the scene (the rest:
+                                 // by the separation from other bodies)
+  int64_t waited = 0;            // primitives stood before the goal as the crowd's plan stood
+  double correction_mean = 0;    // [m] crowd agent moved to the body after a primitive: mean
+  double correction_max = 0;     // [m] ... and largest
+  int64_t big_corrections = 0;   // ... primitives with more than 0.1 m
+  double final_dist = 0;         // [m] to the goal
+  double final_dist_joints = 0;  // [m] nearest of the 55 joints to it (DIMOS's last_dist)
 };
 
 struct PopulateResult {

@@ -172,6 +172,13 @@ PopulatedBody measureBody(const PopulateConfig& c, InferenceModels& models, cons
   measureMeshPenetration(bm, s, solids, pb);
   const float* last = pj + 3 * (T - 1);
   pb.final_dist = std::hypot(last[0] - p.goal[0], last[1] - p.goal[1]);
+  // DIMOS's last_dist (cal_metric_locomotion.py): the nearest joint to the goal, horizontally.
+  auto lastj = o.joints.select(0, T - 1).contiguous();
+  const float* lj = lastj.data_ptr<float>();
+  pb.final_dist_joints = 1e9;
+  for (int64_t j = 0; j < lastj.size(0); ++j)
+    pb.final_dist_joints = std::min<double>(
+        pb.final_dist_joints, std::hypot(lj[3 * j] - p.goal[0], lj[3 * j + 1] - p.goal[1]));
   return pb;
 }
 
@@ -239,6 +246,7 @@ nlohmann::json bodyJson(const PopulatedBody& pb, const Plan& p) {
           {"crowd_correction_max_m", pb.correction_max},
           {"crowd_big_corrections", pb.big_corrections},
           {"final_dist_m", pb.final_dist},
+          {"final_dist_joints_m", pb.final_dist_joints},
           {"start", {p.start[0], p.start[1], p.start[2]}},
           {"goal", {p.goal[0], p.goal[1], p.goal[2]}},
           {"path", path},
