@@ -890,11 +890,15 @@ TEST(PopulateScene, ABodyWalksOnFromItsGoalRadiusToItsStopRadius) {
 namespace gm {
 namespace {
 
+// The keys every scene-evaluation config below needs, then `extra`.
+std::string evalSceneBase(const std::string& extra) {
+  return "body: {model_dir: " + test::smallBodyDir() +
+         "}\nscene: {mesh: room.obj}\noutput_dir: out\n" + extra;
+}
+
 TEST(EvaluateSceneConfig, VariantsOverrideTheBaseAndBadOnesAreErrors) {
   const std::string d = test::scratchDir("evscene_cfg");
-  const std::string base = "body: {model_dir: " + test::smallBodyDir() +
-                           "}\nscene: {mesh: room.obj}\noutput_dir: out\n"
-                           "avoid: {min_separation: 0.5}\nsearch: {children: 4}\n";
+  const std::string base = evalSceneBase("avoid: {min_separation: 0.5}\nsearch: {children: 4}\n");
   std::ofstream(d + "/a.yaml") << base
                                << "variants:\n  - name: off\n    avoid: {enabled: false}\n"
                                   "    crowd: {lead: 2}\n  - name: on\n    search: {keep: 3}\n"
@@ -947,9 +951,7 @@ TEST(EvaluateSceneConfig, VariantsOverrideTheBaseAndBadOnesAreErrors) {
 // the one default variant when none is listed.
 TEST(EvaluateSceneConfig, VariantsInheritThePolicyAndTheFastPolicy) {
   const std::string d = test::scratchDir("evscene_fast");
-  const std::string base = "body: {model_dir: " + test::smallBodyDir() +
-                           "}\nscene: {mesh: room.obj}\noutput_dir: out\n"
-                           "policy: p.pt\nfast_policy: f.pt\nfast_share: 0.25\n";
+  const std::string base = evalSceneBase("policy: p.pt\nfast_policy: f.pt\nfast_share: 0.25\n");
   std::ofstream(d + "/a.yaml") << base
                                << "variants:\n  - name: same\n  - name: none\n"
                                   "    fast_share: 0\n  - name: other\n    fast_policy: g.pt\n";

@@ -465,13 +465,23 @@ double simulateBatch(const Population& w, const Policies& policies, const std::v
   return std::chrono::duration<double>(Clock::now() - t0).count();
 }
 
+namespace {
+
+// The scene's navmesh baked again for another agent radius.
+std::unique_ptr<NavMesh> bakeForRadius(const PopulateConfig& c, const SceneMesh& scene,
+                                       double radius) {
+  NavmeshConfig bake = c.scene.bake;
+  bake.agent_radius = radius;
+  return std::make_unique<NavMesh>(NavMesh::bake(scene, bake));
+}
+
+}  // namespace
+
 std::unique_ptr<NavMesh> planNavmesh(const PopulateConfig& c, const SceneMesh& scene) {
   if (!c.avoid.enabled || c.crowd.enabled || c.avoid.plan_radius <= c.scene.bake.agent_radius)
     return nullptr;
-  NavmeshConfig bake = c.scene.bake;
-  bake.agent_radius = c.avoid.plan_radius;
   try {
-    return std::make_unique<NavMesh>(NavMesh::bake(scene, bake));
+    return bakeForRadius(c, scene, c.avoid.plan_radius);
   } catch (const IoError&) {
     // The scene's own bake succeeded, so the wider one failed for want of floor (Recast
     // left no polygon): plan on the scene's navmesh.
@@ -482,9 +492,7 @@ std::unique_ptr<NavMesh> planNavmesh(const PopulateConfig& c, const SceneMesh& s
 std::unique_ptr<NavMesh> measureNavmesh(const PopulateConfig& c, const SceneMesh& scene) {
   if (c.scene.measure_radius <= 0 || c.scene.measure_radius == c.scene.bake.agent_radius)
     return nullptr;
-  NavmeshConfig bake = c.scene.bake;
-  bake.agent_radius = c.scene.measure_radius;
-  return std::make_unique<NavMesh>(NavMesh::bake(scene, bake));
+  return bakeForRadius(c, scene, c.scene.measure_radius);
 }
 
 }  // namespace populate_detail

@@ -29,8 +29,8 @@ struct PopulatedBody {
   double skating = 0;              // foot-skating ratio (infer/realism.h) while walking
   double feet_outside = 0;         // share of frames with a foot marker off the navmesh
   double foot_joints_outside = 0;  // ... with a foot joint off it (DIMOS's "loco pene")
-  // (both judged on scene.measure_radius's navmesh when set); feet_outside judged on the
-  // navmesh the paths are planned on (scene.bake), whatever scene.measure_radius says
+  // (both judged on scene.measure_radius's navmesh when set); feet_outside_path_navmesh:
+  // feet_outside on the navmesh the paths are planned on (scene.bake), whatever it says
   double feet_outside_path_navmesh = 0;
   double feet_off_walkable = 0;  // share of frames with a foot marker off the walkable area
   double feet_below = 0;         // share of frames with a foot marker below the floor
