@@ -296,6 +296,26 @@ TEST(Infer, SearchCostTermsOnHandMadeMarkers) {
   EXPECT_NEAR(t.total[1].item<double>(), 0.2 + 0.425 + 0.05 * 2 + 0.1 * 1, 1e-5);
 }
 
+TEST(Infer, GoalNearPullsHarderWithinItsRange) {
+  // Two still candidates facing away from their goals (1 - cos = 2), 0.1 m and 2 m from
+  // them. goal_near 0.3 m at 5 / m: 0.1 m costs all of it, 2 m only its first 0.3 m.
+  auto mk = at::zeros({2, 10, 2, 3});
+  mk.select(-1, 2).fill_(0.02);
+  SearchConfig c;
+  auto pelvis = at::tensor({0.f, 0.f, 1.f, 0.f, 0.f, 1.f}).reshape({2, 3});
+  auto facing = at::tensor({-1.f, 0.f, 0.f, -1.f, 0.f, 0.f}).reshape({2, 3});
+  auto goal = at::tensor({0.1f, 0.f, 0.f, 2.f, 0.f, 0.f}).reshape({2, 3});
+  auto t = searchCost(mk, at::zeros({2}), pelvis, facing, goal, c, 40);  // the official cost
+  EXPECT_NEAR(t.facing[0].item<double>(), 2.0, 1e-6);
+  EXPECT_NEAR(t.total[0].item<double>(), 0.05 * 0.1 + 0.1 * 2, 1e-6);
+  c.goal_near = 0.3;
+  c.weight_goal_near = 5;
+  t = searchCost(mk, at::zeros({2}), pelvis, facing, goal, c, 40);
+  EXPECT_NEAR(t.total[0].item<double>(), 0.05 * 0.1 + 0.1 * 2 + 5 * 0.1, 1e-6);
+  EXPECT_NEAR(t.total[1].item<double>(), 0.05 * 2 + 0.1 * 2 + 5 * 0.3, 1e-6);
+  EXPECT_NEAR(t.goal[1].item<double>(), 2.0, 1e-6);  // the term itself is unchanged
+}
+
 TEST(Infer, FootSkateCostCountsFramesWithAFootOnTheFloor) {
   // contact_markers: feet (markers given are the foot markers). Three candidates of 10
   // frames, 2 markers, all moving in x unless said otherwise. A: marker 0 planted, marker 1

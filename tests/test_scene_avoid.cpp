@@ -20,6 +20,7 @@
 #include "scene/crowd_plan.h"
 #include "scene/evaluate_scene.h"
 #include "scene/navmesh.h"
+#include "scene/path_follow.h"
 #include "scene/populate.h"
 #include "scene/populate_detail.h"
 #include "scene/population_step.h"
@@ -163,6 +164,22 @@ TEST(SceneSearch, CandidateCostRejectsPenetrationAndFeetOffTheFloor) {
               5 * b.map.navmeshDistance(2.6f, 2.0f), 1e-5);
   EXPECT_TRUE(std::isinf(with_feet[1].item<float>()));
   c.weight_feet_off_navmesh = 0;
+  // The clearance fade: candidate 3 ends 0.1 m from its goal, so with a 0.5 m fade its
+  // clearance term weighs a fifth; 1 m and more away (candidate 0 is 0.5 m off) it is whole.
+  const float goal[3] = {2.6f, 2.1f, 0.f};
+  c.clearance_fade = 0.5;
+  auto faded = sceneCandidateCost({b.map, feet, c, nullptr, goal}, mk, jt, /*first=*/1);
+  EXPECT_NEAR(
+      faded[3].item<float>(),
+      10 * b.map.navmeshDistance(2.6f, 2.0f) + 0.2 * c.weight_clearance * (c.clearance - 0.1),
+      0.05);
+  EXPECT_NEAR(cost[3].item<float>() - faded[3].item<float>(),
+              0.8 * (cost[3].item<float>() - 10 * b.map.navmeshDistance(2.6f, 2.0f)), 1e-4);
+  EXPECT_NEAR(faded[0].item<float>(), cost[0].item<float>(), 1e-6);
+  // Without the goals the fade has nothing to read: the full term.
+  EXPECT_NEAR(sceneCandidateCost({b.map, feet, c}, mk, jt, 1)[3].item<float>(),
+              cost[3].item<float>(), 1e-6);
+  c.clearance_fade = 0;
 
   // The pelvis rule (avoid.pelvis_slack): candidate 3's pelvis, 0.1 - 0.15 m off the
   // navmesh in every new frame, is rejected at a 0.05 m slack unless the body is already
@@ -189,6 +206,73 @@ TEST(SceneSearch, CandidateCostRejectsPenetrationAndFeetOffTheFloor) {
   EXPECT_FALSE(std::isinf(sceneCandidateCost({b.map, feet, c}, mk, jt, 1, &now)[3].item<float>()));
   c.pelvis_slack = 0;  // off: a cost only
   EXPECT_FALSE(std::isinf(sceneCandidateCost({b.map, feet, c}, mk, jt, 1, &now)[3].item<float>()));
+}
+
+TEST(SceneSearch, StuckSlackLetsABodyStoodByTheSceneGoAFewMillimetresDeeper) {
+  Baked b = bake(test::roomObj("stuck_cube", 4, 4, {{1.5f, 1.5f, 0, 2.5f, 2.5f, 1.0f}}));
+  // One candidate of 2 frames, 1 marker (no foot), its new frame's marker ~3 cm inside the
+  // cube's face at x = 1.5: rejected at the 2 cm slack.
+  auto mk = at::zeros({1, 2, 1, 3});
+  mk[0].select(-1, 0).fill_(1.2f), mk[0].select(-1, 1).fill_(2.f), mk[0].select(-1, 2).fill_(0.5f);
+  mk[0][1][0][0] = 1.53f;
+  auto jt = at::zeros({1, 2, 3, 3});
+  jt.select(-1, 0).fill_(1.f), jt.select(-1, 1).fill_(2.f);
+  const float depth = -b.map.obstacleDistance(1.53f, 2.f, 0.5f);
+  ASSERT_GT(depth, 0.021f);
+  ASSERT_LT(depth, 0.045f);
+  AvoidConfig c;
+  c.penetration_slack = 0.02, c.walkable_slack = 0.05;
+  c.stuck_slack = 0.005, c.stuck_slack_max = 0.03;
+  const std::vector<int64_t> feet;
+  ScenePenetration now;
+  now.depth = {0.f}, now.off_walkable = {0.f};
+  growStuckSlack(now, {0}, c);  // moving: nothing grows
+  EXPECT_EQ(now.depth[0], 0.f);
+  EXPECT_TRUE(std::isinf(sceneCandidateCost({b.map, feet, c}, mk, jt, 1, &now)[0].item<float>()));
+  growStuckSlack(now, {2}, c);  // stood twice: 1 cm more
+  EXPECT_NEAR(now.depth[0], 0.03f, 1e-6);
+  EXPECT_NEAR(now.off_walkable[0], 0.06f, 1e-6);
+  growStuckSlack(now, {40}, c);  // long stuck: capped at 3 cm more
+  EXPECT_NEAR(now.depth[0], 0.05f, 1e-6);
+  EXPECT_NEAR(now.off_walkable[0], 0.08f, 1e-6);
+  EXPECT_FALSE(std::isinf(sceneCandidateCost({b.map, feet, c}, mk, jt, 1, &now)[0].item<float>()));
+  // Deeper already than the grown slack: kept (a body may stay as deep as it is).
+  now.depth = {0.1f};
+  growStuckSlack(now, {40}, c);
+  EXPECT_NEAR(now.depth[0], 0.1f, 1e-6);
+  c.stuck_slack = 0;  // off
+  now.depth = {0.f}, now.off_walkable = {0.f};
+  growStuckSlack(now, {40}, c);
+  EXPECT_EQ(now.depth[0], 0.f);
+}
+
+TEST(PathFollow, ABodyThatStoodWithinItsGoalRadiusHeadsForTheGoalNotAnEscape) {
+  // A 4 x 4 m room with a cabinet beside the goal; one body 0.15 m from the end of its
+  // path that has just stood (every candidate rejected). Without a goal radius it takes
+  // the escape step, 0.8 m away; within goal_radius 0.2 m it heads for the goal itself.
+  Baked b = bake(test::roomObj("near_goal", 4, 4, {{2.6f, 1.6f, 0, 3.4f, 2.4f, 1.0f}}));
+  NavPath path;
+  path.status = PathStatus::Ok;
+  path.points = {1.f, 2.f, 0.f, 2.3f, 2.f, 0.f};
+  const std::vector<float> pelvis = {2.15f, 2.f, 0.9f};
+  const float floor = 0;
+  for (double radius : {0.0, 0.2}) {
+    PathFollowOptions o;
+    o.interact = false;
+    o.goal_radius = radius;
+    PathFollower f(o, b.nav, b.map, {path}, 7);
+    f.stood(0, true);
+    bool hold = false;
+    float goal[3];
+    f.level(pelvis, &floor, &hold, goal);
+    const float to_goal = std::hypot(goal[0] - 2.3f, goal[1] - 2.f);
+    if (radius > 0) {
+      EXPECT_NEAR(to_goal, 0.f, 1e-6);
+    } else {
+      EXPECT_GT(to_goal, 0.3f);
+      EXPECT_NEAR(std::hypot(goal[0] - pelvis[0], goal[1] - pelvis[1]), 0.8f, 1e-4);
+    }
+  }
 }
 
 // Joints [B*m,L,3,3] with every frame's pelvis on a line from `from` to `to`.

@@ -27,6 +27,8 @@ search:                 # tree search: 8 children of each of the 2 kept nodes pe
   weight_skate: 1.0     # [s/m] slowest marker moving (0.075 m/s slack)
   weight_goal: 1.0      # [1/m] distance to the current waypoint
   weight_facing: 0.5    # facing away from the waypoint
+  goal_near: 0.3        # [m] within this of the goal ...
+  weight_goal_near: 5   # [1/m] ... the goal term pulls this much harder (a step onto the goal)
   contact_markers: feet # floor and skate terms on the foot markers, per frame (docs/inference.md)
 scene:
   bake:                 # DIMOS plans on navmeshes of agent radius 0.2 m (`gamma scene rooms` bakes the same)
@@ -41,7 +43,7 @@ min_path: 1             # [m] random start-goal pairs at least this far apart
 max_seconds: 20         # [s] time limit of a pair
 waypoint_thresh: 0.5    # [m] advance to the next waypoint within this
 goal_thresh: 0.2        # [m] DIMOS's success: pelvis this close to the goal (horizontal)
-stop_thresh: 0.05       # [m] DIMOS's early stop: the body walks on until this close
+stop_thresh: 0.03       # [m] then it walks on until this close (DIMOS's early stop: 0.05)
 lookahead: true         # head for the farthest waypoint in a straight walkable line
 avoid:                  # scene terms of the search (docs/inference.md)
   enabled: true
@@ -51,7 +53,10 @@ avoid:                  # scene terms of the search (docs/inference.md)
   weight_off_navmesh: 10    # [1/m] pelvis ending a primitive off the navmesh
   clearance: 0.35           # [m] marker distance to obstacles wanted ...
   weight_clearance: 20      # [1/m] ... cost per metre nearer
+  clearance_fade: 0.3       # [m] ... fading out this near the goal (goals beside furniture)
   resample: 1               # re-draws before a body whose candidates are all rejected stands
+  stuck_slack: 0.005        # [m] per primitive stood so, the slacks grow by this for it ...
+  stuck_slack_max: 0.03     # [m] ... up to this
   limb_radius: 0            # [m] capsules along the limbs judged too (0: markers only)
   arm_clearance: 0          # [m] arms swung away from obstacles before the body fit (0: off)
   redraw_stuck: true        # re-draw a body every primitive it stands (their figures' rule)

@@ -50,6 +50,12 @@ void readSearch(Section s, SearchConfig& c) {
            "cost per metre of the last pelvis from the goal (xy)");
   s.number("weight_facing", c.weight_facing, 0, 1e3, "",
            "cost times (1 - cos) of the facing against the goal direction");
+  s.number("goal_near", c.goal_near, 0, 100, "m",
+           "within this distance of the goal the goal term pulls harder (weight_goal_near)");
+  s.number("weight_goal_near", c.weight_goal_near, 0, 1e3, "1/m",
+           "extra cost per metre of the last pelvis from the goal, up to goal_near: the "
+           "search steps onto the goal instead of beside it, where the other terms outweigh "
+           "a few centimetres of weight_goal (0 = off, the official cost)");
   s.choice("contact_markers", c.contact_markers, {"all", "feet"},
            "markers the floor and skate terms read: all = the official cost (lowest marker, "
            "slowest marker of all), feet = the six foot markers, skate per frame as the "

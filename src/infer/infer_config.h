@@ -41,6 +41,8 @@ struct SearchConfig {
   double weight_skate = 1.0;
   double weight_goal = 0.05;
   double weight_facing = 0.1;
+  double goal_near = 0;         // [m] within this of the goal the goal term is steeper ...
+  double weight_goal_near = 0;  // [1/m] ... by this much (0: the official linear term)
   std::string contact_markers = "all";
 };
 

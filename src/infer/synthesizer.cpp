@@ -64,6 +64,8 @@ SearchCostTerms searchCost(const at::Tensor& markers, const at::Tensor& floor,
     t.goal = dist;
     t.facing = 1 - cosf;
     t.total = t.total + c.weight_goal * t.goal + c.weight_facing * t.facing;
+    if (c.weight_goal_near > 0 && c.goal_near > 0)
+      t.total = t.total + c.weight_goal_near * dist.clamp_max(c.goal_near);
   } else {
     t.goal = at::zeros({N}, markers.options());
     t.facing = at::zeros({N}, markers.options());

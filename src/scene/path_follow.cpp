@@ -96,7 +96,13 @@ std::array<float, 3> PathFollower::target(int k, const std::vector<float>& cur, 
       wp_[k] = 1;
     }
   }
-  if (detours && !arrived && detour_left_[k] == 0 && stoodRun(k) >= kPatience &&
+  // Within goal_radius of its goal (reached, walking on to its stop radius) a body that
+  // stood heads for the goal again: an escape step or a detour would walk it off the goal
+  // it has reached (then it stands and may go a little deeper: avoid.stuck_slack).
+  const float* end = &paths_[k].points[paths_[k].points.size() - 3];
+  const bool near_goal =
+      arrived || (o_.goal_radius > 0 && std::hypot(px - end[0], py - end[1]) < o_.goal_radius);
+  if (detours && !near_goal && detour_left_[k] == 0 && stoodRun(k) >= kPatience &&
       pickDetour({nav_, map_, o_.min_separation}, xy, me, rng_, &detour_[2 * k])) {
     detour_left_[k] = kDetourLevels;
     stood_[k] = 0;
@@ -110,7 +116,7 @@ std::array<float, 3> PathFollower::target(int k, const std::vector<float>& cur, 
                               .clearance = o_.agent_radius + o_.clearance});
   const float* w = &path.points[3 * wp_[k]];
   if (detour_left_[k] > 0) return {detour_[2 * k], detour_[2 * k + 1], w[2]};
-  if (stuck_[k]) {
+  if (stuck_[k] && !near_goal) {
     const auto e = escapeStep(map_, xy.data(), 2, xy.size() / 2, me, w[0], w[1]);
     return {e[0], e[1], w[2]};
   }

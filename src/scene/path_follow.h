@@ -7,7 +7,8 @@
 // door, a body pressed against a corner) heads for a random free point near it for up to
 // kDetourLevels levels, then plans its path again from where it is. The random choice
 // breaks the symmetry that holds both bodies of a deadlock. A body standing at its goal
-// that blocks a stuck one steps aside the same way and comes back (makeWay).
+// that blocks a stuck one steps aside the same way and comes back (makeWay). A body within
+// goal_radius of its goal takes neither the escape step nor a detour: it heads for the goal.
 #include <array>
 #include <cstdint>
 #include <random>
@@ -62,6 +63,7 @@ struct PathFollowOptions {
   double agent_radius = 0.25;     // [m] ... on top of the navmesh's agent radius
   double min_separation = 0.6;    // [m] kept between bodies (detour targets, stepping aside)
   bool interact = true;           // bodies see each other
+  double goal_radius = 0;  // [m] this near its goal a body heads for it: no escape, no detour
 };
 
 class PathFollower {

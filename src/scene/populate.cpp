@@ -253,7 +253,8 @@ PathFollowOptions pathFollowOptions(const PopulateConfig& c) {
           .clearance = c.avoid.clearance,
           .agent_radius = c.scene.bake.agent_radius,
           .min_separation = c.avoid.min_separation,
-          .interact = c.interact};
+          .interact = c.interact,
+          .goal_radius = c.goal_thresh};
 }
 
 // The crowd's re-sync corrections [m] of one primitive into the runs of the bodies not yet
@@ -316,6 +317,25 @@ ScenePenetration penetrationNow(const Synthesizer& synth, const SceneMap& map,
   return now;
 }
 
+// The scene terms the candidates are judged by: without `avoid`, only the
+// pelvis-off-navmesh cost (no rejection).
+AvoidConfig candidateAvoid(const AvoidConfig& a) {
+  AvoidConfig avoid = a;
+  if (!avoid.enabled) {
+    avoid.penetration_slack = avoid.walkable_slack = 1e9;
+    avoid.weight_clearance = 0;
+  }
+  return avoid;
+}
+
+std::unique_ptr<PathFollower> pathFollower(const Population& w, const std::vector<int>& ids,
+                                           uint64_t batch_seed) {
+  std::vector<NavPath> paths;
+  for (int id : ids) paths.push_back(w.plans[id].path);
+  return std::make_unique<PathFollower>(pathFollowOptions(w.c), w.nav, w.map, std::move(paths),
+                                        batch_seed ^ 0xde70u);
+}
+
 }  // namespace
 
 double simulateBatch(const Population& w, const Policies& policies, const std::vector<int>& ids,
@@ -336,12 +356,7 @@ double simulateBatch(const Population& w, const Policies& policies, const std::v
   BatchLatents latents(policies, map, batch_seed, c.synthesis.latent_std, c.fast_share);
   LatentSource& lat = latents.source();
 
-  // Scene terms: without `avoid`, only the pelvis-off-navmesh cost (no rejection).
-  AvoidConfig avoid = c.avoid;
-  if (!avoid.enabled) {
-    avoid.penetration_slack = avoid.walkable_slack = 1e9;
-    avoid.weight_clearance = 0;
-  }
+  const AvoidConfig avoid = candidateAvoid(c.avoid);
   const std::vector<int64_t> feet = models.markers().footIndices();
   int first = 1;  // seed frames of the level being drawn
   auto hold = at::zeros({B}, at::kBool);
@@ -355,8 +370,9 @@ double simulateBatch(const Population& w, const Policies& policies, const std::v
       limbCapsules(models.markers(), c.avoid.enabled ? c.avoid.limb_radius : 0);
   std::vector<float> track(3 * B);  // where the crowd's plan is at the primitive's end
   const bool tracking = c.crowd.enabled && c.crowd.weight_track > 0;
+  std::vector<float> cur(3 * B), prev(3 * B), ends, starts;
   hooks.cost = [&](const at::Tensor& mk, const at::Tensor& jt, const std::vector<int64_t>& who) {
-    auto cost = sceneCandidateCost({map, feet, avoid, &limbs}, mk, jt, first,
+    auto cost = sceneCandidateCost({map, feet, avoid, &limbs, ends.data()}, mk, jt, first,
                                    c.avoid.enabled ? &now : nullptr, &who);
     if (tracking) cost += trackCost(jt, track.data(), who, c.crowd.weight_track);
     return cost;
@@ -372,7 +388,6 @@ double simulateBatch(const Population& w, const Policies& policies, const std::v
                                 c.avoid.min_separation, c.avoid.personal_space);
       };
   }
-  std::vector<float> cur(3 * B), prev(3 * B), ends, starts;
   auto readPelvis = [&](std::vector<float>& out) {
     auto pel = synth.pelvis().contiguous();
     const float* q = pel.data_ptr<float>();
@@ -389,21 +404,18 @@ double simulateBatch(const Population& w, const Policies& policies, const std::v
   // Who leads: the crowd (crowd.enabled), or each body's navmesh waypoints.
   std::unique_ptr<CrowdLead> lead;
   std::unique_ptr<PathFollower> follow;
-  if (c.crowd.enabled) {
+  if (c.crowd.enabled)
     lead = std::make_unique<CrowdLead>(
         crowdLeadOptions(c), nav, map,
         CrowdBodies{starts, cur, start_mk.data_ptr<float>(), start_mk.size(1), ends, ids});
-  } else {
-    std::vector<NavPath> paths;
-    for (int id : ids) paths.push_back(plans[id].path);
-    follow = std::make_unique<PathFollower>(pathFollowOptions(c), nav, map, std::move(paths),
-                                            batch_seed ^ 0xde70u);
-  }
+  else
+    follow = pathFollower(w, ids, batch_seed);
   auto goal = at::zeros({B, 3}), fl = at::tensor(floor);
   const int64_t P = primitivesFor(c.max_seconds, c.synthesis.use_2frame);
   const double stop = c.stop_thresh > 0 ? std::min(c.stop_thresh, c.goal_thresh) : c.goal_thresh;
   bool* H = hold.data_ptr<bool>();
   std::vector<uint8_t> wait(B, 0), stood(B, 0);
+  std::vector<int> stuck_run(B, 0);  // primitives in a row the scene stood each body
   std::vector<float> corrections;
   double last_dt = 0;
   for (int64_t d = 0; d < P; ++d) {
@@ -422,7 +434,10 @@ double simulateBatch(const Population& w, const Policies& policies, const std::v
     for (int64_t k = 0; k < B; ++k) settled.data_ptr<bool>()[k] = H[k] && !yielding(k);
     // (Bodies whose plan waits stand too.)
     hooks.hold = settled | at::from_blob(wait.data(), {B}, at::kByte).to(at::kBool);
-    if (c.avoid.enabled) now = penetrationNow(synth, map, feet, limbs, cur, c.avoid);
+    if (c.avoid.enabled) {
+      now = penetrationNow(synth, map, feet, limbs, cur, c.avoid);
+      growStuckSlack(now, stuck_run, c.avoid);
+    }
     if (!c.avoid.redraw_stuck && scene_rejected.defined()) {
       hooks.no_redraw = scene_rejected.clone();
       for (int64_t k = 0; k < B; ++k) hooks.no_redraw.data_ptr<bool>()[k] &= stood[k] != 0;
@@ -440,6 +455,7 @@ double simulateBatch(const Population& w, const Policies& policies, const std::v
       if (r.arrive_prim < 0) (wait[k] ? r.waited : r.stood) += still;
       if (r.arrive_prim < 0 && still && !wait[k])
         r.stood_scene += scene_rejected.data_ptr<bool>()[k];
+      stuck_run[k] = still && !wait[k] && scene_rejected.data_ptr<bool>()[k] ? stuck_run[k] + 1 : 0;
       if (follow) follow->stood(static_cast<int>(k), still);
       const float px = cur[3 * k], py = cur[3 * k + 1];
       float h;

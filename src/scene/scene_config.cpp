@@ -24,6 +24,11 @@ void readAvoid(Section s, AvoidConfig& c) {
   s.number("clearance", c.clearance, 0, 2, "m", "marker distance to obstacles wanted");
   s.number("weight_clearance", c.weight_clearance, 0, 1e4, "1/m",
            "cost per metre a marker is nearer than clearance");
+  s.number("clearance_fade", c.clearance_fade, 0, 100, "m",
+           "the clearance cost scales by min(1, distance / clearance_fade) of the candidate's "
+           "last pelvis to the body's goal: a goal sampled on the navmesh beside furniture is "
+           "nearer to it than clearance, and the term would keep the body off its goal "
+           "(0 = off)");
   s.number("min_separation", c.min_separation, 0, 10, "m",
            "pelvis distance kept between bodies (0: off)");
   s.number("personal_space", c.personal_space, 0, 10, "m",
@@ -32,6 +37,14 @@ void readAvoid(Section s, AvoidConfig& c) {
            "to sway above min_separation (0: off)");
   s.number("resample", c.resample, 0, 100, "count",
            "re-draws before a body whose candidates are all rejected stands");
+  s.number("stuck_slack", c.stuck_slack, 0, 0.5, "m",
+           "for every primitive in a row that a body stood with every candidate rejected by "
+           "the scene, penetration_slack and walkable_slack grow by this for it (up to "
+           "stuck_slack_max; back to the keys' values once it moves): its planted foot's "
+           "predicted markers lie millimetres past a limit in every draw, and it would stand "
+           "out its time where a person shifts a foot (0: off)");
+  s.number("stuck_slack_max", c.stuck_slack_max, 0, 0.5, "m",
+           "the most stuck_slack adds to each slack");
   s.boolean("redraw_stuck", c.redraw_stuck,
             "re-draw also a body that stood the primitive before with every candidate rejected "
             "by the scene (off: such a body gets one draw a primitive until it moves)");

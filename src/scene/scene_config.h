@@ -43,9 +43,12 @@ struct AvoidConfig {
   double weight_feet_off_navmesh = 0;
   double clearance = 0.35;
   double weight_clearance = 20;
+  double clearance_fade = 0;  // [m] the clearance term fades out this near the goal (0: never)
   double min_separation = 0.6;
   double personal_space = 0;
   int resample = 3;
+  double stuck_slack = 0;      // [m] per primitive the scene stood a body: its slacks grow ...
+  double stuck_slack_max = 0;  // [m] ... up to this much (0: never)
   bool redraw_stuck = false;
   double pelvis_slack = 0.1;
   double limb_radius = 0.03;

@@ -151,13 +151,31 @@ at::Tensor sceneCandidateCost(const SceneJudge& judge, const at::Tensor& markers
         reject = true;
     }
     const float* p = J + ((n * L + L - 1) * J3) * 3;
+    float w_clear = static_cast<float>(c.weight_clearance);
+    if (c.clearance_fade > 0 && judge.goals) {
+      const int64_t b = bodies ? (*bodies)[n / per_body] : n / per_body;
+      const float* g = judge.goals + 3 * b;
+      w_clear *= std::min(
+          1.f, std::hypot(p[0] - g[0], p[1] - g[1]) / static_cast<float>(c.clearance_fade));
+    }
     o[n] = reject ? kInf
                   : static_cast<float>(c.weight_off_navmesh) * map.navmeshDistance(p[0], p[1]) +
-                        static_cast<float>(c.weight_clearance) * std::max(0.f, clear - closest) +
+                        w_clear * std::max(0.f, clear - closest) +
                         static_cast<float>(c.weight_feet_off_navmesh) * feet_off /
                             static_cast<float>(std::max<int64_t>(1, L - first));
   }
   return out;
+}
+
+void growStuckSlack(ScenePenetration& now, const std::vector<int>& run, const AvoidConfig& a) {
+  if (a.stuck_slack <= 0 || a.stuck_slack_max <= 0) return;
+  for (size_t k = 0; k < run.size() && k < now.depth.size(); ++k) {
+    if (run[k] <= 0) continue;
+    const float extra = static_cast<float>(std::min(a.stuck_slack * run[k], a.stuck_slack_max));
+    now.depth[k] = std::max(now.depth[k], static_cast<float>(a.penetration_slack) + extra);
+    now.off_walkable[k] =
+        std::max(now.off_walkable[k], static_cast<float>(a.walkable_slack) + extra);
+  }
 }
 
 at::Tensor trackCost(const at::Tensor& joints, const float* track,

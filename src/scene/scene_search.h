@@ -55,6 +55,8 @@ ScenePenetration scenePenetration(const SceneMap& map, const at::Tensor& markers
 // shortfall of the closest marker's obstacle distance below c.clearance (bodies keep off
 // walls before a swinging arm would touch them) plus c.weight_feet_off_navmesh times the
 // mean over the new frames of the farthest foot marker's distance off the navmesh.
+// With c.clearance_fade > 0 and judge.goals, the clearance term scales by
+// min(1, last pelvis to the body's goal / clearance_fade).
 // With c.pelvis_slack > 0 and `now` carrying pelvis_off, a candidate whose pelvis in a new
 // frame is farther than that off the navmesh (and farther than it is now) is rejected too.
 // With `now` (per body, candidates body-major), the slacks grow to what the body already
@@ -67,11 +69,17 @@ struct SceneJudge {
   const std::vector<int64_t>& feet;
   const AvoidConfig& c;
   const LimbCapsules* limbs = nullptr;
+  const float* goals = nullptr;  // [3B] each body's goal (world), read by c.clearance_fade
 };
 at::Tensor sceneCandidateCost(const SceneJudge& judge, const at::Tensor& markers,
                               const at::Tensor& joints, int first,
                               const ScenePenetration* now = nullptr,
                               const std::vector<int64_t>* bodies = nullptr);
+
+// avoid.stuck_slack: body k, which the scene has stood run[k] primitives in a row, may go
+// min(run[k] * stuck_slack, stuck_slack_max) past penetration_slack and walkable_slack
+// (now's depth and off_walkable raised to those; they only ever grow). Off when either is 0.
+void growStuckSlack(ScenePenetration& now, const std::vector<int>& run, const AvoidConfig& a);
 
 // Cost of keeping to a plan in time: `weight` times the horizontal distance of each
 // candidate's pelvis in its last frame from its body's target in `track` [3B] (world).
