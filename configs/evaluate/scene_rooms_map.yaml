@@ -50,7 +50,7 @@ avoid:                  # scene terms of the search (docs/inference.md)
   weight_off_navmesh: 10    # [1/m] pelvis ending a primitive off the navmesh
   clearance: 0.35           # [m] marker distance to obstacles wanted ...
   weight_clearance: 20      # [1/m] ... cost per metre nearer
-  clearance_fade: 0.6       # [m] ... fading out this near the goal (goals beside furniture)
+  clearance_fade: 1.0       # [m] ... fading out this near the goal (goals beside furniture)
   resample: 1               # re-draws before a body whose candidates are all rejected stands
   stuck_slack: 0.005        # [m] per primitive stood so, the slacks grow by this for it ...
   stuck_slack_max: 0.03     # [m] ... up to this
