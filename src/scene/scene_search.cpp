@@ -108,6 +108,7 @@ at::Tensor sceneCandidateCost(const SceneJudge& judge, const at::Tensor& markers
   const int64_t per_body = N / std::max<int64_t>(blocks, 1);
   const float clear = static_cast<float>(c.clearance);
   for (int64_t n = 0; n < N; ++n) {
+    const int64_t b = bodies ? (*bodies)[n / per_body] : n / per_body;  // the row's body
     // A body that already overlaps may move, as long as it goes no deeper.
     float pen = static_cast<float>(c.penetration_slack);
     float walk = static_cast<float>(c.walkable_slack);
@@ -115,7 +116,6 @@ at::Tensor sceneCandidateCost(const SceneJudge& judge, const at::Tensor& markers
     // cuts a door's corner ends with a shoulder in the jamb and no way on.
     float pelvis_walk = kInf;  // off unless judged below
     if (now) {
-      const int64_t b = bodies ? (*bodies)[n / per_body] : n / per_body;
       pen = std::max(pen, now->depth[b]);
       walk = std::max(walk, now->off_walkable[b]);
       if (c.pelvis_slack > 0 && !now->pelvis_off.empty())
@@ -153,7 +153,6 @@ at::Tensor sceneCandidateCost(const SceneJudge& judge, const at::Tensor& markers
     const float* p = J + ((n * L + L - 1) * J3) * 3;
     float w_clear = static_cast<float>(c.weight_clearance);
     if (c.clearance_fade > 0 && judge.goals) {
-      const int64_t b = bodies ? (*bodies)[n / per_body] : n / per_body;
       const float* g = judge.goals + 3 * b;
       w_clear *= std::min(
           1.f, std::hypot(p[0] - g[0], p[1] - g[1]) / static_cast<float>(c.clearance_fade));
