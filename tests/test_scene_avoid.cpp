@@ -952,6 +952,46 @@ TEST(PopulateScene, AStartPoseInACabinetIsDrawnAgainFromThePrior) {
   EXPECT_EQ(r.params, p.params);
 }
 
+// avoid.start_fit also redraws a start pose with a foot off the walkable area: a leg raised
+// forward, 0.3 m from a wall it faces, puts the foot through the wall (beyond its 0.1 m
+// thickness, where no obstacle is seen); the pose drawn again stands with both feet inside.
+TEST(PopulateScene, AStartPoseWithAFootThroughTheWallIsDrawnAgain) {
+  const std::string obj = test::roomObj("start_feet", 6, 4);
+  const std::string d = test::scratchDir("start_feet");
+  std::ofstream(d + "/p.yaml") << test::shippedModelsYaml() << "scene: {mesh: " << obj
+                               << ", bake: {cell_size: 0.05, agent_radius: 0.2}}\n"
+                                  "avoid: {start_fit: 10, limb_radius: 0}\noutput_dir: out\n";
+  const PopulateConfig c = loadPopulateConfig(d + "/p.yaml");
+  InferenceModels models = InferenceModels::load(c.models, c.body, c.markers, true);
+  const SceneMesh mesh = loadSceneObj(obj);
+  const NavMesh nav = NavMesh::bake(mesh, c.scene.bake);
+  const SceneMap map = SceneMap::build(mesh, nav, c.scene.bake, 0.05);
+  populate_detail::Plan p;
+  p.betas.assign(models.body(p.gender).options().num_betas, 0.f);
+  p.params.assign(kBodyParams, 0.f);
+  p.params[3] = static_cast<float>(M_PI / 2);  // upright
+  p.params[6] = -1.5f;                         // left hip flexed: the leg forward
+  p.start[0] = 5.7f;
+  p.start[1] = 2;
+  p.facing = 0;  // towards the wall at x = 6
+  const populate_detail::StartPoseFit before = populate_detail::startPoseFit(c, models, map, p);
+  EXPECT_GT(before.feet_off, 0.2);
+  EXPECT_GT(before.score, 0);
+  populate_detail::Plan q = p;
+  const populate_detail::StartPoseFit after = populate_detail::fitStartPose(c, models, map, 5, q);
+  EXPECT_LE(after.score, 0);
+  EXPECT_LE(after.feet_off, c.avoid.walkable_slack);
+  EXPECT_NE(q.params, p.params);
+  // Standing (the prior's mean pose) the feet are on the walkable area: nothing to redraw.
+  populate_detail::Plan stand = p;
+  stand.params.assign(kBodyParams, 0.f);
+  stand.params[3] = static_cast<float>(M_PI / 2);
+  const populate_detail::StartPoseFit upright =
+      populate_detail::startPoseFit(c, models, map, stand);
+  EXPECT_LT(upright.feet_off, 0);
+  EXPECT_LE(upright.score, 0);
+}
+
 // DIMOS's early stop: with stop_thresh the body that reached its goal (goal_thresh, judged
 // as before: the same arrival time) walks on until it is that close, then stands.
 TEST(PopulateScene, ABodyWalksOnFromItsGoalRadiusToItsStopRadius) {

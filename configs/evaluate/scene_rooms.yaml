@@ -47,7 +47,7 @@ stop_thresh: 0.03       # [m] then it walks on until this close (DIMOS's early s
 lookahead: true         # head for the farthest waypoint in a straight walkable line
 avoid:                  # scene terms of the search (docs/inference.md)
   enabled: true
-  map_cell: 0.05            # [m] obstacle / walkable grid
+  map_cell: 0.025           # [m] obstacle / walkable grid (0.05 let markers 3 cm into chairs)
   penetration_slack: 0.02   # [m] a marker deeper inside an obstacle rejects its candidate
   walkable_slack: 0.05      # [m] a foot marker farther off the walkable area rejects
   weight_off_navmesh: 10    # [1/m] pelvis ending a primitive off the navmesh

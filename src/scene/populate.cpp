@@ -122,6 +122,13 @@ StartPoseFit startPoseFit(const PopulateConfig& c, InferenceModels& models, cons
     f.clearance = std::min(f.clearance, map.obstacleDistance(q[3 * k], q[3 * k + 1], q[3 * k + 2]));
   if (c.avoid.start_clearance > 0)
     f.score = std::max(f.score, static_cast<float>(c.avoid.start_clearance) - f.clearance);
+  // A foot off the walkable area too: a prior pose with a leg swung back puts the heel
+  // through a wall (past its thickness, where no obstacle is seen), and every candidate of
+  // that body is then rejected for the foot (seed 1's room 000, body 63: it never moved).
+  f.feet_off = -1e9f;
+  for (int64_t k : models.markers().footIndices())
+    f.feet_off = std::max(f.feet_off, map.walkableDistance(q[3 * k], q[3 * k + 1]));
+  f.score = std::max(f.score, f.feet_off - static_cast<float>(c.avoid.walkable_slack));
   return f;
 }
 

@@ -66,7 +66,9 @@ std::vector<Plan> planBodies(const PopulateConfig& c, InferenceModels& models, c
 // `score`, at most 0 when the pose is acceptable: depth beyond avoid.penetration_slack, and
 // with avoid.start_clearance the shortfall of the clearance below it.
 struct StartPoseFit {
-  float depth = 0, clearance = 0, score = 0;
+  // depth [m] of the deepest marker (or limb capsule) inside an obstacle, clearance [m] of
+  // the nearest marker to one, feet_off [m] of the farthest foot marker off the walkable area.
+  float depth = 0, clearance = 0, feet_off = 0, score = 0;
 };
 StartPoseFit startPoseFit(const PopulateConfig& c, InferenceModels& models, const SceneMap& map,
                           const Plan& p);

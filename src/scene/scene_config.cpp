@@ -66,8 +66,9 @@ void readAvoid(Section s, AvoidConfig& c) {
            "(0, or not above scene.bake.agent_radius: the scene's navmesh only)");
   s.number("start_fit", c.start_fit, 0, 100, "count",
            "re-draws of a random start pose (the body's shape kept) that puts a marker more "
-           "than penetration_slack into an obstacle where the body starts; the least deep is "
-           "kept (0: off)");
+           "than penetration_slack into an obstacle, or a foot marker more than "
+           "walkable_slack off the walkable area, where the body starts; the best is kept "
+           "(0: off)");
   s.number("start_clearance", c.start_clearance, 0, 1, "m",
            "with start_fit, a start pose is drawn again also while a marker is nearer than this "
            "to an obstacle: room for the first steps (0: only penetration counts)");
