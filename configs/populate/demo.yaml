@@ -56,7 +56,7 @@ crowd:                  # the crowd that leads the bodies (docs/inference.md)
   stuck_after: 10           # [primitives] a body stood this long: the others plan round where it stands
 avoid:                  # scene terms of the search (docs/inference.md)
   enabled: true
-  map_cell: 0.05            # [m] obstacle / walkable grid
+  map_cell: 0.025           # [m] obstacle / walkable grid (5 cm: box faces known to 2.5 cm)
   penetration_slack: 0.02   # [m] a marker deeper inside an obstacle rejects its candidate
   walkable_slack: 0.05      # [m] a foot marker farther off the walkable area rejects
   weight_off_navmesh: 10    # [1/m] pelvis ending a primitive off the navmesh

@@ -36,7 +36,7 @@ struct SceneConfig {
 // judged against the scene map (src/scene/scene_map.h) and the other bodies of its batch.
 struct AvoidConfig {
   bool enabled = true;
-  double map_cell = 0.05;
+  double map_cell = 0.025;  // [m] 0.05 before 2026-12-24: faces known to half a cell
   double penetration_slack = 0.02;
   double walkable_slack = 0.05;
   double weight_off_navmesh = 10;
