@@ -903,24 +903,43 @@ TEST(PopulateScene, ABodyAtItsGoalStandsWhileOthersWalk) {
   EXPECT_EQ(a.stood, 0);  // standing at the goal is not counted as stuck
 }
 
+// A room for the start-fit tests: the shipped models with start_fit 10 and no limb
+// capsules, the room's navmesh and 5 cm map, and an upright body in the zero pose at (0, 0).
+struct StartFitRoom {
+  PopulateConfig c;
+  InferenceModels models;
+  SceneMesh mesh;
+  NavMesh nav;
+  SceneMap map;
+  populate_detail::Plan upright;
+  static PopulateConfig config(const std::string& name, const std::string& obj) {
+    const std::string d = test::scratchDir(name);
+    std::ofstream(d + "/p.yaml") << test::shippedModelsYaml() << "scene: {mesh: " << obj
+                                 << ", bake: {cell_size: 0.05, agent_radius: 0.2}}\n"
+                                    "avoid: {start_fit: 10, limb_radius: 0}\noutput_dir: out\n";
+    return loadPopulateConfig(d + "/p.yaml");
+  }
+  StartFitRoom(const std::string& name, const std::string& obj)
+      : c(config(name, obj)),
+        models(InferenceModels::load(c.models, c.body, c.markers, true)),
+        mesh(loadSceneObj(obj)),
+        nav(NavMesh::bake(mesh, c.scene.bake)),
+        map(SceneMap::build(mesh, nav, c.scene.bake, 0.05)) {
+    upright.betas.assign(models.body(upright.gender).options().num_betas, 0.f);
+    upright.params.assign(kBodyParams, 0.f);
+    upright.params[3] = static_cast<float>(M_PI / 2);  // upright, arms out
+  }
+};
+
 // avoid.start_fit: a start pose with an arm in a cabinet (the T pose, 0.45 m from it, facing
 // along it) is drawn again from the pose prior until it is clear; off, it stays; the same
 // seed gives the same pose.
 TEST(PopulateScene, AStartPoseInACabinetIsDrawnAgainFromThePrior) {
-  const std::string obj = test::roomObj("start_fit", 6, 4, {{1, 0, 0, 3, 0.4f, 1.6f}});
-  const std::string d = test::scratchDir("start_fit");
-  std::ofstream(d + "/p.yaml") << test::shippedModelsYaml() << "scene: {mesh: " << obj
-                               << ", bake: {cell_size: 0.05, agent_radius: 0.2}}\n"
-                                  "avoid: {start_fit: 10, limb_radius: 0}\noutput_dir: out\n";
-  const PopulateConfig c = loadPopulateConfig(d + "/p.yaml");
-  InferenceModels models = InferenceModels::load(c.models, c.body, c.markers, true);
-  const SceneMesh mesh = loadSceneObj(obj);
-  const NavMesh nav = NavMesh::bake(mesh, c.scene.bake);
-  const SceneMap map = SceneMap::build(mesh, nav, c.scene.bake, 0.05);
-  populate_detail::Plan p;
-  p.betas.assign(models.body(p.gender).options().num_betas, 0.f);
-  p.params.assign(kBodyParams, 0.f);
-  p.params[3] = static_cast<float>(M_PI / 2);  // upright, arms out
+  StartFitRoom room_fit("start_fit", test::roomObj("start_fit", 6, 4, {{1, 0, 0, 3, 0.4f, 1.6f}}));
+  const PopulateConfig& c = room_fit.c;
+  InferenceModels& models = room_fit.models;
+  const SceneMap& map = room_fit.map;
+  populate_detail::Plan p = room_fit.upright;
   p.start[0] = 2;
   p.start[1] = 0.85f;
   p.facing = 0;  // along the cabinet (y < 0.4): the right hand points into it
@@ -956,21 +975,12 @@ TEST(PopulateScene, AStartPoseInACabinetIsDrawnAgainFromThePrior) {
 // forward, 0.3 m from a wall it faces, puts the foot through the wall (beyond its 0.1 m
 // thickness, where no obstacle is seen); the pose drawn again stands with both feet inside.
 TEST(PopulateScene, AStartPoseWithAFootThroughTheWallIsDrawnAgain) {
-  const std::string obj = test::roomObj("start_feet", 6, 4);
-  const std::string d = test::scratchDir("start_feet");
-  std::ofstream(d + "/p.yaml") << test::shippedModelsYaml() << "scene: {mesh: " << obj
-                               << ", bake: {cell_size: 0.05, agent_radius: 0.2}}\n"
-                                  "avoid: {start_fit: 10, limb_radius: 0}\noutput_dir: out\n";
-  const PopulateConfig c = loadPopulateConfig(d + "/p.yaml");
-  InferenceModels models = InferenceModels::load(c.models, c.body, c.markers, true);
-  const SceneMesh mesh = loadSceneObj(obj);
-  const NavMesh nav = NavMesh::bake(mesh, c.scene.bake);
-  const SceneMap map = SceneMap::build(mesh, nav, c.scene.bake, 0.05);
-  populate_detail::Plan p;
-  p.betas.assign(models.body(p.gender).options().num_betas, 0.f);
-  p.params.assign(kBodyParams, 0.f);
-  p.params[3] = static_cast<float>(M_PI / 2);  // upright
-  p.params[6] = -1.5f;                         // left hip flexed: the leg forward
+  StartFitRoom room("start_feet", test::roomObj("start_feet", 6, 4));
+  const PopulateConfig& c = room.c;
+  InferenceModels& models = room.models;
+  const SceneMap& map = room.map;
+  populate_detail::Plan p = room.upright;
+  p.params[6] = -1.5f;  // left hip flexed: the leg forward
   p.start[0] = 5.7f;
   p.start[1] = 2;
   p.facing = 0;  // towards the wall at x = 6
@@ -983,9 +993,9 @@ TEST(PopulateScene, AStartPoseWithAFootThroughTheWallIsDrawnAgain) {
   EXPECT_LE(after.feet_off, c.avoid.walkable_slack);
   EXPECT_NE(q.params, p.params);
   // Standing (the prior's mean pose) the feet are on the walkable area: nothing to redraw.
-  populate_detail::Plan stand = p;
-  stand.params.assign(kBodyParams, 0.f);
-  stand.params[3] = static_cast<float>(M_PI / 2);
+  populate_detail::Plan stand = room.upright;
+  std::copy(p.start, p.start + 3, stand.start);
+  stand.facing = p.facing;
   const populate_detail::StartPoseFit upright =
       populate_detail::startPoseFit(c, models, map, stand);
   EXPECT_LT(upright.feet_off, 0);
