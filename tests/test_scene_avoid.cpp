@@ -998,7 +998,7 @@ TEST(PopulateScene, AStartPoseWithAFootThroughTheWallIsDrawnAgain) {
   stand.facing = p.facing;
   const populate_detail::StartPoseFit upright =
       populate_detail::startPoseFit(c, models, map, stand);
-  EXPECT_LT(upright.feet_off, 0);
+  EXPECT_FLOAT_EQ(upright.feet_off, 0);  // on the walkable area
   EXPECT_LE(upright.score, 0);
 }
 

@@ -114,7 +114,9 @@ StartPoseFit startPoseFit(const PopulateConfig& c, InferenceModels& models, cons
   auto mk = verts.index_select(1, at::tensor(models.markers().vertex_ids, at::kLong)).contiguous();
   const LimbCapsules limbs = limbCapsules(models.markers(), c.avoid.limb_radius);
   StartPoseFit f;
-  f.depth = scenePenetration(map, mk, {}, &limbs).depth[0];
+  const ScenePenetration pen = scenePenetration(map, mk, models.markers().footIndices(), &limbs);
+  f.depth = pen.depth[0];
+  f.feet_off = pen.off_walkable[0];
   f.score = f.depth - static_cast<float>(c.avoid.penetration_slack);
   const float* q = mk.data_ptr<float>();
   f.clearance = 1e9f;
@@ -125,9 +127,6 @@ StartPoseFit startPoseFit(const PopulateConfig& c, InferenceModels& models, cons
   // A foot off the walkable area too: a prior pose with a leg swung back puts the heel
   // through a wall (past its thickness, where no obstacle is seen), and every candidate of
   // that body is then rejected for the foot (seed 1's room 000, body 63: it never moved).
-  f.feet_off = -1e9f;
-  for (int64_t k : models.markers().footIndices())
-    f.feet_off = std::max(f.feet_off, map.walkableDistance(q[3 * k], q[3 * k + 1]));
   f.score = std::max(f.score, f.feet_off - static_cast<float>(c.avoid.walkable_slack));
   return f;
 }

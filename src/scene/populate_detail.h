@@ -67,7 +67,8 @@ std::vector<Plan> planBodies(const PopulateConfig& c, InferenceModels& models, c
 // with avoid.start_clearance the shortfall of the clearance below it.
 struct StartPoseFit {
   // depth [m] of the deepest marker (or limb capsule) inside an obstacle, clearance [m] of
-  // the nearest marker to one, feet_off [m] of the farthest foot marker off the walkable area.
+  // the nearest marker to one, feet_off [m] of the farthest foot marker off the walkable area
+  // (0 when every foot marker is on it).
   float depth = 0, clearance = 0, feet_off = 0, score = 0;
 };
 StartPoseFit startPoseFit(const PopulateConfig& c, InferenceModels& models, const SceneMap& map,
