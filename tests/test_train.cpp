@@ -187,6 +187,70 @@ TEST(Train, RolloutFineTuningStartsFromATrainedModel) {
   EXPECT_LT(val.front(), valColumn(s.log_csv, "val_loss").front());
 }
 
+// loss.weight_contact (ours, issue 30): fine-tuning a converged smoke 2-frame model with the
+// prior-contact term plants the motion it decodes from prior latents better than the same
+// fine-tuning without it (measured 0.0017 against 0.0078 of 1 - Eq. 11). The base must be
+// converged, as the real one is: on a young model (6 epochs, the smoke default) the term's
+// gradient, on one marker of each row, swamps the reconstruction that is still learning and the
+// motion slides more, not less. Measured apart from the trainer: fixed N(0, I) latents decoded on
+// every validation seed, the windows moved to world coordinates with the rows' own
+// transforms, Eq. 11 written out here (the lowest marker's height, the slowest marker's
+// central-difference speed).
+TEST(Train, PriorContactTermPlantsThePriorSamples) {
+  TrainFlags q;
+  q.quiet = true;
+  const PrimitiveDataset val(smokeData() + "/val.h5");
+  std::vector<int64_t> rows(val.size());
+  std::iota(rows.begin(), rows.end(), 0);
+  const PrimitiveBatch b = val.get(rows);
+  const int64_t N = val.size(), K = b.markers.size(2);
+  const std::string base = test::scratchDir("train_contact_base");
+  TrainPredictorConfig bc = smokePredictor(base, 2);
+  bc.optim.num_epochs = 20;
+  bc.optim.num_epochs_fix = 10;
+  trainPredictor(bc, q);
+  auto deficit = [&](double weight, const std::string& name, std::vector<double>* log) {
+    TrainPredictorConfig c = smokePredictor(test::scratchDir(name), 2);
+    c.weight_contact = weight;
+    c.optim.num_epochs = 6;
+    c.optim.num_epochs_fix = 3;
+    c.optim.learning_rate = 1e-4;
+    TrainFlags f = q;
+    f.init_from = base + "/checkpoints/last.pt";
+    TrainResult r = trainPredictor(c, f);
+    if (log) *log = valColumn(r.log_csv, "val_contact");
+    auto m = buildPredictor(c, K, 10);
+    loadCheckpoint(c.output_dir + "/checkpoints/last.pt", *m, nullptr, "predictor");
+    torch::NoGradGuard ng;
+    torch::manual_seed(7);
+    auto z = torch::randn({N, c.z_dim});
+    auto seed = b.seed(2);
+    auto win = torch::cat({seed, m->decode(seed, z)}, 1).reshape({N, 10, K, 3});
+    auto world = torch::einsum("nij,nfkj->nfki", {b.transf_rotmat, win}) +
+                 b.transf_transl.reshape({N, 1, 1, 3});
+    auto h = world.select(-1, 2).reshape({N, -1}).amin(1).abs();
+    auto v = (world.narrow(1, 2, 8) - world.narrow(1, 0, 8)).norm(2, -1) * 20.0;
+    auto vmin = v.reshape({N, -1}).amin(1);
+    auto s = torch::exp(-(h - 0.05).clamp_min(0)) * torch::exp(-(vmin - 0.075).clamp_min(0));
+    return (1 - s).mean().item<double>();
+  };
+  std::vector<double> log;
+  const double without = deficit(0, "train_contact0", nullptr);
+  const double with = deficit(0.2, "train_contact1", &log);
+  ASSERT_EQ(log.size(), 6u);  // the term is logged each epoch when on
+  EXPECT_GT(without, 0.005) << "the converged smoke model should slide measurably";
+  EXPECT_LT(with, 0.5 * without) << with << " vs " << without;
+  // The term trains single primitives only: with rollout it is a clear error.
+  TrainPredictorConfig c = smokePredictor("unused", 1, "predictor_1f_rollout_smoke.yaml");
+  c.weight_contact = 0.1;
+  try {
+    loadTrainPredictorConfigText(toYaml(c), "mem");
+    FAIL();
+  } catch (const ConfigError& e) {
+    EXPECT_NE(std::string(e.what()).find("loss.weight_contact"), std::string::npos) << e.what();
+  }
+}
+
 TEST(Train, RegressorSmokeReachesMillimetreBound) {
   TrainRegressorConfig c = loadTrainRegressorConfig(smokeConfig("regressor_male_smoke.yaml"));
   c.data.train = smokeData() + "/train.h5";

@@ -6,19 +6,9 @@
 
 #include <vector>
 
+#include "core/contact.h"  // ContactOptions, contactScore (Eq. 11)
+
 namespace gm {
-
-struct ContactOptions {
-  double height = 0.05;  // [m] Eq. 11 height threshold
-  double speed = 0.075;  // [m/s] Eq. 11 speed threshold
-  double fps = 40;       // [Hz]
-};
-
-// Eq. 11 on windows [P,F,K,3] (F >= 3): s = exp(-(|min z - floor| - h)+) *
-// exp(-(min|v| - v0)+), minima over the markers and frames of each window (the height of
-// the lowest marker, so a body sunk into the floor scores below 1), speeds by
-// central differences. Returns [P].
-at::Tensor contactScore(const at::Tensor& windows, double floor, const ContactOptions& o);
 
 // A stitched motion [T,K,3] cut into consecutive 10-frame windows [P,10,K,3].
 at::Tensor primitiveWindows(const at::Tensor& markers, int64_t frames = 10);

@@ -16,6 +16,7 @@ struct PredictorLossWeights {
 
 struct PredictorLoss {
   at::Tensor total, rec, td, kld;  // kld after Psi when robust
+  at::Tensor contact;              // the trainer's prior-contact term; undefined when off
 };
 
 // y, y_rec: [B,T,D]. rec = mean |Y - Y_rec|; td = mean |dY - dY_rec| over time.

@@ -69,6 +69,14 @@ void describeTrainPredictor(Section& s, TrainPredictorConfig& c) {
   l.number("weight_td", c.weight_td, 0, 1e3, "", "L1 of temporal differences (lambda in Eq. 1)");
   l.number("weight_kld", c.weight_kld, 0, 1e3, "", "KL divergence term");
   l.boolean("robust_kld", c.robust_kld, "Psi(s) = sqrt(1 + s^2) - 1 on the KLD (paper 3.2)");
+  l.number("weight_contact", c.weight_contact, 0, 1e3, "",
+           "ours, not the paper's: 1 - the Eq. 11 contact score of each primitive decoded "
+           "from a latent of N(0, contact_latent_std^2 I) (seed + future, in world "
+           "coordinates, where the prepared data's floor is z = 0), so that the latents a "
+           "policy may choose plant a foot; 0 = off (single primitives only)");
+  l.number("contact_latent_std", c.contact_latent_std, 0.05, 5, "std-devs",
+           "spread of the contact term's latents, z ~ N(0, std^2 I): above 1 reaches the "
+           "tails a policy picks from");
   l.finish();
   Section r = s.sub("rollout");
   r.boolean("enabled", c.rollout, "fine-tune over chained primitives of the rollout clips");
@@ -88,6 +96,8 @@ void describeTrainPredictor(Section& s, TrainPredictorConfig& c) {
   requireOutput(s, c.output_dir);
   s.require(!(c.goal_cond && c.rollout), "goal.enabled",
             "false with rollout.enabled (the g-CVAE trains on single primitives)");
+  s.require(!(c.weight_contact > 0 && c.rollout), "loss.weight_contact",
+            "0 with rollout.enabled (the contact term trains single primitives)");
 }
 
 void describeTrainRegressor(Section& s, TrainRegressorConfig& c) {

@@ -45,6 +45,8 @@ struct TrainPredictorConfig {
   double weight_td = 3.0;
   double weight_kld = 1.0;
   bool robust_kld = true;
+  double weight_contact = 0;      // ours: 1 - Eq. 11 on decodes of prior latents (0: off)
+  double contact_latent_std = 1;  // those latents ~ N(0, std^2 I)
   bool rollout = false;
   int max_rollout = 8;
   bool goal_cond = false;

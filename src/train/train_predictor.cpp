@@ -6,6 +6,7 @@
 #include <memory>
 
 #include "core/canonical.h"
+#include "core/contact.h"
 #include "core/dist.h"
 #include "core/error.h"
 #include "data/dataset.h"
@@ -47,7 +48,12 @@ class PredictorTrainer : public DatasetTrainer {
       torch::Tensor goal;
       if (c_.goal_cond) goal = goalFeatures(b.seed(th), dataGoal(b));
       auto out = model_->forward(b.seed(th), b.future(th), goal);
-      return pack(predictorLoss(b.future(th), out.y, out.mu, out.logvar, w_), b.markers.size(0), 1);
+      PredictorLoss l = predictorLoss(b.future(th), out.y, out.mu, out.logvar, w_);
+      if (c_.weight_contact > 0) {
+        l.contact = priorContactLoss(b, goal);
+        l.total = l.total + c_.weight_contact * l.contact;
+      }
+      return pack(l, b.markers.size(0), 1);
     }
     // Rollout over chained windows of the clip.
     const int64_t B = b.markers.size(0), K = b.markers.size(2), L = len_, tp = L - th;
@@ -87,6 +93,23 @@ class PredictorTrainer : public DatasetTrainer {
     return pack(sum, B, W);
   }
 
+  // Ours (issue 30): the decoder's motion for a latent of the prior N(0, std^2 I) (what a policy
+  // or plain sampling feeds it), seed and future in world coordinates (the data's floor is
+  // z = 0), scored by Eq. 11: 1 - score averaged over the batch. The reconstruction term
+  // only sees posterior latents, and the fast latents a policy picks slid their feet.
+  torch::Tensor priorContactLoss(const PrimitiveBatch& b, const torch::Tensor& goal) {
+    const int th = c_.t_his;
+    const int64_t B = b.markers.size(0), K = b.markers.size(2);
+    if (B == 0) return torch::zeros({});  // a data-parallel rank without rows adds nothing
+    auto seed = b.seed(th);
+    auto z = dist::shardRandn({B, model_->options.z_dim()}) * c_.contact_latent_std;
+    auto win = torch::cat({seed, model_->decode(seed, z, goal)}, 1);  // [B,L,K*3] canonical
+    auto world = torch::matmul(win.reshape({B, -1, 3}), b.transf_rotmat.transpose(1, 2)) +
+                 b.transf_transl.unsqueeze(1);
+    auto score = contactScore(world.reshape({B, len_, K, 3}), 0.0, ContactOptions{});
+    return dist::shardShare((1.0 - score).mean());
+  }
+
   // g-CVAE training goals in each primitive's canonical frame: on the floor (world z = 0),
   // on the ray from the first to the last pelvis, at a distance uniform in
   // [ray length, goal_max_distance], drawn from the trainer's (seed, epoch) generator like
@@ -116,6 +139,7 @@ class PredictorTrainer : public DatasetTrainer {
                {"rec", l.rec.item<double>()},
                {"td", l.td.item<double>()},
                {"kld", l.kld.item<double>()}};
+    if (l.contact.defined()) s.terms.push_back({"contact", l.contact.item<double>()});
     s.samples = B * W;
     return s;
   }
