@@ -1,9 +1,11 @@
 #include "test_util.h"
 
+#include <gtest/gtest.h>
 #include <unistd.h>
 
 #include <array>
 #include <cstdio>
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
@@ -16,8 +18,32 @@ namespace fs = std::filesystem;
 
 namespace gm::test {
 
+namespace {
+
+fs::path processScratch() {
+  return fs::temp_directory_path() / ("gamma_test_" + std::to_string(getpid()));
+}
+
+// Every test process writes its scratch under processScratch() (100-200 MB for the trainings
+// and populations); ctest runs one process per test, so a few suites filled a developer's
+// disk. A process whose tests all passed removes its folder at the end; a failing one keeps
+// it for inspection, as does GAMMA_KEEP_TEST_SCRATCH=1.
+class ScratchCleanup : public ::testing::Environment {
+ public:
+  void TearDown() override {
+    if (std::getenv("GAMMA_KEEP_TEST_SCRATCH") || !::testing::UnitTest::GetInstance()->Passed())
+      return;
+    std::error_code ec;
+    fs::remove_all(processScratch(), ec);
+  }
+};
+[[maybe_unused]] ::testing::Environment* const kScratchCleanup =
+    ::testing::AddGlobalTestEnvironment(new ScratchCleanup);
+
+}  // namespace
+
 std::string scratchDir(const std::string& name) {
-  fs::path p = fs::temp_directory_path() / ("gamma_test_" + std::to_string(getpid())) / name;
+  fs::path p = processScratch() / name;
   fs::remove_all(p);
   fs::create_directories(p);
   return p.string();
