@@ -44,3 +44,11 @@ rows:
   - name: ... top 4
     policy: ../../models/candidates/policy_contact25.pt
     keep: 4
+  - name: policy (10) + progress 2.5 m/s, contact reward 2, contact-term predictor
+    policy: ../../models/candidates/policy_contact25_c2.pt
+  - name: ... top 1
+    policy: ../../models/candidates/policy_contact25_c2.pt
+    keep: 1
+  - name: ... top 4
+    policy: ../../models/candidates/policy_contact25_c2.pt
+    keep: 4
