@@ -1,6 +1,6 @@
 #pragma once
 // The contact score of paper Eq. 11, shared by the metrics (infer/realism.h) and the
-// predictor trainer's contact term (train/losses.h): one formula, differentiable.
+// predictor trainer's contact term (train/train_predictor.cpp): one formula, differentiable.
 #include <ATen/core/Tensor.h>
 
 namespace gm {
