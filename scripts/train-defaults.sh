@@ -20,6 +20,12 @@
 #   7. policy_500, policy_progress (the packed policy on to 500 epochs, then 150 with the
 #                           progress reward; packed as models/default/policy_progress.pt, which
 #                           draws a quarter of the populations' search children)
+#   8. predictor_2f_contact, policy_contact16, policy_contact25, policy_contact25_c2 (Table
+#                           1's fastest row, issue 30: stage 1's 2-frame predictor fine-tuned
+#                           with the prior-contact term, then the half copy of stage 7's
+#                           500-epoch policy trained on it with the progress reward, 1.6 m/s,
+#                           2.5 m/s, then the contact reward doubled; packed as
+#                           models/default/predictor_2f_contact.pt and policy_contact25_c2.pt)
 # STOP_AFTER=N trains at most N epochs per stage in this run (then exits; run again to
 # continue). NO_PACK=1 skips the final pack. Needs build/gamma.
 set -eu
@@ -106,3 +112,21 @@ stage policy_progress policy configs/policy/policy_progress.yaml out/train/polic
 $G models half --in out/train/policy_progress/checkpoints/last.pt \
   --out models/default/policy_progress.pt >> "$LOG" 2>&1
 say "campaign: packed models/default/policy_progress.pt"
+stage predictor_2f_contact predictor configs/train/predictor_2f_contact_real.yaml \
+  out/train/contact/predictor_2f $R/predictor_2f/checkpoints/last.pt
+# The measured chain started from the half copy of the 500-epoch policy
+# (models/candidates/policy_500.pt); the same copy, made here, reproduces it.
+[ -f out/train/policy_default_500/half.pt ] ||
+  $G models half --in out/train/policy_default_500/checkpoints/last.pt \
+    --out out/train/policy_default_500/half.pt >> "$LOG" 2>&1
+stage policy_contact16 policy configs/policy/policy_contact16.yaml out/train/policy_contact16 \
+  out/train/policy_default_500/half.pt
+stage policy_contact25 policy configs/policy/policy_contact25.yaml out/train/policy_contact25 \
+  out/train/policy_contact16/checkpoints/last.pt
+stage policy_contact25_c2 policy configs/policy/policy_contact25_c2.yaml \
+  out/train/policy_contact25_c2 out/train/policy_contact25/checkpoints/last.pt
+$G models half --in out/train/contact/predictor_2f/checkpoints/last.pt \
+  --out models/default/predictor_2f_contact.pt >> "$LOG" 2>&1
+$G models half --in out/train/policy_contact25_c2/checkpoints/last.pt \
+  --out models/default/policy_contact25_c2.pt >> "$LOG" 2>&1
+say "campaign: packed models/default/predictor_2f_contact.pt and policy_contact25_c2.pt"

@@ -395,12 +395,17 @@ TEST(Policy, TrainingRunsResumesAndFeedsTheControlTable) {
          "     fast_policy: pol/checkpoints/epoch-0002.pt, fast_share: 0}\n"
          "  - {name: mixed half, policy: pol/checkpoints/last.pt, keep: 2,\n"
          "     fast_policy: pol/checkpoints/epoch-0002.pt, fast_share: 0.5}\n"
+         // The row's own synthesis keys: the floor anchor moves the bodies, so the row
+         // differs from the same row without it.
+         "  - {name: anchored, policy: pol/checkpoints/last.pt, keep: 2,\n"
+         "     synthesis: {floor_anchor: true}}\n"
          "output_dir: eval\n";
   ControlResult r = runEvaluateControl(loadEvaluateControlConfig(dir + "/e.yaml"), true);
-  ASSERT_EQ(r.rows.size(), 5u);
+  ASSERT_EQ(r.rows.size(), 6u);
   EXPECT_DOUBLE_EQ(r.rows[3].avg_dist, r.rows[2].avg_dist);
   EXPECT_DOUBLE_EQ(r.rows[3].contact, r.rows[2].contact);
   EXPECT_NE(r.rows[4].avg_dist, r.rows[2].avg_dist);
+  EXPECT_NE(r.rows[5].avg_dist, r.rows[2].avg_dist);
   for (const auto& row : r.rows) {
     EXPECT_EQ(row.pairs, 3);
     EXPECT_GE(row.success, 0);
@@ -522,6 +527,36 @@ TEST(Policy, ConfigErrorsNameTheKey) {
   }
   std::ofstream(dir + "/p.yaml") << test::tinyModelsYaml() << "ppo: {clip: 3}\noutput_dir: o\n";
   EXPECT_THROW(loadTrainPolicyConfig(dir + "/p.yaml"), ConfigError);
+  // A row's synthesis keys override the top-level ones, key by key; the others inherit.
+  std::ofstream(dir + "/s.yaml") << test::tinyModelsYaml()
+                                 << "synthesis: {reproj_factor: 0.3, latent_std: 1.5}\n"
+                                    "rows:\n  - {name: a, latent: gaussian}\n"
+                                    "  - {name: b, latent: gaussian, synthesis: {floor_anchor: "
+                                    "true, latent_std: 2}}\noutput_dir: o\n";
+  const EvaluateControlConfig s = loadEvaluateControlConfig(dir + "/s.yaml");
+  ASSERT_EQ(s.rows.size(), 2u);
+  EXPECT_FALSE(s.rows[0].synthesis.floor_anchor);
+  EXPECT_DOUBLE_EQ(s.rows[0].synthesis.latent_std, 1.5);
+  EXPECT_TRUE(s.rows[1].synthesis.floor_anchor);
+  EXPECT_DOUBLE_EQ(s.rows[1].synthesis.latent_std, 2.0);
+  EXPECT_DOUBLE_EQ(s.rows[1].synthesis.reproj_factor, 0.3);
+  // The resolved config keeps each row's synthesis and reads back to the same rows.
+  std::ofstream(dir + "/s2.yaml") << toYaml(s);
+  const EvaluateControlConfig s2 = loadEvaluateControlConfig(dir + "/s2.yaml");
+  EXPECT_TRUE(s2.rows[1].synthesis.floor_anchor);
+  EXPECT_FALSE(s2.rows[0].synthesis.floor_anchor);
+  EXPECT_DOUBLE_EQ(s2.rows[1].synthesis.latent_std, 2.0);
+  // Unknown synthesis keys in a row are errors naming the row.
+  std::ofstream(dir + "/s3.yaml") << test::tinyModelsYaml()
+                                  << "rows:\n  - {name: a, latent: gaussian, synthesis: "
+                                     "{floor_ankor: true}}\noutput_dir: o\n";
+  try {
+    loadEvaluateControlConfig(dir + "/s3.yaml");
+    FAIL();
+  } catch (const ConfigError& e) {
+    EXPECT_NE(std::string(e.what()).find("rows[0].synthesis.floor_ankor"), std::string::npos)
+        << e.what();
+  }
 }
 
 }  // namespace

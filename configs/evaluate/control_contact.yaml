@@ -8,7 +8,7 @@ body:
   model_dir: ../../models/synthetic
 models:
   predictor_1f: ../../models/default/predictor_1f.pt
-  predictor_2f: ../../models/candidates/predictor_2f_contact.pt
+  predictor_2f: ../../models/default/predictor_2f_contact.pt
   regressor_male: ../../models/default/regressor_male.pt
   regressor_female: ../../models/default/regressor_female.pt
   pose_prior: ../../models/default/pose_prior.pt
@@ -45,10 +45,10 @@ rows:
     policy: ../../models/candidates/policy_contact25.pt
     keep: 4
   - name: policy (10) + progress 2.5 m/s, contact reward 2, contact-term predictor
-    policy: ../../models/candidates/policy_contact25_c2.pt
+    policy: ../../models/default/policy_contact25_c2.pt
   - name: ... top 1
-    policy: ../../models/candidates/policy_contact25_c2.pt
+    policy: ../../models/default/policy_contact25_c2.pt
     keep: 1
   - name: ... top 4
-    policy: ../../models/candidates/policy_contact25_c2.pt
+    policy: ../../models/default/policy_contact25_c2.pt
     keep: 4

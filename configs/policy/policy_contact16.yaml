@@ -1,5 +1,6 @@
 # Needs outputs of earlier commands (out/train/contact/predictor_2f): docs/training.md.
-# Issue 30's candidates (not the defaults): the progress policy (10) on the 2-frame predictor
+# Issue 30 (scripts/train-defaults.sh, stage 8; a step toward policy_contact25_c2.yaml, the
+# shipped one): the progress policy (10) on the 2-frame predictor
 # fine-tuned with the prior-contact term (configs/train/predictor_2f_contact_real.yaml), with
 # the floor anchor and no blending, progress full at 1.6 m/s, 100 epochs:
 #   gamma train policy --config THIS --init-from models/candidates/policy_500.pt

@@ -5,7 +5,7 @@
 # policy picks plant a foot:
 #   gamma train predictor --config configs/train/predictor_2f_contact_real.yaml \
 #     --init-from out/train/real/predictor_2f/checkpoints/last.pt
-# About 6 minutes on one core; models/candidates/predictor_2f_contact.pt is its half copy.
+# About 6 minutes on one core; models/default/predictor_2f_contact.pt is its half copy.
 # From scratch the term swamps the young reconstruction (docs/training.md, "Levers tried").
 data:
   train: ../../out/data/prepared_real/train.h5

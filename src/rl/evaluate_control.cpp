@@ -58,10 +58,10 @@ ControlResult runEvaluateControl(const EvaluateControlConfig& c, bool quiet) {
     // index) only), latents seeded by the batch.
     auto batch = [&](int64_t bi, int64_t first, int64_t E) {
       Episodes ep = makeEpisodes(models, env, c.seed, first, E);
-      Synthesizer synth(models, c.synthesis, search, false);
+      Synthesizer synth(models, row.synthesis, search, false);
       synth.start(ep.bodies);
       const uint64_t zs = c.seed * 7919ull + static_cast<uint64_t>(bi) + 1;
-      GaussianLatent gauss(zs, c.synthesis.latent_std);
+      GaussianLatent gauss(zs, row.synthesis.latent_std);
       // A policy that sees the floor sees open ground here (Table 1 has no scene).
       PolicyLatents pl(policy, fast, row.fast_share, zs, row.policy_mean,
                        [](const GammaPolicyOptions& o) {

@@ -86,6 +86,9 @@ struct ControlRow {
   // second policy (infer/latent.h, MixedLatent; scene configs' fast_policy).
   std::string fast_policy;
   double fast_share = 0.25;
+  // The top-level synthesis keys, each overridable per row (a policy runs best on the
+  // synthesis it was trained with, e.g. the floor anchor).
+  SynthesisConfig synthesis;
 };
 
 // `gamma evaluate control --config`: the Table-1 protocol.
