@@ -149,6 +149,50 @@ TEST(Infer, FloorAnchorKeepsTheLowestMarkerAtItsStartHeight) {
   EXPECT_TRUE(at::allclose((la.params - lb.params).narrow(2, 3, 90), at::zeros({2, 10, 90})));
 }
 
+// A moving start (two seed frames, start.source dataset_moving): placeBodies moves both
+// frames rigidly by the first one's placement, and the synthesizer continues them with the
+// 2-frame model from the first primitive on, keeping both seed frames exactly.
+TEST(Infer, MovingStartPlacesBothFramesRigidlyAndSeedsTheTwoFrameModel) {
+  InferenceModels m = test::loadTiny();
+  StartBodies still = makeStartBodies(m, StartConfig{}, 6, 0, 2);
+  auto two = still.params.unsqueeze(1).repeat({1, 2, 1}).contiguous();  // [2,2,93]
+  two.select(1, 1).select(1, 0).add_(0.05f);  // frame 1: 5 cm along x (2 m/s at 40 fps)
+  two.select(1, 1).select(1, 1).add_(0.02f);
+  const auto xy = at::tensor({3.0f, -1.0f, 0.5f, 2.0f}).reshape({2, 2});
+  const auto facing = at::tensor({0.7f, -2.0f});
+  auto placed = placeBodies(m, still.genders, still.betas, two, xy, facing, at::zeros({2}));
+  ASSERT_EQ(placed.sizes(), two.sizes());
+  // Frame 0 placed as a static start would be; the step between the frames keeps its length
+  // and stays horizontal.
+  auto first = placeBodies(m, still.genders, still.betas, two.select(1, 0).contiguous(), xy, facing,
+                           at::zeros({2}));
+  EXPECT_TRUE(at::allclose(placed.select(1, 0), first, 1e-5, 1e-5));
+  auto step = placed.select(1, 1).narrow(1, 0, 3) - placed.select(1, 0).narrow(1, 0, 3);
+  const double len = std::sqrt(0.05 * 0.05 + 0.02 * 0.02);
+  for (int b = 0; b < 2; ++b) {
+    EXPECT_NEAR(step[b].norm().item<double>(), len, 1e-5) << b;
+    EXPECT_NEAR(step[b][2].item<double>(), 0.0, 1e-5) << b;
+  }
+  StartBodies moving{still.genders, still.betas, placed};
+  Synthesizer s(m, SynthesisConfig{}, SearchConfig{});
+  s.start(moving);
+  GaussianLatent z(6);
+  EXPECT_EQ(s.step(z).t_his, 2);
+  s.step(z);
+  auto seq = s.finish();
+  ASSERT_EQ(seq.size(), 2u);
+  for (int b = 0; b < 2; ++b) {
+    EXPECT_EQ(seq[b].t_his, (std::vector<int>{2, 2}));
+    EXPECT_EQ(seq[b].params.size(0), 10 + 8);
+    EXPECT_TRUE(at::allclose(seq[b].params.narrow(0, 0, 2), placed[b], 1e-5, 1e-5)) << b;
+  }
+  // The 1-frame-only synthesis cannot continue two frames: a clear error.
+  SynthesisConfig one;
+  one.use_2frame = false;
+  Synthesizer o(m, one, SearchConfig{});
+  EXPECT_THROW(o.start(moving), CheckError);
+}
+
 // synthesis.latent_std scales the same draws: N(0, std^2 I) from the same seed.
 TEST(Infer, LatentStdScalesTheSameDraws) {
   LatentRequest r;

@@ -120,6 +120,34 @@ TEST(Rewards, ProgressPaysTheClosingSpeed) {
   EXPECT_NEAR(r.progress.item<double>(), 1.0, 1e-6);
 }
 
+TEST(Rewards, ArrivePaysForRestNearTheGoal) {
+  RewardConfig w;
+  w.weight_vposer = 0;
+  w.weight_arrive = 3;
+  w.arrive_radius = 1.0;
+  w.arrive_speed = 0.5;
+  Walk a = walkX();  // 1 m/s along x, the pelvis ends at x = 0.225
+  auto near = at::tensor({0.5f, 0.f, 0.f}).reshape({1, 3});
+  StepRewards r = stepRewards(a.markers, a.joints, a.pose, near, w, nullptr, 40);
+  EXPECT_NEAR(r.arrive.item<double>(), std::exp(-1.0 / 0.5), 1e-5);  // walking: exp(-v/s)
+  EXPECT_NEAR(r.total.item<double>(),
+              r.path.item<double>() + 0.5 * r.ori.item<double>() + r.contact.item<double>() +
+                  3 * std::exp(-2.0),
+              1e-5);
+  // Beyond the radius nothing, however slow.
+  auto far = at::tensor({5.f, 0.f, 0.f}).reshape({1, 3});
+  EXPECT_NEAR(stepRewards(a.markers, a.joints, a.pose, far, w, nullptr, 40).arrive.item<double>(),
+              0.0, 1e-9);
+  // Standing still at the goal: the whole term. Slowing over the last frames counts, the
+  // speed earlier in the primitive does not.
+  Walk s = walkX();
+  s.joints.narrow(1, 7, 3).copy_(s.joints.narrow(1, 7, 1).expand({1, 3, 3, 3}));
+  r = stepRewards(s.markers, s.joints, s.pose, near, w, nullptr, 40);
+  EXPECT_NEAR(r.arrive.item<double>(), 1.0, 1e-6);
+  // Off by default: the paper's reward.
+  EXPECT_EQ(RewardConfig{}.weight_arrive, 0);
+}
+
 TEST(Rewards, PolicyStateHoldsUnitVectorsToTheGoal) {
   auto seed = at::tensor({0.f, 0.f, 0.f, 1.f, 0.f, 0.f}).reshape({1, 1, 6});
   auto goal = at::tensor({0.f, 2.f, 0.f}).reshape({1, 3});

@@ -64,16 +64,18 @@ void readSearch(Section s, SearchConfig& c) {
 }
 
 void readStart(Section s, StartConfig& c) {
-  s.choice("source", c.source, {"pose_prior", "dataset"},
-           "start poses from the pose prior or static poses of a prepared split");
-  s.path("dataset", c.dataset, "prepared .h5 when source is dataset");
+  s.choice("source", c.source, {"pose_prior", "dataset", "dataset_moving"},
+           "start poses from the pose prior, static poses of a prepared split, or its "
+           "motion (dataset_moving: the first two frames of a primitive, pose and velocity, "
+           "continued by the 2-frame model from the first primitive on)");
+  s.path("dataset", c.dataset, "prepared .h5 when source is dataset or dataset_moving");
   s.choice("gender", c.gender, {"random", "male", "female"},
            "body model of each body (dataset: the data's own)");
   s.number("betas_std", c.betas_std, 0, 3, "std-devs", "spread of sampled betas (pose_prior)");
   s.number("spacing", c.spacing, 0, 100, "m", "bodies start on a grid of this pitch");
   s.finish();
-  s.require(c.source != "dataset" || !c.dataset.empty(), s.full("dataset"),
-            "a prepared .h5 file when start.source is dataset");
+  s.require(c.source == "pose_prior" || !c.dataset.empty(), s.full("dataset"),
+            "a prepared .h5 file when start.source is dataset or dataset_moving");
 }
 
 void readSynthesis(Section& s, SynthesisConfig& c) {

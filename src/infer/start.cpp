@@ -63,16 +63,18 @@ StartBodies makeStartBodies(InferenceModels& models, const StartConfig& c, uint6
                      .options()
                      .num_betas;
   std::unique_ptr<PrimitiveDataset> data;
-  if (c.source == "dataset") data = std::make_unique<PrimitiveDataset>(c.dataset);
+  const bool moving = c.source == "dataset_moving";
+  const int64_t T = moving ? 2 : 1;  // seed frames per body
+  if (c.source == "dataset" || moving) data = std::make_unique<PrimitiveDataset>(c.dataset);
   const int64_t cols = std::max<int64_t>(1, static_cast<int64_t>(std::ceil(std::sqrt(first + n))));
   for (int64_t i = first; i < first + n; ++i) {
     std::mt19937_64 rng(seed * 1000003ull + static_cast<uint64_t>(i));
     std::uniform_real_distribution<float> uni(-M_PI, M_PI);
-    std::vector<float> p(kBodyParams, 0.f), b(nb, 0.f);
+    std::vector<float> p(T * kBodyParams, 0.f), b(nb, 0.f);
     Gender g;
     if (data) {
       // A static pose: the first frame of a random held-out primitive whose gender we
-      // have a regressor for.
+      // have a regressor for (moving: its first two frames, pose and velocity).
       PrimitiveBatch pb;
       for (int tries = 0;; ++tries) {
         if (tries > 1000 || data->size() == 0)
@@ -84,8 +86,10 @@ StartBodies makeStartBodies(InferenceModels& models, const StartConfig& c, uint6
         g = code == 0 ? Gender::Male : code == 1 ? Gender::Female : Gender::Neutral;
         if (models.hasGender(g) && (c.gender == "random" || parseGender(c.gender) == g)) break;
       }
-      auto pp = pb.params[0][0].contiguous();
-      std::copy(pp.data_ptr<float>(), pp.data_ptr<float>() + kBodyParams, p.begin());
+      GAMMA_CHECK(pb.params.size(1) >= T, c.dataset, ": primitives of ", pb.params.size(1),
+                  " frames, a moving start needs ", T);
+      auto pp = pb.params[0].narrow(0, 0, T).to(at::kFloat).contiguous();
+      std::copy(pp.data_ptr<float>(), pp.data_ptr<float>() + T * kBodyParams, p.begin());
       auto bb = pb.betas[0].contiguous();
       for (int k = 0; k < nb && k < bb.numel(); ++k) b[k] = bb.data_ptr<float>()[k];
     } else {
@@ -102,7 +106,8 @@ StartBodies makeStartBodies(InferenceModels& models, const StartConfig& c, uint6
     facing.push_back(uni(rng));
   }
   s.betas = at::tensor(betas).reshape({n, nb});
-  auto raw = at::tensor(params).reshape({n, kBodyParams});
+  auto raw = moving ? at::tensor(params).reshape({n, T, kBodyParams})
+                    : at::tensor(params).reshape({n, kBodyParams});
   s.params = placeBodies(models, s.genders, s.betas, raw, at::tensor(xy).reshape({n, 2}),
                          at::tensor(facing), at::zeros({n}));
   return s;

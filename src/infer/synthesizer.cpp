@@ -92,9 +92,14 @@ Synthesizer::Synthesizer(InferenceModels& models, const SynthesisConfig& synthes
 void Synthesizer::start(const StartBodies& s) {
   torch::NoGradGuard ng;
   const int64_t B = static_cast<int64_t>(s.genders.size());
-  GAMMA_CHECK(
-      B > 0 && s.betas.size(0) == B && s.params.size(0) == B && s.params.size(1) == kBodyParams,
-      "Synthesizer::start: expected B genders, betas [B,nb] and params [B,93]");
+  const bool frames = s.params.dim() == 3;
+  const int64_t T = frames ? s.params.size(1) : 1;
+  GAMMA_CHECK(B > 0 && s.betas.size(0) == B && s.params.size(0) == B &&
+                  s.params.size(-1) == kBodyParams && (T == 1 || T == 2),
+              "Synthesizer::start: expected B genders, betas [B,nb] and params [B,93] or "
+              "[B,T,93] with T 1 or 2");
+  GAMMA_CHECK(T == 1 || syn_.use_2frame,
+              "Synthesizer::start: a 2-frame (moving) start needs synthesis.use_2frame");
   genders_ = s.genders;
   betas_ = s.betas.to(at::kFloat).contiguous();
   groups_.clear();
@@ -116,16 +121,17 @@ void Synthesizer::start(const StartBodies& s) {
     pelvis_offset_.index_copy_(0, idx, grp.pelvis_offset);
     groups_.push_back(std::move(grp));
   }
-  // The start frame: one static seed frame per body.
-  auto params = s.params.to(at::kFloat).reshape({B, 1, kBodyParams}).contiguous();
+  // The start: one static seed frame per body, or two (a moving start: the 2-frame model
+  // continues their motion from the first primitive on).
+  auto params = s.params.to(at::kFloat).reshape({B, T, kBodyParams}).contiguous();
   at::Tensor markers, joints;
   forwardKinematics(params, 1, markers, joints);
-  seed_markers_ = markers;  // [B,1,K,3]
+  seed_markers_ = markers;  // [B,T,K,3]
   seed_params_ = params;
   seed_joints_ = joints;
-  anchor_ = markers.select(-1, 2).reshape({B, -1}).amin(1);
+  anchor_ = markers.narrow(1, 0, 1).select(-1, 2).reshape({B, -1}).amin(1);
   nodes_per_body_ = 1;
-  t_his_ = 1;
+  t_his_ = static_cast<int>(T);
 }
 
 at::Tensor Synthesizer::nodeBodyIndex(int64_t per_body) const {
@@ -600,6 +606,8 @@ at::Tensor placeBodies(InferenceModels& models, const std::vector<Gender>& gende
                        const at::Tensor& facing, const at::Tensor& floor) {
   torch::NoGradGuard ng;
   const int64_t B = params.size(0);
+  // [B,93] or [B,T,93]: the frames of a body move together, placed by their first frame.
+  const bool frames = params.dim() == 3;
   auto out = params.to(at::kFloat).clone();
   for (Gender g : {Gender::Male, Gender::Female, Gender::Neutral}) {
     std::vector<int64_t> ids;
@@ -610,8 +618,9 @@ at::Tensor placeBodies(InferenceModels& models, const std::vector<Gender>& gende
     const BodyModel& bm = models.body(g);
     BodyShape shape{betas.index_select(0, idx).to(at::kFloat), {}};
     auto p = out.index_select(0, idx);
+    auto first = frames ? p.select(1, 0).contiguous() : p;
     auto offset = bm.pelvisOffset(shape);
-    auto joints = bm.forward(shape, BodyPose::fromParams93(p)).joints;
+    auto joints = bm.forward(shape, BodyPose::fromParams93(first)).joints;
     RigidTransform F = canonicalFrame(joints);
     // Target frame G: pelvis over xy at the same height, forward along `facing`.
     auto a = facing.index_select(0, idx).to(at::kFloat);
@@ -625,10 +634,14 @@ at::Tensor placeBodies(InferenceModels& models, const std::vector<Gender>& gende
     RigidTransform G{Rg, tg};
     // New world = G o F^-1 (old); the new world frame in old coordinates is F o G^-1.
     p = reexpressParams(p, F.compose(G.inverse()), offset);
-    // Lowest mesh vertex onto the floor.
-    auto v = bm.forward(shape, BodyPose::fromParams93(p)).vertices;
+    // Lowest mesh vertex (of the first frame) onto the floor.
+    first = frames ? p.select(1, 0).contiguous() : p;
+    auto v = bm.forward(shape, BodyPose::fromParams93(first)).vertices;
     auto lift = floor.index_select(0, idx).to(at::kFloat) - v.select(2, 2).amin(1);
-    p.select(1, 2).add_(lift);
+    if (frames)
+      p.select(2, 2).add_(lift.unsqueeze(1));
+    else
+      p.select(1, 2).add_(lift);
     out.index_copy_(0, idx, p);
   }
   return out;

@@ -26,7 +26,7 @@ class LatentSource;
 struct StartBodies {
   std::vector<Gender> genders;  // [B]
   at::Tensor betas;             // [B,num_betas]
-  at::Tensor params;            // [B,93] GAMMA layout
+  at::Tensor params;            // [B,93] GAMMA layout, or [B,2,93]: a moving start
 };
 
 // One level of the tree for the kept nodes, world frame; L = 10 frames.
@@ -220,9 +220,10 @@ class Synthesizer {
   PredictionHook predict_hook_;
 };
 
-// Places static start bodies: pelvis at xy [B,2], facing the horizontal direction at
-// angle `facing` [B] (radians from +x), lowest mesh vertex on the floor height [B].
-// params [B,93] in any frame; returns world params.
+// Places start bodies: pelvis at xy [B,2], facing the horizontal direction at angle
+// `facing` [B] (radians from +x), lowest mesh vertex on the floor height [B]. params [B,93]
+// in any frame, or [B,T,93] (the frames moved together, placed by the first); returns world
+// params of the same shape.
 at::Tensor placeBodies(InferenceModels& models, const std::vector<Gender>& genders,
                        const at::Tensor& betas, const at::Tensor& params, const at::Tensor& xy,
                        const at::Tensor& facing, const at::Tensor& floor);

@@ -41,8 +41,16 @@ StepRewards stepRewards(const at::Tensor& markers, const at::Tensor& joints,
   const double duration = double(L - 1) / fps;
   auto d0 = (goal - p0).narrow(1, 0, 2).norm(2, 1);
   r.progress = ((d0 - r.dist) / (w.progress_speed * duration)).clamp(0, 1);
+  // Not in the paper either: the progress term pays for closing fast and nothing pays for
+  // stopping, so fast policies run through their goals (2.5 -> 1.5 m/s at the goal, no
+  // stop; docs/benchmarks.md). This term pays for being at rest near the goal.
+  auto pS = joints.select(1, L - 3).select(1, 0);
+  auto v_end = (pT - pS).narrow(1, 0, 2).norm(2, 1) * (fps / 2);
+  r.arrive =
+      at::where(r.dist < w.arrive_radius, at::exp(-v_end / w.arrive_speed), at::zeros_like(v_end));
   r.total = w.weight_path * r.path + w.weight_ori * r.ori + w.weight_contact * r.contact +
-            w.weight_vposer * r.vposer + w.weight_progress * r.progress;
+            w.weight_vposer * r.vposer + w.weight_progress * r.progress +
+            w.weight_arrive * r.arrive;
   return r;
 }
 

@@ -14,6 +14,7 @@ struct PrimitiveLevel;
 struct StepRewards {
   at::Tensor path, ori, contact, vposer;  // [N] Eq. 5, 6, 7, 8 (vposer zeros without prior)
   at::Tensor progress;                    // [N] closing speed / progress_speed, in [0, 1]
+  at::Tensor arrive;                      // [N] at rest near the goal, in [0, 1]
   at::Tensor dist;                        // [N] xy pelvis-goal distance at the last frame
   at::Tensor total;                       // [N] weighted sum without the goal bonus
 };

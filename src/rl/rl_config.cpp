@@ -40,6 +40,14 @@ void readReward(Section s, RewardConfig& c) {
            "[0, 1], the pelvis's closing speed on the goal over the primitive (0: off)");
   s.number("progress_speed", c.progress_speed, 0.1, 20, "m/s",
            "closing speed that earns the whole progress term (real runs reach 2.5)");
+  s.number("weight_arrive", c.weight_arrive, 0, 100, "",
+           "ours, not the paper's: exp(-v / arrive_speed) for a pelvis within arrive_radius of "
+           "the goal at the primitive's end, v its horizontal speed over the last two frames, "
+           "so that a body stops at its goal instead of running through it (0: off)");
+  s.number("arrive_radius", c.arrive_radius, 0.05, 20, "m",
+           "pelvis-goal distance within which the arrive term pays");
+  s.number("arrive_speed", c.arrive_speed, 0.01, 10, "m/s",
+           "pelvis speed at which the arrive term falls to 1/e");
   s.finish();
 }
 

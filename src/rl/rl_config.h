@@ -19,6 +19,9 @@ struct RewardConfig {
   double weight_collision = 0;  // DIMOS's exp(-2 N), training in rooms
   double weight_progress = 0;   // ours: pay for closing on the goal fast (not in the paper)
   double progress_speed = 2.5;  // [m/s] the closing speed that earns the full term
+  double weight_arrive = 0;     // ours: pay for coming to rest near the goal (not in the paper)
+  double arrive_radius = 1.0;   // [m] pelvis this near the goal at a primitive's end
+  double arrive_speed = 0.3;    // [m/s] pelvis speed at which the term falls to 1/e
 };
 
 // The simulated ground world (section `env:`).
