@@ -20,12 +20,13 @@
 #   7. policy_500, policy_progress (the packed policy on to 500 epochs, then 150 with the
 #                           progress reward; packed as models/default/policy_progress.pt, which
 #                           draws a quarter of the populations' search children)
-#   8. predictor_2f_contact, policy_contact16, policy_contact25, policy_contact25_c2 (Table
-#                           1's fastest row, issue 30: stage 1's 2-frame predictor fine-tuned
-#                           with the prior-contact term, then the half copy of stage 7's
-#                           500-epoch policy trained on it with the progress reward, 1.6 m/s,
-#                           2.5 m/s, then the contact reward doubled; packed as
-#                           models/default/predictor_2f_contact.pt and policy_contact25_c2.pt)
+#   8. predictor_2f_contact, policy_contact16, policy_contact25, policy_contact25_c2,
+#                           policy_contact25_arrive (Table 1's fastest row, issue 30: stage 1's
+#                           2-frame predictor fine-tuned with the prior-contact term, then the
+#                           half copy of stage 7's 500-epoch policy trained on it with the
+#                           progress reward, 1.6 m/s, 2.5 m/s, the contact reward doubled, the
+#                           arrive reward; packed as models/default/predictor_2f_contact.pt and
+#                           policy_contact25_arrive.pt)
 # STOP_AFTER=N trains at most N epochs per stage in this run (then exits; run again to
 # continue). NO_PACK=1 skips the final pack. Needs build/gamma.
 set -eu
@@ -127,6 +128,8 @@ stage policy_contact25_c2 policy configs/policy/policy_contact25_c2.yaml \
   out/train/policy_contact25_c2 out/train/policy_contact25/checkpoints/last.pt
 $G models half --in out/train/contact/predictor_2f/checkpoints/last.pt \
   --out models/default/predictor_2f_contact.pt >> "$LOG" 2>&1
-$G models half --in out/train/policy_contact25_c2/checkpoints/last.pt \
-  --out models/default/policy_contact25_c2.pt >> "$LOG" 2>&1
-say "campaign: packed models/default/predictor_2f_contact.pt and policy_contact25_c2.pt"
+stage policy_contact25_arrive policy configs/policy/policy_contact25_arrive.yaml \
+  out/train/policy_contact25_arrive out/train/policy_contact25_c2/checkpoints/last.pt
+$G models half --in out/train/policy_contact25_arrive/checkpoints/last.pt \
+  --out models/default/policy_contact25_arrive.pt >> "$LOG" 2>&1
+say "campaign: packed models/default/predictor_2f_contact.pt and policy_contact25_arrive.pt"

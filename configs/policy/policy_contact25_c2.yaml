@@ -1,10 +1,11 @@
 # Needs outputs of earlier commands (out/train/contact/predictor_2f): docs/training.md.
-# Issue 30's shipped row (scripts/train-defaults.sh, stage 8): the progress policy (10) on the 2-frame predictor
+# Issue 30 (scripts/train-defaults.sh, stage 8; a step toward policy_contact25_arrive.yaml,
+# the shipped one): the progress policy (10) on the 2-frame predictor
 # fine-tuned with the prior-contact term (configs/train/predictor_2f_contact_real.yaml), with
 # the floor anchor and no blending, progress full at 2.5 m/s; policy_contact25.yaml's policy
 # continued 50 epochs with the contact reward twice as heavy:
 #   gamma train policy --config THIS --init-from out/train/policy_contact25/checkpoints/last.pt
-# models/default/policy_contact25_c2.pt is the half copy; Table 1 in
+# models/candidates/policy_contact25_c2.pt is the half copy; Table 1 in
 # configs/evaluate/control_contact.yaml (docs/benchmarks.md).
 body:
   model_dir: ../../models/synthetic
