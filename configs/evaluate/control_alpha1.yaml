@@ -1,8 +1,7 @@
-# Needs outputs of earlier commands (out/train): gamma train policy --config configs/policy/policy_default_alpha1.yaml
 # Table 1's "policy (1)" row (issue 30): the policy trained with alpha = 1 on the shipped models
 # (configs/policy/policy_default_alpha1.yaml; its checkpoint of epoch 340, the last before its
-# training collapsed, docs/benchmarks.md) beside the shipped policy (10), on the shipped 100
-# pairs (seed 0; `seed: 1` for the second set).
+# training collapsed, docs/benchmarks.md; the candidate is its half copy) beside the shipped
+# policy (10), on the shipped 100 pairs (seed 0; `seed: 1` for the second set).
 body:
   model_dir: ../../models/synthetic
 models:
@@ -29,4 +28,4 @@ rows:
   - name: policy (10), 60 epochs (shipped)
     policy: ../../models/default/policy.pt
   - name: policy (1), 340 epochs
-    policy: ../../out/train/policy_default_alpha1/checkpoints/epoch-0340.pt
+    policy: ../../models/candidates/policy_alpha1_340.pt
