@@ -134,16 +134,18 @@ TEST(Rewards, ArrivePaysForRestNearTheGoal) {
               r.path.item<double>() + 0.5 * r.ori.item<double>() + r.contact.item<double>() +
                   3 * std::exp(-2.0),
               1e-5);
-  // Beyond the radius nothing, however slow.
-  auto far = at::tensor({5.f, 0.f, 0.f}).reshape({1, 3});
-  EXPECT_NEAR(stepRewards(a.markers, a.joints, a.pose, far, w, nullptr, 40).arrive.item<double>(),
-              0.0, 1e-9);
   // Standing still at the goal: the whole term. Slowing over the last frames counts, the
   // speed earlier in the primitive does not.
   Walk s = walkX();
   s.joints.narrow(1, 7, 3).copy_(s.joints.narrow(1, 7, 1).expand({1, 3, 3, 3}));
   r = stepRewards(s.markers, s.joints, s.pose, near, w, nullptr, 40);
   EXPECT_NEAR(r.arrive.item<double>(), 1.0, 1e-6);
+  // Beyond the radius nothing, walking or standing.
+  auto far = at::tensor({5.f, 0.f, 0.f}).reshape({1, 3});
+  for (const Walk* x : {&a, &s})
+    EXPECT_NEAR(
+        stepRewards(x->markers, x->joints, x->pose, far, w, nullptr, 40).arrive.item<double>(), 0.0,
+        1e-9);
   // Off by default: the paper's reward.
   EXPECT_EQ(RewardConfig{}.weight_arrive, 0);
 }

@@ -638,10 +638,7 @@ at::Tensor placeBodies(InferenceModels& models, const std::vector<Gender>& gende
     first = frames ? p.select(1, 0).contiguous() : p;
     auto v = bm.forward(shape, BodyPose::fromParams93(first)).vertices;
     auto lift = floor.index_select(0, idx).to(at::kFloat) - v.select(2, 2).amin(1);
-    if (frames)
-      p.select(2, 2).add_(lift.unsqueeze(1));
-    else
-      p.select(1, 2).add_(lift);
+    p.select(-1, 2).add_(frames ? lift.unsqueeze(1) : lift);
     out.index_copy_(0, idx, p);
   }
   return out;

@@ -42,8 +42,8 @@ StepRewards stepRewards(const at::Tensor& markers, const at::Tensor& joints,
   auto d0 = (goal - p0).narrow(1, 0, 2).norm(2, 1);
   r.progress = ((d0 - r.dist) / (w.progress_speed * duration)).clamp(0, 1);
   // Not in the paper either: the progress term pays for closing fast and nothing pays for
-  // stopping, so fast policies run through their goals (2.5 -> 1.5 m/s at the goal, no
-  // stop; docs/benchmarks.md). This term pays for being at rest near the goal.
+  // stopping, so fast policies run through their goals. This term pays for being at rest
+  // near the goal.
   auto pS = joints.select(1, L - 3).select(1, 0);
   auto v_end = (pT - pS).narrow(1, 0, 2).norm(2, 1) * (fps / 2);
   r.arrive =
