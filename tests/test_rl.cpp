@@ -5,6 +5,7 @@
 #include <torch/optim/adam.h>
 #include <torch/torch.h>
 
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
@@ -16,6 +17,7 @@
 #include "infer/latent.h"
 #include "infer/models.h"
 #include "infer/synthesizer.h"
+#include "models/checkpoint.h"
 #include "models/gamma_policy.h"
 #include "models/load.h"
 #include "rl/episodes.h"
@@ -148,6 +150,40 @@ TEST(Rewards, ArrivePaysForRestNearTheGoal) {
         1e-9);
   // Off by default: the paper's reward.
   EXPECT_EQ(RewardConfig{}.weight_arrive, 0);
+}
+
+TEST(Rewards, RestTakesThePlaceOfTravelAtTheGoal) {
+  RewardConfig w;
+  w.weight_vposer = 0;
+  w.weight_progress = 2;
+  w.arrive_speed = 0.5;
+  Walk a = walkX();  // 1 m/s along x from x = 0
+  Walk s = walkX();  // the same, standing still over its last three frames
+  s.joints.narrow(1, 7, 3).copy_(s.joints.narrow(1, 7, 1).expand({1, 3, 3, 3}));
+  auto ahead = at::tensor({0.3f, 0.f, 0.f}).reshape({1, 3});
+  // Off: walking straight at the goal earns the whole path term, standing less.
+  StepRewards walk = stepRewards(a.markers, a.joints, a.pose, ahead, w, nullptr, 40);
+  EXPECT_NEAR(walk.path.item<double>(), 1.0, 1e-5);
+  // On, the primitive starting 0.3 m from the goal: rest pays, travel does not.
+  w.rest_radius = 0.5;
+  walk = stepRewards(a.markers, a.joints, a.pose, ahead, w, nullptr, 40);
+  EXPECT_NEAR(walk.path.item<double>(), std::exp(-1.0 / 0.5), 1e-5);
+  EXPECT_NEAR(walk.progress.item<double>(), std::exp(-1.0 / 0.5), 1e-5);
+  StepRewards rest = stepRewards(s.markers, s.joints, s.pose, ahead, w, nullptr, 40);
+  EXPECT_NEAR(rest.path.item<double>(), 1.0, 1e-6);
+  EXPECT_NEAR(rest.progress.item<double>(), 1.0, 1e-6);
+  EXPECT_GT(rest.total.item<double>(), walk.total.item<double>() + 2 * (1 - std::exp(-2.0)));
+  // Graded: the standing body ends at x = 0.175, 0.125 m short of the goal: 1 - 0.125 / 0.5.
+  w.rest_graded = true;
+  rest = stepRewards(s.markers, s.joints, s.pose, ahead, w, nullptr, 40);
+  EXPECT_NEAR(rest.path.item<double>(), 0.75, 1e-5);
+  EXPECT_NEAR(rest.progress.item<double>(), 0.75, 1e-5);
+  w.rest_graded = false;
+  // A primitive starting beyond the radius keeps the paper's terms.
+  auto far = at::tensor({5.f, 0.f, 0.f}).reshape({1, 3});
+  walk = stepRewards(a.markers, a.joints, a.pose, far, w, nullptr, 40);
+  EXPECT_NEAR(walk.path.item<double>(), 1.0, 1e-5);
+  EXPECT_NEAR(walk.progress.item<double>(), 1.0 / 2.5, 1e-5);
 }
 
 TEST(Rewards, PolicyStateHoldsUnitVectorsToTheGoal) {
@@ -446,6 +482,44 @@ TEST(Policy, TrainingRunsResumesAndFeedsTheControlTable) {
   }
   EXPECT_NE(r.markdown.find("| policy top2 |"), std::string::npos);
   EXPECT_TRUE(std::filesystem::exists(dir + "/eval/table1.csv"));
+}
+
+TEST(Policy, PatienceStopsWhenSuccessStopsImprovingAndKeepsTheBestEpoch) {
+  const std::string dir = test::scratchDir("rl_patience");
+  std::ofstream(dir + "/p.yaml") << test::tinyModelsYaml()
+                                 << "env: {episodes: 2, clones: 4, max_depth: 5}\n"
+                                    "model: {h_dim: 32, n_blocks: 1}\n"
+                                    "ppo: {num_epochs: 30, patience: 2, save_every: 50,\n"
+                                    "      minibatch: 16}\n"
+                                    "output_dir: pol\n";
+  TrainPolicyConfig c = loadTrainPolicyConfig(dir + "/p.yaml");
+  TrainFlags f;
+  f.quiet = true;
+  PolicyTrainResult a = trainPolicy(c, f);
+  // The log, read back: the first epoch of the highest success, and the run's length.
+  std::ifstream in(dir + "/pol/log.csv");
+  std::string line;
+  std::getline(in, line);
+  std::vector<double> success;
+  while (std::getline(in, line)) success.push_back(std::stod(line.substr(line.find(',') + 1)));
+  ASSERT_FALSE(success.empty());
+  const int best =
+      1 + static_cast<int>(std::max_element(success.begin(), success.end()) - success.begin());
+  const int want = std::min(30, best + 2);
+  EXPECT_EQ(static_cast<int>(success.size()), want);
+  EXPECT_EQ(a.epochs_run, want);
+  EXPECT_EQ(a.best_epoch, best);
+  EXPECT_EQ(a.converged, want < 30);
+  EXPECT_EQ(readCheckpointInfo(a.best, "policy").epoch, best);
+  EXPECT_EQ(readCheckpointInfo(dir + "/pol/checkpoints/last.pt", "policy").epoch, want);
+  // Resumed after converging, it trains nothing more.
+  if (a.converged) {
+    f.resume = true;
+    PolicyTrainResult b = trainPolicy(c, f);
+    EXPECT_EQ(b.epochs_run, 0);
+    EXPECT_TRUE(b.converged);
+    EXPECT_EQ(b.best_epoch, best);
+  }
 }
 
 TEST(Policy, DataParallelPpoSplitsEpisodesAndIsDeterministic) {

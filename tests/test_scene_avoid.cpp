@@ -5,13 +5,17 @@
 #include <gtest/gtest.h>
 #include <torch/torch.h>
 
+#include <algorithm>
 #include <array>
 #include <cmath>
+#include <filesystem>
 #include <fstream>
 #include <random>
+#include <utility>
 
 #include "core/error.h"
 #include "core/layout.h"
+#include "core/npy.h"
 #include "infer/infer_config.h"
 #include "infer/latent.h"
 #include "infer/start.h"
@@ -731,8 +735,10 @@ PopulateResult populate(const std::string& name, const std::string& obj, const s
                                << "/models/default/policy.pt\n"
                                << "search: {children: 8, keep: 2, contact_markers: feet}\n"
                                << "scene: {mesh: " << obj << "}\n"
-                               << bodies << "max_seconds: " << seconds
-                               << "\noutput_dir: out\nwrite: {npz: false, details: false}\n";
+                               << bodies << "max_seconds: " << seconds << "\noutput_dir: out\n"
+                               << (bodies.find("write:") == std::string::npos
+                                       ? "write: {npz: false, details: false}\n"
+                                       : "");
   return runPopulate(loadPopulateConfig(d + "/p.yaml"), true);
 }
 
@@ -1016,6 +1022,41 @@ TEST(PopulateScene, ABodyWalksOnFromItsGoalRadiusToItsStopRadius) {
   EXPECT_LT(a.bodies[0].final_dist, 0.5);
   EXPECT_LT(b.bodies[0].final_dist, 0.1);
   expectNoPenetration(b.bodies[0]);
+}
+
+// The written body's pelvis speed [m/s] over the `frames` frames before it stood still
+// (its translation unchanged to the end), and that frame.
+std::pair<double, int64_t> speedBeforeStanding(const std::string& npz, int64_t frames) {
+  const NpzReader z(npz);
+  const std::vector<double> tr = z.get("trans").toDoubles();
+  const double fps = z.get("mocap_frame_rate").scalar();
+  const int64_t T = static_cast<int64_t>(tr.size() / 3);
+  auto at = [&](int64_t t) { return std::array<double, 2>{tr[3 * t], tr[3 * t + 1]}; };
+  int64_t still = T - 1;
+  while (still > 0 && at(still - 1) == at(T - 1)) --still;
+  const int64_t from = std::max<int64_t>(0, still - frames);
+  const double d = std::hypot(at(still)[0] - at(from)[0], at(still)[1] - at(from)[1]);
+  return {still > from ? d * fps / double(still - from) : 0.0, still};
+}
+
+TEST(PopulateScene, StopSpeedLetsABodyComeToRestBeforeItStands) {
+  const std::string obj = test::roomObj("stop_speed", 6, 4);
+  const std::string one = "num_bodies: 1\nstarts: [[1, 2]]\ngoals: [[3.5, 2]]\n";
+  const std::string npz = "write: {npz: true, details: false}\n";
+  const PopulateResult a = populate("speed_a", obj, one + npz, 14);
+  const PopulateResult b = populate("speed_b", obj, one + npz + "stop_speed: 0.3\n", 14);
+  ASSERT_TRUE(a.bodies[0].reached);
+  ASSERT_TRUE(b.bodies[0].reached);
+  // Reached when first within goal_thresh either way.
+  EXPECT_DOUBLE_EQ(a.bodies[0].time_to_goal, b.bodies[0].time_to_goal);
+  const auto [va, sa] = speedBeforeStanding(
+      (std::filesystem::path(a.summary_json).parent_path() / "body_000.npz").string(), 8);
+  const auto [vb, sb] = speedBeforeStanding(
+      (std::filesystem::path(b.summary_json).parent_path() / "body_000.npz").string(), 8);
+  ASSERT_GT(va, 0.3) << "the body without stop_speed stood while still walking";
+  EXPECT_LT(vb, 0.3);
+  EXPECT_GT(sb, sa);
+  EXPECT_LT(b.bodies[0].final_dist, 0.5);
 }
 
 }  // namespace

@@ -143,6 +143,9 @@ int trainPolicyCmd(int argc, char** argv) {
   }
   std::printf("checkpoint %s, log %s, plot %s\n", res.checkpoint.c_str(), res.log_csv.c_str(),
               res.plot_png.c_str());
+  if (res.best_epoch > 0)
+    std::printf("best training success at epoch %d: %s%s\n", res.best_epoch, res.best.c_str(),
+                res.converged ? " (converged: ppo.patience epochs without a better one)" : "");
   if (res.ranks > 1 && res.epochs_run > 0)
     std::printf("data parallel: %d ranks; collectives %.1f ms and %.2f MB per epoch\n", res.ranks,
                 1e3 * res.collective_seconds / res.epochs_run,

@@ -48,6 +48,14 @@ void readReward(Section s, RewardConfig& c) {
            "pelvis-goal distance within which the arrive term pays");
   s.number("arrive_speed", c.arrive_speed, 0.01, 10, "m/s",
            "pelvis speed at which the arrive term falls to 1/e");
+  s.number("rest_radius", c.rest_radius, 0, 20, "m",
+           "ours, not the paper's: a primitive that starts with the pelvis this near the goal "
+           "earns exp(-v / arrive_speed) in place of the path (Eq. 5) and progress terms, which "
+           "pay for travel a body at its goal should not do (0: off)");
+  s.boolean("rest_graded", c.rest_graded,
+            "scale that rest term by 1 - d / rest_radius, d the pelvis-goal distance at the "
+            "primitive's end, so that rest nearer the goal pays more (false: the same within "
+            "the radius)");
   s.finish();
 }
 
@@ -95,6 +103,9 @@ void describePolicy(Section& s, TrainPolicyConfig& c) {
   p.number("minibatch", c.minibatch, 1, 1e6, "samples", "minibatch size");
   p.number("learning_rate", c.learning_rate, 1e-7, 1, "", "Adam learning rate");
   p.number("num_epochs", c.num_epochs, 1, 1e6, "epochs", "length of the training");
+  p.number("patience", c.patience, 0, 1e6, "epochs",
+           "stop once the training success has not beaten its best for this many epochs "
+           "(the best epoch is checkpoints/best.pt either way; 0: run all num_epochs)");
   p.number("save_every", c.save_every, 1, 1e6, "epochs", "checkpoint period");
   p.number("seed", c.seed, 0, 1e18, "", "random seed of bodies, goals and sampling");
   p.finish();

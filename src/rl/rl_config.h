@@ -22,6 +22,8 @@ struct RewardConfig {
   double weight_arrive = 0;     // ours: pay for coming to rest near the goal (not in the paper)
   double arrive_radius = 1.0;   // [m] pelvis this near the goal at a primitive's end
   double arrive_speed = 0.3;    // [m/s] pelvis speed at which the term falls to 1/e
+  double rest_radius = 0;       // [m] ours: within it, path and progress pay the arrive term
+  bool rest_graded = false;     // ours: ... scaled by 1 - d / rest_radius
 };
 
 // The simulated ground world (section `env:`).
@@ -72,6 +74,7 @@ struct TrainPolicyConfig {
   int minibatch = 1024;
   double learning_rate = 3e-4;
   int num_epochs = 500;
+  int patience = 0;  // [epochs] 0: run all num_epochs
   int save_every = 25;
   uint64_t seed = 0;
   std::string output_dir;

@@ -135,6 +135,19 @@ std::vector<PolicyEpochLog> readCurves(const std::string& csv) {
   return all;
 }
 
+// The best training success of a run so far (ppo.patience, checkpoints/best.pt).
+struct BestEpoch {
+  double success = -1;
+  int epoch = 0;
+  // True when `l` beats the best so far, and is the best from now on.
+  bool offer(const PolicyEpochLog& l) {
+    if (l.success <= success) return false;
+    success = l.success;
+    epoch = l.epoch;
+    return true;
+  }
+};
+
 }  // namespace
 
 PolicyTrainResult trainPolicy(const TrainPolicyConfig& c, const TrainFlags& f,
@@ -201,7 +214,14 @@ PolicyTrainResult trainPolicy(const TrainPolicyConfig& c, const TrainFlags& f,
   const AdvantageNorm norm =
       c.advantage_norm == "pool" ? AdvantageNorm::Pool : AdvantageNorm::PerStep;
   PosePrior* prior = &models.posePrior();
-  const int end = f.stop_after > 0 ? std::min(c.num_epochs, start + f.stop_after) : c.num_epochs;
+  BestEpoch best;  // a resumed run's earlier epochs count too
+  for (const PolicyEpochLog& l : readCurves(csv)) best.offer(l);
+  const bool converged_before = c.patience > 0 && start > 0 && start - best.epoch >= c.patience;
+  const int end = converged_before   ? start
+                  : f.stop_after > 0 ? std::min(c.num_epochs, start + f.stop_after)
+                                     : c.num_epochs;
+  res.converged = converged_before;
+  int ran = 0;
   const auto t_run = Clock::now();
   for (int epoch = start; epoch < end; ++epoch) {
     // Collect.
@@ -239,23 +259,40 @@ PolicyTrainResult trainPolicy(const TrainPolicyConfig& c, const TrainFlags& f,
                    l.epoch, c.num_epochs, l.success, l.mean_reward, l.worst_reward, l.mean_dist,
                    l.worst_dist, l.collect_s, l.update_s, l.env_steps_per_s, eta);
     }
-    const bool last = epoch + 1 == end;
+    ++ran;
+    auto save = [&](const std::string& name) {
+      if (lead)
+        saveCheckpoint(ck + name, "policy", *policy, &opt, epoch + 1, c.seed, yaml,
+                       optionsYaml(policy->options));
+    };
+    if (best.offer(l)) save("/best.pt");
+    // Converged by the issue-30 rule: no better training success for `patience` epochs.
+    const bool converged = c.patience > 0 && l.epoch - best.epoch >= c.patience;
+    const bool last = epoch + 1 == end || converged;
     if ((epoch + 1) % c.save_every == 0 || last || epoch + 1 == c.num_epochs) {
       char name[64];
       std::snprintf(name, sizeof(name), "/epoch-%04d.pt", epoch + 1);
-      if (lead) {
-        const std::string net = optionsYaml(policy->options);
-        saveCheckpoint(ck + name, "policy", *policy, &opt, epoch + 1, c.seed, yaml, net);
-        saveCheckpoint(ck + "/last.pt", "policy", *policy, &opt, epoch + 1, c.seed, yaml, net);
-      }
+      save(name);
+      save("/last.pt");
       res.checkpoint = ck + "/last.pt";
     }
+    if (converged) {
+      res.converged = true;
+      if (!quiet)
+        std::fprintf(stderr,
+                     "policy: training success %.3f at epoch %d not beaten in %d epochs: "
+                     "stopping (ppo.patience); best.pt holds epoch %d\n",
+                     best.success, best.epoch, c.patience, best.epoch);
+      break;
+    }
   }
+  res.best = ck + "/best.pt";
+  res.best_epoch = best.epoch;
   // The curves of the whole run (earlier rows of a resumed run included).
   const std::vector<PolicyEpochLog> all = readCurves(csv);
   if (lead) plotCurves(res.plot_png, all);
   dist::barrier();  // rank 0's last checkpoint is on disk before any rank leaves
-  res.epochs_run = end - start;
+  res.epochs_run = ran;
   res.ranks = dist::world();
   res.collective_seconds = dist::stats().seconds;
   res.collective_bytes = dist::stats().bytes;

@@ -27,7 +27,10 @@ struct PolicyTrainResult {
   int epochs_run = 0;
   std::vector<PolicyEpochLog> log;  // epochs of this call
   std::string checkpoint, log_csv, plot_png;
-  int ranks = 1;                  // data-parallel group size
+  std::string best;        // checkpoints/best.pt: the epoch of the best training success
+  int best_epoch = 0;      // its epoch (of the whole run, a resumed one's earlier rows included)
+  bool converged = false;  // stopped by ppo.patience before num_epochs
+  int ranks = 1;           // data-parallel group size
   double collective_seconds = 0;  // all-reduces and broadcasts of this call (0 for one rank)
   int64_t collective_bytes = 0;
 };

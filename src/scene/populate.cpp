@@ -467,11 +467,13 @@ double simulateBatch(const Population& w, const Policies& policies, const std::v
       float h;
       if (nav.heightAt(px, py, &h, 0.3f)) fl[k] = h;
       // (A body stepping aside for another comes back before it stands again.)
-      // Reached within goal_thresh; it stands once within stop_thresh (at most that).
+      // Reached within goal_thresh; it stands once within stop_thresh (at most that) and,
+      // with stop_speed, once it moved slower than that over the primitive.
       const double dist = std::hypot(px - ends[3 * k], py - ends[3 * k + 1]);
       if ((!follow || !follow->detouring(static_cast<int>(k))) && dist < c.goal_thresh) {
         if (r.arrive_prim < 0) r.arrive_prim = d;
-        if (dist < stop) {
+        const double speed = std::hypot(px - prev[3 * k], py - prev[3 * k + 1]) / last_dt;
+        if (dist < stop && (c.stop_speed <= 0 || speed < c.stop_speed)) {
           H[k] = true;
           if (lead) lead->arrive(static_cast<int>(k));
         }

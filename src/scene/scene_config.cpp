@@ -170,6 +170,10 @@ void readPopulate(Section& s, PopulateConfig& c, bool mesh_required = true) {
   s.number("stop_thresh", c.stop_thresh, 0, 10, "m",
            "a body that reached its goal walks on toward it until this close, then stands "
            "(DIMOS's early stop: 0.05); 0 or above goal_thresh: it stands at goal_thresh");
+  s.number("stop_speed", c.stop_speed, 0, 10, "m/s",
+           "a body within stop_thresh stands only once its pelvis moved slower than this over "
+           "a primitive, so that it comes to rest by its own motion instead of freezing "
+           "mid-stride (0: it stands at once)");
   s.boolean("lookahead", c.lookahead,
             "head for the farthest waypoint in a straight walkable line (waypoint follower)");
   readCrowd(s.sub("crowd"), c.crowd);

@@ -101,6 +101,7 @@ struct PopulateConfig {
   double waypoint_thresh = 0.75;
   double goal_thresh = 0.5;
   double stop_thresh = 0;  // [m] 0: goal_thresh
+  double stop_speed = 0;   // [m/s] 0: a body stands at stop_thresh however fast it arrives
   bool lookahead = true;
   CrowdConfig crowd;
   AvoidConfig avoid;
