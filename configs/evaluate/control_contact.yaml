@@ -53,10 +53,10 @@ rows:
     policy: ../../models/candidates/policy_contact25_c2.pt
     keep: 4
   - name: policy (10) + progress 2.5 m/s, contact reward 2, arrive reward 2, contact-term predictor
-    policy: ../../models/default/policy_contact25_arrive.pt
+    policy: ../../models/candidates/policy_contact25_arrive.pt
   - name: ... top 1
-    policy: ../../models/default/policy_contact25_arrive.pt
+    policy: ../../models/candidates/policy_contact25_arrive.pt
     keep: 1
   - name: ... top 4
-    policy: ../../models/default/policy_contact25_arrive.pt
+    policy: ../../models/candidates/policy_contact25_arrive.pt
     keep: 4
