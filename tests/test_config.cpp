@@ -267,8 +267,8 @@ TEST(ConfigReference, DocsConfigsMdIsInSyncWithTheLoaders) {
                     "a number in "),
             std::string::npos);
   EXPECT_NE(md.find("| one of all, feet | all |"), std::string::npos);
-  EXPECT_NE(md.find("| a list of variants, each {name, avoid, crowd, search, goal_thresh, policy, "
-                    "fast_policy, fast_share} |"),
+  EXPECT_NE(md.find("| a list of variants, each {name, avoid, crowd, search, goal_thresh, "
+                    "stop_speed, policy, fast_policy, fast_share} |"),
             std::string::npos);
   EXPECT_NE(md.find("| `variants[].name` | variant label; names its folder |"), std::string::npos);
   EXPECT_EQ(md.find("variants[].search."), std::string::npos);  // sections listed once above

@@ -1077,7 +1077,8 @@ TEST(EvaluateSceneConfig, VariantsOverrideTheBaseAndBadOnesAreErrors) {
   std::ofstream(d + "/a.yaml") << base
                                << "variants:\n  - name: off\n    avoid: {enabled: false}\n"
                                   "    crowd: {lead: 2}\n  - name: on\n    search: {keep: 3}\n"
-                                  "seeds: [3, 4]\n";
+                                  "    stop_speed: 0.3\n"
+                                  "seeds: [3, 4]\nstop_speed: 0.1\n";
   EvaluateSceneConfig c = loadEvaluateSceneConfig(d + "/a.yaml");
   ASSERT_EQ(c.variants.size(), 2u);
   EXPECT_FALSE(c.variants[0].avoid.enabled);
@@ -1088,6 +1089,9 @@ TEST(EvaluateSceneConfig, VariantsOverrideTheBaseAndBadOnesAreErrors) {
   EXPECT_TRUE(c.variants[1].avoid.enabled);
   EXPECT_EQ(c.variants[1].search.keep, 3);
   EXPECT_EQ(c.variants[1].search.children, 4);
+  EXPECT_DOUBLE_EQ(c.variants[0].stop_speed, 0.1);  // from the base
+  EXPECT_DOUBLE_EQ(c.variants[1].stop_speed, 0.3);
+  EXPECT_DOUBLE_EQ(variantConfig(c.base, c.variants[1]).stop_speed, 0.3);
   const std::string y = toYaml(c);
   EXPECT_NE(y.find("variants:"), std::string::npos);
   EXPECT_NE(y.find("name: off"), std::string::npos);
@@ -1109,6 +1113,8 @@ TEST(EvaluateSceneConfig, VariantsOverrideTheBaseAndBadOnesAreErrors) {
   EXPECT_NE(err("variants:\n  - name: a\n    avoid: {bogus: 1}\n").find("bogus"),
             std::string::npos);
   EXPECT_NE(err("variants:\n  - name: a\n    avoid: {clearance: 5}\n").find("clearance"),
+            std::string::npos);
+  EXPECT_NE(err("variants:\n  - name: a\n    stop_speed: -1\n").find("variants[0].stop_speed"),
             std::string::npos);
   // Bad crowd settings name their key.
   EXPECT_NE(err("crowd: {max_speed: 0}\n").find("crowd.max_speed"), std::string::npos);

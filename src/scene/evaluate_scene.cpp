@@ -29,6 +29,7 @@ PopulateConfig variantConfig(const PopulateConfig& base, const SceneVariant& v) 
   p.crowd = v.crowd;
   p.search = v.search;
   p.goal_thresh = v.goal_thresh;
+  p.stop_speed = v.stop_speed;
   p.policy = v.policy;
   p.fast_policy = v.fast_policy;
   p.fast_share = v.fast_share;

@@ -225,10 +225,11 @@ void describeEvaluateScene(Section& s, EvaluateSceneConfig& c) {
   proto.crowd = c.base.crowd;
   proto.search = c.base.search;
   proto.goal_thresh = c.base.goal_thresh;
+  proto.stop_speed = c.base.stop_speed;
   proto.fast_share = c.base.fast_share;
   const std::string expect =
-      "a list of variants, each {name, avoid, crowd, search, goal_thresh, policy, fast_policy, "
-      "fast_share}";
+      "a list of variants, each {name, avoid, crowd, search, goal_thresh, stop_speed, policy, "
+      "fast_policy, fast_share}";
   const bool given = s.items(
       "variants", c.variants, proto, ItemStyle{}, expect,
       "populations compared on the same plans: a name and overrides of the keys above "
@@ -243,6 +244,7 @@ void describeEvaluateScene(Section& s, EvaluateSceneConfig& c) {
         readCrowd(v.sub("crowd"), sv.crowd);
         readSearch(v.sub("search"), sv.search);
         v.number("goal_thresh", sv.goal_thresh, 0.05, 10, "m", "overrides goal_thresh");
+        v.number("stop_speed", sv.stop_speed, 0, 10, "m/s", "overrides stop_speed");
         v.path("policy", sv.policy, "overrides policy (empty: the policy above)");
         if (sv.policy.empty()) sv.policy = c.base.policy;
         v.path("fast_policy", sv.fast_policy, "overrides fast_policy (empty: the one above)");

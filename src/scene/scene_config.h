@@ -128,6 +128,7 @@ struct SceneVariant {
   CrowdConfig crowd;
   SearchConfig search;
   double goal_thresh = 0.5;
+  double stop_speed = 0;
   std::string policy;
   std::string fast_policy;
   double fast_share = 0.25;
