@@ -266,7 +266,7 @@ PolicyTrainResult trainPolicy(const TrainPolicyConfig& c, const TrainFlags& f,
                        optionsYaml(policy->options));
     };
     if (best.offer(l)) save("/best.pt");
-    // Converged by the issue-30 rule: no better training success for `patience` epochs.
+    // Converged: no better training success for `patience` epochs (then best.pt is the run).
     const bool converged = c.patience > 0 && l.epoch - best.epoch >= c.patience;
     const bool last = epoch + 1 == end || converged;
     if ((epoch + 1) % c.save_every == 0 || last || epoch + 1 == c.num_epochs) {
