@@ -519,6 +519,7 @@ TEST(Policy, PatienceStopsWhenSuccessStopsImprovingAndKeepsTheBestEpoch) {
     EXPECT_EQ(b.epochs_run, 0);
     EXPECT_TRUE(b.converged);
     EXPECT_EQ(b.best_epoch, best);
+    EXPECT_EQ(readCheckpointInfo(b.checkpoint, "policy").epoch, want);
   }
 }
 

@@ -46,17 +46,16 @@ StepRewards stepRewards(const at::Tensor& markers, const at::Tensor& joints,
   // near the goal.
   auto pS = joints.select(1, L - 3).select(1, 0);
   auto v_end = (pT - pS).narrow(1, 0, 2).norm(2, 1) * (fps / 2);
-  r.arrive =
-      at::where(r.dist < w.arrive_radius, at::exp(-v_end / w.arrive_speed), at::zeros_like(v_end));
+  auto still = at::exp(-v_end / w.arrive_speed);
+  r.arrive = at::where(r.dist < w.arrive_radius, still, at::zeros_like(still));
   // Nor this: Eq. 5 judges the direction of travel, which a body at rest has none of, so
   // at its goal the paper's terms pay for walking on (and the policy circles the goal).
   // A primitive that starts this near the goal is paid for rest in their place.
   if (w.rest_radius > 0) {
     auto rest = d0 < w.rest_radius;
-    auto still = at::exp(-v_end / w.arrive_speed);
-    if (w.rest_graded) still = still * (1 - r.dist / w.rest_radius).clamp_min(0);
-    r.path = at::where(rest, still, r.path);
-    r.progress = at::where(rest, still, r.progress);
+    auto pay = w.rest_graded ? still * (1 - r.dist / w.rest_radius).clamp_min(0) : still;
+    r.path = at::where(rest, pay, r.path);
+    r.progress = at::where(rest, pay, r.progress);
   }
   r.total = w.weight_path * r.path + w.weight_ori * r.ori + w.weight_contact * r.contact +
             w.weight_vposer * r.vposer + w.weight_progress * r.progress +

@@ -221,6 +221,7 @@ PolicyTrainResult trainPolicy(const TrainPolicyConfig& c, const TrainFlags& f,
                   : f.stop_after > 0 ? std::min(c.num_epochs, start + f.stop_after)
                                      : c.num_epochs;
   res.converged = converged_before;
+  if (converged_before) res.checkpoint = ck + "/last.pt";  // the converged run's, kept as is
   int ran = 0;
   const auto t_run = Clock::now();
   for (int epoch = start; epoch < end; ++epoch) {
