@@ -21,13 +21,15 @@
 #                           progress reward; packed as models/default/policy_progress.pt, which
 #                           draws a quarter of the populations' search children)
 #   8. predictor_2f_contact, policy_contact16, policy_contact25, policy_contact25_c2,
-#                           policy_contact25_arrive, policy_contact25_rest (Table 1's fastest
-#                           row, issue 30: stage 1's 2-frame predictor fine-tuned with the
-#                           prior-contact term, then the half copy of stage 7's 500-epoch policy
-#                           trained on it with the progress reward, 1.6 m/s, 2.5 m/s, the
-#                           contact reward doubled, the arrive reward, the rest term; packed as
-#                           models/default/predictor_2f_contact.pt and policy_contact25_rest.pt,
-#                           the arrive policy as models/candidates/policy_contact25_arrive.pt)
+#                           policy_contact25_arrive, policy_contact25_rest, _rest05, _rest05_c3
+#                           (Table 1's fastest row, issue 30: stage 1's 2-frame predictor
+#                           fine-tuned with the prior-contact term, then the half copy of stage
+#                           7's 500-epoch policy trained on it with the progress reward, 1.6 m/s,
+#                           2.5 m/s, the contact reward doubled, the arrive reward, the rest term
+#                           over 0.75 m and over 0.5 m, the contact reward tripled; packed as
+#                           models/default/predictor_2f_contact.pt and
+#                           policy_contact25_rest05_c3.pt, the arrive and 0.75 m rest policies
+#                           as models/candidates/policy_contact25_arrive.pt, _rest.pt)
 # STOP_AFTER=N trains at most N epochs per stage in this run (then exits; run again to
 # continue). NO_PACK=1 skips the final pack. Needs build/gamma.
 set -eu
@@ -133,9 +135,19 @@ stage policy_contact25_arrive policy configs/policy/policy_contact25_arrive.yaml
   out/train/policy_contact25_arrive out/train/policy_contact25_c2/checkpoints/last.pt
 $G models half --in out/train/policy_contact25_arrive/checkpoints/last.pt \
   --out models/candidates/policy_contact25_arrive.pt >> "$LOG" 2>&1
-# The measured rest run started from that half copy, on the packed contact-term predictor.
+# The measured rest runs started from that half copy, on the packed contact-term predictor:
+# over 0.75 m (a candidate), and over 0.5 m, then with the contact reward 3 (the shipped row)
+# from the half copy of the 0.5 m run.
 stage policy_contact25_rest policy configs/policy/policy_contact25_rest.yaml \
   out/train/policy_contact25_rest models/candidates/policy_contact25_arrive.pt
 $G models half --in out/train/policy_contact25_rest/checkpoints/last.pt \
-  --out models/default/policy_contact25_rest.pt >> "$LOG" 2>&1
-say "campaign: packed models/default/predictor_2f_contact.pt and policy_contact25_rest.pt"
+  --out models/candidates/policy_contact25_rest.pt >> "$LOG" 2>&1
+stage policy_contact25_rest05 policy configs/policy/policy_contact25_rest05.yaml \
+  out/train/policy_contact25_rest05 models/candidates/policy_contact25_arrive.pt
+$G models half --in out/train/policy_contact25_rest05/checkpoints/last.pt \
+  --out out/train/policy_contact25_rest05/half.pt >> "$LOG" 2>&1
+stage policy_contact25_rest05_c3 policy configs/policy/policy_contact25_rest05_c3.yaml \
+  out/train/policy_contact25_rest05_c3 out/train/policy_contact25_rest05/half.pt
+$G models half --in out/train/policy_contact25_rest05_c3/checkpoints/last.pt \
+  --out models/default/policy_contact25_rest05_c3.pt >> "$LOG" 2>&1
+say "campaign: packed models/default/predictor_2f_contact.pt and policy_contact25_rest05_c3.pt"

@@ -430,6 +430,16 @@ TEST(Realism, ContactScoreOnHandMadeInputs) {
   ASSERT_EQ(sp.size(), 2u);
   EXPECT_NEAR(sp[0], 1.2, 1e-9);
   EXPECT_NEAR(sp[1], 0.5, 1e-9);
+  // Run persistence at 1.8 m/s: of the fast windows with a successor (2.0, 2.1, 2.5, 2.6),
+  // three are followed by a fast one; the last window has none to count.
+  RunPersistence runs;
+  countRunPersistence({2.0, 2.1, 1.0, 2.5, 2.6, 2.7}, 1.8, runs);
+  EXPECT_EQ(runs.fast, 4);
+  EXPECT_EQ(runs.kept, 3);
+  EXPECT_DOUBLE_EQ(runs.share(), 0.75);
+  countRunPersistence({1.0, 0.5}, 1.8, runs);  // adds nothing
+  EXPECT_EQ(runs.fast, 4);
+  EXPECT_TRUE(std::isnan(RunPersistence{}.share()));
   Quartiles q = quartiles({4, 1, 3, 2, 5});
   EXPECT_DOUBLE_EQ(q.p10, 1.4);
   EXPECT_DOUBLE_EQ(q.p90, 4.6);

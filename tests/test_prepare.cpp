@@ -20,6 +20,8 @@
 #include "data/motion.h"
 #include "data/prepare.h"
 #include "data/procedural.h"
+#include "infer/evaluate_realism.h"
+#include "test_models.h"
 #include "test_util.h"
 
 namespace fs = std::filesystem;
@@ -129,6 +131,24 @@ TEST(Prepare, WindowCountsAndBoundaries) {
   }
   EXPECT_EQ(start[23], 0);  // next sequence
   EXPECT_NE(src[23], src[0]);
+  // The loader hands the same origins per row, also through a gender filter.
+  const auto o = PrimitiveDataset(f.out + "/train.h5").origins();
+  ASSERT_EQ(o.size(), 35u);
+  for (int i = 0; i < 35; ++i) {
+    EXPECT_EQ(o[i].source, src[i]);
+    EXPECT_EQ(o[i].frame_start, start[i]);
+  }
+  PrimitiveDatasetOptions fem;
+  fem.gender = 1;
+  PrimitiveDataset female(f.out + "/train.h5", fem);
+  const auto g = r.readInt("/primitives/gender");
+  const auto of = female.origins();
+  ASSERT_EQ(of.size(), static_cast<size_t>(female.size()));
+  for (int i = 0, k = 0; i < 35; ++i) {
+    if (g[i] != 1) continue;
+    EXPECT_EQ(of[k].source, src[i]);
+    EXPECT_EQ(of[k++].frame_start, start[i]);
+  }
   auto files = r.readStrings("/sources/file");
   EXPECT_EQ(files[src[0]], "Walk/a.npz");
   EXPECT_DOUBLE_EQ(r.attrDouble("/", "fps"), 40.0);
@@ -137,6 +157,46 @@ TEST(Prepare, WindowCountsAndBoundaries) {
   H5Reader t(f.out + "/test.h5");
   EXPECT_EQ(t.shape("/primitives/markers")[0], 10);  // 2.5 s = 101 frames
   EXPECT_EQ(t.readStrings("/sources/subset")[0], "Held");
+}
+
+// The real row's run persistence pairs a window only with the next one of its own clip:
+// counted here again from the file's own translations, sources and first frames.
+TEST(Prepare, RealismPairsRealWindowsOnlyWithinTheirClip) {
+  const auto& f = fixture();
+  H5Reader h(f.out + "/train.h5");
+  const auto p = h.readFloat("/primitives/params");
+  const auto src = h.readInt("/primitives/source");
+  const auto start = h.readInt("/primitives/frame_start");
+  const size_t n = src.size();
+  std::vector<double> speed(n);
+  for (size_t i = 0; i < n; ++i) {
+    const float* a = &p[i * 10 * 93];
+    const float* b = a + 9 * 93;
+    speed[i] = std::hypot(b[0] - a[0], b[1] - a[1]) * 40.0 / 9.0;
+  }
+  std::vector<double> sorted = speed;
+  std::sort(sorted.begin(), sorted.end());
+  EvaluateRealismConfig c;
+  c.body = test::smallBody();
+  c.markers = c.body.model_dir + "/markers_ssm2_67.json";
+  c.models = test::tinyModels();
+  c.real_data = f.out + "/train.h5";
+  c.real_primitives = static_cast<int>(n);
+  c.run_speed = sorted[n / 2];  // half the windows "run"
+  c.output_dir = test::scratchDir("prepare_realism_runs");
+  int64_t fast = 0, kept = 0;
+  for (size_t i = 0; i + 1 < n; ++i) {
+    if (speed[i] < c.run_speed || src[i + 1] != src[i] || start[i + 1] != start[i] + 10) continue;
+    ++fast;
+    kept += speed[i + 1] >= c.run_speed;
+  }
+  ASSERT_GT(fast, 0);
+  ASSERT_GT(fast, kept);  // the test can tell a pair from a non-pair
+  const RealismResult r = runEvaluateRealism(c, true);
+  ASSERT_EQ(r.rows.size(), 1u);
+  EXPECT_EQ(r.rows[0].runs.fast, fast);
+  EXPECT_EQ(r.rows[0].runs.kept, kept);
+  EXPECT_NE(readTextFile(r.csv).find("run_persistence"), std::string::npos);
 }
 
 TEST(Prepare, CanonicalToWorldRestoresTheMarkers) {

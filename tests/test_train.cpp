@@ -266,6 +266,32 @@ TEST(Train, RegressorSmokeReachesMillimetreBound) {
   EXPECT_LT(mm.back(), 40.0) << "mean marker error on held-out motion, mm";
 }
 
+// The pose term (ours) pulls the regressed pose toward the data's: the logged joint-angle
+// error on held-out motion ends lower with it than without, from the same seed, at the
+// same marker error (the markers alone leave the angles free).
+TEST(Train, RegressorPoseTermLowersTheJointAngleError) {
+  TrainFlags q;
+  q.quiet = true;
+  std::vector<double> deg[2], mm[2];
+  for (int k = 0; k < 2; ++k) {
+    TrainRegressorConfig c = loadTrainRegressorConfig(smokeConfig("regressor_male_smoke.yaml"));
+    c.data.train = smokeData() + "/train.h5";
+    c.data.val = smokeData() + "/val.h5";
+    c.body.model_dir = test::smallBodyDir();
+    c.optim.num_epochs = 12;
+    c.optim.num_epochs_fix = 8;
+    c.weight_pose = k ? 0.1 : 0.0;
+    c.output_dir = test::scratchDir(k ? "train_reg_pose" : "train_reg_nopose");
+    TrainResult r = trainRegressor(c, q);
+    deg[k] = valColumn(r.log_csv, "val_pose_deg");
+    mm[k] = valColumn(r.log_csv, "val_marker_mm");
+  }
+  ASSERT_EQ(deg[0].size(), 12u);
+  EXPECT_GT(deg[0].back(), 0.0);
+  EXPECT_LT(deg[1].back(), 0.8 * deg[0].back()) << deg[1].back() << " vs " << deg[0].back();
+  EXPECT_LT(mm[1].back(), 1.1 * mm[0].back()) << mm[1].back() << " vs " << mm[0].back();
+}
+
 TEST(Train, PosePriorSmokeLowersValidationLoss) {
   TrainPosePriorConfig c = loadTrainPosePriorConfig(smokeConfig("poseprior_smoke.yaml"));
   c.data.train = smokeData() + "/train.h5";

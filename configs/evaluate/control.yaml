@@ -46,12 +46,12 @@ rows:
   - name: policy (10) + top 4
     policy: ../../models/default/policy.pt
     keep: 4
-  # Ours (issue 30): the progress policy (10) with the arrive and rest rewards on the 2-frame
-  # predictor fine-tuned with the prior-contact term, both trained with the floor anchor
-  # (scripts/train-defaults.sh, stage 8; docs/benchmarks.md, "The row that beats every paper
-  # row at once").
-  - name: policy (10) + progress + arrive + rest, contact-term predictor, + top 1
+  # Ours (issue 30): the progress policy (10) with the arrive and rest rewards and the contact
+  # reward three times the paper's, on the 2-frame predictor fine-tuned with the prior-contact
+  # term, both trained with the floor anchor (scripts/train-defaults.sh, stage 8;
+  # docs/benchmarks.md, "The row that beats every paper row at once").
+  - name: policy (10) + progress + arrive + rest + contact 3, contact-term predictor, + top 1
     predictor_2f: ../../models/default/predictor_2f_contact.pt
-    policy: ../../models/default/policy_contact25_rest.pt
+    policy: ../../models/default/policy_contact25_rest05_c3.pt
     keep: 1
     synthesis: {floor_anchor: true}

@@ -60,3 +60,9 @@ rows:
   - name: ... top 4
     policy: ../../models/candidates/policy_contact25_arrive.pt
     keep: 4
+  - name: policy (10) + progress 2.5 m/s, contact reward 2, arrive, rest over 0.75 m, contact-term predictor, + top 1
+    policy: ../../models/candidates/policy_contact25_rest.pt
+    keep: 1
+  - name: ... rest over 0.5 m, contact reward 3 (the shipped row), + top 1
+    policy: ../../models/default/policy_contact25_rest05_c3.pt
+    keep: 1

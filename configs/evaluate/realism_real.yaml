@@ -2,9 +2,10 @@
 # Issue 15: realism of the shipped default models (models/default, trained on real mocap by
 # scripts/train-defaults.sh) against the held-out real test styles of scripts/prepare-real.sh
 # (dataset-2 masculine, dataset-1 proud and masculinity; both genders, varied shapes):
-# contact (Eq. 11, foot markers), skating ratio, jerk and the pelvis-speed distribution per
-# 10-frame window, real vs generated from the test clips' static poses. For the figures of
-# other models, point `models:` at them (docs/benchmarks.md lists both).
+# contact (Eq. 11, foot markers), skating ratio, jerk, the pelvis-speed distribution per
+# 10-frame window and run persistence (running windows followed by another, run_speed),
+# real vs generated from the test clips' static poses. For the figures of other models,
+# point `models:` at them (docs/benchmarks.md lists both).
 body:
   model_dir: ../../models/synthetic
 models:

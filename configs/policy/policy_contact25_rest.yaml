@@ -1,12 +1,13 @@
-# Issue 30's shipped row (scripts/train-defaults.sh, stage 8): the arrive policy
+# Issue 30's row of the ninth session, now a candidate (scripts/train-defaults.sh, stage 8;
+# policy_contact25_rest05_c3.yaml is the shipped row): the arrive policy
 # (policy_contact25_arrive.yaml, its half copy models/candidates/policy_contact25_arrive.pt)
 # continued 100 epochs with the rest term (reward.rest_radius, ours): a primitive that starts
 # within 0.75 m of the goal earns exp(-v / arrive_speed) in place of the path and progress
 # terms, scaled by 1 - d / 0.75 (rest_graded), so that a body at its goal is paid for coming
 # to rest there instead of walking on.
 #   gamma train policy --config THIS --init-from ../../models/candidates/policy_contact25_arrive.pt
-# models/default/policy_contact25_rest.pt is the half copy; Table 1 in
-# configs/evaluate/control.yaml, its last row (docs/benchmarks.md).
+# models/candidates/policy_contact25_rest.pt is the half copy; Table 1 in
+# configs/evaluate/control_contact.yaml (docs/benchmarks.md).
 body:
   model_dir: ../../models/synthetic
 models:

@@ -64,13 +64,15 @@ int evaluateRealismCmd(int argc, char** argv) {
   if (cfg.empty()) return 0;
   const EvaluateRealismConfig c = loadEvaluateRealismConfig(cfg);
   RealismResult r = runEvaluateRealism(c, quiet);
-  std::printf("%-22s %9s %8s %8s %8s %9s %10s %8s %8s %10s\n", "variant", "prims", "q1", "median",
-              "q3", "skating", "jerk", "prior", "speed", "foot_z_mm");
+  // speed: median and p90 [m/s]; runs: the share of running windows followed by another.
+  std::printf("%-22s %9s %8s %8s %8s %9s %10s %8s %8s %8s %10s %8s\n", "variant", "prims", "q1",
+              "median", "q3", "skating", "jerk", "prior", "speed", "p90", "foot_z_mm", "runs");
   for (const auto& row : r.rows)
-    std::printf("%-22s %9lld %8.3f %8.3f %8.3f %9.3f %10.1f %8.3f %8.2f %10.1f\n", row.name.c_str(),
-                static_cast<long long>(row.contact.count), row.contact.q1, row.contact.median,
-                row.contact.q3, row.skating, row.jerk, row.prior_norm, row.pelvis_speed.median,
-                row.foot_height.median * 1000);
+    std::printf("%-22s %9lld %8.3f %8.3f %8.3f %9.3f %10.1f %8.3f %8.2f %8.2f %10.1f %8.3f\n",
+                row.name.c_str(), static_cast<long long>(row.contact.count), row.contact.q1,
+                row.contact.median, row.contact.q3, row.skating, row.jerk, row.prior_norm,
+                row.pelvis_speed.median, row.pelvis_speed.p90, row.foot_height.median * 1000,
+                row.runs.share());
   std::printf("written: %s, %s, %s\n", r.csv.c_str(), r.json.c_str(), r.png.c_str());
   return 0;
 }

@@ -95,14 +95,16 @@ int launchRanks(int nproc) {
     }
     pids[r] = pid;
   }
-  // Wait for all; the first failure stops the rest: 2 s to end by themselves (a bad input
-  // fails every rank, and each says why), then SIGTERM, then SIGKILL after 10 s.
+  // Wait for all; the first failure stops the rest: 10 s to end by themselves (a bad input
+  // fails every rank, and each says why; rank 0's message is the one on the terminal, and
+  // on a loaded machine it came later than 2 s behind rank 1's), then SIGTERM, then SIGKILL
+  // after 10 s more.
   int failed_rank = -1, failed_status = 0, alive = nproc;
   auto stop_others = [&] {
     const auto t0 = std::chrono::steady_clock::now();
     bool termed = false;
     while (alive > 0) {
-      if (!termed && std::chrono::steady_clock::now() - t0 > std::chrono::seconds(2)) {
+      if (!termed && std::chrono::steady_clock::now() - t0 > std::chrono::seconds(10)) {
         for (pid_t p : pids)
           if (p > 0) ::kill(p, SIGTERM);
         termed = true;
@@ -114,7 +116,7 @@ int launchRanks(int nproc) {
           if (q == p) q = -1, --alive;
         continue;
       }
-      if (std::chrono::steady_clock::now() - t0 > std::chrono::seconds(12)) {
+      if (std::chrono::steady_clock::now() - t0 > std::chrono::seconds(20)) {
         for (pid_t q : pids)
           if (q > 0) ::kill(q, SIGKILL);
       }

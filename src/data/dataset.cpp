@@ -145,6 +145,21 @@ std::vector<float> PrimitiveDataset::pelvisSpeeds() const {
   return out;
 }
 
+std::vector<PrimitiveDataset::Origin> PrimitiveDataset::origins() const {
+  std::vector<Origin> out;
+  if (!reader_->has(group_ + "/source") || !reader_->has(group_ + "/frame_start")) return out;
+  const auto src = reader_->readInt(group_ + "/source");
+  const auto first = reader_->readInt(group_ + "/frame_start");
+  const size_t n = reader_->shape(group_ + "/markers")[0];
+  if (src.size() != n || first.size() != n)
+    throw IoError("dataset '" + group_ +
+                  "': 'source' and 'frame_start' need one entry per row of 'markers' (" +
+                  std::to_string(n) + ")");
+  out.reserve(rows_.size());
+  for (int64_t row : rows_) out.push_back({src[row], first[row]});
+  return out;
+}
+
 PrimitiveSet::~PrimitiveSet() = default;
 
 int64_t PrimitiveSet::numMarkers() const {

@@ -48,6 +48,13 @@ class PrimitiveDataset {
   // Per row: the pelvis's horizontal displacement from the first to the last frame over
   // that time [m/s] (prepared data is at kDataFps).
   std::vector<float> pelvisSpeeds() const;
+  // Per row: the row of /sources it was cut from and its first frame there (the schema's
+  // `source` and `frame_start`; empty if the file lacks either), so that consecutive windows
+  // of one clip can be told apart from a clip boundary.
+  struct Origin {
+    int32_t source = -1, frame_start = -1;
+  };
+  std::vector<Origin> origins() const;
 
  private:
   std::unique_ptr<H5Reader> reader_;

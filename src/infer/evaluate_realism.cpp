@@ -27,6 +27,7 @@ struct Scored {
   std::vector<double> contact, speed, foot_height;
   double skating_sum = 0, jerk_sum = 0, prior_sum = 0;
   int64_t n = 0, prior_n = 0;
+  RunPersistence runs;
 };
 
 // Scores one motion: markers [T,K,3] of the body mesh (world), params [T,93] (world).
@@ -62,6 +63,7 @@ RealismRow rowOf(const std::string& name, const Scored& s) {
   r.skating = s.n ? s.skating_sum / s.n : 0;
   r.jerk = s.n ? s.jerk_sum / s.n : 0;
   r.prior_norm = s.prior_n ? s.prior_sum / s.prior_n : -1;
+  r.runs = s.runs;
   return r;
 }
 
@@ -95,7 +97,16 @@ RealismResult runEvaluateRealism(const EvaluateRealismConfig& c, bool quiet) {
   if (!c.real_data.empty()) {
     PrimitiveDataset data(c.real_data);
     const int64_t n = std::min<int64_t>(c.real_primitives, data.size());
+    const auto origins = data.origins();
     Scored s;
+    // The speeds of consecutive windows of one clip, for run persistence: a run of windows
+    // ends at a clip boundary or where a scored window does not follow the last.
+    std::vector<double> clip_speeds;
+    PrimitiveDataset::Origin last;
+    auto endClip = [&] {
+      countRunPersistence(clip_speeds, c.run_speed, s.runs);
+      clip_speeds.clear();
+    };
     // Evenly spaced primitives across the whole split.
     for (int64_t i = 0; i < n; ++i) {
       const int64_t idx = n == data.size() ? i : i * data.size() / n;
@@ -113,7 +124,14 @@ RealismResult runEvaluateRealism(const EvaluateRealismConfig& c, bool quiet) {
       score(s, m, p, contact_idx, feet, models);
       for (size_t k = before; k < s.contact.size(); ++k)
         csv << "real," << i << ",0," << s.contact[k] << "\n";
+      if (!origins.empty()) {
+        const auto& o = origins[idx];
+        if (o.source != last.source || o.frame_start != last.frame_start + data.frames()) endClip();
+        clip_speeds.push_back(s.speed.back());
+        last = o;
+      }
     }
+    endClip();
     res.rows.push_back(rowOf("real", s));
     boxes.push_back({"REAL", s.contact});
     speed_boxes.push_back({"REAL", s.speed});
@@ -143,8 +161,9 @@ RealismResult runEvaluateRealism(const EvaluateRealismConfig& c, bool quiet) {
     for (size_t i = 0; i < run.sequences.size(); ++i) {
       const auto& q = run.sequences[i];
       auto m = meshMarkers(models, q.gender, q.betas, q.params);
-      const size_t before = s.contact.size();
+      const size_t before = s.contact.size(), before_speed = s.speed.size();
       score(s, m, q.params, contact_idx, feet, models);
+      countRunPersistence({s.speed.begin() + before_speed, s.speed.end()}, c.run_speed, s.runs);
       for (size_t k = before; k < s.contact.size(); ++k)
         csv << v.name << "," << i << "," << (k - before) << "," << s.contact[k] << "\n";
     }
@@ -159,7 +178,7 @@ RealismResult runEvaluateRealism(const EvaluateRealismConfig& c, bool quiet) {
   std::ostringstream sum;
   sum << "variant,primitives,contact_q1,contact_median,contact_q3,contact_mean,skating_ratio,"
          "mean_jerk,prior_norm,body_seconds_per_second,speed_p10,speed_q1,speed_median,speed_q3,"
-         "speed_p90,foot_height_q1,foot_height_median,foot_height_q3\n";
+         "speed_p90,foot_height_q1,foot_height_median,foot_height_q3,run_windows,run_persistence\n";
   for (const auto& r : res.rows) {
     j.push_back(
         {{"variant", r.name},
@@ -181,13 +200,17 @@ RealismResult runEvaluateRealism(const EvaluateRealismConfig& c, bool quiet) {
          {"skating_ratio", r.skating},
          {"mean_jerk", r.jerk},
          {"prior_norm", r.prior_norm},
-         {"body_seconds_per_second", r.body_seconds_per_second}});
+         {"body_seconds_per_second", r.body_seconds_per_second},
+         {"run_persistence",
+          {{"run_speed", c.run_speed},
+           {"windows", r.runs.fast},
+           {"share", r.runs.fast ? nlohmann::json(r.runs.share()) : nlohmann::json()}}}});
     sum << r.name << "," << r.contact.count << "," << r.contact.q1 << "," << r.contact.median << ","
         << r.contact.q3 << "," << r.contact.mean << "," << r.skating << "," << r.jerk << ","
         << r.prior_norm << "," << r.body_seconds_per_second << "," << r.pelvis_speed.p10 << ","
         << r.pelvis_speed.q1 << "," << r.pelvis_speed.median << "," << r.pelvis_speed.q3 << ","
         << r.pelvis_speed.p90 << "," << r.foot_height.q1 << "," << r.foot_height.median << ","
-        << r.foot_height.q3 << "\n";
+        << r.foot_height.q3 << "," << r.runs.fast << "," << r.runs.share() << "\n";
   }
   res.csv = c.output_dir + "/summary.csv";
   res.json = c.output_dir + "/summary.json";

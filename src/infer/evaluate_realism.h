@@ -21,6 +21,7 @@ struct RealismRow {
   double jerk = 0;         // m/s^3
   double prior_norm = 0;   // mean |pose-prior encoder mean| (lower = more typical); -1 n/a
   double body_seconds_per_second = 0;  // generation rate (0 for real data)
+  RunPersistence runs;                 // consecutive windows at run_speed and faster
 };
 
 struct RealismResult {

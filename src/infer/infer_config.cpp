@@ -123,6 +123,9 @@ void describeRealism(Section& s, EvaluateRealismConfig& c) {
   s.number("real_primitives", c.real_primitives, 1, 1e7, "count", "primitives of real data scored");
   s.choice("contact_markers", c.contact_markers, {"all", "feet"},
            "markers of the contact score: all, or the six DIMOS foot markers");
+  s.number("run_speed", c.run_speed, 0.1, 20, "m/s",
+           "a window at least this fast runs (run persistence: the share of running windows "
+           "followed by another, real windows paired within their clip)");
   s.path("output_dir", c.output_dir, "folder for the scores and plots");
   s.items("variants", c.variants, RealismVariant{}, ItemStyle{},
           "a list of mappings with a 'name' each",

@@ -95,6 +95,7 @@ struct EvaluateRealismConfig {
   std::string real_data;
   int real_primitives = 2000;
   std::string contact_markers = "all";
+  double run_speed = 1.8;
   std::string output_dir;
 };
 

@@ -3,6 +3,7 @@
 #include <torch/torch.h>
 
 #include <algorithm>
+#include <cmath>
 
 #include "core/error.h"
 
@@ -43,6 +44,18 @@ std::vector<double> windowPelvisSpeeds(const at::Tensor& params, double fps, int
   auto d = (xy.select(1, frames - 1) - xy.select(1, 0)).norm(2, 1) * (fps / (frames - 1));
   auto c = d.to(at::kDouble).contiguous();
   return std::vector<double>(c.data_ptr<double>(), c.data_ptr<double>() + P);
+}
+
+double RunPersistence::share() const {
+  return fast ? static_cast<double>(kept) / fast : std::nan("");
+}
+
+void countRunPersistence(const std::vector<double>& v, double run_speed, RunPersistence& p) {
+  for (size_t k = 0; k + 1 < v.size(); ++k) {
+    if (v[k] < run_speed) continue;
+    ++p.fast;
+    if (v[k + 1] >= run_speed) ++p.kept;
+  }
 }
 
 Quartiles quartiles(std::vector<double> v) {

@@ -34,4 +34,14 @@ Quartiles quartiles(std::vector<double> v);
 // / ((frames - 1) / fps). Real primitives and generated motion are cut the same way.
 std::vector<double> windowPelvisSpeeds(const at::Tensor& params, double fps, int64_t frames = 10);
 
+// Whether a run goes on: over pairs of consecutive windows of one motion whose first window
+// is at least run_speed [m/s], how many there are and in how many the second is that fast
+// too. A model whose runs fade into walks shows it here while its speed quantiles still
+// hold the first seconds of every run.
+struct RunPersistence {
+  int64_t fast = 0, kept = 0;
+  double share() const;  // kept / fast; NaN without fast windows
+};
+void countRunPersistence(const std::vector<double>& speeds, double run_speed, RunPersistence& p);
+
 }  // namespace gm

@@ -113,6 +113,10 @@ void describeTrainRegressor(Section& s, TrainRegressorConfig& c) {
   Section l = s.sub("loss");
   l.number("weight_rec", c.weight_rec, 0, 1e3, "", "L1 of the markers through the body (Eq. 2)");
   l.number("weight_hand", c.weight_hand, 0, 1e3, "", "hand-PCA L2 (alpha in Eq. 2)");
+  l.number("weight_pose", c.weight_pose, 0, 1e3, "",
+           "ours, not the paper's: L1 between the regressed body-pose rotation matrices and the "
+           "data's own, so that a twist the markers hardly see (a shin turned half round, its "
+           "foot turned back) costs something; 0 = the paper's loss");
   l.finish();
   readOptim(s.sub("optim"), c.optim);
   s.finish();

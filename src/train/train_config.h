@@ -65,6 +65,7 @@ struct TrainRegressorConfig {
   int n_recur = 3;
   double weight_rec = 1.0;
   double weight_hand = 0.01;
+  double weight_pose = 0;  // ours: L1 of the body-pose rotation matrices against the data's
   OptimConfig optim{.learning_rate = 3e-4,
                     .batch_size = 16,
                     .num_epochs = 100,

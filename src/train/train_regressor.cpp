@@ -1,5 +1,8 @@
 // The body-regressor trainer (Eq. 2): L1 between the input markers and the markers of
-// the regressed body through the body model's marker-only path, plus a hand-pose L2.
+// the regressed body through the body model's marker-only path, plus a hand-pose L2; ours:
+// optionally an L1 on the body pose's rotation matrices against the data's poses. Every
+// step logs the mean joint-angle error against those poses (pose_deg): the markers alone
+// leave a twist about a bone's axis free, which the marker error cannot show.
 #include <torch/types.h>
 
 #include <filesystem>
@@ -9,6 +12,7 @@
 #include "body/body_model.h"
 #include "core/dist.h"
 #include "core/error.h"
+#include "core/rotation.h"
 #include "data/dataset.h"
 #include "data/h5.h"
 #include "data/prepare.h"
@@ -54,11 +58,23 @@ class RegressorTrainer : public DatasetTrainer {
     // This rank's shares of the batch means under data-parallel training (dist.h).
     auto rec = dist::shardShare((fk - gt).abs().mean());
     auto hand = dist::shardShare(params.narrow(1, 69, 24).pow(2).mean());
+    // Body pose against the data's: rotation matrices (no axis-angle wrap-around), and
+    // the geodesic angle of R_pred^T R_gt for the log.
+    auto r_pred = rot::aaToMatrix(params.narrow(1, 6, 63).reshape({B * F, 21, 3}));
+    auto r_gt =
+        rot::aaToMatrix(b.params.reshape({B * F, -1}).narrow(1, 6, 63).reshape({B * F, 21, 3}));
+    auto pose = dist::shardShare((r_pred - r_gt).abs().mean());
+    const auto rel = at::matmul(r_pred.detach().transpose(-1, -2), r_gt);
+    const auto cos = ((rel.diagonal(0, -2, -1).sum(-1) - 1) / 2).clamp(-1, 1);
+    const auto deg = dist::shardShare(at::acos(cos).mean() * (180.0 / M_PI));
     StepLoss s;
     s.total = c_.weight_rec * rec + c_.weight_hand * hand;
+    if (c_.weight_pose > 0) s.total = s.total + c_.weight_pose * pose;
     s.terms = {{"loss", s.total.item<double>()},
                {"rec", rec.item<double>()},
                {"hand", hand.item<double>()},
+               {"pose", pose.item<double>()},
+               {"pose_deg", deg.item<double>()},
                {"marker_mm",
                 1000.0 * dist::shardShare((fk - gt).detach().norm(2, -1).mean()).item<double>()}};
     s.samples = B;
