@@ -86,8 +86,9 @@ TEST(Checkpoint, LoadsFromTheNetworkKeyWithoutTheTrainingConfig) {
 
 TEST(Checkpoint, ShippedFilesFromBeforeTheNetworkKeyStillLoad) {
   const std::string d = std::string(GAMMA_SOURCE_DIR) + "/models/default/";
-  for (const char* f : {"predictor_1f.pt", "predictor_2f.pt", "regressor_male.pt",
-                        "regressor_female.pt", "pose_prior.pt", "policy.pt"})
+  // (regressor_female.pt was trained again since, with the key; regressor_male.pt is not.)
+  for (const char* f :
+       {"predictor_1f.pt", "predictor_2f.pt", "regressor_male.pt", "pose_prior.pt", "policy.pt"})
     EXPECT_EQ(readCheckpointInfo(d + f).network_yaml, "") << f;
   MarkerPredictor p1 = loadMarkerPredictor(d + "predictor_1f.pt", 67);
   MarkerPredictor p2 = loadMarkerPredictor(d + "predictor_2f.pt", 67);
@@ -95,6 +96,9 @@ TEST(Checkpoint, ShippedFilesFromBeforeTheNetworkKeyStillLoad) {
   EXPECT_EQ(p2->options.t_his(), 2);
   EXPECT_EQ(p1->options.t_pred() + p1->options.t_his(), 10);
   std::string gender;
+  loadBodyRegressor(d + "regressor_male.pt", 67, &gender);
+  EXPECT_EQ(gender, "male");
+  EXPECT_NE(readCheckpointInfo(d + "regressor_female.pt").network_yaml, "");
   loadBodyRegressor(d + "regressor_female.pt", 67, &gender);
   EXPECT_EQ(gender, "female");
   loadPosePrior(d + "pose_prior.pt");

@@ -7,6 +7,7 @@
 #include <filesystem>
 #include <fstream>
 
+#include "infer/generate.h"
 #include "infer/infer_config.h"
 #include "infer/models.h"
 #include "infer/synthesizer.h"
@@ -43,6 +44,35 @@ TEST(Shipped, TwoBodiesReachTheirGoalsOnShortPaths) {
     EXPECT_GT(b.contact, 0.5);     // Eq. 11 median
     EXPECT_LT(b.feet_below, 0.5);  // not sunk into the floor
   }
+}
+
+// The shipped female regressor once turned every left shin half round about its axis (and
+// the foot back at the ankle), which the markers hardly show and the mesh does: the knees
+// and ankles of generated female bodies bend as much on the left as on the right, as in the
+// data (mean angles 0.6 and 0.3 rad there).
+TEST(Shipped, FemaleBodiesBendBothKneesAlike) {
+  const std::string d = test::scratchDir("shipped_female");
+  std::ofstream(d + "/g.yaml")
+      << test::shippedModelsYaml()
+      << "start: {source: pose_prior, gender: female}\n"
+         "num_sequences: 4\nduration: 2\nbatch: 4\nseed: 0\n"
+         "output_dir: out\nwrite: {npz: false, details: false, glb: false}\n";
+  GenerateResult r = runGenerate(loadGenerateConfig(d + "/g.yaml"), true);
+  ASSERT_EQ(r.run.sequences.size(), 4u);
+  // Mean rotation angle of body joint j (SMPL-X body order: 3 left knee, 4 right knee,
+  // 6 left ankle, 7 right ankle) over every frame of every sequence.
+  auto angle = [&](int j) {
+    double sum = 0;
+    int64_t n = 0;
+    for (const auto& q : r.run.sequences) {
+      sum += q.params.narrow(1, 6 + 3 * j, 3).norm(2, 1).sum().item<double>();
+      n += q.params.size(0);
+    }
+    return sum / n;
+  };
+  for (int j : {3, 4, 6, 7}) EXPECT_LT(angle(j), 1.2) << "joint " << j;
+  EXPECT_NEAR(angle(3), angle(4), 0.5);
+  EXPECT_NEAR(angle(6), angle(7), 0.5);
 }
 
 // Share of clones that reach the goal within the horizon (the training log's success

@@ -1,7 +1,8 @@
 # Needs outputs of earlier commands (out/data): see docs/training.md.
 # Body regressor (female), second stage of the real-mocap campaign (issue 15): from the 20-epoch
 # regressor_female_real.yaml weights, 40 more epochs at half the learning rate; the validation
-# marker error kept falling (male 19.2 -> 13.0 mm, female 19.2 -> 14.2 mm; docs/training.md).
+# marker error kept falling (male 19.2 -> 13.0 mm; female, after its stage 1 with the pose term,
+# 31.8 -> 12.6 mm; docs/training.md).
 #   gamma train regressor --config configs/train/regressor_female_ft_real.yaml \
 #       --init-from out/train/real/regressor_female/checkpoints/last.pt
 data:

@@ -15,6 +15,8 @@ model:
 loss:
   weight_rec: 1.0
   weight_hand: 0.01
+  weight_pose: 1.0     # ours: the data's joint rotations, or the left shin turns half round
+                       # (docs/benchmarks.md); stage 2 (_ft) goes on without it
 optim:
   learning_rate: 3.0e-4
   batch_size: 16       # [primitives of 10 frames]
