@@ -59,14 +59,13 @@ class RegressorTrainer : public DatasetTrainer {
     auto rec = dist::shardShare((fk - gt).abs().mean());
     auto hand = dist::shardShare(params.narrow(1, 69, 24).pow(2).mean());
     // Body pose against the data's: rotation matrices (no axis-angle wrap-around), and
-    // the geodesic angle of R_pred^T R_gt for the log.
+    // the angle of R_pred^T R_gt for the log.
     auto r_pred = rot::aaToMatrix(params.narrow(1, 6, 63).reshape({B * F, 21, 3}));
     auto r_gt =
         rot::aaToMatrix(b.params.reshape({B * F, -1}).narrow(1, 6, 63).reshape({B * F, 21, 3}));
     auto pose = dist::shardShare((r_pred - r_gt).abs().mean());
     const auto rel = at::matmul(r_pred.detach().transpose(-1, -2), r_gt);
-    const auto cos = ((rel.diagonal(0, -2, -1).sum(-1) - 1) / 2).clamp(-1, 1);
-    const auto deg = dist::shardShare(at::acos(cos).mean() * (180.0 / M_PI));
+    const auto deg = dist::shardShare(rot::matrixToAa(rel).norm(2, -1).mean() * (180.0 / M_PI));
     StepLoss s;
     s.total = c_.weight_rec * rec + c_.weight_hand * hand;
     if (c_.weight_pose > 0) s.total = s.total + c_.weight_pose * pose;
