@@ -389,6 +389,59 @@ TEST(SceneSearch, TrackCostIsTheDistanceOfTheLastPelvisFromItsBodysTarget) {
   EXPECT_THROW(trackCost(jt, track.data(), {3, 1, 0}, 1.0), std::exception);
 }
 
+TEST(MissedCause, NamesWhereABodySpentItsPrimitives) {
+  PopulatedBody b;
+  b.path_status = "ok";
+  b.final_dist = 3.0;
+  auto cause = [&](int64_t stood, int64_t scene, int64_t waited) {
+    b.stood = stood, b.stood_scene = scene, b.waited = waited;
+    return missedCause(b, 200, 1.0);
+  };
+  // A quarter of its 200 primitives or more: the largest of the three.
+  EXPECT_EQ(cause(60, 50, 10), "scene");
+  EXPECT_EQ(cause(70, 10, 20), "bodies");  // 60 stood by the other bodies
+  EXPECT_EQ(cause(10, 0, 50), "waited");   // exactly a quarter counts
+  EXPECT_EQ(cause(60, 20, 55), "waited");  // 55 waited against 40 and 20
+  // Less than a quarter each: where it ended.
+  EXPECT_EQ(cause(49, 0, 49), "far");
+  b.final_dist = 0.8;
+  EXPECT_EQ(cause(10, 5, 10), "near");
+  b.final_dist = 1.0;
+  EXPECT_EQ(cause(0, 0, 0), "near");
+  b.reached = true;
+  EXPECT_EQ(cause(60, 50, 10), "");
+  b.reached = false;
+  b.path_status = "partial";
+  EXPECT_EQ(cause(60, 50, 10), "no path");
+}
+
+TEST(SceneRows, CountTheMissedBodiesByCause) {
+  PopulateResult r;
+  for (const char* m : {"", "scene", "far", "far", "bodies", "near", "waited", "", "no path"}) {
+    PopulatedBody b;
+    b.seconds = 10;
+    b.reached = std::string(m).empty();
+    b.path_status = std::string(m) == "no path" ? "partial" : "ok";
+    b.missed = m;
+    r.bodies.push_back(b);
+  }
+  r.reached = 2;
+  r.unreachable = 1;
+  const SceneRow row = summariseScene("v", "0", {&r});
+  EXPECT_EQ(row.missed_scene, 1);
+  EXPECT_EQ(row.missed_bodies, 1);
+  EXPECT_EQ(row.missed_waited, 1);
+  EXPECT_EQ(row.missed_near, 1);
+  EXPECT_EQ(row.missed_far, 2);
+  EXPECT_EQ(row.reached, 2);
+  const SceneRow both = summariseScene("v", "all", {&r, &r});
+  EXPECT_EQ(both.missed_far, 4);
+  EXPECT_NE(
+      populateSummaryText(r).find("missed their goals: 1 scene, 1 bodies, 1 waited, 1 near, 2 far"),
+      std::string::npos)
+      << populateSummaryText(r);
+}
+
 TEST(Populate, FramesThroughAPrimitive) {
   EXPECT_EQ(framesThrough({1, 2, 2}, 0), 10);
   EXPECT_EQ(framesThrough({1, 2, 2}, 2), 26);
@@ -885,6 +938,7 @@ TEST(PopulateScene, UnreachableGoalIsNotReachedAndSaysSo) {
   EXPECT_FALSE(r.bodies[0].reached);
   EXPECT_EQ(r.reached, 0);
   EXPECT_EQ(r.unreachable, 1);
+  EXPECT_EQ(r.bodies[0].missed, "no path");
   const std::string text = populateSummaryText(r);
   EXPECT_NE(text.find("0 of 1 bodies reached their goals; 1 goals unreachable"), std::string::npos)
       << text;

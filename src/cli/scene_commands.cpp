@@ -132,17 +132,19 @@ int evaluateSceneCmd(int argc, char** argv) {
   }
   const std::vector<SceneRow> rows = runEvaluateScene(c, quiet);
   if (dist::rank() > 0) return 0;
-  std::printf("%-14s %5s %9s %6s %6s %6s %8s %7s %7s %8s %8s %7s %7s %8s %8s\n", "variant", "seed",
-              "reached", "rate", "ttg_s", "ratio", "mesh_in%", "deep_cm", "mark_in%", "offwalk%",
-              "overlap", "min_d", "contact", "skating", "body-s/s");
+  std::printf("%-14s %5s %9s %6s %6s %6s %8s %7s %7s %8s %8s %7s %7s %8s %8s  %s\n", "variant",
+              "seed", "reached", "rate", "ttg_s", "ratio", "mesh_in%", "deep_cm", "mark_in%",
+              "offwalk%", "overlap", "min_d", "contact", "skating", "body-s/s",
+              "missed scene/bodies/waited/near/far");
   for (const auto& r : rows)
     std::printf(
         "%-14s %5s %5d/%-3d %6.2f %6.1f %6.2f %8.2f %7.1f %7.2f %8.2f %8lld %7.2f %7.3f "
-        "%8.3f %8.1f\n",
+        "%8.3f %8.1f  %d/%d/%d/%d/%d\n",
         r.name.c_str(), r.seed.c_str(), r.reached, r.bodies, r.reach_rate, r.time_to_goal,
         r.path_ratio, 100 * r.mesh_inside, 100 * r.mesh_depth, 100 * r.marker_inside,
         100 * r.feet_off_walkable, static_cast<long long>(r.overlap_frames), r.min_distance,
-        r.contact, r.skating, r.body_seconds_per_second);
+        r.contact, r.skating, r.body_seconds_per_second, r.missed_scene, r.missed_bodies,
+        r.missed_waited, r.missed_near, r.missed_far);
   std::printf("written: %s/table.{csv,json,md} and a folder per variant\n",
               c.base.output_dir.c_str());
   return 0;

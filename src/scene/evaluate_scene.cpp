@@ -75,6 +75,11 @@ SceneRow summariseScene(const std::string& name, const std::string& seed,
       row.stood += b.stood;
       row.stood_scene += b.stood_scene;
       row.waited += b.waited;
+      row.missed_scene += b.missed == "scene";
+      row.missed_bodies += b.missed == "bodies";
+      row.missed_waited += b.missed == "waited";
+      row.missed_near += b.missed == "near";
+      row.missed_far += b.missed == "far";
       corr += b.correction_mean;
       ++syncs;
     }
@@ -107,37 +112,40 @@ void writeTables(const std::string& dir, const std::vector<SceneRow>& rows) {
          "path_speed_m_s,mesh_inside,mesh_depth_m,marker_inside,pelvis_inside_frames,"
          "feet_off_walkable,feet_off_navmesh,overlap_frames,min_distance_m,contact_median,"
          "skating,primitives_stood,primitives_stood_scene,primitives_waited,crowd_correction_m,"
-         "body_s_per_s\n";
+         "missed_scene,missed_bodies,missed_waited,missed_near,missed_far,body_s_per_s\n";
   md << "| variant | seed | reached | reach rate | time to goal [s] | walked / path | path / "
         "time [m/s] | frames with a vertex > 2 cm in the scene | deepest [cm] | frames with a "
         "marker in an obstacle | pelvis-in-obstacle frames | feet off walkable | overlap "
         "frames | closest pair [m] | contact | skating | stood | of them by the scene | waited "
-        "| crowd correction [cm] | body-s/s |\n"
-        "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n";
+        "| crowd correction [cm] | missed: scene / bodies / waited / near / far | body-s/s |\n"
+        "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|"
+        "\n";
   for (const auto& r : rows) {
     char b[1400];
     std::snprintf(b, sizeof(b),
                   "%s,%s,%d,%d,%d,%.3f,%.2f,%.3f,%.3f,%.4f,%.4f,%.4f,%lld,%.4f,%.4f,%lld,%.3f,"
-                  "%.3f,%.3f,%lld,%lld,%lld,%.4f,%.1f\n",
+                  "%.3f,%.3f,%lld,%lld,%lld,%.4f,%d,%d,%d,%d,%d,%.1f\n",
                   r.name.c_str(), r.seed.c_str(), r.bodies, r.reached, r.unreachable, r.reach_rate,
                   r.time_to_goal, r.path_ratio, r.path_speed, r.mesh_inside, r.mesh_depth,
                   r.marker_inside, static_cast<long long>(r.pelvis_inside), r.feet_off_walkable,
                   r.feet_off_navmesh, static_cast<long long>(r.overlap_frames), r.min_distance,
                   r.contact, r.skating, static_cast<long long>(r.stood),
                   static_cast<long long>(r.stood_scene), static_cast<long long>(r.waited),
-                  r.correction, r.body_seconds_per_second);
+                  r.correction, r.missed_scene, r.missed_bodies, r.missed_waited, r.missed_near,
+                  r.missed_far, r.body_seconds_per_second);
     csv << b;
-    std::snprintf(b, sizeof(b),
-                  "| %s | %s | %d of %d (%d unreachable) | %.2f | %.1f | %.2f | %.2f | %.2f %% | "
-                  "%.1f | %.1f %% | %lld | %.1f %% | %lld | %.2f | %.3f | %.3f | %lld | %lld | "
-                  "%lld | %.1f | %.1f |\n",
-                  r.name.c_str(), r.seed.c_str(), r.reached, r.bodies, r.unreachable, r.reach_rate,
-                  r.time_to_goal, r.path_ratio, r.path_speed, 100 * r.mesh_inside,
-                  100 * r.mesh_depth, 100 * r.marker_inside,
-                  static_cast<long long>(r.pelvis_inside), 100 * r.feet_off_walkable,
-                  static_cast<long long>(r.overlap_frames), r.min_distance, r.contact, r.skating,
-                  static_cast<long long>(r.stood), static_cast<long long>(r.stood_scene),
-                  static_cast<long long>(r.waited), 100 * r.correction, r.body_seconds_per_second);
+    std::snprintf(
+        b, sizeof(b),
+        "| %s | %s | %d of %d (%d unreachable) | %.2f | %.1f | %.2f | %.2f | %.2f %% | "
+        "%.1f | %.1f %% | %lld | %.1f %% | %lld | %.2f | %.3f | %.3f | %lld | %lld | "
+        "%lld | %.1f | %d / %d / %d / %d / %d | %.1f |\n",
+        r.name.c_str(), r.seed.c_str(), r.reached, r.bodies, r.unreachable, r.reach_rate,
+        r.time_to_goal, r.path_ratio, r.path_speed, 100 * r.mesh_inside, 100 * r.mesh_depth,
+        100 * r.marker_inside, static_cast<long long>(r.pelvis_inside), 100 * r.feet_off_walkable,
+        static_cast<long long>(r.overlap_frames), r.min_distance, r.contact, r.skating,
+        static_cast<long long>(r.stood), static_cast<long long>(r.stood_scene),
+        static_cast<long long>(r.waited), 100 * r.correction, r.missed_scene, r.missed_bodies,
+        r.missed_waited, r.missed_near, r.missed_far, r.body_seconds_per_second);
     md << b;
     j.push_back({{"variant", r.name},
                  {"seed", r.seed},
@@ -163,6 +171,12 @@ void writeTables(const std::string& dir, const std::vector<SceneRow>& rows) {
                  {"primitives_waited", r.waited},
                  {"crowd_correction_m", r.correction},
                  {"body_seconds_per_second", r.body_seconds_per_second},
+                 {"missed",
+                  {{"scene", r.missed_scene},
+                   {"bodies", r.missed_bodies},
+                   {"waited", r.missed_waited},
+                   {"near", r.missed_near},
+                   {"far", r.missed_far}}},
                  {"topdown_png", r.png}});
   }
   md << "\nShares are of walking frames (until the goal), but the vertex penetration: of all "
@@ -170,7 +184,11 @@ void writeTables(const std::string& dir, const std::vector<SceneRow>& rows) {
         "(not the search's map); overlap frames count body pairs closer than avoid.min_separation; "
         "walked / "
         "path and path / time are means over the bodies that reached their goals; seed `all` "
-        "is the total over the seeds.\n";
+        "is the total over the seeds; missed: the bodies with a full path that did not reach "
+        "their goals, by cause (a quarter or more of their primitives stood with every "
+        "candidate rejected by the scene, or by the separation from the other bodies, or "
+        "waited for the crowd's plan; else out of time within twice goal_thresh of the goal, "
+        "or farther).\n";
   writeFileAtomic(dir + "/table.csv", csv.str());
   writeFileAtomic(dir + "/table.md", md.str());
   writeFileAtomic(dir + "/table.json", j.dump(2) + "\n");

@@ -38,6 +38,10 @@ struct SceneRow {
   int64_t stood_scene = 0;       // of those, every candidate rejected by the scene
   int64_t waited = 0;            // primitives stood before a goal as the crowd's plan stood
   double correction = 0;         // [m] mean crowd re-sync distance
+  // The bodies with a full path that missed their goals, by cause (missedCause, populate.h):
+  // stood by the scene, stood by the other bodies, waited for the plan, out of time near
+  // the goal, far from it.
+  int missed_scene = 0, missed_bodies = 0, missed_waited = 0, missed_near = 0, missed_far = 0;
   double body_seconds_per_second = 0;
   std::string png;  // the population's top-down PNG (empty for "all")
 };

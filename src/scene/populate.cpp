@@ -2,6 +2,7 @@
 
 #include <torch/torch.h>
 
+#include <algorithm>
 #include <array>
 #include <chrono>
 #include <cmath>
@@ -37,6 +38,20 @@
 
 namespace gm {
 
+std::string missedCause(const PopulatedBody& b, int64_t primitives, double near) {
+  if (b.reached) return "";
+  if (b.path_status != pathStatusName(PathStatus::Ok)) return "no path";
+  // The stood and waited counts end at the goal; a body that missed it counted them all
+  // through its walk.
+  const int64_t by_bodies = b.stood - b.stood_scene;
+  const int64_t most = std::max({b.stood_scene, by_bodies, b.waited});
+  if (primitives > 0 && 4 * most >= primitives) {
+    if (most == b.stood_scene) return "scene";
+    return most == by_bodies ? "bodies" : "waited";
+  }
+  return b.final_dist <= near ? "near" : "far";
+}
+
 std::string populateSummaryText(const PopulateResult& r) {
   int path_end = 0, no_path = 0, walked = 0;
   double inside = 0, deepest = 0;
@@ -48,6 +63,14 @@ std::string populateSummaryText(const PopulateResult& r) {
     inside += b.mesh_inside;
     deepest = std::max(deepest, b.mesh_depth);
   }
+  // The others with a full path, by why they missed (missedCause).
+  std::string why;
+  for (const char* cause : {"scene", "bodies", "waited", "near", "far"}) {
+    int n = 0;
+    for (const auto& b : r.bodies) n += b.missed == cause;
+    if (n > 0) why += (why.empty() ? "" : ", ") + std::to_string(n) + " " + cause;
+  }
+  if (!why.empty()) why = "missed their goals: " + why + " (docs/inference.md)\n";
   char line[768];
   std::snprintf(line, sizeof(line),
                 "%d of %zu bodies reached their goals; %d goals unreachable (%d without any "
@@ -57,7 +80,7 @@ std::string populateSummaryText(const PopulateResult& r) {
                 r.reached, r.bodies.size(), r.unreachable, no_path, r.unreachable - no_path,
                 path_end, r.body_seconds, r.wall_seconds, walked > 0 ? 100 * inside / walked : 0.0,
                 100 * deepest);
-  return line;
+  return line + why;
 }
 
 int64_t framesThrough(const std::vector<int>& t_his, int64_t prim) {

@@ -52,7 +52,17 @@ struct PopulatedBody {
   int64_t big_corrections = 0;   // ... primitives with more than 0.1 m
   double final_dist = 0;         // [m] to the goal
   double final_dist_joints = 0;  // [m] nearest of the 55 joints to it (DIMOS's last_dist)
+  std::string missed;            // why it did not reach its goal (missedCause; "" if it did)
 };
+
+// Why a body did not reach its goal, from how it spent the `primitives` it walked: "" when
+// it reached it; "no path" without a full navmesh path; else the largest of the primitives
+// it stood with every candidate rejected by the scene ("scene") or by the separation from
+// other bodies ("bodies"), and of those it waited for the crowd's plan ("waited"), when that
+// is at least a quarter of them; else "near" when it ended within `near` [m] of the goal (out
+// of time on its way in), else "far" (it walked on without closing: detours round others, a
+// plan that led it away). Counted per seed by `gamma evaluate scene` (docs/inference.md).
+std::string missedCause(const PopulatedBody& b, int64_t primitives, double near);
 
 struct PopulateResult {
   std::vector<PopulatedBody> bodies;

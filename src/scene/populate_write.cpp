@@ -4,6 +4,7 @@
 // the other bodies (pelvis distances), then written.
 #include <torch/torch.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <nlohmann/json.hpp>
@@ -98,7 +99,10 @@ PopulatedBody measureBody(const PopulateConfig& c, InferenceModels& models, cons
   pb.path_length = p.reference_length;
   pb.wide_path = p.wide;
   pb.note = p.path.message;
-  if (!s.params.defined()) return pb;
+  if (!s.params.defined()) {
+    pb.missed = missedCause(pb, 0, 0);
+    return pb;
+  }
   const bool arrived = r.arrive_prim >= 0;
   pb.reached = arrived && p.path.status == PathStatus::Ok;
   pb.reached_path_end = arrived && p.path.status == PathStatus::Partial;
@@ -172,6 +176,7 @@ PopulatedBody measureBody(const PopulateConfig& c, InferenceModels& models, cons
   measureMeshPenetration(bm, s, solids, pb);
   const float* last = pj + 3 * (T - 1);
   pb.final_dist = std::hypot(last[0] - p.goal[0], last[1] - p.goal[1]);
+  pb.missed = missedCause(pb, static_cast<int64_t>(s.t_his.size()), 2 * c.goal_thresh);
   // DIMOS's last_dist (cal_metric_locomotion.py): the nearest joint to the goal, horizontally.
   auto lastj = o.joints.select(0, T - 1).contiguous();
   const float* lj = lastj.data_ptr<float>();
@@ -247,6 +252,7 @@ nlohmann::json bodyJson(const PopulatedBody& pb, const Plan& p) {
           {"crowd_big_corrections", pb.big_corrections},
           {"final_dist_m", pb.final_dist},
           {"final_dist_joints_m", pb.final_dist_joints},
+          {"missed", pb.missed},
           {"start", {p.start[0], p.start[1], p.start[2]}},
           {"goal", {p.goal[0], p.goal[1], p.goal[2]}},
           {"path", path},
@@ -295,7 +301,7 @@ void writePopulation(const Population& w, const SceneMesh& scene,
          "feet_below,marker_inside,mesh_inside,mesh_depth_m,pelvis_inside_frames,min_distance_m,"
          "overlap_frames,primitives_stood,primitives_stood_scene,primitives_waited,crowd_"
          "correction_mean_m,crowd_"
-         "correction_max_m,final_dist_m,note\n";
+         "correction_max_m,final_dist_m,missed,note\n";
   nlohmann::json jb = nlohmann::json::array();
   for (int i = 0; i < c.num_bodies; ++i) {
     const Plan& p = plans[i];
@@ -320,7 +326,7 @@ void writePopulation(const Population& w, const SceneMesh& scene,
     std::snprintf(
         line, sizeof(line),
         "%d,%s,%s,%d,%d,%.2f,%.2f,%.2f,%.2f,%.3f,%.3f,%.3f,%.3f,%.3f,%.3f,%.4f,%.4f,%.4f,%lld,%.3f,"
-        "%lld,%lld,%lld,%lld,%.3f,%.3f,%.2f,\"%s\"\n",
+        "%lld,%lld,%lld,%lld,%.3f,%.3f,%.2f,%s,\"%s\"\n",
         i, pb.gender.c_str(), pb.path_status.c_str(), pb.reached ? 1 : 0,
         pb.reached_path_end ? 1 : 0, pb.seconds, pb.time_to_goal, pb.path_length, pb.walked,
         pb.contact, pb.skating, pb.feet_outside, pb.foot_joints_outside, pb.feet_off_walkable,
@@ -328,7 +334,7 @@ void writePopulation(const Population& w, const SceneMesh& scene,
         static_cast<long long>(pb.pelvis_inside), pb.min_distance,
         static_cast<long long>(pb.overlap_frames), static_cast<long long>(pb.stood),
         static_cast<long long>(pb.stood_scene), static_cast<long long>(pb.waited),
-        pb.correction_mean, pb.correction_max, pb.final_dist, pb.note.c_str());
+        pb.correction_mean, pb.correction_max, pb.final_dist, pb.missed.c_str(), pb.note.c_str());
     csv << line;
     jb.push_back(bodyJson(pb, p));
     res.reached += pb.reached;
