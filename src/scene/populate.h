@@ -56,12 +56,13 @@ struct PopulatedBody {
 };
 
 // Why a body did not reach its goal, from how it spent the `primitives` it walked: "" when
-// it reached it; "no path" without a full navmesh path; else the largest of the primitives
-// it stood with every candidate rejected by the scene ("scene") or by the separation from
-// other bodies ("bodies"), and of those it waited for the crowd's plan ("waited"), when that
-// is at least a quarter of them; else "near" when it ended within `near` [m] of the goal (out
-// of time on its way in), else "far" (it walked on without closing: detours round others, a
-// plan that led it away). Counted per seed by `gamma evaluate scene` (docs/inference.md).
+// it reached it; "no path" without a full navmesh path; else the largest of three counts,
+// when it is at least a quarter of them: primitives stood with every candidate rejected by
+// the scene ("scene"), stood with every candidate rejected by the separation from other
+// bodies ("bodies"), waited for the crowd's plan ("waited"); else "near" when it ended within
+// `near` [m] of the goal (out of time on its way in), else "far" (it walked on without
+// closing: detours round others, a plan that led it away). Counted per seed by
+// `gamma evaluate scene` (docs/inference.md).
 std::string missedCause(const PopulatedBody& b, int64_t primitives, double near);
 
 struct PopulateResult {
