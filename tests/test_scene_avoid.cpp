@@ -16,6 +16,7 @@
 #include "core/error.h"
 #include "core/layout.h"
 #include "core/npy.h"
+#include "data/retarget.h"
 #include "infer/infer_config.h"
 #include "infer/latent.h"
 #include "infer/start.h"
@@ -439,6 +440,27 @@ TEST(SceneRows, CountTheMissedBodiesByCause) {
   EXPECT_NE(
       populateSummaryText(r).find("missed their goals: 1 scene, 1 bodies, 1 waited, 1 near, 2 far"),
       std::string::npos)
+      << populateSummaryText(r);
+}
+
+// The summary names the deepest vertex of all bodies: its body, part and time; a
+// population with none inside says only the depth.
+TEST(SceneRows, TheSummaryNamesTheDeepestVertexsBodyPartAndTime) {
+  PopulateResult r;
+  for (int k = 0; k < 3; ++k) {
+    PopulatedBody b;
+    b.index = k;
+    b.seconds = 10;
+    b.path_status = "ok";
+    r.bodies.push_back(b);
+  }
+  EXPECT_NE(populateSummaryText(r).find("deepest 0.0 cm\n"), std::string::npos)
+      << populateSummaryText(r);
+  r.bodies[0].mesh_depth = 0.012, r.bodies[0].mesh_deepest_part = "right_foot";
+  r.bodies[2].mesh_depth = 0.035, r.bodies[2].mesh_deepest_part = "left_hand";
+  r.bodies[2].mesh_deepest_s = 1.25;
+  EXPECT_NE(populateSummaryText(r).find("deepest 3.5 cm (body 2, left_hand, at 1.25 s)\n"),
+            std::string::npos)
       << populateSummaryText(r);
 }
 
@@ -1029,6 +1051,111 @@ TEST(PopulateScene, AStartPoseInACabinetIsDrawnAgainFromThePrior) {
   r = p;
   EXPECT_FLOAT_EQ(populate_detail::fitStartPose(off, models, map, 5, r).depth, before.depth);
   EXPECT_EQ(r.params, p.params);
+}
+
+// Depth inside the room's cabinet box {1, 0, 0, 3, 0.4, 1.6} or its wall {0, 0, 0, 6, 0.1, 2}
+// (the deepest of the two), by hand: the distance to the nearest face; 0 outside both.
+static float cabinetDepth(const float* x) {
+  float d = 0;
+  for (const std::array<float, 6>& b :
+       {std::array<float, 6>{1, 0, 0, 3, 0.4f, 1.6f}, std::array<float, 6>{0, 0, 0, 6, 0.1f, 2}}) {
+    float in = 1e9f;
+    for (int k = 0; k < 3; ++k) in = std::min({in, x[k] - b[k], b[k + 3] - x[k]});
+    d = std::max(d, in);
+  }
+  return d;
+}
+
+// The full-mesh measure of the populations: every vertex of the posed body against the
+// scene mesh's solids finds the deepest vertex of a T pose with its right hand in a
+// cabinet, as deep as the box says by hand, where it is and which part of the body it is.
+TEST(PopulateScene, TheFullMeshMeasureFindsTheDeepestVertexWhereAndWhichPart) {
+  StartFitRoom room("mesh_pen", test::roomObj("mesh_pen", 6, 4, {{1, 0, 0, 3, 0.4f, 1.6f}}));
+  InferenceModels& models = room.models;
+  const populate_detail::Plan& p = room.upright;
+  const BodyModel& bm = models.body(p.gender);
+  torch::NoGradGuard ng;
+  auto betas = at::tensor(p.betas).reshape({1, -1});
+  SynthesizedSequence seq;
+  seq.betas = betas[0];
+  // Two frames: clear at y = 2 (the room's middle), then 0.85 m from the cabinet's wall.
+  seq.params =
+      at::cat({placeBodies(models, {p.gender}, betas, at::tensor(p.params).reshape({1, -1}),
+                           at::tensor(std::vector<float>{2, 2}).reshape({1, 2}), at::zeros({1}),
+                           at::zeros({1})),
+               placeBodies(models, {p.gender}, betas, at::tensor(p.params).reshape({1, -1}),
+                           at::tensor(std::vector<float>{2, 0.85f}).reshape({1, 2}), at::zeros({1}),
+                           at::zeros({1}))});
+  auto verts =
+      bm.forward(BodyShape{betas, {}}, BodyPose::fromParams93(seq.params)).vertices.contiguous();
+  const int64_t V = verts.size(1);
+  const float* v = verts.data_ptr<float>();
+  float want = 0;
+  int64_t at_k = -1;
+  for (int64_t k = 0; k < V; ++k) {
+    EXPECT_EQ(cabinetDepth(v + 3 * k), 0.f) << "frame 0, vertex " << k;
+    const float d = cabinetDepth(v + 3 * (V + k));
+    if (d > want) want = d, at_k = k;
+  }
+  ASSERT_GT(want, 0.05f);  // the hand is well inside
+  const SceneSolids solids = SceneSolids::build(room.mesh, room.nav.minHeight(), 0.2);
+  PopulatedBody pb;
+  populate_detail::measureMeshPenetration(bm, seq, solids, pb);
+  EXPECT_NEAR(pb.mesh_depth, want, 1e-4);
+  EXPECT_NEAR(pb.mesh_inside, 0.5, 1e-9);  // one frame of two
+  EXPECT_NEAR(pb.mesh_deepest_s, 1.0 / Synthesizer::kFps, 1e-9);
+  for (int k = 0; k < 3; ++k) EXPECT_NEAR(pb.mesh_deepest[k], v[3 * (V + at_k) + k], 1e-5);
+  // The right arm's (the arm points along -y, facing +x), by its vertex's strongest joint.
+  const int64_t j = bm.skinningWeights()[at_k].argmax().item<int64_t>();
+  ASSERT_TRUE(j == 17 || j == 19 || j == 21 || j >= 40) << j;  // shoulder, elbow, wrist, hand
+  EXPECT_EQ(pb.mesh_deepest_part, j >= 40 ? "right_hand" : smplxBodyJointNames()[j]);
+  // A clear body has nothing to name.
+  PopulatedBody clear;
+  SynthesizedSequence first = seq;
+  first.params = seq.params.narrow(0, 0, 1);
+  populate_detail::measureMeshPenetration(bm, first, solids, clear);
+  EXPECT_EQ(clear.mesh_depth, 0);
+  EXPECT_EQ(clear.mesh_deepest_part, "");
+}
+
+// avoid.start_fit judges every vertex of the start pose, not only its markers and limb
+// capsules: the T pose with only its fingertips in the cabinet (markers clear) is drawn again.
+TEST(PopulateScene, AStartPoseWithOnlyItsFingersInTheCabinetIsDrawnAgain) {
+  StartFitRoom room_fit("start_fingers",
+                        test::roomObj("start_fingers", 6, 4, {{1, 0, 0, 3, 0.4f, 1.6f}}));
+  const PopulateConfig& c = room_fit.c;
+  InferenceModels& models = room_fit.models;
+  populate_detail::Plan p = room_fit.upright;
+  p.start[0] = 2;
+  p.facing = 0;
+  // How far the vertices and the markers reach towards the cabinet (-y) from the pelvis.
+  p.start[1] = 2;
+  const populate_detail::StartPoseFit free =
+      populate_detail::startPoseFit(c, models, room_fit.map, p);
+  EXPECT_EQ(free.vertex_depth, 0.f);
+  const BodyModel& bm = models.body(p.gender);
+  auto betas = at::tensor(p.betas).reshape({1, -1});
+  auto placed = placeBodies(models, {p.gender}, betas, at::tensor(p.params).reshape({1, -1}),
+                            at::tensor(std::vector<float>{2, 2}).reshape({1, 2}), at::zeros({1}),
+                            at::zeros({1}));
+  auto verts = bm.forward(BodyShape{betas, {}}, BodyPose::fromParams93(placed)).vertices[0];
+  const float vertex_reach = 2 - verts.select(1, 1).min().item<float>();
+  auto mk = verts.index_select(0, at::tensor(models.markers().vertex_ids, at::kLong));
+  const float marker_reach = 2 - mk.select(1, 1).min().item<float>();
+  ASSERT_GT(vertex_reach - marker_reach, 0.04f);  // fingertips beyond the hand's markers
+  // The cabinet's face (y = 0.4) 3 cm short of the fingertips.
+  p.start[1] = 0.4f + vertex_reach - 0.03f;
+  const populate_detail::StartPoseFit before =
+      populate_detail::startPoseFit(c, models, room_fit.map, p);
+  EXPECT_LE(before.depth, c.avoid.penetration_slack);  // the markers see nothing
+  EXPECT_NEAR(before.vertex_depth, 0.03, 0.02);        // on the 5 cm map
+  EXPECT_GT(before.score, 0);
+  populate_detail::Plan q = p;
+  const populate_detail::StartPoseFit after =
+      populate_detail::fitStartPose(c, models, room_fit.map, 5, q);
+  EXPECT_LE(after.score, 0);
+  EXPECT_LE(after.vertex_depth, c.avoid.penetration_slack);
+  EXPECT_NE(q.params, p.params);
 }
 
 // avoid.start_fit also redraws a start pose with a foot off the walkable area: a leg raised

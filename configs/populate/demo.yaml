@@ -68,6 +68,7 @@ avoid:                  # scene terms of the search (docs/inference.md)
   limb_radius: 0.03         # [m] capsules along the limbs between markers are judged too
   arm_clearance: 0.08       # [m] arms nearer to an obstacle are swung away before the body fit
   pelvis_slack: 0.1         # [m] a pelvis farther off the navmesh (than now) rejects its candidate
+  start_fit: 10             # start poses with a vertex in an obstacle drawn again, at most
 batch: 64
 seed: 0
 output_dir: ../../out/populate/demo

@@ -55,14 +55,19 @@ std::string missedCause(const PopulatedBody& b, int64_t primitives, double near)
 std::string populateSummaryText(const PopulateResult& r) {
   int path_end = 0, no_path = 0, walked = 0;
   double inside = 0, deepest = 0;
+  const PopulatedBody* deep = nullptr;
   for (const auto& b : r.bodies) {
     path_end += b.reached_path_end;
     no_path += b.path_status == "no path";
     if (b.seconds <= 0) continue;
     ++walked;
     inside += b.mesh_inside;
-    deepest = std::max(deepest, b.mesh_depth);
+    if (b.mesh_depth > deepest) deepest = b.mesh_depth, deep = &b;
   }
+  char where[160] = "";
+  if (deep)
+    std::snprintf(where, sizeof(where), " (body %d, %s, at %.2f s)", deep->index,
+                  deep->mesh_deepest_part.c_str(), deep->mesh_deepest_s);
   // The others with a full path, by why they missed (missedCause).
   std::string why;
   for (const char* cause : {"scene", "bodies", "waited", "near", "far"}) {
@@ -76,10 +81,10 @@ std::string populateSummaryText(const PopulateResult& r) {
                 "%d of %zu bodies reached their goals; %d goals unreachable (%d without any "
                 "navmesh path, %d partial paths, of which %d walked to the path's end); %.1f "
                 "body-seconds of walking in %.1f s\nbody meshes against the scene mesh: %.2f %% "
-                "of frames with a vertex more than 2 cm inside, deepest %.1f cm\n",
+                "of frames with a vertex more than 2 cm inside, deepest %.1f cm%s\n",
                 r.reached, r.bodies.size(), r.unreachable, no_path, r.unreachable - no_path,
                 path_end, r.body_seconds, r.wall_seconds, walked > 0 ? 100 * inside / walked : 0.0,
-                100 * deepest);
+                100 * deepest, where);
   return line + why;
 }
 
@@ -140,7 +145,14 @@ StartPoseFit startPoseFit(const PopulateConfig& c, InferenceModels& models, cons
   const ScenePenetration pen = scenePenetration(map, mk, models.markers().footIndices(), &limbs);
   f.depth = pen.depth[0];
   f.feet_off = pen.off_walkable[0];
-  f.score = f.depth - static_cast<float>(c.avoid.penetration_slack);
+  // Every vertex too: a toe or a shoulder between markers goes through a wall where the
+  // markers and capsules stay clear, and the first frame of the motion is this pose.
+  auto vs = verts.contiguous();
+  const float* v = vs.data_ptr<float>();
+  for (int64_t k = 0; k < vs.size(1); ++k)
+    f.vertex_depth =
+        std::max(f.vertex_depth, -map.obstacleDistance(v[3 * k], v[3 * k + 1], v[3 * k + 2]));
+  f.score = std::max(f.depth, f.vertex_depth) - static_cast<float>(c.avoid.penetration_slack);
   const float* q = mk.data_ptr<float>();
   f.clearance = 1e9f;
   for (int64_t k = 0; k < mk.size(1); ++k)

@@ -40,6 +40,8 @@ struct PopulatedBody {
   double mesh_depth = 0;         // [m] deepest body vertex inside the scene mesh
   std::array<float, 3> mesh_deepest{};  // where (world), when mesh_depth > 0
   double mesh_deepest_s = 0;            // [s] ... and when
+  std::string mesh_deepest_part;        // ... and of which part: its vertex's strongest
+                                        // skinning joint (SMPL-X names; "" when none inside)
   int64_t pelvis_inside = 0;            // frames with the pelvis inside an obstacle
   double min_distance = -1;             // [m] closest pelvis of another body (-1: alone)
   int64_t overlap_frames = 0;           // frames closer than avoid.min_separation to another body

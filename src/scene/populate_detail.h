@@ -13,7 +13,10 @@
 
 namespace gm {
 
+class BodyModel;
 class InferenceModels;
+class SceneSolids;
+struct PopulatedBody;
 class SceneMap;
 struct SceneMesh;
 struct PopulateResult;
@@ -37,6 +40,14 @@ struct Plan {
 // foot markers instead, which lie on the skin up to about 0.1 m farther out (heel, toe,
 // outer ball) and are allowed 5 cm; both are reported.
 double footJointsOffNavmesh(const NavMesh& nav, const at::Tensor& joints, int64_t frames);
+
+// Every vertex of the posed body model, every frame of `s`, against the scene mesh's solids
+// (independent of the search, which sees markers on a grid map): into pb's mesh_inside (share
+// of frames with a vertex more than 2 cm inside), mesh_depth, mesh_deepest (where),
+// mesh_deepest_s (when) and mesh_deepest_part (which part of the body: the vertex's strongest
+// skinning joint, by SMPL-X's names).
+void measureMeshPenetration(const BodyModel& bm, const SynthesizedSequence& s,
+                            const SceneSolids& solids, PopulatedBody& pb);
 
 // What the simulation of one body found besides its motion.
 struct BodyRun {
@@ -63,13 +74,15 @@ std::vector<Plan> planBodies(const PopulateConfig& c, InferenceModels& models, c
 // How the start pose of `p` (placed at its start, facing, on its floor) sits in the scene:
 // `depth` [m] of the deepest marker (or limb capsule of avoid.limb_radius) in an obstacle, 0
 // when clear; `clearance` [m] the markers' smallest obstacle distance (negative inside);
-// `score`, at most 0 when the pose is acceptable: depth beyond avoid.penetration_slack, and
+// `score`, at most 0 when the pose is acceptable: the deeper of the markers' (and capsules')
+// and the vertices' depth beyond avoid.penetration_slack, and
 // with avoid.start_clearance the shortfall of the clearance below it.
 struct StartPoseFit {
   // depth [m] of the deepest marker (or limb capsule) inside an obstacle, clearance [m] of
   // the nearest marker to one, feet_off [m] of the farthest foot marker off the walkable area
-  // (0 when every foot marker is on it).
-  float depth = 0, clearance = 0, feet_off = 0, score = 0;
+  // (0 when every foot marker is on it), vertex_depth [m] of the deepest vertex of the posed
+  // body model in an obstacle (0 when clear).
+  float depth = 0, clearance = 0, feet_off = 0, vertex_depth = 0, score = 0;
 };
 StartPoseFit startPoseFit(const PopulateConfig& c, InferenceModels& models, const SceneMap& map,
                           const Plan& p);

@@ -13,6 +13,7 @@
 
 #include "core/fs.h"
 #include "core/plot.h"
+#include "data/retarget.h"
 #include "infer/export.h"
 #include "infer/glb.h"
 #include "infer/models.h"
@@ -32,16 +33,24 @@ constexpr double kSeparationTol = 0.005;  // [m] bodies overlap when this much c
 
 constexpr float kMeshInsideTol = 0.02f;  // [m] a vertex this deep in the scene mesh counts
 
-// Every vertex of the posed body model, every frame, against the scene mesh's solids
-// (independent of the search, which sees markers on a grid map): the share of frames
-// with a vertex more than kMeshInsideTol inside, and the deepest vertex, where and when.
+// SMPL-X's name of joint j of the body's 22, else its face or hand ("head", "left_hand",
+// "right_hand"); models with other joint trees: "joint N".
+std::string bodyPartName(int64_t j, int64_t joints) {
+  const auto& names = smplxBodyJointNames();
+  if (joints != 55) return "joint " + std::to_string(j);
+  if (j < static_cast<int64_t>(names.size())) return names[j];
+  return j < 25 ? "head" : j < 40 ? "left_hand" : "right_hand";
+}
+
+}  // namespace
+
 void measureMeshPenetration(const BodyModel& bm, const SynthesizedSequence& s,
                             const SceneSolids& solids, PopulatedBody& pb) {
   std::vector<int64_t> all(bm.numVertices());
   std::iota(all.begin(), all.end(), 0);
   ShapeCache cache = bm.prepare({s.betas.reshape({1, -1}), {}}, all);
   const int64_t T = s.params.size(0), V = bm.numVertices();
-  int64_t frames = 0;
+  int64_t frames = 0, deepest = -1;
   for (int64_t t0 = 0; t0 < T; t0 += 64) {
     const int64_t n = std::min<int64_t>(64, T - t0);
     auto v = bm.forwardSelected(cache, BodyPose::fromParams93(s.params.narrow(0, t0, n)))
@@ -57,15 +66,17 @@ void measureMeshPenetration(const BodyModel& bm, const SynthesizedSequence& s,
           pb.mesh_depth = d;
           pb.mesh_deepest = {x[0], x[1], x[2]};
           pb.mesh_deepest_s = (t0 + t) / Synthesizer::kFps;
+          deepest = k;
         }
       }
       frames += in;
     }
   }
   pb.mesh_inside = T > 0 ? static_cast<double>(frames) / T : 0;
+  if (deepest >= 0)
+    pb.mesh_deepest_part =
+        bodyPartName(bm.skinningWeights()[deepest].argmax().item<int64_t>(), bm.numJoints());
 }
-
-}  // namespace
 
 double footJointsOffNavmesh(const NavMesh& nav, const at::Tensor& joints, int64_t frames) {
   auto j = joints.to(at::kFloat).contiguous();
@@ -241,6 +252,7 @@ nlohmann::json bodyJson(const PopulatedBody& pb, const Plan& p) {
           {"mesh_depth_m", pb.mesh_depth},
           {"mesh_deepest", {pb.mesh_deepest[0], pb.mesh_deepest[1], pb.mesh_deepest[2]}},
           {"mesh_deepest_s", pb.mesh_deepest_s},
+          {"mesh_deepest_part", pb.mesh_deepest_part},
           {"pelvis_inside_frames", pb.pelvis_inside},
           {"min_distance_m", pb.min_distance},
           {"overlap_frames", pb.overlap_frames},

@@ -65,8 +65,9 @@ void readAvoid(Section s, AvoidConfig& c) {
            "joins start and goal: a wider berth round furniture for a body with swinging arms "
            "(0, or not above scene.bake.agent_radius: the scene's navmesh only)");
   s.number("start_fit", c.start_fit, 0, 100, "count",
-           "re-draws of a random start pose (the body's shape kept) that puts a marker more "
-           "than penetration_slack into an obstacle, or a foot marker more than "
+           "re-draws of a random start pose (the body's shape kept) that puts a marker, a limb "
+           "capsule or a vertex of the posed body more than penetration_slack into an "
+           "obstacle, or a foot marker more than "
            "walkable_slack off the walkable area, where the body starts; the best is kept "
            "(0: off)");
   s.number("start_clearance", c.start_clearance, 0, 1, "m",
