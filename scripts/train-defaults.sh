@@ -30,6 +30,8 @@
 #                           models/default/predictor_2f_contact.pt and
 #                           policy_contact25_rest05_c3.pt, the arrive and 0.75 m rest policies
 #                           as models/candidates/policy_contact25_arrive.pt, _rest.pt)
+#   9. policy_straight_500 | policy_straight_alpha1_500 (Table 1's policy (10) and policy (1)
+#                           on the packed models, 500 epochs each; models/candidates/)
 # STOP_AFTER=N trains at most N epochs per stage in this run (then exits; run again to
 # continue). NO_PACK=1 skips the final pack. Needs build/gamma.
 set -eu
@@ -151,3 +153,12 @@ stage policy_contact25_rest05_c3 policy configs/policy/policy_contact25_rest05_c
 $G models half --in out/train/policy_contact25_rest05_c3/checkpoints/last.pt \
   --out models/default/policy_contact25_rest05_c3.pt >> "$LOG" 2>&1
 say "campaign: packed models/default/predictor_2f_contact.pt and policy_contact25_rest05_c3.pt"
+# Stage 9: Table 1's policy (10) and policy (1) rows on the packed models themselves (the
+# straight female regressor), the official 500 epochs each, side by side; packed as the
+# candidates of configs/evaluate/control_straight.yaml.
+pair "policy_straight_500 policy configs/policy/policy_straight_500.yaml out/train/policy_straight_500" \
+     "policy_straight_alpha1_500 policy configs/policy/policy_straight_alpha1_500.yaml out/train/policy_straight_alpha1_500"
+for p in policy_straight_500 policy_straight_alpha1_500; do
+  $G models half --in out/train/$p/checkpoints/last.pt --out models/candidates/$p.pt >> "$LOG" 2>&1
+done
+say "campaign: packed models/candidates/policy_straight_500.pt and policy_straight_alpha1_500.pt"

@@ -462,6 +462,13 @@ TEST(SceneRows, TheSummaryNamesTheDeepestVertexsBodyPartAndTime) {
   EXPECT_NE(populateSummaryText(r).find("deepest 3.5 cm (body 2, left_hand, at 1.25 s)\n"),
             std::string::npos)
       << populateSummaryText(r);
+  // The evaluation's row keeps the deepest body's part, over seeds too.
+  PopulateResult other = r;
+  other.bodies[1].mesh_depth = 0.05, other.bodies[1].mesh_deepest_part = "right_foot";
+  EXPECT_EQ(summariseScene("v", "0", {&r}).mesh_deepest_part, "left_hand");
+  const SceneRow both = summariseScene("v", "all", {&r, &other});
+  EXPECT_NEAR(both.mesh_depth, 0.05, 1e-12);
+  EXPECT_EQ(both.mesh_deepest_part, "right_foot");
 }
 
 TEST(Populate, FramesThroughAPrimitive) {

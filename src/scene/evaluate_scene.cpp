@@ -62,7 +62,8 @@ SceneRow summariseScene(const std::string& name, const std::string& seed,
       }
       contact.push_back(b.contact);
       row.mesh_inside += b.mesh_inside;
-      row.mesh_depth = std::max(row.mesh_depth, b.mesh_depth);
+      if (b.mesh_depth > row.mesh_depth)
+        row.mesh_depth = b.mesh_depth, row.mesh_deepest_part = b.mesh_deepest_part;
       row.marker_inside += b.marker_inside;
       row.pelvis_inside += b.pelvis_inside;
       row.feet_off_walkable += b.feet_off_walkable;
@@ -109,7 +110,8 @@ void writeTables(const std::string& dir, const std::vector<SceneRow>& rows) {
   std::ostringstream csv, md;
   nlohmann::json j = nlohmann::json::array();
   csv << "variant,seed,bodies,reached,unreachable,reach_rate,time_to_goal_s,path_ratio,"
-         "path_speed_m_s,mesh_inside,mesh_depth_m,marker_inside,pelvis_inside_frames,"
+         "path_speed_m_s,mesh_inside,mesh_depth_m,mesh_deepest_part,marker_inside,pelvis_inside_"
+         "frames,"
          "feet_off_walkable,feet_off_navmesh,overlap_frames,min_distance_m,contact_median,"
          "skating,primitives_stood,primitives_stood_scene,primitives_waited,crowd_correction_m,"
          "missed_scene,missed_bodies,missed_waited,missed_near,missed_far,body_s_per_s\n";
@@ -121,31 +123,33 @@ void writeTables(const std::string& dir, const std::vector<SceneRow>& rows) {
         "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|"
         "\n";
   for (const auto& r : rows) {
+    const std::string part = r.mesh_deepest_part.empty() ? "" : " (" + r.mesh_deepest_part + ")";
     char b[1400];
     std::snprintf(b, sizeof(b),
-                  "%s,%s,%d,%d,%d,%.3f,%.2f,%.3f,%.3f,%.4f,%.4f,%.4f,%lld,%.4f,%.4f,%lld,%.3f,"
+                  "%s,%s,%d,%d,%d,%.3f,%.2f,%.3f,%.3f,%.4f,%.4f,%s,%.4f,%lld,%.4f,%.4f,%lld,%.3f,"
                   "%.3f,%.3f,%lld,%lld,%lld,%.4f,%d,%d,%d,%d,%d,%.1f\n",
                   r.name.c_str(), r.seed.c_str(), r.bodies, r.reached, r.unreachable, r.reach_rate,
                   r.time_to_goal, r.path_ratio, r.path_speed, r.mesh_inside, r.mesh_depth,
-                  r.marker_inside, static_cast<long long>(r.pelvis_inside), r.feet_off_walkable,
-                  r.feet_off_navmesh, static_cast<long long>(r.overlap_frames), r.min_distance,
-                  r.contact, r.skating, static_cast<long long>(r.stood),
-                  static_cast<long long>(r.stood_scene), static_cast<long long>(r.waited),
-                  r.correction, r.missed_scene, r.missed_bodies, r.missed_waited, r.missed_near,
-                  r.missed_far, r.body_seconds_per_second);
+                  r.mesh_deepest_part.c_str(), r.marker_inside,
+                  static_cast<long long>(r.pelvis_inside), r.feet_off_walkable, r.feet_off_navmesh,
+                  static_cast<long long>(r.overlap_frames), r.min_distance, r.contact, r.skating,
+                  static_cast<long long>(r.stood), static_cast<long long>(r.stood_scene),
+                  static_cast<long long>(r.waited), r.correction, r.missed_scene, r.missed_bodies,
+                  r.missed_waited, r.missed_near, r.missed_far, r.body_seconds_per_second);
     csv << b;
-    std::snprintf(
-        b, sizeof(b),
-        "| %s | %s | %d of %d (%d unreachable) | %.2f | %.1f | %.2f | %.2f | %.2f %% | "
-        "%.1f | %.1f %% | %lld | %.1f %% | %lld | %.2f | %.3f | %.3f | %lld | %lld | "
-        "%lld | %.1f | %d / %d / %d / %d / %d | %.1f |\n",
-        r.name.c_str(), r.seed.c_str(), r.reached, r.bodies, r.unreachable, r.reach_rate,
-        r.time_to_goal, r.path_ratio, r.path_speed, 100 * r.mesh_inside, 100 * r.mesh_depth,
-        100 * r.marker_inside, static_cast<long long>(r.pelvis_inside), 100 * r.feet_off_walkable,
-        static_cast<long long>(r.overlap_frames), r.min_distance, r.contact, r.skating,
-        static_cast<long long>(r.stood), static_cast<long long>(r.stood_scene),
-        static_cast<long long>(r.waited), 100 * r.correction, r.missed_scene, r.missed_bodies,
-        r.missed_waited, r.missed_near, r.missed_far, r.body_seconds_per_second);
+    std::snprintf(b, sizeof(b),
+                  "| %s | %s | %d of %d (%d unreachable) | %.2f | %.1f | %.2f | %.2f | %.2f %% | "
+                  "%.1f%s | %.1f %% | %lld | %.1f %% | %lld | %.2f | %.3f | %.3f | %lld | %lld | "
+                  "%lld | %.1f | %d / %d / %d / %d / %d | %.1f |\n",
+                  r.name.c_str(), r.seed.c_str(), r.reached, r.bodies, r.unreachable, r.reach_rate,
+                  r.time_to_goal, r.path_ratio, r.path_speed, 100 * r.mesh_inside,
+                  100 * r.mesh_depth, part.c_str(), 100 * r.marker_inside,
+                  static_cast<long long>(r.pelvis_inside), 100 * r.feet_off_walkable,
+                  static_cast<long long>(r.overlap_frames), r.min_distance, r.contact, r.skating,
+                  static_cast<long long>(r.stood), static_cast<long long>(r.stood_scene),
+                  static_cast<long long>(r.waited), 100 * r.correction, r.missed_scene,
+                  r.missed_bodies, r.missed_waited, r.missed_near, r.missed_far,
+                  r.body_seconds_per_second);
     md << b;
     j.push_back({{"variant", r.name},
                  {"seed", r.seed},
@@ -158,6 +162,7 @@ void writeTables(const std::string& dir, const std::vector<SceneRow>& rows) {
                  {"path_speed_m_s", r.path_speed},
                  {"mesh_inside", r.mesh_inside},
                  {"mesh_depth_m", r.mesh_depth},
+                 {"mesh_deepest_part", r.mesh_deepest_part},
                  {"marker_inside", r.marker_inside},
                  {"pelvis_inside_frames", r.pelvis_inside},
                  {"feet_off_walkable", r.feet_off_walkable},

@@ -20,24 +20,25 @@ struct SceneRow {
   std::string name;
   std::string seed;  // the seed, or "all" for the total over the seeds
   int bodies = 0, reached = 0, unreachable = 0;
-  double reach_rate = 0;         // reached / bodies with a full path
-  double time_to_goal = 0;       // [s] median over the reached
-  double path_ratio = 0;         // mean walked / navmesh path length over the reached
-  double path_speed = 0;         // [m/s] mean navmesh path length / time to goal, the reached
-  double mesh_inside = 0;        // mean share of walking frames with a vertex > 2 cm inside
-  double mesh_depth = 0;         // [m] deepest vertex inside the scene mesh, all bodies
-  double marker_inside = 0;      // mean share of walking frames with a marker in an obstacle
-  int64_t pelvis_inside = 0;     // frames with a pelvis inside an obstacle, all bodies
-  double feet_off_walkable = 0;  // mean share of walking frames
-  double feet_off_navmesh = 0;   // mean share of walking frames
-  int64_t overlap_frames = 0;    // body-pair frames closer than avoid.min_separation
-  double min_distance = -1;      // [m] closest pelvis pair
-  double contact = 0;            // median of the bodies' Eq. 11 medians
-  double skating = 0;            // mean foot-skating ratio
-  int64_t stood = 0;             // primitives stood before a goal (all candidates rejected)
-  int64_t stood_scene = 0;       // of those, every candidate rejected by the scene
-  int64_t waited = 0;            // primitives stood before a goal as the crowd's plan stood
-  double correction = 0;         // [m] mean crowd re-sync distance
+  double reach_rate = 0;          // reached / bodies with a full path
+  double time_to_goal = 0;        // [s] median over the reached
+  double path_ratio = 0;          // mean walked / navmesh path length over the reached
+  double path_speed = 0;          // [m/s] mean navmesh path length / time to goal, the reached
+  double mesh_inside = 0;         // mean share of walking frames with a vertex > 2 cm inside
+  double mesh_depth = 0;          // [m] deepest vertex inside the scene mesh, all bodies
+  std::string mesh_deepest_part;  // ... its body part (PopulatedBody::mesh_deepest_part)
+  double marker_inside = 0;       // mean share of walking frames with a marker in an obstacle
+  int64_t pelvis_inside = 0;      // frames with a pelvis inside an obstacle, all bodies
+  double feet_off_walkable = 0;   // mean share of walking frames
+  double feet_off_navmesh = 0;    // mean share of walking frames
+  int64_t overlap_frames = 0;     // body-pair frames closer than avoid.min_separation
+  double min_distance = -1;       // [m] closest pelvis pair
+  double contact = 0;             // median of the bodies' Eq. 11 medians
+  double skating = 0;             // mean foot-skating ratio
+  int64_t stood = 0;              // primitives stood before a goal (all candidates rejected)
+  int64_t stood_scene = 0;        // of those, every candidate rejected by the scene
+  int64_t waited = 0;             // primitives stood before a goal as the crowd's plan stood
+  double correction = 0;          // [m] mean crowd re-sync distance
   // The bodies with a full path that missed their goals, by cause (missedCause, populate.h):
   // stood by the scene, stood by the other bodies, waited for the plan, out of time near
   // the goal, far from it.
