@@ -147,11 +147,7 @@ StartPoseFit startPoseFit(const PopulateConfig& c, InferenceModels& models, cons
   f.feet_off = pen.off_walkable[0];
   // Every vertex too: a toe or a shoulder between markers goes through a wall where the
   // markers and capsules stay clear, and the first frame of the motion is this pose.
-  auto vs = verts.contiguous();
-  const float* v = vs.data_ptr<float>();
-  for (int64_t k = 0; k < vs.size(1); ++k)
-    f.vertex_depth =
-        std::max(f.vertex_depth, -map.obstacleDistance(v[3 * k], v[3 * k + 1], v[3 * k + 2]));
+  f.vertex_depth = scenePenetration(map, verts, {}).depth[0];
   f.score = std::max(f.depth, f.vertex_depth) - static_cast<float>(c.avoid.penetration_slack);
   const float* q = mk.data_ptr<float>();
   f.clearance = 1e9f;
