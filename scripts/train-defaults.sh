@@ -14,24 +14,30 @@
 #   2b. regressor_male_ft  | regressor_female_ft  (40 more epochs at half the rate, from 2)
 #   3. predictor_1f_rollout | predictor_2f_rollout (from stage 1's weights)
 #   4. poseprior
-#   5. policy              (PPO on the frozen models of 1-4)
+#   5. policy              (PPO on the frozen models of 1-4; models/default/policy.pt)
 #   6. policy_scene        (after the pack: the policy that sees the floor, PPO in 20 random
 #                           rooms on the packed models; packed as models/default/policy_scene.pt)
 #   7. policy_500, policy_progress (the packed policy on to 500 epochs, then 150 with the
 #                           progress reward; packed as models/default/policy_progress.pt, which
 #                           draws a quarter of the populations' search children)
 #   8. predictor_2f_contact, policy_contact16, policy_contact25, policy_contact25_c2,
-#                           policy_contact25_arrive, policy_contact25_rest, _rest05, _rest05_c3
+#                           policy_contact25_arrive, policy_contact25_rest05, _rest05_c3
 #                           (Table 1's fastest row, issue 30: stage 1's 2-frame predictor
 #                           fine-tuned with the prior-contact term, then the half copy of stage
-#                           7's 500-epoch policy trained on it with the progress reward, 1.6 m/s,
-#                           2.5 m/s, the contact reward doubled, the arrive reward, the rest term
-#                           over 0.75 m and over 0.5 m, the contact reward tripled; packed as
+#                           9's 500-epoch policy (10) trained on it with the progress reward,
+#                           1.6 m/s, 2.5 m/s, the contact reward doubled, the arrive reward, the
+#                           rest term over 0.5 m, the contact reward tripled (stage 9 therefore
+#                           runs before these policies); packed as
 #                           models/default/predictor_2f_contact.pt and
-#                           policy_contact25_rest05_c3.pt, the arrive and 0.75 m rest policies
-#                           as models/candidates/policy_contact25_arrive.pt, _rest.pt)
+#                           policy_contact25_rest05_c3.pt)
 #   9. policy_straight_500 | policy_straight_alpha1_500 (Table 1's policy (10) and policy (1)
-#                           on the packed models, 500 epochs each; models/candidates/)
+#                           on the packed models, 500 epochs each; models/candidates/; run
+#                           after stage 8's predictor, before its policies)
+# Stages 5-7 give other files than the shipped policy.pt, policy_scene.pt and
+# policy_progress.pt, which were trained with the female regressor of before (it turned the
+# left shin; docs/training.md): retrained on the straight one, the populations' policies
+# measured worse in the demo rooms (docs/benchmarks.md), so those files stay as shipped.
+# The other stages run the configs and starting points their shipped files were trained with.
 # STOP_AFTER=N trains at most N epochs per stage in this run (then exits; run again to
 # continue). NO_PACK=1 skips the final pack. Needs build/gamma.
 set -eu
@@ -120,13 +126,18 @@ $G models half --in out/train/policy_progress/checkpoints/last.pt \
 say "campaign: packed models/default/policy_progress.pt"
 stage predictor_2f_contact predictor configs/train/predictor_2f_contact_real.yaml \
   out/train/contact/predictor_2f $R/predictor_2f/checkpoints/last.pt
-# The measured chain started from the half copy of the 500-epoch policy
-# (models/candidates/policy_500.pt); the same copy, made here, reproduces it.
-[ -f out/train/policy_default_500/half.pt ] ||
-  $G models half --in out/train/policy_default_500/checkpoints/last.pt \
-    --out out/train/policy_default_500/half.pt >> "$LOG" 2>&1
+# Stage 9: Table 1's policy (10) and policy (1) rows on the packed models themselves (the
+# straight female regressor), the official 500 epochs each, side by side; packed as the
+# candidates of configs/evaluate/control.yaml's policy rows. Stage 8's policy chain starts
+# from the policy (10) one's half copy.
+pair "policy_straight_500 policy configs/policy/policy_straight_500.yaml out/train/policy_straight_500" \
+     "policy_straight_alpha1_500 policy configs/policy/policy_straight_alpha1_500.yaml out/train/policy_straight_alpha1_500"
+for p in policy_straight_500 policy_straight_alpha1_500; do
+  $G models half --in out/train/$p/checkpoints/last.pt --out models/candidates/$p.pt >> "$LOG" 2>&1
+done
+say "campaign: packed models/candidates/policy_straight_500.pt and policy_straight_alpha1_500.pt"
 stage policy_contact16 policy configs/policy/policy_contact16.yaml out/train/policy_contact16 \
-  out/train/policy_default_500/half.pt
+  models/candidates/policy_straight_500.pt
 stage policy_contact25 policy configs/policy/policy_contact25.yaml out/train/policy_contact25 \
   out/train/policy_contact16/checkpoints/last.pt
 stage policy_contact25_c2 policy configs/policy/policy_contact25_c2.yaml \
@@ -136,16 +147,14 @@ $G models half --in out/train/contact/predictor_2f/checkpoints/last.pt \
 stage policy_contact25_arrive policy configs/policy/policy_contact25_arrive.yaml \
   out/train/policy_contact25_arrive out/train/policy_contact25_c2/checkpoints/last.pt
 $G models half --in out/train/policy_contact25_arrive/checkpoints/last.pt \
-  --out models/candidates/policy_contact25_arrive.pt >> "$LOG" 2>&1
-# The measured rest runs started from that half copy, on the packed contact-term predictor:
-# over 0.75 m (a candidate), and over 0.5 m, then with the contact reward 3 (the shipped row)
-# from the half copy of the 0.5 m run.
-stage policy_contact25_rest policy configs/policy/policy_contact25_rest.yaml \
-  out/train/policy_contact25_rest models/candidates/policy_contact25_arrive.pt
-$G models half --in out/train/policy_contact25_rest/checkpoints/last.pt \
-  --out models/candidates/policy_contact25_rest.pt >> "$LOG" 2>&1
+  --out out/train/policy_contact25_arrive/half.pt >> "$LOG" 2>&1
+# The rest run starts from that half copy, on the packed contact-term predictor (over 0.5 m),
+# then the contact reward 3 (the shipped row) from the half copy of the 0.5 m run. (The
+# candidates models/candidates/policy_contact25_arrive.pt and policy_contact25_rest.pt, the
+# latter over 0.75 m with configs/policy/policy_contact25_rest.yaml, are the chain of before,
+# trained from stage 7's 500-epoch policy with the female regressor of before.)
 stage policy_contact25_rest05 policy configs/policy/policy_contact25_rest05.yaml \
-  out/train/policy_contact25_rest05 models/candidates/policy_contact25_arrive.pt
+  out/train/policy_contact25_rest05 out/train/policy_contact25_arrive/half.pt
 $G models half --in out/train/policy_contact25_rest05/checkpoints/last.pt \
   --out out/train/policy_contact25_rest05/half.pt >> "$LOG" 2>&1
 stage policy_contact25_rest05_c3 policy configs/policy/policy_contact25_rest05_c3.yaml \
@@ -153,12 +162,3 @@ stage policy_contact25_rest05_c3 policy configs/policy/policy_contact25_rest05_c
 $G models half --in out/train/policy_contact25_rest05_c3/checkpoints/last.pt \
   --out models/default/policy_contact25_rest05_c3.pt >> "$LOG" 2>&1
 say "campaign: packed models/default/predictor_2f_contact.pt and policy_contact25_rest05_c3.pt"
-# Stage 9: Table 1's policy (10) and policy (1) rows on the packed models themselves (the
-# straight female regressor), the official 500 epochs each, side by side; packed as the
-# candidates of configs/evaluate/control_straight.yaml.
-pair "policy_straight_500 policy configs/policy/policy_straight_500.yaml out/train/policy_straight_500" \
-     "policy_straight_alpha1_500 policy configs/policy/policy_straight_alpha1_500.yaml out/train/policy_straight_alpha1_500"
-for p in policy_straight_500 policy_straight_alpha1_500; do
-  $G models half --in out/train/$p/checkpoints/last.pt --out models/candidates/$p.pt >> "$LOG" 2>&1
-done
-say "campaign: packed models/candidates/policy_straight_500.pt and policy_straight_alpha1_500.pt"

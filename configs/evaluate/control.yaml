@@ -23,28 +23,27 @@ batch_episodes: 10
 seed: 0
 output_dir: ../../out/evaluate/control
 rows:
-  # After `gamma train predictor --config configs/train/predictor_{1f,2f}_gcvae.yaml`:
-  # - name: g-CVAE
-  #   latent: gaussian
-  #   predictor_1f: ../../out/train/predictor_1f_gcvae/checkpoints/last.pt
-  #   predictor_2f: ../../out/train/predictor_2f_gcvae/checkpoints/last.pt
+  # The paper's rows on the shipped models. g-CVAE: the goal-conditioned marker predictors
+  # (configs/train/predictor_{1f,2f}_gcvae_real.yaml; docs/training.md) with
+  # z ~ N(0, I), no policy.
   - name: random z (no policy)
     latent: gaussian
+  - name: g-CVAE
+    latent: gaussian
+    predictor_1f: ../../models/candidates/predictor_1f_gcvae.pt
+    predictor_2f: ../../models/candidates/predictor_2f_gcvae.pt
+  # Policies (1) and (10): PPO on the packed models, the official 500 epochs each
+  # (scripts/train-defaults.sh, stage 9; configs/policy/policy_straight_alpha1_500.yaml and
+  # policy_straight_500.yaml). The populations keep models/default/policy.pt (60 epochs).
+  - name: policy (1)
+    policy: ../../models/candidates/policy_straight_alpha1_500.pt
   - name: policy (10)
-    policy: ../../models/default/policy.pt
-  # After `gamma train policy --config configs/policy/policy_alpha1.yaml`:
-  # - name: policy (1)
-  #   policy: ../../out/train/policy_alpha1/checkpoints/last.pt
-  # After `gamma train policy --config configs/policy/policy_fast.yaml` (and _alpha1):
-  # - name: policy (10) fast
-  #   policy: ../../out/train/policy_fast/checkpoints/last.pt
-  # - name: policy (1) fast
-  #   policy: ../../out/train/policy_fast_alpha1/checkpoints/last.pt
+    policy: ../../models/candidates/policy_straight_500.pt
   - name: policy (10) + top 1
-    policy: ../../models/default/policy.pt
+    policy: ../../models/candidates/policy_straight_500.pt
     keep: 1
   - name: policy (10) + top 4
-    policy: ../../models/default/policy.pt
+    policy: ../../models/candidates/policy_straight_500.pt
     keep: 4
   # Ours (issue 30): the progress policy (10) with the arrive and rest rewards and the contact
   # reward three times the paper's, on the 2-frame predictor fine-tuned with the prior-contact

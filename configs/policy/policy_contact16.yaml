@@ -3,8 +3,10 @@
 # shipped one): the progress policy (10) on the 2-frame predictor
 # fine-tuned with the prior-contact term (configs/train/predictor_2f_contact_real.yaml), with
 # the floor anchor and no blending, progress full at 1.6 m/s, 100 epochs:
-#   gamma train policy --config THIS --init-from models/candidates/policy_500.pt
-# models/candidates/policy_contact16.pt is the half copy; Table 1 in
+#   gamma train policy --config THIS --init-from models/candidates/policy_straight_500.pt
+# (stage 9's 500-epoch policy; the chain of before started from models/candidates/policy_500.pt,
+# trained with the female regressor of before, and models/candidates/policy_contact16.pt is
+# its half copy); Table 1 in
 # configs/evaluate/control_contact.yaml (docs/benchmarks.md).
 body:
   model_dir: ../../models/synthetic

@@ -4,8 +4,8 @@
 # coming to rest near the goal), on the 2-frame predictor fine-tuned with the prior-contact
 # term, with the floor anchor and no blending:
 #   gamma train policy --config THIS --init-from out/train/policy_contact25_c2/checkpoints/last.pt
-# models/default/policy_contact25_arrive.pt is the half copy; Table 1 in
-# configs/evaluate/control.yaml, its last row (docs/benchmarks.md).
+# Its half copy starts policy_contact25_rest05.yaml (models/candidates/
+# policy_contact25_arrive.pt is the one of the chain of before, docs/benchmarks.md).
 body:
   model_dir: ../../models/synthetic
 models:
