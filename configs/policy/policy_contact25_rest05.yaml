@@ -1,8 +1,9 @@
 # A step of issue 30's shipped row (scripts/train-defaults.sh, stage 8): the arrive policy
-# (policy_contact25_arrive.yaml, the half copy of its run) continued 100 epochs with the rest term (reward.rest_radius, ours) graded over 0.5 m: a
-# primitive that starts within 0.5 m of the goal earns exp(-v / arrive_speed), scaled by
-# 1 - d / 0.5, in place of the path and progress terms (policy_contact25_rest.yaml: the same
-# over 0.75 m). Then policy_contact25_rest05_c3.yaml.
+# (policy_contact25_arrive.yaml, the half copy of its run) continued 100 epochs with the rest
+# term (reward.rest_radius, ours) graded over 0.5 m: a primitive that starts within 0.5 m of
+# the goal earns exp(-v / arrive_speed), scaled by 1 - d / 0.5, in place of the path and
+# progress terms (policy_contact25_rest.yaml: the same over 0.75 m). Then
+# policy_contact25_rest05_c3.yaml.
 #   gamma train policy --config THIS --init-from ../../out/train/policy_contact25_arrive/half.pt
 # (the half copy of that run's last.pt, `gamma models half`; the chain of before, with the
 # female regressor of before, started from models/candidates/policy_contact25_arrive.pt)

@@ -3,7 +3,7 @@
 # discount 0.5) from scratch on the packed models of models/default (the straight female
 # regressor), all of the official 500 epochs. Its best.pt by the convergence rule
 # (ppo.patience: 50) would be epoch 78's; docs/benchmarks.md has both. Half copy:
-# models/candidates/policy_straight_alpha1_500.pt (configs/evaluate/control_straight.yaml).
+# models/candidates/policy_straight_alpha1_500.pt (configs/evaluate/control.yaml's policy rows).
 #   gamma train policy --config configs/policy/policy_straight_alpha1_500.yaml   (--resume continues)
 body:
   model_dir: ../../models/synthetic

@@ -110,9 +110,9 @@ void writeTables(const std::string& dir, const std::vector<SceneRow>& rows) {
   std::ostringstream csv, md;
   nlohmann::json j = nlohmann::json::array();
   csv << "variant,seed,bodies,reached,unreachable,reach_rate,time_to_goal_s,path_ratio,"
-         "path_speed_m_s,mesh_inside,mesh_depth_m,mesh_deepest_part,marker_inside,pelvis_inside_"
-         "frames,"
-         "feet_off_walkable,feet_off_navmesh,overlap_frames,min_distance_m,contact_median,"
+         "path_speed_m_s,mesh_inside,mesh_depth_m,mesh_deepest_part,marker_inside,"
+         "pelvis_inside_frames,feet_off_walkable,feet_off_navmesh,overlap_frames,min_distance_m,"
+         "contact_median,"
          "skating,primitives_stood,primitives_stood_scene,primitives_waited,crowd_correction_m,"
          "missed_scene,missed_bodies,missed_waited,missed_near,missed_far,body_s_per_s\n";
   md << "| variant | seed | reached | reach rate | time to goal [s] | walked / path | path / "
