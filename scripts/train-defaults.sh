@@ -33,10 +33,10 @@
 #   9. policy_straight_500 | policy_straight_alpha1_500 (Table 1's policy (10) and policy (1)
 #                           on the packed models, 500 epochs each; models/candidates/; run
 #                           after stage 8's predictor, before its policies)
-# Stages 5-7 give other files than the shipped policy.pt, policy_scene.pt and
-# policy_progress.pt, which were trained with the female regressor of before (it turned the
-# left shin; docs/training.md): retrained on the straight one, the populations' policies
-# measured worse in the demo rooms (docs/benchmarks.md), so those files stay as shipped.
+# Stages 5 and 7 give other files than the shipped policy.pt and policy_progress.pt, which
+# were trained with the female regressor of before (it turned the left shin;
+# docs/training.md): retrained on the straight one, the populations' policies measured worse
+# in the demo rooms (docs/benchmarks.md), so those files stay as shipped.
 # The other stages run the configs and starting points their shipped files were trained with.
 # STOP_AFTER=N trains at most N epochs per stage in this run (then exits; run again to
 # continue). NO_PACK=1 skips the final pack. Needs build/gamma.
