@@ -465,9 +465,14 @@ TEST(Policy, TrainingRunsResumesAndFeedsTheControlTable) {
          // differs from the same row without it.
          "  - {name: anchored, policy: pol/checkpoints/last.pt, keep: 2,\n"
          "     synthesis: {floor_anchor: true}}\n"
+         // The row's own search keys: a goal term 1000 times the official one picks
+         // other children than row 2's.
+         "  - {name: pulled, policy: pol/checkpoints/last.pt, keep: 2,\n"
+         "     search: {weight_goal: 50}}\n"
          "output_dir: eval\n";
   ControlResult r = runEvaluateControl(loadEvaluateControlConfig(dir + "/e.yaml"), true);
-  ASSERT_EQ(r.rows.size(), 6u);
+  ASSERT_EQ(r.rows.size(), 7u);
+  EXPECT_NE(r.rows[6].avg_dist, r.rows[2].avg_dist);
   EXPECT_DOUBLE_EQ(r.rows[3].avg_dist, r.rows[2].avg_dist);
   EXPECT_DOUBLE_EQ(r.rows[3].contact, r.rows[2].contact);
   EXPECT_NE(r.rows[4].avg_dist, r.rows[2].avg_dist);
@@ -651,6 +656,32 @@ TEST(Policy, ConfigErrorsNameTheKey) {
   EXPECT_TRUE(s2.rows[1].synthesis.floor_anchor);
   EXPECT_FALSE(s2.rows[0].synthesis.floor_anchor);
   EXPECT_DOUBLE_EQ(s2.rows[1].synthesis.latent_std, 2.0);
+  // So do a row's search keys, key by key, and the resolved config keeps them.
+  std::ofstream(dir + "/q.yaml") << test::tinyModelsYaml()
+                                 << "search: {weight_goal: 0.1}\n"
+                                    "rows:\n  - {name: a, latent: gaussian}\n"
+                                    "  - {name: b, latent: gaussian, keep: 1, search: "
+                                    "{goal_near: 0.3, weight_goal_near: 5}}\noutput_dir: o\n";
+  const EvaluateControlConfig q = loadEvaluateControlConfig(dir + "/q.yaml");
+  EXPECT_DOUBLE_EQ(q.rows[0].search.goal_near, 0.0);
+  EXPECT_DOUBLE_EQ(q.rows[0].search.weight_goal, 0.1);
+  EXPECT_DOUBLE_EQ(q.rows[1].search.goal_near, 0.3);
+  EXPECT_DOUBLE_EQ(q.rows[1].search.weight_goal_near, 5.0);
+  EXPECT_DOUBLE_EQ(q.rows[1].search.weight_goal, 0.1);
+  std::ofstream(dir + "/q2.yaml") << toYaml(q);
+  const EvaluateControlConfig q2 = loadEvaluateControlConfig(dir + "/q2.yaml");
+  EXPECT_DOUBLE_EQ(q2.rows[1].search.goal_near, 0.3);
+  EXPECT_DOUBLE_EQ(q2.rows[0].search.goal_near, 0.0);
+  std::ofstream(dir + "/q3.yaml") << test::tinyModelsYaml()
+                                  << "rows:\n  - {name: a, latent: gaussian, search: "
+                                     "{goal_neer: 0.3}}\noutput_dir: o\n";
+  try {
+    loadEvaluateControlConfig(dir + "/q3.yaml");
+    FAIL();
+  } catch (const ConfigError& e) {
+    EXPECT_NE(std::string(e.what()).find("rows[0].search.goal_neer"), std::string::npos)
+        << e.what();
+  }
   // Unknown synthesis keys in a row are errors naming the row.
   std::ofstream(dir + "/s3.yaml") << test::tinyModelsYaml()
                                   << "rows:\n  - {name: a, latent: gaussian, synthesis: "

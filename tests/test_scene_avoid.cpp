@@ -624,6 +624,47 @@ TEST(SpaceTimePlanner, OthersPlanRoundAStuckAgentWhereItStands) {
   EXPECT_TRUE(stuck[0] && stuck[1]);
 }
 
+TEST(SpaceTimePlanner, AGrowingMarginLetsAgentsCloserThanTheirDiscsPart) {
+  // Discs of 0.38 m (0.6 m separation + 0.08 m margin each): agent 0 stands at its goal,
+  // agent 1 east of it with its goal 1.5 m north, their cells 0.5 m apart (bodies 0.6 m
+  // apart can be, on the 0.1 m grid): deeper in agent 0's disc than two steps lead out.
+  Baked b = bake(test::roomObj("stp_grow", 8, 4, {}));
+  struct Out {
+    bool reached;
+    float north_2s, closest;
+  };
+  auto run = [&](double grow) {
+    SpaceTimePlanner::Options o;
+    o.cell = 0.1;
+    o.window = 6;
+    o.margin = 0.08;
+    o.grow = grow;
+    SpaceTimePlanner p(b.nav, o);
+    p.add(4.0f, 2.0f, 0.38f);
+    p.add(4.5f, 3.5f, 0.38f);
+    p.plan({4.0f, 2.0f, 4.5f, 2.0f}, {1, 0});
+    const auto a0 = p.at(0, 0), c0 = p.at(1, 0);                         // the cells' centres
+    EXPECT_NEAR(std::hypot(a0[0] - c0[0], a0[1] - c0[1]), 0.5f, 1e-4f);  // two steps: <= 0.73
+    Out r{p.reaches(1), p.at(1, 2.0)[1] - c0[1], 1e9f};
+    for (double t = std::max(grow, p.stepSeconds()); t <= o.window; t += p.stepSeconds()) {
+      const auto a = p.at(0, t), c = p.at(1, t);
+      r.closest = std::min(r.closest, std::hypot(a[0] - c[0], a[1] - c[1]));
+    }
+    return r;
+  };
+  // Full discs from the first step: boxed in, the plan takes its one free step and ends
+  // there.
+  const Out boxed = run(0);
+  EXPECT_FALSE(boxed.reached);
+  EXPECT_LT(boxed.north_2s, 0.2f);
+  // The margin growing over 1 s: the plan walks north out of the disc, to the goal, and
+  // keeps the full discs apart from 1 s on (within a cell).
+  const Out parts = run(1.0);
+  EXPECT_TRUE(parts.reached);
+  EXPECT_GT(parts.north_2s, 1.0f);
+  EXPECT_GE(parts.closest, 0.76f - 0.1f);
+}
+
 TEST(SpaceTimePlanner, AnEdgeCostKeepsPlansOffTheWallsWhereTheWayIsWide) {
   // An open 8 x 4 m room (navmesh y in [0.3, 3.7] for the 0.2 m agent); start and goal
   // 0.2 m inside its south edge, 5 m apart.

@@ -41,7 +41,7 @@ ControlResult runEvaluateControl(const EvaluateControlConfig& c, bool quiet) {
       fast = loadGammaPolicy(row.fast_policy, models.numMarkers(), models.zDim());
     // Search rows: one body per pair, K kept nodes with clones/K children each.
     PolicyEnvConfig env = c.env;
-    SearchConfig search = c.search;
+    SearchConfig search = row.search;
     if (row.keep > 0) {
       env.clones = 1;
       search.keep = row.keep;

@@ -126,11 +126,12 @@ void describeControl(Section& s, EvaluateControlConfig& c) {
   s.number("batch_episodes", c.batch_episodes, 1, 1000, "count", "episodes simulated together");
   s.number("seed", c.seed, 0, 1e18, "", "random seed of bodies and goals (the same per row)");
   s.path("output_dir", c.output_dir, "folder for the table");
-  ControlRow proto;  // rows start from the top-level synthesis keys
+  ControlRow proto;  // rows start from the top-level synthesis and search keys
   proto.synthesis = c.synthesis;
+  proto.search = c.search;
   s.items("rows", c.rows, proto, ItemStyle{}, "a list of mappings with a 'name' each",
           "rows of Table 1: {name, latent, policy, predictor_1f, predictor_2f, keep, "
-          "policy_mean, fast_policy, fast_share, synthesis} (docs/inference.md)",
+          "policy_mean, fast_policy, fast_share, synthesis, search} (docs/inference.md)",
           [](Section& r, ControlRow& row) {
             r.string("name", row.name, "row label");
             r.require(!row.name.empty(), r.full("name"), "a non-empty row name");
@@ -146,7 +147,8 @@ void describeControl(Section& s, EvaluateControlConfig& c) {
                    "second policy drawing fast_share of every node's children (search rows)");
             r.number("fast_share", row.fast_share, 0, 1, "fraction",
                      "share of each node's children drawn from fast_policy");
-            readSynthesis(r, row.synthesis);  // keys not given: the top-level synthesis'
+            readSynthesis(r, row.synthesis);          // keys not given: the top-level synthesis'
+            readSearch(r.sub("search"), row.search);  // and search's
             r.finish();
             r.require(row.fast_policy.empty() || (row.latent == "policy" && row.keep > 0),
                       r.full("fast_policy"), "a search row (keep > 0) with latent policy");

@@ -95,6 +95,9 @@ struct ControlRow {
   // The top-level synthesis keys, each overridable per row (a policy runs best on the
   // synthesis it was trained with, e.g. the floor anchor).
   SynthesisConfig synthesis;
+  // The top-level search keys, each overridable per row (a row's own arrival term leaves
+  // the paper's rows on the official cost); children and keep come from keep and env.clones.
+  SearchConfig search;
 };
 
 // `gamma evaluate control --config`: the Table-1 protocol.

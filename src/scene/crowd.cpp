@@ -160,6 +160,8 @@ void Crowd::advance(double seconds) {
     o.window = m.c.plan_window;
     o.edge = m.c.plan_edge;
     o.give_way = m.c.give_way;
+    o.margin = m.c.radius_margin;
+    o.grow = m.c.margin_grow;
     m.planner = std::make_unique<SpaceTimePlanner>(*m.nav, o);
     for (const auto& a : m.agents) m.planner->add(a.goal[0], a.goal[1], a.radius);
   }

@@ -20,7 +20,11 @@ constexpr int kYieldMax = 100;
 }  // namespace
 
 SpaceTimePlanner::SpaceTimePlanner(const NavMesh& nav, const Options& o)
-    : cell_(o.cell), dt_(o.cell / o.speed), give_way_(o.give_way) {
+    : cell_(o.cell),
+      dt_(o.cell / o.speed),
+      give_way_(o.give_way),
+      margin_(o.grow > 0 ? o.margin : 0),
+      grow_(o.grow) {
   steps_ = std::max(2, static_cast<int>(std::ceil(o.window / dt_)));
   float lo[2] = {1e30f, 1e30f}, hi[2] = {-1e30f, -1e30f};
   for (const auto& ol : nav.polygonOutlines())
@@ -170,8 +174,13 @@ std::vector<uint8_t> SpaceTimePlanner::giveWay(const std::vector<int>& start,
   return parked;
 }
 
+float SpaceTimePlanner::shrink(int t) const {
+  if (grow_ <= 0) return 0.f;
+  return static_cast<float>(2 * margin_ * std::max(0.0, 1 - t * dt_ / grow_));
+}
+
 void SpaceTimePlanner::mark(int c, int t, float radius, int delta) {
-  const float r = radius + rmax_;
+  const float r = radius + rmax_ - shrink(t);
   const int reach = static_cast<int>(std::ceil(r / cell_));
   const int i = c % nx_, j = c / nx_;
   uint8_t* row = &reserved_[static_cast<size_t>(t) * walk_.size()];

@@ -36,6 +36,14 @@ class SpaceTimePlanner {
     // and returns (off: agents at their goals never move, and one standing in a door
     // or a corridor closes it for good).
     bool give_way = false;
+    // The discs' margin grows with the plan's time: each disc is `margin` [m] less than its
+    // radius now and grows linearly to its radius `grow` [s] into the plan. Where the bodies
+    // are now is known (they keep the separation, 2 (radius - margin) apart), where they
+    // will be is not (a body follows its plan to within several centimetres): two agents
+    // standing closer than their discs are not boxed in, and their plans part over the
+    // first `grow` seconds (0: the full discs from the first step).
+    double margin = 0;
+    double grow = 0;
   };
   SpaceTimePlanner(const NavMesh& nav, const Options& o);
 
@@ -76,6 +84,7 @@ class SpaceTimePlanner {
   int cellOf(float x, float y) const;  // nearest walkable cell, -1 when none near
   std::array<float, 2> centre(int c) const;
   void mark(int c, int t, float radius, int delta);  // reservation counts around c at step t
+  float shrink(int t) const;  // [m] the discs' sum less than their radii at step t (Options::grow)
   void planOne(int k, int start, bool stay, bool yielding = false);
   // Which agents at their goals give way this plan; returns those that stay.
   std::vector<uint8_t> giveWay(const std::vector<int>& start, const std::vector<uint8_t>& arrived);
@@ -92,6 +101,7 @@ class SpaceTimePlanner {
   std::vector<float> edge_cost_;  // [cells] extra cost of a step into each cell
   std::vector<Agent> agents_;
   bool give_way_ = false;
+  double margin_ = 0, grow_ = 0;
   float rmax_ = 0;
   int shift_ = 0;                  // time steps from the last plan to this one
   std::vector<uint8_t> parked_;    // who stays put (arrived, not giving way) in the distance fields

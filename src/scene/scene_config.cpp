@@ -82,6 +82,11 @@ void readCrowd(Section s, CrowdConfig& c) {
             "body follows its navmesh waypoints, src/scene/path_follow.h)");
   s.number("radius_margin", c.radius_margin, 0, 1, "m",
            "added to half of avoid.min_separation for each agent's disc");
+  s.number("margin_grow", c.margin_grow, 0, 60, "s",
+           "the plan's discs start radius_margin smaller (the bodies' own separation) and "
+           "grow to their size this far into the plan: bodies standing closer than the discs "
+           "are not boxed in, their plans part over this time (0: full discs from the "
+           "first step)");
   s.boolean("radius_from_body", c.radius_from_body,
             "the disc holds the body's start pose instead (its farthest marker from the "
             "pelvis, plus radius_margin), when that is larger");

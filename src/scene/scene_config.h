@@ -65,6 +65,7 @@ struct AvoidConfig {
 struct CrowdConfig {
   bool enabled = true;
   double radius_margin = 0.08;
+  double margin_grow = 1.5;
   bool radius_from_body = false;
   double max_speed = 1.2;
   double max_acceleration = 3.0;
