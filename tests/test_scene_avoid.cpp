@@ -1348,6 +1348,7 @@ TEST(EvaluateSceneConfig, VariantsOverrideTheBaseAndBadOnesAreErrors) {
   // Bad crowd settings name their key.
   EXPECT_NE(err("crowd: {max_speed: 0}\n").find("crowd.max_speed"), std::string::npos);
   EXPECT_NE(err("crowd: {radius_margin: -0.1}\n").find("crowd.radius_margin"), std::string::npos);
+  EXPECT_NE(err("crowd: {margin_grow: -1}\n").find("crowd.margin_grow"), std::string::npos);
   EXPECT_NE(err("crowd: {avoidance_quality: 4}\n").find("crowd.avoidance_quality"),
             std::string::npos);
   EXPECT_NE(err("seeds: [1, x]\n").find("seeds"), std::string::npos);
