@@ -618,23 +618,22 @@ TEST(Policy, DataParallelEvaluationAndGenerationEqualOneProcess) {
 
 TEST(Policy, ConfigErrorsNameTheKey) {
   const std::string dir = test::scratchDir("rl_cfg");
+  // The config at `path` must fail to load with an error that names `key`.
+  auto expectError = [](const std::string& path, const std::string& key) {
+    try {
+      loadEvaluateControlConfig(path);
+      ADD_FAILURE() << path << " loaded without error";
+    } catch (const ConfigError& e) {
+      EXPECT_NE(std::string(e.what()).find(key), std::string::npos) << e.what();
+    }
+  };
   std::ofstream(dir + "/e.yaml") << test::tinyModelsYaml()
                                  << "rows:\n  - {name: x}\noutput_dir: o\n";
-  try {
-    loadEvaluateControlConfig(dir + "/e.yaml");
-    FAIL();
-  } catch (const ConfigError& e) {
-    EXPECT_NE(std::string(e.what()).find("rows[0].policy"), std::string::npos) << e.what();
-  }
+  expectError(dir + "/e.yaml", "rows[0].policy");
   std::ofstream(dir + "/f.yaml") << test::tinyModelsYaml()
                                  << "rows:\n  - {name: x, policy: p.pt, fast_policy: f.pt}\n"
                                     "output_dir: o\n";
-  try {
-    loadEvaluateControlConfig(dir + "/f.yaml");  // keep 0: no children to share
-    FAIL();
-  } catch (const ConfigError& e) {
-    EXPECT_NE(std::string(e.what()).find("rows[0].fast_policy"), std::string::npos) << e.what();
-  }
+  expectError(dir + "/f.yaml", "rows[0].fast_policy");  // keep 0: no children to share
   std::ofstream(dir + "/p.yaml") << test::tinyModelsYaml() << "ppo: {clip: 3}\noutput_dir: o\n";
   EXPECT_THROW(loadTrainPolicyConfig(dir + "/p.yaml"), ConfigError);
   // A row's synthesis keys override the top-level ones, key by key; the others inherit.
@@ -675,24 +674,12 @@ TEST(Policy, ConfigErrorsNameTheKey) {
   std::ofstream(dir + "/q3.yaml") << test::tinyModelsYaml()
                                   << "rows:\n  - {name: a, latent: gaussian, search: "
                                      "{goal_neer: 0.3}}\noutput_dir: o\n";
-  try {
-    loadEvaluateControlConfig(dir + "/q3.yaml");
-    FAIL();
-  } catch (const ConfigError& e) {
-    EXPECT_NE(std::string(e.what()).find("rows[0].search.goal_neer"), std::string::npos)
-        << e.what();
-  }
+  expectError(dir + "/q3.yaml", "rows[0].search.goal_neer");
   // Unknown synthesis keys in a row are errors naming the row.
   std::ofstream(dir + "/s3.yaml") << test::tinyModelsYaml()
                                   << "rows:\n  - {name: a, latent: gaussian, synthesis: "
                                      "{floor_ankor: true}}\noutput_dir: o\n";
-  try {
-    loadEvaluateControlConfig(dir + "/s3.yaml");
-    FAIL();
-  } catch (const ConfigError& e) {
-    EXPECT_NE(std::string(e.what()).find("rows[0].synthesis.floor_ankor"), std::string::npos)
-        << e.what();
-  }
+  expectError(dir + "/s3.yaml", "rows[0].synthesis.floor_ankor");
 }
 
 }  // namespace

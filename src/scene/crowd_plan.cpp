@@ -23,7 +23,7 @@ SpaceTimePlanner::SpaceTimePlanner(const NavMesh& nav, const Options& o)
     : cell_(o.cell),
       dt_(o.cell / o.speed),
       give_way_(o.give_way),
-      margin_(o.grow > 0 ? o.margin : 0),
+      margin_(o.margin),
       grow_(o.grow) {
   steps_ = std::max(2, static_cast<int>(std::ceil(o.window / dt_)));
   float lo[2] = {1e30f, 1e30f}, hi[2] = {-1e30f, -1e30f};
