@@ -665,6 +665,43 @@ TEST(SpaceTimePlanner, AGrowingMarginLetsAgentsCloserThanTheirDiscsPart) {
   EXPECT_GE(parts.closest, 0.76f - 0.1f);
 }
 
+TEST(SpaceTimePlanner, ATrailKeepsAFollowerBehindWhereItsLeaderWasAShareOfTheTimeIn) {
+  // A corridor one agent wide (y in [1.5, 2.5], the navmesh's band 0.6 m): agent 0 leads
+  // from x = 3 to 10, agent 1 follows 1 m behind it, both planned from where they stand.
+  Baked b =
+      bake(test::roomObj("stp_trail", 12, 4, {{0, 0, 0, 12, 1.5f, 2}, {0, 2.5f, 0, 12, 4, 2}}));
+  struct Out {
+    float follower_2s, closest_to_trail;
+  };
+  auto run = [&](double trail) {
+    SpaceTimePlanner::Options o;
+    o.cell = 0.1;
+    o.window = 6;
+    o.trail = trail;
+    SpaceTimePlanner p(b.nav, o);
+    p.add(10.0f, 2.0f, 0.38f);
+    p.add(9.0f, 2.0f, 0.38f);
+    p.plan({3.0f, 2.0f, 2.0f, 2.0f}, {0, 0});
+    Out r{p.at(1, 2.0)[0] - p.at(1, 0)[0], 1e9f};
+    for (double t = p.stepSeconds(); t <= 4.0; t += p.stepSeconds()) {
+      const auto a = p.at(0, 0.5 * t), c = p.at(1, t);  // the leader half the time in
+      r.closest_to_trail = std::min(r.closest_to_trail, std::hypot(a[0] - c[0], a[1] - c[1]));
+    }
+    return r;
+  };
+  // Without the trail the follower walks at full speed (2.4 m in 2 s), nearer than the
+  // discs to where the leader's plan was half the time before.
+  const Out plain = run(1.0);
+  EXPECT_GT(plain.follower_2s, 2.2f);
+  EXPECT_LT(plain.closest_to_trail, 0.76f - 0.1f);
+  // With a trail of half the time, it keeps the discs behind that (within a cell): about
+  // 1.4 m in 2 s.
+  const Out held = run(0.5);
+  EXPECT_LT(held.follower_2s, 1.6f);
+  EXPECT_GT(held.follower_2s, 1.0f);
+  EXPECT_GE(held.closest_to_trail, 0.76f - 0.1f);
+}
+
 TEST(SpaceTimePlanner, AnEdgeCostKeepsPlansOffTheWallsWhereTheWayIsWide) {
   // An open 8 x 4 m room (navmesh y in [0.3, 3.7] for the 0.2 m agent); start and goal
   // 0.2 m inside its south edge, 5 m apart.
@@ -1349,6 +1386,7 @@ TEST(EvaluateSceneConfig, VariantsOverrideTheBaseAndBadOnesAreErrors) {
   EXPECT_NE(err("crowd: {max_speed: 0}\n").find("crowd.max_speed"), std::string::npos);
   EXPECT_NE(err("crowd: {radius_margin: -0.1}\n").find("crowd.radius_margin"), std::string::npos);
   EXPECT_NE(err("crowd: {margin_grow: -1}\n").find("crowd.margin_grow"), std::string::npos);
+  EXPECT_NE(err("crowd: {plan_trail: 1.5}\n").find("crowd.plan_trail"), std::string::npos);
   EXPECT_NE(err("crowd: {avoidance_quality: 4}\n").find("crowd.avoidance_quality"),
             std::string::npos);
   EXPECT_NE(err("seeds: [1, x]\n").find("seeds"), std::string::npos);

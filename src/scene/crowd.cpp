@@ -162,6 +162,7 @@ void Crowd::advance(double seconds) {
     o.give_way = m.c.give_way;
     o.margin = m.c.radius_margin;
     o.grow = m.c.margin_grow;
+    o.trail = m.c.plan_trail;
     m.planner = std::make_unique<SpaceTimePlanner>(*m.nav, o);
     for (const auto& a : m.agents) m.planner->add(a.goal[0], a.goal[1], a.radius);
   }

@@ -24,7 +24,8 @@ SpaceTimePlanner::SpaceTimePlanner(const NavMesh& nav, const Options& o)
       dt_(o.cell / o.speed),
       give_way_(o.give_way),
       margin_(o.margin),
-      grow_(o.grow) {
+      grow_(o.grow),
+      trail_(o.trail) {
   steps_ = std::max(2, static_cast<int>(std::ceil(o.window / dt_)));
   float lo[2] = {1e30f, 1e30f}, hi[2] = {-1e30f, -1e30f};
   for (const auto& ol : nav.polygonOutlines())
@@ -183,11 +184,11 @@ void SpaceTimePlanner::mark(int c, int t, float radius, int delta) {
   const float r = radius + rmax_ - shrink(t);
   const int reach = static_cast<int>(std::ceil(r / cell_));
   const int i = c % nx_, j = c / nx_;
-  uint8_t* row = &reserved_[static_cast<size_t>(t) * walk_.size()];
+  uint16_t* row = &reserved_[static_cast<size_t>(t) * walk_.size()];
   for (int v = std::max(0, j - reach); v <= std::min(ny_ - 1, j + reach); ++v)
     for (int u = std::max(0, i - reach); u <= std::min(nx_ - 1, i + reach); ++u)
       if (std::hypot((u - i) * cell_, (v - j) * cell_) < r)
-        row[v * nx_ + u] = static_cast<uint8_t>(row[v * nx_ + u] + delta);
+        row[v * nx_ + u] = static_cast<uint16_t>(row[v * nx_ + u] + delta);
 }
 
 void SpaceTimePlanner::planOne(int k, int start, bool stay, bool yielding) {
@@ -323,8 +324,23 @@ void SpaceTimePlanner::plan(const std::vector<float>& pos, const std::vector<uin
     planOne(k, start[k], parked[k] != 0, arrived[k] && !parked[k]);
     const auto& p = agents_[k].path;
     if (p.empty() || p[0] < 0 || isStuck(k)) continue;
-    for (int t = 0; t <= steps_; ++t)
-      mark(p[std::min<size_t>(t, p.size() - 1)], t, agents_[k].radius, 1);
+    reserve(k);
+  }
+}
+
+void SpaceTimePlanner::reserve(int k) {
+  const auto& p = agents_[k].path;
+  auto cellAt = [&](int t) { return p[std::min<size_t>(t, p.size() - 1)]; };
+  for (int t = 0; t <= steps_; ++t) {
+    mark(cellAt(t), t, agents_[k].radius, 1);
+    if (trail_ >= 1) continue;
+    // The trail: discs every third step back to trail * t (its end too), each cell once
+    // in a row (a waiting plan repeats its cell).
+    const int from = static_cast<int>(std::floor(trail_ * t));
+    int last = cellAt(t);
+    for (int s = t - 3; s > from; s -= 3)
+      if (cellAt(s) != last) mark(last = cellAt(s), t, agents_[k].radius, 1);
+    if (cellAt(from) != last) mark(cellAt(from), t, agents_[k].radius, 1);
   }
 }
 

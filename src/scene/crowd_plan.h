@@ -44,6 +44,11 @@ class SpaceTimePlanner {
     // first `grow` seconds (0: the full discs from the first step).
     double margin = 0;
     double grow = 0;
+    // Each planned agent's reservation at time t covers its plan from `trail` * t to t: a
+    // body that walks slower than its plan (the populations' bodies walk 0.6-0.7 of it) is
+    // still inside a disc the others keep clear of, and a follower's plan keeps behind
+    // where its leader will really be (1: the plan's position only).
+    double trail = 1;
   };
   SpaceTimePlanner(const NavMesh& nav, const Options& o);
 
@@ -84,6 +89,7 @@ class SpaceTimePlanner {
   int cellOf(float x, float y) const;  // nearest walkable cell, -1 when none near
   std::array<float, 2> centre(int c) const;
   void mark(int c, int t, float radius, int delta);  // reservation counts around c at step t
+  void reserve(int k);        // agent k's planned path, with its trail (Options::trail)
   float shrink(int t) const;  // [m] the discs' sum less than their radii at step t (Options::grow)
   void planOne(int k, int start, bool stay, bool yielding = false);
   // Which agents at their goals give way this plan; returns those that stay.
@@ -101,12 +107,14 @@ class SpaceTimePlanner {
   std::vector<float> edge_cost_;  // [cells] extra cost of a step into each cell
   std::vector<Agent> agents_;
   bool give_way_ = false;
-  double margin_ = 0, grow_ = 0;
+  double margin_ = 0, grow_ = 0, trail_ = 1;
   float rmax_ = 0;
-  int shift_ = 0;                  // time steps from the last plan to this one
-  std::vector<uint8_t> parked_;    // who stays put (arrived, not giving way) in the distance fields
-  std::vector<uint8_t> reserved_;  // [(steps+1) * cells] agents whose disc blocks a cell
-  std::vector<float> best_;        // A* scratch [(steps+1) * cells]: cost so far
+  int shift_ = 0;                // time steps from the last plan to this one
+  std::vector<uint8_t> parked_;  // who stays put (arrived, not giving way) in the distance fields
+  // [(steps+1) * cells] discs that block a cell (16 bits: an agent's trail puts several of
+  // its discs on a cell, Options::trail)
+  std::vector<uint16_t> reserved_;
+  std::vector<float> best_;  // A* scratch [(steps+1) * cells]: cost so far
   std::vector<int32_t> parent_;
 };
 

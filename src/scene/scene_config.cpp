@@ -87,6 +87,11 @@ void readCrowd(Section s, CrowdConfig& c) {
            "grow to their size this far into the plan: bodies standing closer than the discs "
            "are not boxed in, their plans part over this time (0: full discs from the "
            "first step)");
+  s.number("plan_trail", c.plan_trail, 0, 1, "fraction",
+           "each agent's disc at a time t into the plan also covers its plan from this "
+           "share of t on: bodies walk slower than their plans (0.6-0.7 of them in crowds), "
+           "and the others keep clear of where they will really be (1: the plan's position "
+           "only)");
   s.boolean("radius_from_body", c.radius_from_body,
             "the disc holds the body's start pose instead (its farthest marker from the "
             "pelvis, plus radius_margin), when that is larger");
