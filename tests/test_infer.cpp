@@ -316,6 +316,38 @@ TEST(Infer, WorkersGiveTheCandidatesOfOneThread) {
       EXPECT_TRUE(at::allclose(levels[w][i], levels[0][i], 1e-4, 1e-4)) << w << " " << i;
 }
 
+// Fewer bodies than workers (the last one walking while the others stand): a body's nodes
+// are split over the workers, whole nodes each (2 kept nodes over 2 or 3 workers), with the
+// candidates and choices of one thread.
+TEST(Infer, WorkersSplitALoneBodysNodes) {
+  InferenceModels m = test::loadTiny();
+  StartBodies sb = makeStartBodies(m, StartConfig{}, 1, 0, 1);
+  SearchConfig sc;
+  sc.children = 4;
+  sc.keep = 2;
+  auto goal = at::tensor({2.f, 1.f, 0.f}).reshape({1, 3});
+  std::vector<std::vector<at::Tensor>> levels;
+  for (int workers : {1, 2, 3}) {
+    SynthesisConfig syn;
+    syn.workers = workers;
+    Synthesizer s(m, syn, sc);
+    s.start(sb);
+    GaussianLatent z(7);
+    std::vector<at::Tensor> out;
+    for (int d = 0; d < 3; ++d) {
+      const PrimitiveLevel& lv = s.step(z, goal);
+      ASSERT_EQ(lv.candidates_cost.size(1), d == 0 ? 4 : 8);  // 1 node, then 2
+      out.push_back(lv.candidates_cost.clone());
+      out.push_back(lv.blended.clone());
+      out.push_back(lv.parent.clone().to(at::kFloat));
+    }
+    levels.push_back(out);
+  }
+  for (size_t w = 1; w < levels.size(); ++w)
+    for (size_t i = 0; i < levels[0].size(); ++i)
+      EXPECT_TRUE(at::allclose(levels[w][i], levels[0][i], 1e-4, 1e-4)) << w << " " << i;
+}
+
 TEST(Infer, SearchCostTermsOnHandMadeMarkers) {
   // Two candidates of 10 frames, 2 markers. A: standing still 0.02 m above the floor;
   // B: 0.25 m above it, every marker moving at 0.5 m/s.

@@ -28,7 +28,8 @@ void readSynthesisKeys(Section& s, SynthesisConfig& c) {
             "not in the paper: keep each primitive's lowest marker at the start pose's "
             "height (the regressed translation drifts ~1-2 mm per primitive); false = official");
   s.number("workers", c.workers, 1, 64, "threads",
-           "threads the candidates of each level are split over, by body (one intra-op "
+           "threads the candidates of each level are split over, by body, and a body's "
+           "nodes over several threads while fewer bodies than threads walk (one intra-op "
            "thread each; OpenBLAS then runs single-threaded); another count rounds the "
            "products differently, which can change later choices of the search; the same "
            "count gives the same result");

@@ -230,7 +230,7 @@ void Synthesizer::stand(Level& lv) const {
 
 Synthesizer::Candidates Synthesizer::decodeRows(const std::vector<int64_t>& bodies,
                                                 const RowInputs& in, bool body_markers,
-                                                Timing& timing) const {
+                                                int64_t per_body, Timing& timing) const {
   torch::NoGradGuard ng;  // (thread-local: workers run this too)
   const int64_t K = marker_ids_.size(), L = kPrimitiveFrames, N = in.x.size(0);
   const int64_t m = N / static_cast<int64_t>(bodies.size());
@@ -280,7 +280,7 @@ Synthesizer::Candidates Synthesizer::decodeRows(const std::vector<int64_t>& bodi
   timing.blend += since(t0);
 
   t0 = Clock::now();
-  if (m > search_.keep || in.goal_c.defined() || body_markers) {
+  if (per_body > search_.keep || in.goal_c.defined() || body_markers) {
     auto jl = c.joints.select(1, L - 1);
     const auto& cm =
         search_.contact_markers == "feet" ? c.blended.index_select(2, feet_idx_) : c.blended;
@@ -296,17 +296,31 @@ Synthesizer::Candidates Synthesizer::decodeRows(const std::vector<int64_t>& bodi
 Synthesizer::Candidates Synthesizer::decodeSplit(const std::vector<int64_t>& bodies,
                                                  const RowInputs& in, bool body_markers) {
   const int64_t nb = static_cast<int64_t>(bodies.size());
-  const int64_t W = std::min<int64_t>(syn_.workers, nb),
-                m = in.x.size(0) / std::max<int64_t>(nb, 1);
-  if (W < 2) return decodeRows(bodies, in, body_markers, timing_);
-  // Contiguous shares of the bodies (rows are body-major), the first on this thread.
+  const int64_t m = in.x.size(0) / std::max<int64_t>(nb, 1);
+  // Fewer bodies than workers: each body's rows in `parts` equal shares of whole nodes (a
+  // node's children share its seed), one share per worker.
+  const int64_t nodes = m / search_.children;
+  int64_t parts = 1;
+  for (int64_t p = std::min<int64_t>(syn_.workers / std::max<int64_t>(nb, 1), nodes); p > 1; --p)
+    if (nodes % p == 0) {
+      parts = p;
+      break;
+    }
+  const int64_t W = parts > 1 ? nb * parts : std::min<int64_t>(syn_.workers, nb);
+  if (W < 2) return decodeRows(bodies, in, body_markers, m, timing_);
+  // Contiguous shares of the rows (body-major), the first on this thread.
   std::vector<std::vector<int64_t>> share(W);
   std::vector<Candidates> out(W);
   std::vector<Timing> times(W);
-  for (int64_t w = 0; w < W; ++w)
-    share[w].assign(bodies.begin() + nb * w / W, bodies.begin() + nb * (w + 1) / W);
+  for (int64_t w = 0; w < W; ++w) {
+    if (parts > 1)
+      share[w] = {bodies[w / parts]};
+    else
+      share[w].assign(bodies.begin() + nb * w / W, bodies.begin() + nb * (w + 1) / W);
+  }
   auto rowsOf = [&](int64_t w) {
-    const int64_t from = (nb * w / W) * m, len = static_cast<int64_t>(share[w].size()) * m;
+    const int64_t from = parts > 1 ? w * (m / parts) : (nb * w / W) * m,
+                  len = static_cast<int64_t>(share[w].size()) * (m / parts);
     return in.slice(from, len);
   };
   const int intra = at::get_num_threads();
@@ -316,13 +330,13 @@ Synthesizer::Candidates Synthesizer::decodeSplit(const std::vector<int64_t>& bod
     pool.emplace_back([&, w] {
       try {
         at::set_num_threads(intra);  // a new thread starts with OpenMP's default
-        out[w] = decodeRows(share[w], rowsOf(w), body_markers, times[w]);
+        out[w] = decodeRows(share[w], rowsOf(w), body_markers, m, times[w]);
       } catch (...) {
         failed[w] = std::current_exception();
       }
     });
   try {
-    out[0] = decodeRows(share[0], rowsOf(0), body_markers, times[0]);
+    out[0] = decodeRows(share[0], rowsOf(0), body_markers, m, times[0]);
   } catch (...) {
     failed[0] = std::current_exception();
   }
@@ -464,7 +478,7 @@ const PrimitiveLevel& Synthesizer::commit(Level& level, const at::Tensor& sel,
   torch::NoGradGuard ng;
   timing_.search += level.search_seconds;
   const int64_t B = numBodies(), C = search_.children, K = marker_ids_.size();
-  const int64_t L = kPrimitiveFrames, m = level.per_body, N = B * m, keep = keepPerBody(level);
+  const int64_t L = kPrimitiveFrames, m = level.per_body, keep = keepPerBody(level);
   const int t = t_his_, P = static_cast<int>(L) - t;
   const RigidTransform& cf = level.rows.cf;
   const at::Tensor& floor = level.floor;
@@ -488,7 +502,11 @@ const PrimitiveLevel& Synthesizer::commit(Level& level, const at::Tensor& sel,
   lv.params = par_w;
   lv.blended = blended_w.index_select(0, sel);
   if (record_markers_) {
-    lv.markers = cf.toWorld(pred.reshape({N, L * K, 3})).reshape({N, L, K, 3}).index_select(0, sel);
+    // (Only the kept rows: transforming all N candidates first cost a sixth of a lone
+    // walking body's primitive.)
+    const int64_t S = sel.size(0);
+    lv.markers =
+        sel_frame.toWorld(pred.index_select(0, sel).reshape({S, L * K, 3})).reshape({S, L, K, 3});
   }
   lv.transf_R = sel_frame.R;
   lv.transf_t = sel_frame.t.squeeze(1);

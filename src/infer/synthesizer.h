@@ -173,11 +173,15 @@ class Synthesizer {
   Candidates expand(LatentSource& latents, const Level& lv, const CostHook& extra,
                     const std::vector<int64_t>* bodies);
   // Everything of the candidates that is row by row (networks, body model, blending, the
-  // search cost without the hooks) for the rows of `bodies`, in that order; `body_markers`:
-  // also the body model's markers in the world (Candidates::body, for the scene hooks).
+  // search cost without the hooks) for the rows of `bodies`, in that order (the same number
+  // each: all of a body's rows or an equal share of them); `body_markers`: also the body
+  // model's markers in the world (Candidates::body, for the scene hooks); `per_body`: how
+  // many rows each body has in all (the search cost is needed when more than it keeps).
   Candidates decodeRows(const std::vector<int64_t>& bodies, const RowInputs& in, bool body_markers,
-                        Timing& timing) const;
-  // The same, the bodies split into SynthesisConfig::workers shares run side by side.
+                        int64_t per_body, Timing& timing) const;
+  // The same, split into SynthesisConfig::workers shares run side by side: by body, or, with
+  // fewer bodies than workers (the last ones walking while the others stand at their goals),
+  // each body's nodes split over several workers.
   Candidates decodeSplit(const std::vector<int64_t>& bodies, const RowInputs& in,
                          bool body_markers);
   struct GenderGroup {

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstring>
 #include <deque>
 #include <queue>
 
@@ -180,15 +181,30 @@ float SpaceTimePlanner::shrink(int t) const {
   return static_cast<float>(2 * margin_ * std::max(0.0, 1 - t * dt_ / grow_));
 }
 
-void SpaceTimePlanner::mark(int c, int t, float radius, int delta) {
-  const float r = radius + rmax_ - shrink(t);
+const std::vector<std::array<int, 2>>& SpaceTimePlanner::discOffsets(float r) {
+  // The cells of a disc of radius r, as offsets from its centre cell: the same for every
+  // disc of that radius (most of a plan's marks), so computed once.
+  uint32_t key;
+  std::memcpy(&key, &r, sizeof key);
+  auto it = discs_.find(key);
+  if (it != discs_.end()) return it->second;
+  std::vector<std::array<int, 2>> d;
   const int reach = static_cast<int>(std::ceil(r / cell_));
+  for (int dv = -reach; dv <= reach; ++dv)
+    for (int du = -reach; du <= reach; ++du)
+      if (std::hypot(du * cell_, dv * cell_) < r) d.push_back({du, dv});
+  return discs_.emplace(key, std::move(d)).first->second;
+}
+
+void SpaceTimePlanner::mark(int c, int t, float radius, int delta) {
+  const auto& disc = discOffsets(radius + rmax_ - shrink(t));
   const int i = c % nx_, j = c / nx_;
   uint16_t* row = &reserved_[static_cast<size_t>(t) * walk_.size()];
-  for (int v = std::max(0, j - reach); v <= std::min(ny_ - 1, j + reach); ++v)
-    for (int u = std::max(0, i - reach); u <= std::min(nx_ - 1, i + reach); ++u)
-      if (std::hypot((u - i) * cell_, (v - j) * cell_) < r)
-        row[v * nx_ + u] = static_cast<uint16_t>(row[v * nx_ + u] + delta);
+  for (const auto& o : disc) {
+    const int u = i + o[0], v = j + o[1];
+    if (u >= 0 && v >= 0 && u < nx_ && v < ny_)
+      row[v * nx_ + u] = static_cast<uint16_t>(row[v * nx_ + u] + delta);
+  }
 }
 
 void SpaceTimePlanner::planOne(int k, int start, bool stay, bool yielding) {
@@ -198,7 +214,15 @@ void SpaceTimePlanner::planOne(int k, int start, bool stay, bool yielding) {
   a.reaches = start == a.goal;
   if (stay || start < 0 || a.goal < 0 || a.dist[start] < 0 || (start == a.goal && !yielding))
     return;
-  std::fill(best_.begin(), best_.end(), 1e30f);
+  if (++search_ == 0) {  // wrapped: every stamp is stale again
+    for (auto& st : states_) st.search = 0;
+    search_ = 1;
+  }
+  // The best cost so far of state s (none yet this search: 1e30).
+  auto bestOf = [&](int s) {
+    const State& st = states_[s];
+    return st.search == search_ ? st.best : 1e30f;
+  };
   // Costs: a time step each, and a little for the way walked (0.01 a cell), so that of
   // plans that arrive at the same time the straight one wins; waiting costs a little less
   // than a step's walk, and more the earlier it is, so that a plan moves first and waits
@@ -207,17 +231,25 @@ void SpaceTimePlanner::planOne(int k, int start, bool stay, bool yielding) {
   auto waitCost = [&](int t) {
     return 0.005f * (1.f + static_cast<float>(steps_ - t) / static_cast<float>(steps_));
   };
-  using Entry = std::pair<float, int>;  // f, state
-  std::priority_queue<Entry, std::vector<Entry>, std::greater<Entry>> open;
-  best_[start] = 0;
-  open.emplace(static_cast<float>(a.dist[start]), start);
+  // The open list: a binary heap of (f, state), least first, in a buffer kept from search
+  // to search (std::priority_queue's own push_heap / pop_heap, so the same order).
+  auto& open = open_;
+  open.clear();
+  const auto later = std::greater<std::pair<float, int>>();
+  auto push = [&](float f, int s) {
+    open.emplace_back(f, s);
+    std::push_heap(open.begin(), open.end(), later);
+  };
+  states_[start] = {0.f, -1, search_};
+  push(static_cast<float>(a.dist[start]), start);
   int end = start, end_h = a.dist[start], expanded = 0;
   const bool boxed = reserved_[static_cast<size_t>(N) + start] != 0;
   while (!open.empty() && expanded < kMaxExpansions) {
-    const auto [f, s] = open.top();
-    open.pop();
+    std::pop_heap(open.begin(), open.end(), later);
+    const auto [f, s] = open.back();
+    open.pop_back();
     const int t = s / N, c = s % N;
-    const float g = best_[s];
+    const float g = states_[s].best;
     if (f > g + static_cast<float>(a.dist[c]) + 1e-6f) continue;  // a stale entry
     ++expanded;
     const int h = a.dist[c];
@@ -243,14 +275,13 @@ void SpaceTimePlanner::planOne(int k, int start, bool stay, bool yielding) {
         const int ns = (t + 1) * N + e;
         const float ng = g + 1 + (e == c ? waitCost(t) : (di && dj ? 0.0141f : 0.01f)) +
                          offPrevious(a, t + 1, e) + edge_cost_[e];
-        if (ng >= best_[ns]) continue;
-        best_[ns] = ng;
-        parent_[ns] = s;
-        open.emplace(ng + static_cast<float>(a.dist[e]), ns);
+        if (ng >= bestOf(ns)) continue;
+        states_[ns] = {ng, s, search_};
+        push(ng + static_cast<float>(a.dist[e]), ns);
       }
   }
   std::vector<int32_t> rev;
-  for (int s = end; s != start; s = parent_[s]) rev.push_back(s % N);
+  for (int s = end; s != start; s = states_[s].parent) rev.push_back(s % N);
   a.path.insert(a.path.end(), rev.rbegin(), rev.rend());
   a.reaches = a.path.back() == a.goal;
 }
@@ -273,8 +304,7 @@ void SpaceTimePlanner::plan(const std::vector<float>& pos, const std::vector<uin
   const int K = static_cast<int>(agents_.size());
   const size_t N = walk_.size();
   reserved_.assign(static_cast<size_t>(steps_ + 1) * N, 0);
-  best_.assign(reserved_.size(), 1e30f);
-  parent_.assign(reserved_.size(), -1);
+  if (states_.size() != reserved_.size()) states_.assign(reserved_.size(), {1e30f, -1, 0});
   std::vector<int> start(K);
   for (int k = 0; k < K; ++k) start[k] = cellOf(pos[2 * k], pos[2 * k + 1]);
   const std::vector<uint8_t> parked = giveWay(start, arrived);

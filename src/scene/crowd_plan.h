@@ -11,6 +11,8 @@
 // alone reacts only when they already meet, and jams there).
 #include <array>
 #include <cstdint>
+#include <unordered_map>
+#include <utility>
 #include <vector>
 
 namespace gm {
@@ -89,6 +91,7 @@ class SpaceTimePlanner {
   int cellOf(float x, float y) const;  // nearest walkable cell, -1 when none near
   std::array<float, 2> centre(int c) const;
   void mark(int c, int t, float radius, int delta);  // reservation counts around c at step t
+  const std::vector<std::array<int, 2>>& discOffsets(float r);  // cells of a disc, cached
   void reserve(int k);        // agent k's planned path, with its trail (Options::trail)
   float shrink(int t) const;  // [m] the discs' sum less than their radii at step t (Options::grow)
   void planOne(int k, int start, bool stay, bool yielding = false);
@@ -114,8 +117,17 @@ class SpaceTimePlanner {
   // [(steps+1) * cells] discs that block a cell (16 bits: an agent's trail puts several of
   // its discs on a cell, Options::trail)
   std::vector<uint16_t> reserved_;
-  std::vector<float> best_;  // A* scratch [(steps+1) * cells]: cost so far
-  std::vector<int32_t> parent_;
+  std::unordered_map<uint32_t, std::vector<std::array<int, 2>>> discs_;  // by radius (bits)
+  // A* scratch [(steps+1) * cells]: cost so far and the state it came from, valid where
+  // `search` is this search's number (no clearing of the 5 MB per search).
+  struct State {
+    float best;
+    int32_t parent;
+    uint32_t search;
+  };
+  std::vector<State> states_;
+  uint32_t search_ = 0;
+  std::vector<std::pair<float, int>> open_;  // the open list's buffer
 };
 
 }  // namespace gm
