@@ -22,6 +22,7 @@
 #include "infer/start.h"
 #include "infer/synthesizer.h"
 #include "scene/crowd.h"
+#include "scene/crowd_lead.h"
 #include "scene/crowd_plan.h"
 #include "scene/evaluate_scene.h"
 #include "scene/navmesh.h"
@@ -786,6 +787,32 @@ TEST(Crowd, FollowsTheBodyAndPlansFromWhereItIs) {
   // No navmesh near: no agent.
   const float far[3] = {20, 20, 0};
   EXPECT_EQ(crowd.add(far, g0, 0.35f, 1.7f), -1);
+}
+
+// A body that stood with every candidate rejected steps out: 0.8 m from where it stands,
+// away from the nearest obstacle and leaning towards its plan (+x here), whether it has
+// walked (five primitives along x) or stands at its start; the first primitive needs no
+// waits from before.
+TEST(CrowdLead, AStoodBodyStepsOutLeaningTowardsItsPlan) {
+  Baked b = bake(test::roomObj("crowd_step_out", 6, 4));
+  const CrowdLeadOptions o;
+  const std::vector<float> starts = {1, 2, 0}, start_pelvis = {1, 2, 0.9f};
+  const std::vector<int> ids = {0};
+  const bool arrived = false;
+  float goal[3], track[3];
+  for (int walked : {0, 5}) {
+    CrowdLead lead(o, b.nav, b.map,
+                   CrowdBodies{starts, start_pelvis, start_pelvis.data(), 1, {5, 2, 0}, ids});
+    std::vector<uint8_t> stood = {0}, wait;
+    float x = 1.0f;
+    for (int i = 0; i < walked; ++i, x += 0.25f)
+      lead.plan({x, 2, 0.9f}, 0.2, &arrived, stood, goal, wait, track);
+    stood = {1};
+    lead.plan({x, 2, 0.9f}, 0.2, &arrived, stood, goal, wait, track);
+    ASSERT_EQ(wait.size(), 1u);
+    EXPECT_NEAR(std::hypot(goal[0] - x, goal[1] - 2.f), 0.8f, 1e-3) << walked;
+    EXPECT_GT(goal[0], x + 0.3f) << walked;  // leaning towards the plan (+x)
+  }
 }
 
 TEST(Synthesizer, StandingBodiesRepeatTheirLastFrameAndRejectedOnesRedraw) {

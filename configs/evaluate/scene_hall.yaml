@@ -43,6 +43,7 @@ crowd:                  # the crowd that leads the bodies (docs/inference.md)
   enabled: true             # on: every body follows its agent's cooperative plan (off: its navmesh waypoints)
   radius_margin: 0.08       # [m] added to half of avoid.min_separation: each agent's disc
   margin_grow: 1.5          # [s] the discs start at the separation and grow to full size this far into the plan
+  plan_trail: 0.7           # each reservation at time t covers the plan from 0.7 t on (bodies lag their plans)
   max_speed: 1.2            # [m/s] fastest planned walk
   max_acceleration: 3.0     # [m/s^2]
   avoidance_quality: -1     # DetourCrowd's own avoidance on top of the plan: off

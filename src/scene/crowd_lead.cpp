@@ -67,6 +67,8 @@ void CrowdLead::plan(const std::vector<float>& cur, double dt, const bool* arriv
   // nor breaks the run) is stuck for the plan.
   // (`wait` holds the last primitive's waits until it is assigned below.)
   const int B = crowd_.size();
+  GAMMA_CHECK(static_cast<int>(stood.size()) == B, "CrowdLead::plan: one stood flag per body");
+  wait.resize(B, 0);  // (none yet: the first primitive)
   stood_run_.resize(B, 0);
   for (int k = 0; k < B && o_.crowd.stuck_after > 0; ++k) {
     if (arrived[k])

@@ -91,7 +91,7 @@ void readCrowd(Section s, CrowdConfig& c) {
            "each agent's disc at a time t into the plan also covers its plan from this "
            "share of t on: bodies walk slower than their plans (0.6-0.7 of them in crowds), "
            "and the others keep clear of where they will really be (1: the plan's position "
-           "only)");
+           "only, the default before 2026-12-25)");
   s.boolean("radius_from_body", c.radius_from_body,
             "the disc holds the body's start pose instead (its farthest marker from the "
             "pelvis, plus radius_margin), when that is larger");

@@ -66,7 +66,7 @@ struct CrowdConfig {
   bool enabled = true;
   double radius_margin = 0.08;
   double margin_grow = 1.5;
-  double plan_trail = 1;
+  double plan_trail = 0.7;
   bool radius_from_body = false;
   double max_speed = 1.2;
   double max_acceleration = 3.0;
