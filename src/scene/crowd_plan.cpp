@@ -4,7 +4,7 @@
 #include <cmath>
 #include <cstring>
 #include <deque>
-#include <queue>
+#include <functional>
 
 #include "scene/navmesh.h"
 
