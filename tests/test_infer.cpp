@@ -281,6 +281,41 @@ TEST(Infer, SearchKeepsExactlyTheMinimumCostChildren) {
   EXPECT_TRUE(at::allclose(lv.cost, std::get<0>(lv.candidates_cost.min(1))));
 }
 
+// Each level's candidate costs [B,m], blends and parents, `depth` levels from the same
+// latents (children 4, keep 2), with each worker count in `workers`.
+std::vector<std::vector<at::Tensor>> levelsWithWorkers(InferenceModels& m, const StartBodies& sb,
+                                                       const at::Tensor& goal,
+                                                       const std::vector<int>& workers, int depth,
+                                                       uint64_t seed) {
+  SearchConfig sc;
+  sc.children = 4;
+  sc.keep = 2;
+  std::vector<std::vector<at::Tensor>> levels;
+  for (int w : workers) {
+    SynthesisConfig syn;
+    syn.workers = w;
+    Synthesizer s(m, syn, sc);
+    s.start(sb);
+    GaussianLatent z(seed);
+    std::vector<at::Tensor> out;
+    for (int d = 0; d < depth; ++d) {
+      const PrimitiveLevel& lv = s.step(z, goal);
+      out.push_back(lv.candidates_cost.clone());
+      out.push_back(lv.blended.clone());
+      out.push_back(lv.parent.clone().to(at::kFloat));
+    }
+    levels.push_back(out);
+  }
+  return levels;
+}
+
+// Every worker count's levels are one thread's (the first), up to float rounding.
+void expectTheLevelsOfOneThread(const std::vector<std::vector<at::Tensor>>& levels) {
+  for (size_t w = 1; w < levels.size(); ++w)
+    for (size_t i = 0; i < levels[0].size(); ++i)
+      EXPECT_TRUE(at::allclose(levels[w][i], levels[0][i], 1e-4, 1e-4)) << w << " " << i;
+}
+
 // Workers split a level's candidates by body: the same latents give the same candidates
 // and the same choices as one thread (up to float rounding in the products), including
 // bodies of both genders in one share (bodies 2-4 of 5, with 2 workers) and shares of one
@@ -290,30 +325,10 @@ TEST(Infer, WorkersGiveTheCandidatesOfOneThread) {
   StartBodies sb = makeStartBodies(m, StartConfig{}, 5, 0, 5);
   ASSERT_NE(std::count(sb.genders.begin() + 2, sb.genders.end(), Gender::Male), 0);
   ASSERT_NE(std::count(sb.genders.begin() + 2, sb.genders.end(), Gender::Female), 0);
-  SearchConfig sc;
-  sc.children = 4;
-  sc.keep = 2;
   auto goal =
       at::tensor({3.f, 0.f, 0.f, 0.f, 3.f, 0.f, -3.f, -3.f, 0.f, 1.f, 1.f, 0.f, 2.f, -2.f, 0.f})
           .reshape({5, 3});
-  std::vector<std::vector<at::Tensor>> levels;
-  for (int workers : {1, 2, 4}) {
-    SynthesisConfig syn;
-    syn.workers = workers;
-    Synthesizer s(m, syn, sc);
-    s.start(sb);
-    GaussianLatent z(6);
-    std::vector<at::Tensor> out;
-    for (int d = 0; d < 2; ++d) {
-      const PrimitiveLevel& lv = s.step(z, goal);
-      out.push_back(lv.candidates_cost.clone());
-      out.push_back(lv.blended.clone());
-    }
-    levels.push_back(out);
-  }
-  for (size_t w = 1; w < levels.size(); ++w)
-    for (size_t i = 0; i < levels[0].size(); ++i)
-      EXPECT_TRUE(at::allclose(levels[w][i], levels[0][i], 1e-4, 1e-4)) << w << " " << i;
+  expectTheLevelsOfOneThread(levelsWithWorkers(m, sb, goal, {1, 2, 4}, 2, 6));
 }
 
 // Fewer bodies than workers (the last one walking while the others stand): a body's nodes
@@ -322,30 +337,11 @@ TEST(Infer, WorkersGiveTheCandidatesOfOneThread) {
 TEST(Infer, WorkersSplitALoneBodysNodes) {
   InferenceModels m = test::loadTiny();
   StartBodies sb = makeStartBodies(m, StartConfig{}, 1, 0, 1);
-  SearchConfig sc;
-  sc.children = 4;
-  sc.keep = 2;
   auto goal = at::tensor({2.f, 1.f, 0.f}).reshape({1, 3});
-  std::vector<std::vector<at::Tensor>> levels;
-  for (int workers : {1, 2, 3}) {
-    SynthesisConfig syn;
-    syn.workers = workers;
-    Synthesizer s(m, syn, sc);
-    s.start(sb);
-    GaussianLatent z(7);
-    std::vector<at::Tensor> out;
-    for (int d = 0; d < 3; ++d) {
-      const PrimitiveLevel& lv = s.step(z, goal);
-      ASSERT_EQ(lv.candidates_cost.size(1), d == 0 ? 4 : 8);  // 1 node, then 2
-      out.push_back(lv.candidates_cost.clone());
-      out.push_back(lv.blended.clone());
-      out.push_back(lv.parent.clone().to(at::kFloat));
-    }
-    levels.push_back(out);
-  }
-  for (size_t w = 1; w < levels.size(); ++w)
-    for (size_t i = 0; i < levels[0].size(); ++i)
-      EXPECT_TRUE(at::allclose(levels[w][i], levels[0][i], 1e-4, 1e-4)) << w << " " << i;
+  const auto levels = levelsWithWorkers(m, sb, goal, {1, 2, 3}, 3, 7);
+  for (int d = 0; d < 3; ++d)
+    ASSERT_EQ(levels[0][3 * d].size(1), d == 0 ? 4 : 8);  // 1 node, then 2
+  expectTheLevelsOfOneThread(levels);
 }
 
 TEST(Infer, SearchCostTermsOnHandMadeMarkers) {
